@@ -1,0 +1,66 @@
+#ifndef CONSTRAINT_ALGEBRA_INTERVAL_H_
+#define CONSTRAINT_ALGEBRA_INTERVAL_H_
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace constraint {
+
+/// A closed interval [lo, hi] of reals with outward-rounded arithmetic.
+///
+/// Every operation returns an interval that contains the exact result of the
+/// operation applied to any members of its operands: each computed bound is moved
+/// one unit in the last place outward, which covers the (at most half-ulp) error of
+/// a correctly rounded IEEE operation without changing the rounding mode. This is
+/// what makes a sign decision on an interval a proof (certification, Miranda).
+/// Copyable value type.
+class Interval {
+ public:
+  constexpr Interval() = default;
+  constexpr Interval(double value) : lo_(value), hi_(value) {}  // NOLINT: exact point
+  constexpr Interval(double lo, double hi) : lo_(lo), hi_(hi) {}
+
+  double lo() const { return lo_; }
+  double hi() const { return hi_; }
+  double mid() const { return 0.5 * (lo_ + hi_); }
+  double radius() const { return 0.5 * (hi_ - lo_); }
+  double mag() const { return std::max(std::abs(lo_), std::abs(hi_)); }
+  bool Contains(double x) const { return lo_ <= x && x <= hi_; }
+  bool IsPositive() const { return lo_ > 0.0; }
+  bool IsNegative() const { return hi_ < 0.0; }
+
+  friend Interval operator+(Interval a, Interval b) {
+    return {Down(a.lo_ + b.lo_), Up(a.hi_ + b.hi_)};
+  }
+  friend Interval operator-(Interval a, Interval b) {
+    return {Down(a.lo_ - b.hi_), Up(a.hi_ - b.lo_)};
+  }
+  friend Interval operator-(Interval a) { return {-a.hi_, -a.lo_}; }
+  friend Interval operator*(Interval a, Interval b) {
+    // An exact zero annihilates exactly (structural zeros of the formulation stay zero).
+    if ((a.lo_ == 0.0 && a.hi_ == 0.0) || (b.lo_ == 0.0 && b.hi_ == 0.0)) return Interval(0.0);
+    const double p1 = a.lo_ * b.lo_, p2 = a.lo_ * b.hi_, p3 = a.hi_ * b.lo_, p4 = a.hi_ * b.hi_;
+    return {Down(std::min({p1, p2, p3, p4})), Up(std::max({p1, p2, p3, p4}))};
+  }
+  Interval& operator+=(Interval b) { return *this = *this + b; }
+  Interval& operator-=(Interval b) { return *this = *this - b; }
+  Interval& operator*=(Interval b) { return *this = *this * b; }
+
+ private:
+  static double Down(double x) {
+    return x == 0.0 ? -std::numeric_limits<double>::denorm_min()
+                    : std::nextafter(x, -std::numeric_limits<double>::infinity());
+  }
+  static double Up(double x) {
+    return x == 0.0 ? std::numeric_limits<double>::denorm_min()
+                    : std::nextafter(x, std::numeric_limits<double>::infinity());
+  }
+
+  double lo_ = 0.0;
+  double hi_ = 0.0;
+};
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_ALGEBRA_INTERVAL_H_

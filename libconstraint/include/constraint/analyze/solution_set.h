@@ -1,0 +1,67 @@
+#ifndef CONSTRAINT_ANALYZE_SOLUTION_SET_H_
+#define CONSTRAINT_ANALYZE_SOLUTION_SET_H_
+
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "constraint/solve/branch_and_prune.h"
+#include "constraint/solve/equation_system.h"
+
+namespace constraint {
+
+/// A box in joint space: angles in radians (an angle interval may run past π, and is
+/// then read modulo 2π), lengths in length units.
+struct JointBox {
+  std::vector<double> lo;
+  std::vector<double> hi;
+  bool verified = false;   ///< Thesis sense: Miranda's test or Newton converging inside.
+  bool certified = false;  ///< Proven: Miranda's test with rounding accounted for.
+};
+
+/// One isolated solution: Newton's refinement of a cluster of solution boxes.
+struct Solution {
+  std::vector<double> values;  ///< Joint values: angles in (-π, π], lengths.
+  bool certified = false;      ///< A root is proven to exist in `certified_box`.
+  JointBox certified_box;      ///< Meaningful only when certified.
+  double residual = 0.0;       ///< Closure residual of `values` from the caller's check.
+  double equation_residual = 0.0;  ///< max |f_j| at the refined point.
+  int boxes = 0;               ///< Solution boxes whose refinement gave this solution.
+};
+
+/// The solution set of a search, as a kinematician reads it.
+struct SolutionSet {
+  /// Estimated dimension: n − rank of the Jacobian at refined points; -1 if empty.
+  int dimension = -1;
+  std::vector<Solution> solutions;  ///< Isolated solutions (dimension 0), sorted.
+  std::vector<JointBox> boxes;      ///< Every solution box, in joint space.
+  int clusters = 0;                 ///< Groups of touching solution boxes.
+  /// Clusters in which Newton found no root: boxes that may hold a root too
+  /// ill-conditioned to refine, or none (the method is conservative).
+  int unresolved_clusters = 0;
+  int certified() const;
+};
+
+struct AnalysisOptions {
+  /// Closure residual of joint values, computed independently of the equations
+  /// (e.g. ClosureResidual on 4×4 matrices). Optional.
+  std::function<double(std::span<const double>)> closure_residual;
+  /// Two refined solutions closer than this (per joint, angles modulo 2π) are one.
+  double duplicate_tolerance = 1e-7;
+};
+
+/// Joint values of chart coordinates x.
+std::vector<double> JointValues(const EquationSystem& system, Monomial far_charts,
+                                std::span<const double> x);
+JointBox ToJointBox(const EquationSystem& system, const Box& box);
+
+/// Clusters the solution boxes, refines each cluster by Newton, merges the same
+/// solution found in two charts, certifies each solution (CertifyRoot) and
+/// estimates the dimension.
+SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& search,
+                             const AnalysisOptions& options = {});
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_ANALYZE_SOLUTION_SET_H_

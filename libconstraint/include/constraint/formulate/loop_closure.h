@@ -1,0 +1,73 @@
+#ifndef CONSTRAINT_FORMULATE_LOOP_CLOSURE_H_
+#define CONSTRAINT_FORMULATE_LOOP_CLOSURE_H_
+
+#include <span>
+#include <vector>
+
+#include "constraint/algebra/dual_quaternion.h"
+#include "constraint/algebra/multi_affine_polynomial.h"
+
+namespace constraint {
+
+/// One factor of a loop product: a constant displacement, or a joint motion about or
+/// along the local z axis driven by one variable.
+struct LoopFactor {
+  enum class Kind {
+    kConstant,      ///< `constant` (any rigid transform, not necessarily unit).
+    kRotationZ,     ///< r_z(t) = 1 + t k (Eq. 2.2); in the far chart (1 + t k) k.
+    kTranslationZ,  ///< t_z(d) = 1 + ε (d/2) k (Eq. 2.4).
+  };
+  Kind kind = Kind::kConstant;
+  DualQuaternion<double> constant{};
+  int variable = -1;
+};
+
+/// A closed kinematic loop as a product of dual-quaternion factors (Eq. 2.11) that
+/// equals a real scalar exactly when the loop closes: its components i, j, k, εi, εj,
+/// εk (and ε, the redundant one of §5.1) vanish. Each variable occurs in at most one
+/// factor, so every component is multi-affine. Copyable value type.
+class LoopClosure {
+ public:
+  LoopClosure() = default;
+  /// @throws std::invalid_argument if a variable occurs in two factors.
+  explicit LoopClosure(std::vector<LoopFactor> factors);
+
+  const std::vector<LoopFactor>& factors() const { return factors_; }
+  /// The variables that occur in the loop.
+  Monomial variables() const { return variables_; }
+
+  /// The product at the point x (x[i] is variable i, in chart coordinates), with the
+  /// angle variables in `far_charts` in the far chart. T is double or Interval; with
+  /// Interval, the result encloses the exact product of the factors as given.
+  template <typename T>
+  DualQuaternion<T> Evaluate(std::span<const T> x, Monomial far_charts) const;
+
+  /// The product with the variables kept symbolic (near charts).
+  DualQuaternion<MultiAffinePolynomial> Expand() const;
+  /// The same product with every constant replaced by its absolute value, i.e. a
+  /// coefficient-wise bound on the magnitudes summed in Expand(): the basis of the
+  /// rounding-error bounds of EquationSystem.
+  DualQuaternion<MultiAffinePolynomial> ExpandMagnitudes() const;
+
+ private:
+  std::vector<LoopFactor> factors_;
+  Monomial variables_ = 0;
+};
+
+/// Components that form the closure equations of a loop, in DualQuaternion order.
+inline constexpr int kPrimaryComponents[6] = {1, 2, 3, 5, 6, 7};
+inline constexpr int kRedundantComponent = 4;  // ε: the seventh equation of §5.1
+
+/// Rotation about z by a constant angle: cos(θ/2) + sin(θ/2) k.
+DualQuaternion<double> ConstantRotationZ(double theta);
+/// Rotation about x by a constant angle: cos(α/2) + sin(α/2) i.
+DualQuaternion<double> ConstantRotationX(double alpha);
+/// Translation by (x, y, z).
+DualQuaternion<double> ConstantTranslation(double x, double y, double z);
+
+extern template DualQuaternion<double> LoopClosure::Evaluate(std::span<const double>,
+                                                             Monomial) const;
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_FORMULATE_LOOP_CLOSURE_H_

@@ -1,0 +1,37 @@
+#ifndef CONSTRAINT_IO_MECHANISM_FILE_H_
+#define CONSTRAINT_IO_MECHANISM_FILE_H_
+
+#include <string>
+#include <vector>
+
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/model/dh_chain.h"
+#include "constraint/solve/solver_options.h"
+#include "constraint/status.h"
+
+namespace constraint {
+
+inline constexpr const char* kMechanismFormat = "constraint-mechanism/1";
+
+/// A mechanism file (DESIGN.md, "Mechanism file") as read: the chain, the settings
+/// the file asks for, and warnings about what was repaired (a target rotation that
+/// was not orthonormal).
+struct MechanismFile {
+  std::string path;
+  std::string name;
+  DhChain chain;
+  SolverOptions solver;
+  DhFormulationOptions formulation;
+  std::vector<std::string> warnings;
+};
+
+/// Reads and validates a mechanism file. Errors are one line naming the file, the
+/// item and the field ("f.json: dh_chain.links[2].alpha: expected a finite number").
+StatusOr<MechanismFile> ReadMechanismFile(const std::string& path);
+
+/// The same from JSON text; `path` only names the source in messages.
+StatusOr<MechanismFile> ParseMechanism(const std::string& text, const std::string& path);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_IO_MECHANISM_FILE_H_

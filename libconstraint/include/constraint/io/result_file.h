@@ -1,0 +1,35 @@
+#ifndef CONSTRAINT_IO_RESULT_FILE_H_
+#define CONSTRAINT_IO_RESULT_FILE_H_
+
+#include <string>
+#include <vector>
+
+#include "constraint/analyze/solution_set.h"
+#include "constraint/solve/solver_summary.h"
+#include "constraint/status.h"
+
+namespace constraint {
+
+inline constexpr const char* kResultFormat = "constraint-result/1";
+
+/// Everything a result file holds (DESIGN.md, "Result file").
+struct SolveReport {
+  std::string mechanism_path;
+  std::string name;
+  std::vector<std::string> variables;
+  SolverSummary summary;
+  SolutionSet solutions;
+  double sigma = 0.0;
+  double rho = 0.0;
+  std::vector<std::string> warnings;
+};
+
+/// The result as JSON text (pretty-printed).
+std::string ResultJson(const SolveReport& report);
+
+/// Writes ResultJson to `path`; an error names the file.
+Status WriteResultFile(const SolveReport& report, const std::string& path);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_IO_RESULT_FILE_H_

@@ -1,0 +1,37 @@
+#ifndef CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_
+#define CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_
+
+#include <vector>
+
+#include "constraint/solve/box.h"
+#include "constraint/solve/equation_system.h"
+#include "constraint/solve/pruner.h"
+#include "constraint/solve/solver_options.h"
+#include "constraint/solve/solver_summary.h"
+
+namespace constraint {
+
+/// What a branch-and-prune search returns: the solution boxes (every root of the
+/// system in the search domain lies in one of them when the summary is complete)
+/// and the statistics.
+struct SearchResult {
+  SolverSummary summary;
+  std::vector<SolutionBox> solution_boxes;
+};
+
+/// The root boxes of the search: every combination of the chart pieces of the angle
+/// variables (ChartPieces of their ranges) and the ranges of the length variables.
+std::vector<Box> RootBoxes(const EquationSystem& system);
+
+/// Algorithm 3.1: branch and prune over RootBoxes(system) with `pruner` (the
+/// trapezoid pruner when null), repeating reduction while the volume shrinks below
+/// ρ, bisecting the widest side, until boxes are empty or smaller than σ. Solution
+/// boxes are verified with Miranda's test (rounding accounted for) or Newton from
+/// the centre converging inside the box (§3.3).
+/// Invalid options give a summary with Termination::kInvalidOptions, no exception.
+SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
+                   const Pruner* pruner = nullptr);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_

@@ -1,0 +1,69 @@
+#ifndef CONSTRAINT_SOLVE_EQUATION_SYSTEM_H_
+#define CONSTRAINT_SOLVE_EQUATION_SYSTEM_H_
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "constraint/algebra/multi_affine_polynomial.h"
+#include "constraint/formulate/loop_closure.h"
+#include "constraint/formulate/variable.h"
+
+namespace constraint {
+
+/// One multi-affine equation f = 0 of a system: a component of a loop product.
+struct Equation {
+  MultiAffinePolynomial polynomial;  ///< In the near chart of every angle.
+  /// Coefficient-wise bound on the magnitudes summed to form `polynomial`
+  /// (LoopClosure::ExpandMagnitudes), for rounding-error bounds.
+  MultiAffinePolynomial magnitudes;
+  int loop = 0;          ///< Index into EquationSystem::loops().
+  int component = 0;     ///< DualQuaternion component 0..7.
+  bool redundant = false;  ///< Implied by the others (thesis ch. 5); not used to certify.
+};
+
+/// Multi-affine equations over joint variables, together with the loop products they
+/// come from. Immutable once built; all search state lives elsewhere.
+///
+/// Invariant: every equation is non-zero and uses only variables 0..n-1; the loops
+/// evaluate, component by component, to the equations' polynomials.
+class EquationSystem {
+ public:
+  /// @throws std::invalid_argument if an equation uses an unknown variable or loop.
+  EquationSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
+                 std::vector<Equation> equations);
+
+  const std::vector<Variable>& variables() const { return variables_; }
+  const std::vector<LoopClosure>& loops() const { return loops_; }
+  const std::vector<Equation>& equations() const { return equations_; }
+  int num_variables() const { return static_cast<int>(variables_.size()); }
+  int num_equations() const { return static_cast<int>(equations_.size()); }
+  /// Indices of the non-redundant equations, the ones certification uses.
+  const std::vector<int>& primary_equations() const { return primary_; }
+  /// Mask of the angle variables.
+  Monomial angle_variables() const { return angles_; }
+  std::vector<std::string> VariableNames() const;
+
+  /// The polynomial of equation `index` with the angles in `far_charts` in the far chart.
+  MultiAffinePolynomial ChartPolynomial(int index, Monomial far_charts) const;
+  /// Its magnitude bound in the same charts.
+  MultiAffinePolynomial ChartMagnitudes(int index, Monomial far_charts) const;
+
+ private:
+  std::vector<Variable> variables_;
+  std::vector<LoopClosure> loops_;
+  std::vector<Equation> equations_;
+  std::vector<int> primary_;
+  Monomial angles_ = 0;
+};
+
+/// Builds the closure equations of `loops`: components i, j, k, εi, εj, εk of each
+/// product, plus ε (marked redundant) when `with_redundant_equation` (thesis §5.1).
+/// Components that vanish identically (e.g. the dual part of a spherical chain) are
+/// left out, since they constrain nothing.
+EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
+                                  bool with_redundant_equation);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SOLVE_EQUATION_SYSTEM_H_

@@ -1,0 +1,39 @@
+#ifndef CONSTRAINT_SOLVE_NEWTON_H_
+#define CONSTRAINT_SOLVE_NEWTON_H_
+
+#include <span>
+#include <vector>
+
+#include "constraint/algebra/multi_affine_polynomial.h"
+
+namespace constraint {
+
+struct NewtonOptions {
+  int max_iterations = 40;
+  /// Converged when a step is below this, relative to 1 + |x|∞.
+  double step_tolerance = 1e-13;
+  /// Give up when an iterate leaves this bound (the chart coordinates are O(1)).
+  double divergence_bound = 1e6;
+};
+
+struct NewtonResult {
+  bool converged = false;
+  std::vector<double> x;
+  double residual = 0.0;  ///< max |f_j(x)|.
+  int iterations = 0;
+  int jacobian_rank = 0;  ///< Numerical rank of the Jacobian at x.
+};
+
+/// Newton's method on f(x) = 0 from x0, with minimum-norm least-squares steps, so it
+/// also converges onto a positive-dimensional solution set or for m ≠ n. Derivatives
+/// are exact (each f is affine in each variable; Eq. 3.27).
+NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::vector<double> x0,
+                         const NewtonOptions& options = {});
+
+/// Numerical rank of the Jacobian of `equations` at x (singular values above 1e-8
+/// relative to the largest).
+int JacobianRank(std::span<const MultiAffinePolynomial> equations, std::span<const double> x);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SOLVE_NEWTON_H_

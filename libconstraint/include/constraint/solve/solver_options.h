@@ -1,0 +1,34 @@
+#ifndef CONSTRAINT_SOLVE_SOLVER_OPTIONS_H_
+#define CONSTRAINT_SOLVE_SOLVER_OPTIONS_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace constraint {
+
+/// Settings of a branch-and-prune solve (Algorithms 3.1–3.2). Plain struct with the
+/// thesis's defaults; check with IsValid before use (Solve does).
+struct SolverOptions {
+  /// Resolution σ: a box whose every side (in chart coordinates t, or length units)
+  /// is below σ is a solution box. Thesis: 1e-4 for isolated solutions, 1e-2 for
+  /// motion sets.
+  double sigma = 1e-4;
+  /// Box reduction repeats while the volume shrinks to at most ρ times its value.
+  double rho = 0.5;
+  /// Worker threads; only 1 is implemented so far.
+  int threads = 1;
+  /// Stop (incomplete) after this many processed boxes; 0 means no limit.
+  std::int64_t max_boxes = 0;
+  /// Called now and then with the share of the search volume already resolved
+  /// (0..1). Runs on the solving thread; keep it cheap.
+  std::function<void(double)> progress;
+
+  /// True if every field is in range; otherwise false with a message naming the
+  /// field and the bound it violates.
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SOLVE_SOLVER_OPTIONS_H_

@@ -1,0 +1,40 @@
+#ifndef CONSTRAINT_SOLVE_SOLVER_SUMMARY_H_
+#define CONSTRAINT_SOLVE_SOLVER_SUMMARY_H_
+
+#include <cstdint>
+#include <string>
+
+namespace constraint {
+
+/// Why a solve stopped.
+enum class Termination {
+  kNotRun,         ///< Solve was not called, or the options were invalid.
+  kComplete,       ///< Every box was resolved: no solution outside the returned boxes.
+  kBoxLimit,       ///< SolverOptions::max_boxes was reached: the search is incomplete.
+  kInvalidOptions, ///< The options failed IsValid; see `message`.
+};
+
+/// What a solve did, with the statistics of the thesis tables (Table 4.5 and others).
+/// Defaults to "not run". Copyable value type.
+struct SolverSummary {
+  Termination termination = Termination::kNotRun;
+  std::string message;
+  std::int64_t processed_boxes = 0;  ///< Boxes taken from the list (initial ones included).
+  std::int64_t box_reductions = 0;   ///< Passes of the reduction loop (Alg. 3.2, lines 3–11).
+  std::int64_t bisections = 0;
+  std::int64_t empty_boxes = 0;
+  std::int64_t solution_boxes = 0;   ///< Boxes smaller than σ.
+  std::int64_t verified_boxes = 0;   ///< Solution boxes passing Miranda's test or Newton's.
+  std::int64_t initial_boxes = 0;    ///< Chart combinations times range pieces.
+  double time_s = 0.0;
+
+  bool complete() const { return termination == Termination::kComplete; }
+  /// One line: termination, boxes, solution boxes, time.
+  std::string BriefReport() const;
+  /// The statistics table, one quantity per line, in the thesis's order.
+  std::string FullReport() const;
+};
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SOLVE_SOLVER_SUMMARY_H_

@@ -1,0 +1,30 @@
+#include "constraint/algebra/dual_quaternion.h"
+
+#include <Eigen/Geometry>
+
+namespace constraint {
+
+DualQuaternion<double> DualQuaternionFromTransform(const Eigen::Matrix4d& transform) {
+  const Eigen::Quaterniond q(Eigen::Matrix3d(transform.topLeftCorner<3, 3>()));
+  Quaternion<double> r{q.w(), q.x(), q.y(), q.z()};
+  if (r.w < 0) r = {-r.w, -r.x, -r.y, -r.z};
+  const Quaternion<double> p{0.0, 0.5 * transform(0, 3), 0.5 * transform(1, 3),
+                             0.5 * transform(2, 3)};
+  return {r, p * r};
+}
+
+Eigen::Matrix4d TransformFromDualQuaternion(const DualQuaternion<double>& g) {
+  const Quaternion<double>& r = g.real;
+  const double norm2 = r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z;
+  const Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = q.normalized().toRotationMatrix();
+  // dual = ½ p r  ⇒  p = 2 dual r* / |r|².
+  const Quaternion<double> p = g.dual * r.Conjugate();
+  m(0, 3) = 2.0 * p.x / norm2;
+  m(1, 3) = 2.0 * p.y / norm2;
+  m(2, 3) = 2.0 * p.z / norm2;
+  return m;
+}
+
+}  // namespace constraint

@@ -1,0 +1,183 @@
+#include "constraint/algebra/multi_affine_polynomial.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace constraint {
+
+MultiAffinePolynomial::MultiAffinePolynomial(double constant) {
+  if (constant != 0.0) terms_.push_back({0, constant});
+}
+
+MultiAffinePolynomial::MultiAffinePolynomial(std::vector<Term> terms) {
+  std::sort(terms.begin(), terms.end(),
+            [](const Term& a, const Term& b) { return a.monomial < b.monomial; });
+  for (const Term& t : terms) {
+    if (!terms_.empty() && terms_.back().monomial == t.monomial) {
+      terms_.back().coefficient += t.coefficient;
+    } else {
+      terms_.push_back(t);
+    }
+  }
+  std::erase_if(terms_, [](const Term& t) { return t.coefficient == 0.0; });
+}
+
+MultiAffinePolynomial MultiAffinePolynomial::Variable(int index) {
+  if (index < 0 || index >= kMaxVariables) {
+    throw std::invalid_argument("MultiAffinePolynomial::Variable: index must be in 0..63, got " +
+                                std::to_string(index));
+  }
+  MultiAffinePolynomial p;
+  p.terms_.push_back({Monomial{1} << index, 1.0});
+  return p;
+}
+
+Monomial MultiAffinePolynomial::variables() const {
+  Monomial all = 0;
+  for (const Term& t : terms_) all |= t.monomial;
+  return all;
+}
+
+double MultiAffinePolynomial::Coefficient(Monomial monomial) const {
+  auto it = std::lower_bound(terms_.begin(), terms_.end(), monomial,
+                             [](const Term& t, Monomial m) { return t.monomial < m; });
+  return it != terms_.end() && it->monomial == monomial ? it->coefficient : 0.0;
+}
+
+double MultiAffinePolynomial::MaxAbsCoefficient() const {
+  double m = 0.0;
+  for (const Term& t : terms_) m = std::max(m, std::abs(t.coefficient));
+  return m;
+}
+
+double MultiAffinePolynomial::Evaluate(std::span<const double> x) const {
+  double sum = 0.0;
+  for (const Term& t : terms_) {
+    double product = t.coefficient;
+    for (Monomial m = t.monomial; m != 0; m &= m - 1) product *= x[std::countr_zero(m)];
+    sum += product;
+  }
+  return sum;
+}
+
+double MultiAffinePolynomial::EvaluateWithGradient(std::span<const double> x,
+                                                   std::span<double> gradient) const {
+  std::fill(gradient.begin(), gradient.end(), 0.0);
+  double sum = 0.0;
+  for (const Term& t : terms_) {
+    double product = t.coefficient;
+    for (Monomial m = t.monomial; m != 0; m &= m - 1) product *= x[std::countr_zero(m)];
+    sum += product;
+    for (Monomial m = t.monomial; m != 0; m &= m - 1) {
+      const int i = std::countr_zero(m);
+      double partial = t.coefficient;  // the product without x_i (x_i may be zero)
+      for (Monomial r = t.monomial & ~(Monomial{1} << i); r != 0; r &= r - 1) {
+        partial *= x[std::countr_zero(r)];
+      }
+      gradient[i] += partial;
+    }
+  }
+  return sum;
+}
+
+MultiAffinePolynomial MultiAffinePolynomial::Derivative(int index) const {
+  const Monomial bit = Monomial{1} << index;
+  std::vector<Term> out;
+  for (const Term& t : terms_) {
+    if (t.monomial & bit) out.push_back({t.monomial & ~bit, t.coefficient});
+  }
+  return MultiAffinePolynomial(std::move(out));
+}
+
+MultiAffinePolynomial MultiAffinePolynomial::FlipChart(int index) const {
+  const Monomial bit = Monomial{1} << index;
+  std::vector<Term> out;
+  out.reserve(terms_.size());
+  for (const Term& t : terms_) {
+    if (t.monomial & bit) {
+      out.push_back({t.monomial & ~bit, t.coefficient});  // f₁ becomes the constant part
+    } else {
+      out.push_back({t.monomial | bit, -t.coefficient});  // −f₀ multiplies t'
+    }
+  }
+  return MultiAffinePolynomial(std::move(out));
+}
+
+MultiAffinePolynomial MultiAffinePolynomial::Abs() const {
+  MultiAffinePolynomial p = *this;
+  for (Term& t : p.terms_) t.coefficient = std::abs(t.coefficient);
+  return p;
+}
+
+MultiAffinePolynomial MultiAffinePolynomial::Pruned(double tolerance) const {
+  std::vector<Term> out;
+  for (const Term& t : terms_) {
+    if (std::abs(t.coefficient) > tolerance) out.push_back(t);
+  }
+  return MultiAffinePolynomial(std::move(out));
+}
+
+std::string MultiAffinePolynomial::ToString(const std::vector<std::string>& names) const {
+  if (terms_.empty()) return "0";
+  std::ostringstream out;
+  out.precision(17);
+  bool first = true;
+  for (const Term& t : terms_) {
+    out << (first ? (t.coefficient < 0 ? "-" : "") : (t.coefficient < 0 ? " - " : " + "));
+    first = false;
+    out << std::abs(t.coefficient);
+    for (Monomial m = t.monomial; m != 0; m &= m - 1) {
+      const int i = std::countr_zero(m);
+      out << '*' << (i < static_cast<int>(names.size()) ? names[i] : "x" + std::to_string(i));
+    }
+  }
+  return out.str();
+}
+
+MultiAffinePolynomial operator+(const MultiAffinePolynomial& a, const MultiAffinePolynomial& b) {
+  std::vector<MultiAffinePolynomial::Term> terms = a.terms_;
+  terms.insert(terms.end(), b.terms_.begin(), b.terms_.end());
+  return MultiAffinePolynomial(std::move(terms));
+}
+
+MultiAffinePolynomial operator-(const MultiAffinePolynomial& a) {
+  std::vector<MultiAffinePolynomial::Term> terms = a.terms_;
+  for (auto& t : terms) t.coefficient = -t.coefficient;
+  return MultiAffinePolynomial(std::move(terms));
+}
+
+MultiAffinePolynomial operator-(const MultiAffinePolynomial& a, const MultiAffinePolynomial& b) {
+  return a + (-b);
+}
+
+MultiAffinePolynomial operator*(const MultiAffinePolynomial& a, const MultiAffinePolynomial& b) {
+  if (a.variables() & b.variables()) {
+    throw std::invalid_argument(
+        "MultiAffinePolynomial: the product of two polynomials sharing a variable is not "
+        "multi-affine");
+  }
+  std::vector<MultiAffinePolynomial::Term> terms;
+  terms.reserve(a.terms_.size() * b.terms_.size());
+  for (const auto& s : a.terms_) {
+    for (const auto& t : b.terms_) {
+      terms.push_back({s.monomial | t.monomial, s.coefficient * t.coefficient});
+    }
+  }
+  return MultiAffinePolynomial(std::move(terms));
+}
+
+bool operator==(const MultiAffinePolynomial& a, const MultiAffinePolynomial& b) {
+  if (a.terms_.size() != b.terms_.size()) return false;
+  for (size_t i = 0; i < a.terms_.size(); ++i) {
+    if (a.terms_[i].monomial != b.terms_[i].monomial ||
+        a.terms_[i].coefficient != b.terms_[i].coefficient) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace constraint

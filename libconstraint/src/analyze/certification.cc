@@ -1,0 +1,87 @@
+#include "constraint/analyze/certification.h"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "constraint/algebra/interval.h"
+
+namespace constraint {
+
+Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
+                        const std::vector<double>& x) {
+  Certificate certificate;
+  const int n = system.num_variables();
+  const std::vector<int>& primary = system.primary_equations();
+  if (static_cast<int>(primary.size()) != n || n == 0 || n > 20) return certificate;
+
+  std::vector<MultiAffinePolynomial> chart;
+  for (int j : primary) chart.push_back(system.ChartPolynomial(j, far_charts));
+  Eigen::MatrixXd jacobian(n, n);
+  std::vector<double> gradient(n);
+  for (int r = 0; r < n; ++r) {
+    chart[r].EvaluateWithGradient(x, gradient);
+    for (int i = 0; i < n; ++i) jacobian(r, i) = gradient[i];
+  }
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(jacobian);
+  if (!lu.isInvertible() || lu.rcond() < 1e-15) return certificate;
+  const Eigen::MatrixXd precondition = lu.inverse();
+  if (!precondition.allFinite()) return certificate;
+
+  std::vector<Interval> point(n);
+  std::vector<Interval> f(n);
+  // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
+  std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
+  for (double radius = 1e-12; radius <= 1e-4; radius *= 10) {
+    Box box;
+    box.far_charts = far_charts;
+    box.lo.resize(n);
+    box.hi.resize(n);
+    for (int i = 0; i < n; ++i) {
+      box.lo[i] = x[i] - radius * (1 + std::abs(x[i]));
+      box.hi[i] = x[i] + radius * (1 + std::abs(x[i]));
+    }
+    std::fill(lo_face_min.begin(), lo_face_min.end(), INFINITY);
+    std::fill(hi_face_min.begin(), hi_face_min.end(), INFINITY);
+    std::fill(lo_face_max.begin(), lo_face_max.end(), -INFINITY);
+    std::fill(hi_face_max.begin(), hi_face_max.end(), -INFINITY);
+    for (int c = 0; c < (1 << n); ++c) {
+      for (int i = 0; i < n; ++i) point[i] = Interval((c >> i) & 1 ? box.hi[i] : box.lo[i]);
+      int last_loop = -1;
+      DualQuaternion<Interval> product;
+      for (int r = 0; r < n; ++r) {
+        const Equation& eq = system.equations()[primary[r]];
+        if (eq.loop != last_loop) {
+          product = system.loops()[eq.loop].Evaluate<Interval>(point, far_charts);
+          last_loop = eq.loop;
+        }
+        f[r] = product.component(eq.component);
+      }
+      for (int i = 0; i < n; ++i) {
+        Interval sum(0.0);
+        for (int r = 0; r < n; ++r) sum += Interval(precondition(i, r)) * f[r];
+        if ((c >> i) & 1) {
+          hi_face_min[i] = std::min(hi_face_min[i], sum.lo());
+          hi_face_max[i] = std::max(hi_face_max[i], sum.hi());
+        } else {
+          lo_face_min[i] = std::min(lo_face_min[i], sum.lo());
+          lo_face_max[i] = std::max(lo_face_max[i], sum.hi());
+        }
+      }
+    }
+    bool holds = true;
+    for (int i = 0; i < n && holds; ++i) {
+      const bool increasing = lo_face_max[i] < 0 && hi_face_min[i] > 0;
+      const bool decreasing = lo_face_min[i] > 0 && hi_face_max[i] < 0;
+      holds = increasing || decreasing;
+    }
+    if (holds) {
+      certificate.proven = true;
+      certificate.box = std::move(box);
+      return certificate;
+    }
+  }
+  return certificate;
+}
+
+}  // namespace constraint

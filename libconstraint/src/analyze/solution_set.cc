@@ -1,0 +1,225 @@
+#include "constraint/analyze/solution_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <numbers>
+
+#include "constraint/analyze/certification.h"
+#include "constraint/formulate/angle_chart.h"
+#include "constraint/solve/newton.h"
+
+namespace constraint {
+namespace {
+
+AngleChart ChartOf(Monomial far_charts, int i) {
+  return (far_charts >> i) & 1 ? AngleChart::kFar : AngleChart::kNear;
+}
+
+// Union–find over box indices.
+class Components {
+ public:
+  explicit Components(int size) : parent_(size) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int Find(int a) {
+    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
+    return a;
+  }
+  void Join(int a, int b) { parent_[Find(a)] = Find(b); }
+
+ private:
+  std::vector<int> parent_;
+};
+
+// Groups of solution boxes that touch or overlap (same charts), by a sweep on axis 0.
+std::vector<std::vector<int>> TouchingClusters(const std::vector<SolutionBox>& boxes) {
+  const int count = static_cast<int>(boxes.size());
+  Components components(count);
+  std::vector<int> order(count);
+  std::iota(order.begin(), order.end(), 0);
+  if (count == 0) return {};
+  const int n = boxes[0].box.size();
+  auto tolerance = [&](int b) { return 1e-9 * (1 + boxes[b].box.MaxWidth()); };
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return boxes[a].box.lo[0] < boxes[b].box.lo[0]; });
+  for (int p = 0; p < count; ++p) {
+    const Box& a = boxes[order[p]].box;
+    for (int q = p + 1; q < count; ++q) {
+      const Box& b = boxes[order[q]].box;
+      if (b.lo[0] > a.hi[0] + tolerance(order[p])) break;
+      if (a.far_charts != b.far_charts) continue;
+      bool touch = true;
+      for (int i = 1; i < n && touch; ++i) {
+        const double tol = tolerance(order[p]);
+        touch = b.lo[i] <= a.hi[i] + tol && a.lo[i] <= b.hi[i] + tol;
+      }
+      if (touch) components.Join(order[p], order[q]);
+    }
+  }
+  std::map<int, std::vector<int>> groups;
+  for (int b = 0; b < count; ++b) groups[components.Find(b)].push_back(b);
+  std::vector<std::vector<int>> clusters;
+  for (auto& [root, members] : groups) clusters.push_back(std::move(members));
+  return clusters;
+}
+
+bool SameSolution(const EquationSystem& system, const std::vector<double>& a,
+                  const std::vector<double>& b, double tolerance) {
+  for (int i = 0; i < system.num_variables(); ++i) {
+    double d = a[i] - b[i];
+    if (system.variables()[i].kind == VariableKind::kAngle) d = WrapAngle(d);
+    if (std::abs(d) > tolerance * (1 + std::abs(a[i]))) return false;
+  }
+  return true;
+}
+
+bool InRanges(const EquationSystem& system, const std::vector<double>& values) {
+  for (int i = 0; i < system.num_variables(); ++i) {
+    const Variable& v = system.variables()[i];
+    const double slack = 1e-9 * (1 + std::abs(values[i]));
+    if (v.kind == VariableKind::kAngle) {
+      if (v.range.width() >= 2 * std::numbers::pi) continue;
+      // Distance past lo, modulo one turn, must be within the width.
+      double past = std::fmod(values[i] - v.range.lo, 2 * std::numbers::pi);
+      if (past < 0) past += 2 * std::numbers::pi;
+      if (past > v.range.width() + slack && 2 * std::numbers::pi - past > slack) return false;
+    } else if (values[i] < v.range.lo - slack || values[i] > v.range.hi + slack) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int SolutionSet::certified() const {
+  return static_cast<int>(std::count_if(solutions.begin(), solutions.end(),
+                                        [](const Solution& s) { return s.certified; }));
+}
+
+std::vector<double> JointValues(const EquationSystem& system, Monomial far_charts,
+                                std::span<const double> x) {
+  std::vector<double> values(x.begin(), x.end());
+  for (int i = 0; i < system.num_variables(); ++i) {
+    if (system.variables()[i].kind == VariableKind::kAngle) {
+      values[i] = AngleFromChart(ChartOf(far_charts, i), x[i]);
+    }
+  }
+  return values;
+}
+
+JointBox ToJointBox(const EquationSystem& system, const Box& box) {
+  JointBox out{box.lo, box.hi, false, false};
+  for (int i = 0; i < system.num_variables(); ++i) {
+    if (system.variables()[i].kind != VariableKind::kAngle) continue;
+    double lo = UnwrappedAngleFromChart(ChartOf(box.far_charts, i), box.lo[i]);
+    double hi = UnwrappedAngleFromChart(ChartOf(box.far_charts, i), box.hi[i]);
+    if (lo > std::numbers::pi) {  // wholly past π: shift into (-π, π]
+      lo -= 2 * std::numbers::pi;
+      hi -= 2 * std::numbers::pi;
+    }
+    out.lo[i] = lo;
+    out.hi[i] = hi;
+  }
+  return out;
+}
+
+SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& search,
+                             const AnalysisOptions& options) {
+  SolutionSet set;
+  const int n = system.num_variables();
+  for (const SolutionBox& b : search.solution_boxes) {
+    JointBox joint = ToJointBox(system, b.box);
+    joint.verified = b.verified;
+    joint.certified = b.miranda;
+    set.boxes.push_back(std::move(joint));
+  }
+  if (search.solution_boxes.empty()) return set;
+
+  std::map<Monomial, std::vector<MultiAffinePolynomial>> chart_primary;
+  auto primary = [&](Monomial far) -> const std::vector<MultiAffinePolynomial>& {
+    auto it = chart_primary.find(far);
+    if (it != chart_primary.end()) return it->second;
+    std::vector<MultiAffinePolynomial> eqs;
+    for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, far));
+    return chart_primary.emplace(far, std::move(eqs)).first->second;
+  };
+
+  struct Refined {
+    std::vector<double> x;
+    Monomial far_charts;
+    std::vector<double> values;
+    int rank;
+    double residual;
+  };
+  const std::vector<std::vector<int>> clusters = TouchingClusters(search.solution_boxes);
+  set.clusters = static_cast<int>(clusters.size());
+  std::vector<int> ranks;
+
+  std::vector<Refined> distinct;
+  std::vector<int> distinct_boxes;
+  for (const std::vector<int>& cluster : clusters) {
+    // The cluster's bounding box, a little enlarged: Newton's limit must lie near it.
+    Box hull = search.solution_boxes[cluster[0]].box;
+    for (int b : cluster) {
+      const Box& box = search.solution_boxes[b].box;
+      for (int i = 0; i < n; ++i) {
+        hull.lo[i] = std::min(hull.lo[i], box.lo[i]);
+        hull.hi[i] = std::max(hull.hi[i], box.hi[i]);
+      }
+    }
+    const double near = 2 * hull.MaxWidth() + 1e-9;
+    bool found = false;
+    for (int b : cluster) {
+      const Box& box = search.solution_boxes[b].box;
+      const NewtonResult newton = NewtonSolve(primary(box.far_charts), box.Center());
+      if (!newton.converged || !hull.Contains(newton.x, near)) continue;
+      ranks.push_back(newton.jacobian_rank);
+      Refined r{newton.x, box.far_charts, JointValues(system, box.far_charts, newton.x),
+                newton.jacobian_rank, newton.residual};
+      if (!InRanges(system, r.values)) continue;
+      found = true;
+      auto same = std::find_if(distinct.begin(), distinct.end(), [&](const Refined& d) {
+        return SameSolution(system, d.values, r.values, options.duplicate_tolerance);
+      });
+      if (same == distinct.end()) {
+        distinct.push_back(std::move(r));
+        distinct_boxes.push_back(1);
+      } else {
+        ++distinct_boxes[same - distinct.begin()];
+      }
+    }
+    set.unresolved_clusters += !found;
+  }
+
+  if (ranks.empty()) {
+    set.dimension = std::max(0, n - static_cast<int>(system.primary_equations().size()));
+  } else {
+    std::nth_element(ranks.begin(), ranks.begin() + ranks.size() / 2, ranks.end());
+    set.dimension = n - ranks[ranks.size() / 2];
+  }
+  if (set.dimension > 0) return set;  // a motion set: the boxes are the answer
+
+  for (size_t s = 0; s < distinct.size(); ++s) {
+    const Refined& r = distinct[s];
+    Solution solution;
+    solution.values = r.values;
+    solution.equation_residual = r.residual;
+    solution.boxes = distinct_boxes[s];
+    const Certificate certificate = CertifyRoot(system, r.far_charts, r.x);
+    if (certificate.proven) {
+      solution.certified_box = ToJointBox(system, certificate.box);
+      solution.certified_box.verified = solution.certified_box.certified = true;
+      // A root proven in a box that leaves the joint ranges may lie outside them.
+      solution.certified = InRanges(system, solution.certified_box.lo) &&
+                           InRanges(system, solution.certified_box.hi);
+    }
+    if (options.closure_residual) solution.residual = options.closure_residual(solution.values);
+    set.solutions.push_back(std::move(solution));
+  }
+  std::sort(set.solutions.begin(), set.solutions.end(),
+            [](const Solution& a, const Solution& b) { return a.values < b.values; });
+  return set;
+}
+
+}  // namespace constraint

@@ -1,0 +1,126 @@
+#include "constraint/formulate/loop_closure.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "constraint/algebra/interval.h"
+
+namespace constraint {
+namespace {
+
+template <typename T>
+DualQuaternion<T> Cast(const DualQuaternion<double>& g) {
+  return {{T(g.real.w), T(g.real.x), T(g.real.y), T(g.real.z)},
+          {T(g.dual.w), T(g.dual.x), T(g.dual.y), T(g.dual.z)}};
+}
+
+DualQuaternion<double> Abs(const DualQuaternion<double>& g) {
+  return {{std::abs(g.real.w), std::abs(g.real.x), std::abs(g.real.y), std::abs(g.real.z)},
+          {std::abs(g.dual.w), std::abs(g.dual.x), std::abs(g.dual.y), std::abs(g.dual.z)}};
+}
+
+using P = MultiAffinePolynomial;
+
+// Hamilton's product with every sign made +: on non-negative operands, a bound on the
+// sum of magnitudes of the products that form each component of a * b.
+Quaternion<P> MagnitudeProduct(const Quaternion<P>& a, const Quaternion<P>& b) {
+  return {a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z,
+          a.w * b.x + a.x * b.w + a.y * b.z + a.z * b.y,
+          a.w * b.y + a.x * b.z + a.y * b.w + a.z * b.x,
+          a.w * b.z + a.x * b.y + a.y * b.x + a.z * b.w};
+}
+
+DualQuaternion<P> MagnitudeProduct(const DualQuaternion<P>& a, const DualQuaternion<P>& b) {
+  return {MagnitudeProduct(a.real, b.real),
+          MagnitudeProduct(a.real, b.dual) + MagnitudeProduct(a.dual, b.real)};
+}
+
+DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool magnitudes) {
+  DualQuaternion<P> product{{P(1.0), P(), P(), P()}, {}};
+  for (const LoopFactor& f : factors) {
+    DualQuaternion<P> g;
+    switch (f.kind) {
+      case LoopFactor::Kind::kConstant:
+        g = Cast<P>(magnitudes ? Abs(f.constant) : f.constant);
+        break;
+      case LoopFactor::Kind::kRotationZ:
+        g.real = {P(1.0), P(), P(), P::Variable(f.variable)};
+        break;
+      case LoopFactor::Kind::kTranslationZ:
+        g.real = {P(1.0), P(), P(), P()};
+        g.dual = {P(), P(), P(), P(0.5) * P::Variable(f.variable)};
+        break;
+    }
+    product = magnitudes ? MagnitudeProduct(product, g) : product * g;
+  }
+  return product;
+}
+
+}  // namespace
+
+LoopClosure::LoopClosure(std::vector<LoopFactor> factors) : factors_(std::move(factors)) {
+  for (const LoopFactor& f : factors_) {
+    if (f.kind == LoopFactor::Kind::kConstant) continue;
+    if (f.variable < 0 || f.variable >= kMaxVariables) {
+      throw std::invalid_argument("LoopClosure: variable index out of 0..63");
+    }
+    const Monomial bit = Monomial{1} << f.variable;
+    if (variables_ & bit) {
+      throw std::invalid_argument("LoopClosure: variable " + std::to_string(f.variable) +
+                                  " occurs in two factors; the closure would not be "
+                                  "multi-affine");
+    }
+    variables_ |= bit;
+  }
+}
+
+template <typename T>
+DualQuaternion<T> LoopClosure::Evaluate(std::span<const T> x, Monomial far_charts) const {
+  DualQuaternion<T> product{{T(1.0), T(0.0), T(0.0), T(0.0)}, {}};
+  for (const LoopFactor& f : factors_) {
+    DualQuaternion<T> g{{T(1.0), T(0.0), T(0.0), T(0.0)}, {T(0.0), T(0.0), T(0.0), T(0.0)}};
+    switch (f.kind) {
+      case LoopFactor::Kind::kConstant:
+        g = Cast<T>(f.constant);
+        break;
+      case LoopFactor::Kind::kRotationZ:
+        if (far_charts & (Monomial{1} << f.variable)) {
+          g.real = {T(0.0) - x[f.variable], T(0.0), T(0.0), T(1.0)};  // (1 + t k) k = k − t
+        } else {
+          g.real = {T(1.0), T(0.0), T(0.0), x[f.variable]};
+        }
+        break;
+      case LoopFactor::Kind::kTranslationZ:
+        g.dual.z = T(0.5) * x[f.variable];
+        break;
+    }
+    product = product * g;
+  }
+  return product;
+}
+
+template DualQuaternion<double> LoopClosure::Evaluate(std::span<const double>, Monomial) const;
+template DualQuaternion<Interval> LoopClosure::Evaluate(std::span<const Interval>,
+                                                        Monomial) const;
+
+DualQuaternion<MultiAffinePolynomial> LoopClosure::Expand() const {
+  return ExpandFactors(factors_, false);
+}
+
+DualQuaternion<MultiAffinePolynomial> LoopClosure::ExpandMagnitudes() const {
+  return ExpandFactors(factors_, true);
+}
+
+DualQuaternion<double> ConstantRotationZ(double theta) {
+  return {{std::cos(theta / 2), 0, 0, std::sin(theta / 2)}, {}};
+}
+
+DualQuaternion<double> ConstantRotationX(double alpha) {
+  return {{std::cos(alpha / 2), std::sin(alpha / 2), 0, 0}, {}};
+}
+
+DualQuaternion<double> ConstantTranslation(double x, double y, double z) {
+  return {{1, 0, 0, 0}, {0, x / 2, y / 2, z / 2}};
+}
+
+}  // namespace constraint

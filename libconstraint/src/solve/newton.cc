@@ -1,0 +1,72 @@
+#include "constraint/solve/newton.h"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace constraint {
+namespace {
+
+void EvaluateSystem(std::span<const MultiAffinePolynomial> equations, const Eigen::VectorXd& x,
+                    Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
+  const int n = static_cast<int>(x.size());
+  std::vector<double> gradient(n);
+  for (size_t j = 0; j < equations.size(); ++j) {
+    (*f)(j) = equations[j].EvaluateWithGradient(std::span<const double>(x.data(), n), gradient);
+    for (int i = 0; i < n; ++i) (*jacobian)(j, i) = gradient[i];
+  }
+}
+
+int Rank(const Eigen::MatrixXd& jacobian) {
+  if (jacobian.size() == 0) return 0;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
+  const auto& s = svd.singularValues();
+  if (s.size() == 0 || s(0) == 0.0) return 0;
+  int rank = 0;
+  for (int i = 0; i < s.size(); ++i) rank += s(i) > 1e-8 * s(0);
+  return rank;
+}
+
+}  // namespace
+
+NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::vector<double> x0,
+                         const NewtonOptions& options) {
+  const int n = static_cast<int>(x0.size());
+  const int m = static_cast<int>(equations.size());
+  NewtonResult result;
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(x0.data(), n);
+  Eigen::VectorXd f(m);
+  Eigen::MatrixXd jacobian(m, n);
+  for (int it = 0; it < options.max_iterations; ++it) {
+    EvaluateSystem(equations, x, &f, &jacobian);
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(jacobian);
+    const Eigen::VectorXd step = cod.solve(-f);
+    if (!step.allFinite()) break;
+    x += step;
+    result.iterations = it + 1;
+    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > options.divergence_bound) break;
+    if (step.cwiseAbs().maxCoeff() <= options.step_tolerance * (1 + x.cwiseAbs().maxCoeff())) {
+      result.converged = true;
+      break;
+    }
+  }
+  if (x.allFinite()) {
+    EvaluateSystem(equations, x, &f, &jacobian);
+    result.residual = m ? f.cwiseAbs().maxCoeff() : 0.0;
+    result.jacobian_rank = Rank(jacobian);
+  } else {
+    result.converged = false;
+  }
+  result.x.assign(x.data(), x.data() + n);
+  return result;
+}
+
+int JacobianRank(std::span<const MultiAffinePolynomial> equations, std::span<const double> x) {
+  const int n = static_cast<int>(x.size());
+  Eigen::VectorXd f(equations.size());
+  Eigen::MatrixXd jacobian(equations.size(), n);
+  EvaluateSystem(equations, Eigen::Map<const Eigen::VectorXd>(x.data(), n), &f, &jacobian);
+  return Rank(jacobian);
+}
+
+}  // namespace constraint

@@ -1,0 +1,37 @@
+#include "constraint/solve_mechanism.h"
+
+#include <stdexcept>
+
+#include "constraint/analyze/solution_set.h"
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/solve/branch_and_prune.h"
+
+namespace constraint {
+
+StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options) {
+  SolveReport report;
+  report.mechanism_path = mechanism.path;
+  report.name = mechanism.name;
+  report.warnings = mechanism.warnings;
+  report.sigma = options.sigma;
+  report.rho = options.rho;
+  try {
+    const EquationSystem system = BuildDhSystem(mechanism.chain, mechanism.formulation);
+    report.variables = system.VariableNames();
+    const SearchResult search = Solve(system, options);
+    report.summary = search.summary;
+    if (search.summary.termination == Termination::kInvalidOptions) {
+      return Status::Error(mechanism.path + ": options: " + search.summary.message);
+    }
+    AnalysisOptions analysis;
+    analysis.closure_residual = [&](std::span<const double> values) {
+      return ClosureResidual(mechanism.chain, values);
+    };
+    report.solutions = AnalyzeSolutions(system, search, analysis);
+  } catch (const std::invalid_argument& e) {
+    return Status::Error(mechanism.path + ": " + e.what());
+  }
+  return report;
+}
+
+}  // namespace constraint

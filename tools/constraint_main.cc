@@ -1,0 +1,162 @@
+// The `constraint` command-line program: solve a mechanism file and report.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "constraint/io/mechanism_file.h"
+#include "constraint/io/result_file.h"
+#include "constraint/solve_mechanism.h"
+
+namespace {
+
+using namespace constraint;
+
+struct SolveArgs {
+  std::string file;
+  std::string json_out;
+  std::optional<double> sigma;
+  std::optional<double> rho;
+  int threads = 1;
+  std::int64_t max_boxes = -1;
+  bool redundant = false;
+  bool quiet = false;
+};
+
+std::string Degrees(double radians) { return fmt::format("{:10.5f}", radians * 180 / std::numbers::pi); }
+
+void PrintReport(const SolveReport& r, const MechanismFile& m) {
+  const SolutionSet& set = r.solutions;
+  fmt::print("Mechanism: {}{}\n", m.path, r.name.empty() ? "" : " (" + r.name + ")");
+  fmt::print("Variables: {} ({} links), sigma = {:g}, rho = {:g}\n", fmt::join(r.variables, ", "),
+             m.chain.links.size(), r.sigma, r.rho);
+  if (!r.summary.complete()) {
+    fmt::print("WARNING: the search is incomplete ({}); solutions may be missing.\n",
+               r.summary.BriefReport());
+  }
+  if (set.dimension < 0) {
+    fmt::print("\nNo solution exists{}.\n", r.summary.complete() ? " (the whole domain was searched)" : " in the searched part");
+  } else if (set.dimension > 0) {
+    int verified = 0;
+    for (const JointBox& b : set.boxes) verified += b.verified;
+    fmt::print("\nThe solution set is a motion set of estimated dimension {}: {} boxes in {} "
+               "clusters, {} verified (see --json for the boxes).\n",
+               set.dimension, set.boxes.size(), set.clusters, verified);
+  } else {
+    fmt::print("\n{} solution{} ({} certified):\n", set.solutions.size(),
+               set.solutions.size() == 1 ? "" : "s", set.certified());
+    std::string header = fmt::format("{:>4}  {:<9}", "#", "status");
+    for (const auto& v : r.variables) header += fmt::format(" {:>10}", v);
+    header += "   residual";
+    fmt::print("{}\n", header);
+    int index = 1;
+    for (const Solution& s : set.solutions) {
+      std::string rad = fmt::format("{:>4}  {:<9}", index++, s.certified ? "certified" : "unproven");
+      std::string deg = fmt::format("{:>4}  {:<9}", "", "  [deg]");
+      for (size_t i = 0; i < s.values.size(); ++i) {
+        rad += fmt::format(" {:10.6f}", s.values[i]);
+        const bool angle = r.variables[i].rfind("theta", 0) == 0;
+        deg += angle ? " " + Degrees(s.values[i]) : fmt::format(" {:>10}", "");
+      }
+      rad += fmt::format("   {:.1e}", s.residual);
+      fmt::print("{}\n{}\n", rad, deg);
+    }
+    fmt::print("(values in radians and length units; [deg] rows give the angles in degrees; "
+               "residual: 4x4 closure error)\n");
+    if (set.unresolved_clusters > 0) {
+      fmt::print("{} cluster(s) of solution boxes did not refine to a solution (no root found "
+                 "there by Newton; see --json for the boxes).\n",
+                 set.unresolved_clusters);
+    }
+  }
+  fmt::print("\n{}", r.summary.FullReport());
+  fmt::print("Solution clusters  {:>12}\n", set.clusters);
+}
+
+int RunSolve(const SolveArgs& args) {
+  StatusOr<MechanismFile> mechanism = ReadMechanismFile(args.file);
+  if (!mechanism.ok()) {
+    fmt::print(stderr, "constraint: {}\n", mechanism.status().message());
+    return 2;
+  }
+  MechanismFile m = std::move(mechanism).value();
+  SolverOptions options = m.solver;
+  if (args.sigma) options.sigma = *args.sigma;
+  if (args.rho) options.rho = *args.rho;
+  if (args.max_boxes >= 0) options.max_boxes = args.max_boxes;
+  if (args.redundant) m.formulation.redundant_equation = true;
+  options.threads = args.threads;
+  std::string why;
+  if (!options.IsValid(&why)) {
+    fmt::print(stderr, "constraint: {}\n", why);
+    return 2;
+  }
+  if (options.threads > 1) {
+    fmt::print(stderr, "constraint: note: --threads {} requested; this version solves on 1 thread\n",
+               options.threads);
+    options.threads = 1;
+  }
+  for (const std::string& w : m.warnings) fmt::print(stderr, "constraint: warning: {}\n", w);
+  const bool tty = isatty(fileno(stderr)) && !args.quiet;
+  if (tty) {
+    options.progress = [](double share) {
+      fmt::print(stderr, "\r  searching: {:5.1f}% of the volume resolved", 100 * share);
+      std::fflush(stderr);
+    };
+  }
+  StatusOr<SolveReport> report = SolveMechanism(m, options);
+  if (tty) fmt::print(stderr, "\r{:60}\r", "");
+  if (!report.ok()) {
+    fmt::print(stderr, "constraint: {}\n", report.status().message());
+    return 2;
+  }
+  if (!args.quiet) PrintReport(*report, m);
+  if (!args.json_out.empty()) {
+    const Status written = WriteResultFile(*report, args.json_out);
+    if (!written.ok()) {
+      fmt::print(stderr, "constraint: {}\n", written.message());
+      return 3;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"libconstraint: every configuration of a mechanism, certified (trapezoid method)"};
+  app.require_subcommand(1);
+  SolveArgs args;
+  CLI::App* solve = app.add_subcommand("solve", "Solve a mechanism file and print the solutions");
+  solve->add_option("file", args.file, "Mechanism file (JSON, format constraint-mechanism/1)")
+      ->required();
+  solve->add_option("--sigma", args.sigma,
+                    "Resolution: largest side of a solution box, in t = tan(theta/2) and length "
+                    "units (default: the file's, else 1e-4)");
+  solve->add_option("--rho", args.rho, "Repeat box reduction while the volume shrinks below "
+                                       "this ratio (default 0.5)");
+  solve->add_option("--threads", args.threads, "Worker threads (this version uses 1)")
+      ->check(CLI::PositiveNumber);
+  solve->add_option("--max-boxes", args.max_boxes, "Stop after this many processed boxes (the "
+                                                   "result is then marked incomplete)");
+  solve->add_flag("--redundant", args.redundant, "Add the seventh (epsilon) closure equation "
+                                                 "per loop (thesis 5.1)");
+  solve->add_option("--json", args.json_out, "Write the result file (JSON) here");
+  solve->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return RunSolve(args);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "constraint: internal error: {}\n", e.what());
+    return 4;
+  }
+}
