@@ -1,9 +1,14 @@
 #include "constraint/io/mechanism_file.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 #include <Eigen/LU>
@@ -56,6 +61,8 @@ Range ReadRange(const json& j, const std::string& where) {
   return r;
 }
 
+constexpr double kMaxTargetRepair = 1e-2;
+
 Eigen::Matrix4d ReadTarget(const json& j, const std::string& where,
                            std::vector<std::string>* warnings) {
   if (!j.is_array() || j.size() != 4) Fail(where, "expected \"identity\" or a 4×4 array of numbers");
@@ -74,6 +81,13 @@ Eigen::Matrix4d ReadTarget(const json& j, const std::string& where,
   }
   double change = 0.0;
   const Eigen::Matrix4d projected = NearestRigidTransform(m, &change);
+  // Rounding (targets given to a few decimals) moves entries by ~1e-4; a larger change
+  // means a different transform (a scale, a typo), which must not be "repaired" silently.
+  if (!(change <= kMaxTargetRepair)) {
+    Fail(where, fmt::format("the rotation block is not close to a rotation (the nearest "
+                            "rotation differs by {:.2e} in an entry; at most {:g} is repaired)",
+                            change, kMaxTargetRepair));
+  }
   if (change > 1e-12) {
     warnings->push_back(fmt::format(
         "{}: the rotation block is not orthonormal; projected onto the nearest rotation "
@@ -124,6 +138,94 @@ DhLink ReadLink(const json& j, const std::string& where) {
   return link;
 }
 
+// Follows the parser through the document so that a syntax error (or a number that
+// overflows a double, such as 1e999) can name the field it occurred in. Only used after
+// json::parse has failed; builds nothing.
+class PathTracker {
+ public:
+  bool null() { return Value(); }
+  bool boolean(bool) { return Value(); }
+  bool number_integer(json::number_integer_t) { return Value(); }
+  bool number_unsigned(json::number_unsigned_t) { return Value(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return Value(); }
+  bool string(json::string_t&) { return Value(); }
+  bool binary(json::binary_t&) { return Value(); }
+  bool start_object(std::size_t) {
+    Value();
+    frames_.push_back(Frame{});
+    return true;
+  }
+  bool key(json::string_t& k) {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() { return Pop(); }
+  bool start_array(std::size_t) {
+    Value();
+    frames_.push_back(Frame{.array = true});
+    return true;
+  }
+  bool end_array() { return Pop(); }
+  bool parse_error(std::size_t, const std::string&, const json::exception&) {
+    failed_ = true;
+    return false;
+  }
+
+  /// The field being read when the parser failed ("dh_chain.links[1].alpha"); empty
+  /// at the top level.
+  std::string Where() const {
+    std::string where;
+    for (size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      // An enclosing array's current element has begun; the innermost one's has not.
+      const bool innermost = i + 1 == frames_.size();
+      if (f.array) {
+        where += fmt::format("[{}]", innermost ? f.count : f.count - 1);
+      } else if (!f.key.empty()) {
+        where += (where.empty() ? "" : ".") + f.key;
+      }
+    }
+    return where;
+  }
+  bool failed() const { return failed_; }
+
+ private:
+  struct Frame {
+    bool array = false;
+    std::size_t count = 0;  // Elements begun (arrays).
+    std::string key;        // Current key (objects).
+  };
+  bool Value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().count;
+    return true;
+  }
+  bool Pop() {
+    frames_.pop_back();
+    return true;
+  }
+  std::vector<Frame> frames_;
+  bool failed_ = false;
+};
+
+// One line: "f.json: dh_chain.links[1].alpha: malformed JSON: …".
+std::string JsonErrorMessage(const std::string& text, const std::string& path,
+                             const json::exception& e) {
+  std::string what = e.what();
+  if (auto p = what.find("] "); what.rfind("[json.exception.", 0) == 0 && p != std::string::npos) {
+    what = what.substr(p + 2);
+  }
+  if (e.id == 406) what += " (not a finite number)";
+  PathTracker tracker;
+  std::string where;
+  try {
+    json::sax_parse(text, &tracker);
+    where = tracker.Where();
+  } catch (const std::exception&) {
+    // The error is reported without a field.
+  }
+  return path + ": " + (where.empty() ? "" : where + ": ") + "malformed JSON: " + what;
+}
+
 MechanismFile Parse(const json& root, const std::string& path) {
   MechanismFile file;
   file.path = path;
@@ -167,10 +269,19 @@ MechanismFile Parse(const json& root, const std::string& path) {
     if (!o.is_object()) Fail(ow, "expected an object");
     CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "max_boxes"});
     file.solver.sigma = NumberOr(o, "sigma", ow, file.solver.sigma);
+    if (!(file.solver.sigma > 0)) {
+      Fail(ow + ".sigma", fmt::format("must be > 0, got {}", file.solver.sigma));
+    }
     file.solver.rho = NumberOr(o, "rho", ow, file.solver.rho);
+    if (!(file.solver.rho > 0 && file.solver.rho < 1)) {
+      Fail(ow + ".rho", fmt::format("must be in (0, 1), got {}", file.solver.rho));
+    }
     if (o.contains("max_boxes")) {
       const double b = Number(o["max_boxes"], ow + ".max_boxes");
-      if (b < 0 || b != std::floor(b)) Fail(ow + ".max_boxes", "expected a whole number >= 0");
+      // 2^62: far beyond any search, and exactly convertible to int64.
+      if (b < 0 || b != std::floor(b) || b > 4.611686018427387904e18) {
+        Fail(ow + ".max_boxes", "expected a whole number >= 0 (at most 2^62)");
+      }
       file.solver.max_boxes = static_cast<std::int64_t>(b);
     }
     if (o.contains("redundant_equation")) {
@@ -189,10 +300,9 @@ StatusOr<MechanismFile> ParseMechanism(const std::string& text, const std::strin
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
-    return Status::Error(path + ": malformed JSON: " + what);
+  } catch (const json::exception& e) {
+    // Syntax errors, and numbers that overflow a double (out_of_range.406 for 1e999).
+    return Status::Error(JsonErrorMessage(text, path, e));
   }
   try {
     return Parse(root, path);
@@ -204,8 +314,17 @@ StatusOr<MechanismFile> ParseMechanism(const std::string& text, const std::strin
 }
 
 StatusOr<MechanismFile> ReadMechanismFile(const std::string& path) {
+  errno = 0;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return Status::Error(path + ": cannot read: is a directory, not a mechanism file");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot open the file for reading");
+  if (!in) {
+    const int error = errno;
+    return Status::Error(path + ": cannot open the file for reading" +
+                         (error != 0 ? std::string(" (") + std::strerror(error) + ")" : ""));
+  }
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) return Status::Error(path + ": read error");

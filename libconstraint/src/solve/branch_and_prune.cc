@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 #include "constraint/formulate/angle_chart.h"
@@ -43,6 +44,33 @@ class ChartCache {
  private:
   const EquationSystem& system_;
   std::map<Monomial, ChartSystem> cache_;
+};
+
+// A stack of fixed-size blocks of doubles in one arena that only grows: after the
+// deepest point of the search, pushing allocates and initialises nothing.
+class BlockStack {
+ public:
+  explicit BlockStack(int block) : block_(block) {}
+  bool empty() const { return top_ == 0; }
+  double* Push() {
+    if (top_ + block_ > capacity_) {
+      const size_t capacity = std::max<size_t>(2 * capacity_, 64 * block_);
+      auto grown = std::make_unique_for_overwrite<double[]>(capacity);
+      if (top_) std::memcpy(grown.get(), data_.get(), top_ * sizeof(double));
+      data_ = std::move(grown);
+      capacity_ = capacity;
+    }
+    top_ += block_;
+    return data_.get() + top_ - block_;
+  }
+  double* Top() { return data_.get() + top_ - block_; }
+  void Pop() { top_ -= block_; }
+
+ private:
+  size_t block_;
+  size_t top_ = 0;
+  size_t capacity_ = 0;
+  std::unique_ptr<double[]> data_;
 };
 
 // Ratio of the volumes of two boxes over the axes where the old one has width.
@@ -151,12 +179,11 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
 
   // The search stack is one arena of fixed-size blocks: no allocation per box once
   // it has grown to the deepest point of the search.
-  std::vector<double> stack;
+  BlockStack stack(block);
   const std::vector<Box> roots = RootBoxes(system);
   stats.initial_boxes = static_cast<std::int64_t>(roots.size());
   for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
-    stack.resize(stack.size() + block);
-    BoxView view(layout, stack.data() + stack.size() - block);
+    BoxView view(layout, stack.Push());
     view.set_far_charts(it->far_charts);
     view.share() = 1.0 / static_cast<double>(roots.size());
     std::copy(it->lo.begin(), it->lo.end(), view.lo());
@@ -174,8 +201,8 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
       stats.termination = Termination::kBoxLimit;
       break;
     }
-    std::memcpy(work.data(), stack.data() + stack.size() - block, block * sizeof(double));
-    stack.resize(stack.size() - block);
+    std::memcpy(work.data(), stack.Top(), block * sizeof(double));
+    stack.Pop();
     BoxView box(layout, work.data());
     ++stats.processed_boxes;
     if (options.progress && stats.processed_boxes % kProgressInterval == 0) {
@@ -224,9 +251,9 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
     const double mid = 0.5 * (box.lo()[axis] + box.hi()[axis]);
     ++stats.bisections;
     box.share() *= 0.5;
-    stack.resize(stack.size() + 2 * block);
-    double* upper = stack.data() + stack.size() - 2 * block;
-    double* lower = upper + block;
+    stack.Push();
+    double* lower = stack.Push();  // a push may move the arena: take pointers after both
+    double* upper = lower - block;
     std::memcpy(upper, work.data(), block * sizeof(double));
     std::memcpy(lower, work.data(), block * sizeof(double));
     BoxView(layout, upper).lo()[axis] = mid;

@@ -1,6 +1,8 @@
 #include "constraint/solve/trapezoid_pruner.h"
 
 #include <algorithm>
+#include <array>
+#include <vector>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -52,18 +54,27 @@ bool ClipTrapezoid(const FaceBounds& faces, double error, double* lo, double* hi
 }
 
 PruneOutcome TrapezoidPruner::DoPrune(BoxView box) const {
+  constexpr int kStackTable = 1 << 10;
+  std::array<double, kStackTable> stack_scratch;
+  std::vector<double> heap_scratch;
+  std::array<FaceBounds, CornerTableLayout::kMaxTableVariables> faces;
   for (int j = 0; j < box.num_equations(); ++j) {
     box.Refresh(j);
     const CornerTable table = box.table(j);
     const double error = box.ErrorBound(j);
     const int nj = static_cast<int>(table.variables.size());
+    double* scratch = stack_scratch.data();
+    if (table.size() > kStackTable) {
+      heap_scratch.resize(table.size());
+      scratch = heap_scratch.data();
+    }
+    ComputeAllFaceBounds(table.values, nj, faces.data(), scratch);
     // All axes of one equation are clipped from the same table (thesis Alg. 3.2):
     // the table of a box bounds f on every sub-box too.
     for (int k = 0; k < nj; ++k) {
       const int v = table.variables[k];
-      const FaceBounds faces = ComputeFaceBounds(table.values, nj, k);
       double lo = table.lo[k], hi = table.hi[k];
-      if (!ClipTrapezoid(faces, error, &lo, &hi)) return PruneOutcome::kEmpty;
+      if (!ClipTrapezoid(faces[k], error, &lo, &hi)) return PruneOutcome::kEmpty;
       box.lo()[v] = lo;
       box.hi()[v] = hi;
     }

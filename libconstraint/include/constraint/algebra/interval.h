@@ -11,8 +11,8 @@ namespace constraint {
 ///
 /// Every operation returns an interval that contains the exact result of the
 /// operation applied to any members of its operands: each computed bound is moved
-/// one unit in the last place outward, which covers the (at most half-ulp) error of
-/// a correctly rounded IEEE operation without changing the rounding mode. This is
+/// about two units in the last place outward, which covers the (at most half-ulp)
+/// error of a correctly rounded IEEE operation without changing the rounding mode. This is
 /// what makes a sign decision on an interval a proof (certification, Miranda).
 /// Copyable value type.
 class Interval {
@@ -48,14 +48,14 @@ class Interval {
   Interval& operator*=(Interval b) { return *this = *this * b; }
 
  private:
-  static double Down(double x) {
-    return x == 0.0 ? -std::numeric_limits<double>::denorm_min()
-                    : std::nextafter(x, -std::numeric_limits<double>::infinity());
-  }
-  static double Up(double x) {
-    return x == 0.0 ? std::numeric_limits<double>::denorm_min()
-                    : std::nextafter(x, std::numeric_limits<double>::infinity());
-  }
+  // Outward rounding without changing the rounding mode: for a correctly rounded
+  // result x of an exact value X, |X − x| ≤ 2⁻⁵³|x| (plus 2⁻¹⁰⁷⁵ when subnormal).
+  // Moving x by 2⁻⁵¹|x| + 2⁻¹⁰⁷³ and rounding once more still lands beyond X: the
+  // second rounding gives back at most 2⁻⁵³ of the 2⁻⁵¹ moved (about two ulps).
+  static constexpr double kWiden = 0x1p-51;
+  static constexpr double kTiny = 0x1p-1073;
+  static double Down(double x) { return x - (std::abs(x) * kWiden + kTiny); }
+  static double Up(double x) { return x + (std::abs(x) * kWiden + kTiny); }
 
   double lo_ = 0.0;
   double hi_ = 0.0;

@@ -91,9 +91,16 @@ struct FaceBounds {
 };
 FaceBounds ComputeFaceBounds(const double* values, int n, int k);
 
+/// The face bounds of every axis at once, in about 4·2^n operations instead of
+/// n·2^(n+1): the faces of the last axis are the two halves of the table, and the
+/// faces of the others are those of the element-wise min (max) of the halves.
+/// `scratch` must hold 2^n doubles.
+void ComputeAllFaceBounds(const double* values, int n, FaceBounds* out, double* scratch);
+
 /// Fills the tables of a root box from the equations in its charts. Values are
 /// computed in floating point and given a rigorous error bound from the magnitude
 /// polynomials (error ≤ γ_K Σ|a_m||x^m|, K from the number of loop factors).
+/// @pre every chart magnitude polynomial has non-negative coefficients.
 void InitializeTables(const EquationSystem& system, std::span<const MultiAffinePolynomial> chart,
                       std::span<const MultiAffinePolynomial> chart_magnitudes, BoxView box);
 
