@@ -21,6 +21,11 @@ option(CONSTRAINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(CONSTRAINT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
 set(CONSTRAINT_WARNING_FLAGS -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports std::string concatenation inside libstdc++ as overlapping memcpy at
+  # -O3 (GCC bug 105329, a false positive fixed in GCC 13).
+  list(APPEND CONSTRAINT_WARNING_FLAGS -Wno-restrict)
+endif()
 if(CONSTRAINT_WARNINGS_AS_ERRORS)
   list(APPEND CONSTRAINT_WARNING_FLAGS -Werror)
 endif()

@@ -131,7 +131,12 @@ std::string MultiAffinePolynomial::ToString(const std::vector<std::string>& name
     out << std::abs(t.coefficient);
     for (Monomial m = t.monomial; m != 0; m &= m - 1) {
       const int i = std::countr_zero(m);
-      out << '*' << (i < static_cast<int>(names.size()) ? names[i] : "x" + std::to_string(i));
+      out << '*';
+      if (i < static_cast<int>(names.size())) {
+        out << names[i];
+      } else {
+        out << 'x' << i;
+      }
     }
   }
   return out.str();

@@ -4,13 +4,16 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 namespace constraint {
 
 std::vector<std::string> DhChain::VariableNames() const {
   std::vector<std::string> names;
   for (size_t i = 0; i < links.size(); ++i) {
-    if (links[i].theta_varies()) names.push_back("theta" + std::to_string(i + 1));
-    if (links[i].d_varies()) names.push_back("d" + std::to_string(i + 1));
+    // (fmt rather than "theta" + to_string: GCC 12 warns falsely on the latter, -Wrestrict)
+    if (links[i].theta_varies()) names.push_back(fmt::format("theta{}", i + 1));
+    if (links[i].d_varies()) names.push_back(fmt::format("d{}", i + 1));
   }
   return names;
 }

@@ -30,6 +30,25 @@ struct DhLink {
   std::optional<Range> theta_range;  ///< Joint limits of θ (radians), if θ varies.
   std::optional<Range> d_range;      ///< Bounds of d (length units), if d varies.
 
+  /// A revolute link (θ varies) with the given constant d, α, a.
+  static DhLink Revolute(double d, double alpha, double a) {
+    DhLink l;
+    l.d = d;
+    l.alpha = alpha;
+    l.a = a;
+    return l;
+  }
+  /// A prismatic link (d varies within `d_range`) with the given constant θ, α, a.
+  static DhLink Prismatic(double theta, double alpha, double a, Range d_range) {
+    DhLink l;
+    l.joint = DhJoint::kPrismatic;
+    l.theta = theta;
+    l.alpha = alpha;
+    l.a = a;
+    l.d_range = d_range;
+    return l;
+  }
+
   bool theta_varies() const { return joint != DhJoint::kPrismatic; }
   bool d_varies() const { return joint != DhJoint::kRevolute; }
 };

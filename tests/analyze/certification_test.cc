@@ -1,0 +1,61 @@
+#include "constraint/analyze/certification.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/solve/newton.h"
+
+namespace constraint {
+namespace {
+
+DhChain TwistedChain() {
+  DhChain chain;
+  const double alphas[] = {0.9, -1.3, 0.4, 1.7, -0.6, 1.1};
+  const double as[] = {0.4, 0.9, 0.2, 0.7, 0.3, 0.5};
+  for (int i = 0; i < 6; ++i) {
+    chain.links.push_back(DhLink::Revolute(0.1 * i, alphas[i], as[i]));
+  }
+  return chain;
+}
+
+TEST(CertificationTest, ProvesARootOfAReachedTarget) {
+  DhChain chain = TwistedChain();
+  const std::vector<double> q = {0.3, -0.8, 1.2, 0.5, -0.4, 0.9};  // all within the near chart
+  chain.target = ForwardKinematics(chain, q);
+  const EquationSystem system = BuildDhSystem(chain);
+  std::vector<double> t(6);
+  for (int i = 0; i < 6; ++i) t[i] = std::tan(q[i] / 2) + 1e-9;  // slightly off the root
+  std::vector<MultiAffinePolynomial> eqs;
+  for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, 0));
+  const NewtonResult newton = NewtonSolve(eqs, t);
+  ASSERT_TRUE(newton.converged);
+  const Certificate c = CertifyRoot(system, 0, newton.x);
+  ASSERT_TRUE(c.proven);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LE(c.box.lo[i], std::tan(q[i] / 2));
+    EXPECT_GE(c.box.hi[i], std::tan(q[i] / 2));
+    EXPECT_LT(c.box.hi[i] - c.box.lo[i], 1e-6);
+  }
+}
+
+TEST(CertificationTest, RefusesAPointThatIsNotARoot) {
+  DhChain chain = TwistedChain();
+  chain.target = ForwardKinematics(chain, std::vector<double>{0.3, -0.8, 1.2, 0.5, -0.4, 0.9});
+  const EquationSystem system = BuildDhSystem(chain);
+  // Boxes up to radius 1e-4 around a point 1e-3 away from the root cannot contain it.
+  std::vector<double> t(6);
+  for (int i = 0; i < 6; ++i) t[i] = std::tan((0.3 - 0.8 * i) / 2) + 1e-3;
+  EXPECT_FALSE(CertifyRoot(system, 0, t).proven);
+}
+
+TEST(CertificationTest, OverdeterminedSystemsAreNotCertified) {
+  DhChain chain;  // a 4R loop: six equations in four unknowns
+  for (int i = 0; i < 4; ++i) chain.links.push_back(DhLink::Revolute(0, 0.5, 1));
+  const EquationSystem system = BuildDhSystem(chain);
+  EXPECT_FALSE(CertifyRoot(system, 0, std::vector<double>(4, 0.0)).proven);
+}
+
+}  // namespace
+}  // namespace constraint

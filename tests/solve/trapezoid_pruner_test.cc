@@ -1,0 +1,66 @@
+#include "constraint/solve/trapezoid_pruner.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "constraint/solve/branch_and_prune.h"
+#include "solve/pruner_test_helpers.h"
+#include "solve/random_systems.h"
+
+namespace constraint {
+namespace {
+
+TEST(TrapezoidPrunerTest, ClipKeepsOnlyTheTrapezoidsZeroCrossing) {
+  // f from 1..2 at x = 0 to −3..−1 at x = 1: zero is crossed for x in [1/4, 2/3].
+  double lo = 0, hi = 1;
+  ASSERT_TRUE(ClipTrapezoid({1, 2, -3, -1}, 0.0, &lo, &hi));
+  EXPECT_NEAR(lo, 0.25, 1e-15);
+  EXPECT_NEAR(hi, 2.0 / 3.0, 1e-15);
+  EXPECT_LE(lo, 0.25);  // rounded outward
+  EXPECT_GE(hi, 2.0 / 3.0);
+  lo = 0, hi = 1;
+  EXPECT_FALSE(ClipTrapezoid({1, 2, 0.5, 3}, 0.0, &lo, &hi));  // positive everywhere
+  lo = 0, hi = 1;
+  EXPECT_TRUE(ClipTrapezoid({1, 2, 0.5, 3}, 0.6, &lo, &hi));  // within the error band
+}
+
+TEST(TrapezoidPrunerTest, NeverRemovesAPlantedRoot) {
+  const TrapezoidPruner pruner;
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 30; ++trial) {
+    testing::ExpectPrunerKeepsPlantedRoots(pruner, rng, /*equations=*/4, /*variables=*/4);
+  }
+}
+
+TEST(TrapezoidPrunerTest, SearchFindsPlantedRoots) {
+  std::mt19937 rng(32);
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  for (int trial = 0; trial < 10; ++trial) {
+    const std::vector<double> root = {u(rng), u(rng), u(rng)};
+    const EquationSystem system = testing::PlantedSystem(rng, 3, 3, root);
+    SolverOptions options;
+    options.sigma = 1e-6;
+    const SearchResult result = Solve(system, options);
+    ASSERT_TRUE(result.summary.complete());
+    bool found = false;
+    for (const SolutionBox& b : result.solution_boxes) found |= b.box.Contains(root);
+    EXPECT_TRUE(found) << "trial " << trial;
+    EXPECT_EQ(result.summary.processed_boxes, result.summary.empty_boxes +
+                                                  result.summary.solution_boxes +
+                                                  result.summary.bisections);
+  }
+}
+
+TEST(TrapezoidPrunerTest, SolveRejectsInvalidOptionsWithoutThrowing) {
+  std::mt19937 rng(33);
+  const EquationSystem system = testing::PlantedSystem(rng, 2, 2, {0.0, 0.0});
+  SolverOptions options;
+  options.rho = 1.5;
+  const SearchResult result = Solve(system, options);
+  EXPECT_EQ(result.summary.termination, Termination::kInvalidOptions);
+  EXPECT_NE(result.summary.message.find("rho"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace constraint
