@@ -1,9 +1,13 @@
 // The `constraint` command-line program: solve a mechanism file and report.
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -23,7 +27,7 @@ struct SolveArgs {
   std::optional<double> sigma;
   std::optional<double> rho;
   int threads = 1;
-  std::int64_t max_boxes = -1;
+  std::optional<std::int64_t> max_boxes;
   bool redundant = false;
   bool quiet = false;
 };
@@ -78,6 +82,28 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
   fmt::print("Solution clusters  {:>12}\n", set.clusters);
 }
 
+// Whether `path` can be written, checked before the (possibly long) search so that a
+// bad --json is reported at once; an empty string if so, else the one-line reason.
+std::string CheckWritable(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec)) return path + ": cannot write the result file: is a directory";
+  if (fs::exists(p, ec)) {
+    return access(path.c_str(), W_OK) == 0 ? "" : path + ": cannot write the result file: " +
+                                                       std::strerror(errno);
+  }
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) {
+    return path + ": cannot write the result file: the directory " + dir.string() +
+           " does not exist";
+  }
+  if (access(dir.c_str(), W_OK | X_OK) != 0) {
+    return path + ": cannot write the result file: " + std::strerror(errno);
+  }
+  return "";
+}
+
 int RunSolve(const SolveArgs& args) {
   StatusOr<MechanismFile> mechanism = ReadMechanismFile(args.file);
   if (!mechanism.ok()) {
@@ -88,13 +114,19 @@ int RunSolve(const SolveArgs& args) {
   SolverOptions options = m.solver;
   if (args.sigma) options.sigma = *args.sigma;
   if (args.rho) options.rho = *args.rho;
-  if (args.max_boxes >= 0) options.max_boxes = args.max_boxes;
+  if (args.max_boxes) options.max_boxes = *args.max_boxes;
   if (args.redundant) m.formulation.redundant_equation = true;
   options.threads = args.threads;
   std::string why;
   if (!options.IsValid(&why)) {
     fmt::print(stderr, "constraint: {}\n", why);
     return 2;
+  }
+  if (!args.json_out.empty()) {
+    if (const std::string bad = CheckWritable(args.json_out); !bad.empty()) {
+      fmt::print(stderr, "constraint: {}\n", bad);
+      return 2;
+    }
   }
   if (options.threads > 1) {
     fmt::print(stderr, "constraint: note: --threads {} requested; this version solves on 1 thread\n",
@@ -140,18 +172,31 @@ int main(int argc, char** argv) {
                     "units (default: the file's, else 1e-4)");
   solve->add_option("--rho", args.rho, "Repeat box reduction while the volume shrinks below "
                                        "this ratio (default 0.5)");
-  solve->add_option("--threads", args.threads, "Worker threads (this version uses 1)")
-      ->check(CLI::PositiveNumber);
+  // Range checks are SolverOptions::IsValid's, so that their messages name the bound.
+  solve->add_option("--threads", args.threads, "Worker threads, >= 1 (this version uses 1)");
   solve->add_option("--max-boxes", args.max_boxes, "Stop after this many processed boxes (the "
-                                                   "result is then marked incomplete)");
+                                                   "result is then marked incomplete; 0: no limit)");
   solve->add_flag("--redundant", args.redundant, "Add the seventh (epsilon) closure equation "
                                                  "per loop (thesis 5.1)");
   solve->add_option("--json", args.json_out, "Write the result file (JSON) here");
   solve->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
+    // `constraint --help` describes the subcommands' options too (DESIGN.md).
+    if (!app.got_subcommand(solve)) {
+      fmt::print("{}", app.help("", CLI::AppFormatMode::All));
+      return 0;
+    }
     return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // Bad input: one line on stderr and status 2, as for a bad file.
+    std::string what = e.what();
+    for (char& c : what) c = c == '\n' ? ' ' : c;
+    fmt::print(stderr, "constraint: {} (see --help)\n", what);
+    return 2;
   }
   try {
     return RunSolve(args);

@@ -162,7 +162,9 @@ class PathTracker {
   bool end_object() { return Pop(); }
   bool start_array(std::size_t) {
     Value();
-    frames_.push_back(Frame{.array = true});
+    Frame frame;
+    frame.array = true;
+    frames_.push_back(frame);
     return true;
   }
   bool end_array() { return Pop(); }

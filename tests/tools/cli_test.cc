@@ -1,0 +1,268 @@
+// Tests of the `constraint` program as a user runs it: exit status, what goes to stdout
+// and stderr, and the result file (DESIGN.md, "Command line" and "Result file").
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "constraint/io/mechanism_file.h"
+#include "constraint/model/dh_chain.h"
+
+namespace constraint {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+using nlohmann::json;
+
+const std::string kCli = CONSTRAINT_CLI;
+const std::string kData = CONSTRAINT_DATA_DIR;
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// A fresh directory under the system temporary directory, removed at the end.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    static std::atomic<int> counter{0};
+    path_ = std::filesystem::temp_directory_path() /
+            ("cli_test-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  std::string Path(const std::string& name) const { return (path_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name, std::ios::binary) << text;
+    return Path(name);
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs the program with `args` (already shell-quoted), stdin closed, capturing both streams.
+CliRun RunCli(const std::string& args) {
+  ScratchDir dir;
+  const std::string err_path = dir.Path("stderr.txt");
+  const std::string command = Quote(kCli) + " " + args + " </dev/null 2>" + Quote(err_path);
+  CliRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) {
+    ADD_FAILURE() << "popen failed: " << command;
+    return run;
+  }
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  run.err = ReadText(err_path);
+  return run;
+}
+
+std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
+
+// The refusal contract: status 2, nothing on stdout, one line on stderr naming `what`.
+void ExpectOneLineError(const CliRun& run, const std::string& what) {
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_THAT(run.out, IsEmpty());
+  const std::vector<std::string> lines = Lines(run.err);
+  ASSERT_EQ(lines.size(), 1u) << run.err;
+  EXPECT_THAT(lines[0], HasSubstr(what));
+}
+
+const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
+                                "--redundant", "--json", "-q", "--quiet"};
+
+TEST(CliTest, HelpMentionsEveryOption) {
+  for (const std::string args : {"--help", "solve --help"}) {
+    const CliRun run = RunCli(args);
+    EXPECT_EQ(run.exit_code, 0) << args << "\n" << run.err;
+    EXPECT_THAT(run.out, HasSubstr("solve")) << args;
+    EXPECT_THAT(run.out, HasSubstr("file")) << args;
+    for (const char* option : kOptions) EXPECT_THAT(run.out, HasSubstr(option)) << args;
+  }
+}
+
+TEST(CliTest, NoArgumentsIsAnError) {
+  const CliRun run = RunCli("");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_EQ(Lines(run.err).size(), 1u) << run.err;
+}
+
+TEST(CliTest, SolvesSixRWithSixteenCertifiedSolutions) {
+  ScratchDir dir;
+  const std::string out = dir.Path("result.json");
+  const CliRun run = RunCli("solve " + Quote(SixR()) + " --json " + Quote(out));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("16 solutions (16 certified)"));
+  for (const std::string& line : Lines(run.err)) EXPECT_THAT(line, HasSubstr("warning"));
+
+  const json result = json::parse(ReadText(out));
+  const std::vector<std::string> names = {"theta1", "theta2", "theta3",
+                                          "theta4", "theta5", "theta6"};
+  EXPECT_EQ(result.at("variables").get<std::vector<std::string>>(), names);
+  EXPECT_EQ(result.at("dimension"), 0);
+  ASSERT_TRUE(result.at("boxes").is_array());
+  EXPECT_FALSE(result.at("boxes").empty());
+  for (const json& box : result.at("boxes")) {
+    EXPECT_EQ(box.at("lo").size(), 6u);
+    EXPECT_EQ(box.at("hi").size(), 6u);
+    EXPECT_TRUE(box.at("certified").is_boolean());
+  }
+
+  // Check every solution independently: plug it into the 4×4 DH product.
+  StatusOr<MechanismFile> mechanism = ReadMechanismFile(SixR());
+  ASSERT_TRUE(mechanism.ok()) << mechanism.status().message();
+  const json& solutions = result.at("solutions");
+  ASSERT_EQ(solutions.size(), 16u);
+  for (const json& s : solutions) {
+    ASSERT_EQ(s.at("joints").size(), 6u);
+    std::vector<double> values;
+    for (const std::string& name : names) values.push_back(s.at("joints").at(name).get<double>());
+    EXPECT_EQ(s.at("certified"), true);
+    ASSERT_TRUE(s.at("residual").is_number());
+    EXPECT_LT(s.at("residual").get<double>(), 1e-6);
+    EXPECT_LT(ClosureResidual(mechanism->chain, values), 1e-6);
+  }
+
+  const json& stats = result.at("stats");
+  for (const char* key : {"processed_boxes", "box_reductions", "bisections", "empty_boxes",
+                          "solution_boxes", "verified_boxes", "time_s"}) {
+    ASSERT_TRUE(stats.contains(key)) << key;
+    EXPECT_TRUE(stats.at(key).is_number()) << key;
+    EXPECT_GE(stats.at(key).get<double>(), 0) << key;
+  }
+  EXPECT_GT(stats.at("processed_boxes").get<double>(), 0);
+  EXPECT_GE(stats.at("solution_boxes").get<double>(), 16);
+}
+
+TEST(CliTest, QuietPrintsNothingOnStdout) {
+  const CliRun run = RunCli("solve " + Quote(SixR()) + " -q");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, IsEmpty());
+}
+
+TEST(CliTest, ReportsThatNoSolutionExistsWithStatusZero) {
+  // Two unit links cannot reach a point 10 away.
+  ScratchDir dir;
+  const std::string file = dir.Write("unreachable.json", R"({
+    "format": "constraint-mechanism/1",
+    "dh_chain": {
+      "links": [{"joint": "R", "d": 0, "alpha": 0, "a": 1},
+                {"joint": "R", "d": 0, "alpha": 0, "a": 1}],
+      "target": [[1, 0, 0, 10], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+    }})");
+  const CliRun run = RunCli("solve " + Quote(file) + " --sigma 1e-3");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("No solution exists"));
+}
+
+TEST(CliTest, RefusesBadFilesWithOneLineNamingTheFile) {
+  ScratchDir dir;
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"malformed.json", "{\"format\": "},
+      {"empty.json", ""},
+      {"array.json", "[1, 2, 3]"},
+      {"wrong-format.json", R"({"format": "constraint-mechanism/9", "dh_chain": {}})"},
+      {"nan.json", R"({"format": "constraint-mechanism/1", "dh_chain": {"links": [
+          {"joint": "R", "d": 0, "alpha": NaN, "a": 1}], "target": "identity"}})"},
+      {"infinite.json", R"({"format": "constraint-mechanism/1", "dh_chain": {"links": [
+          {"joint": "R", "d": 0, "alpha": 1e999, "a": 1}], "target": "identity"}})"},
+      {"typo.json", R"({"format": "constraint-mechanism/1", "dh_chain": {"links": [
+          {"joint": "R", "d": 0, "alhpa": 0, "a": 1}], "target": "identity"}})"},
+      {"joint.json", R"({"format": "constraint-mechanism/1", "dh_chain": {"links": [
+          {"joint": "X", "d": 0, "alpha": 0, "a": 1}], "target": "identity"}})"},
+      {"target.json", R"({"format": "constraint-mechanism/1", "dh_chain": {"links": [
+          {"joint": "R", "d": 0, "alpha": 0, "a": 1}], "target": [[1, 0, 0, 0]]}})"},
+      {"sigma.json", R"({"format": "constraint-mechanism/1", "dh_chain": {"links": [
+          {"joint": "R", "d": 0, "alpha": 0, "a": 1}], "target": "identity"},
+          "options": {"sigma": 0}})"},
+  };
+  for (const auto& [name, text] : files) {
+    SCOPED_TRACE(name);
+    const std::string path = dir.Write(name, text);
+    ExpectOneLineError(RunCli("solve " + Quote(path)), path);
+  }
+}
+
+TEST(CliTest, RefusesANonexistentFile) {
+  const std::string path = "/nonexistent-dir/no-such-mechanism.json";
+  ExpectOneLineError(RunCli("solve " + Quote(path)), path);
+}
+
+TEST(CliTest, RefusesAnInvalidSigma) {
+  for (const std::string sigma : {"0", "-1", "nan"}) {
+    SCOPED_TRACE(sigma);
+    ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --sigma " + sigma), "sigma");
+  }
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --sigma abc"), "sigma");
+}
+
+TEST(CliTest, RefusesOtherInvalidOptions) {
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --rho 1"), "rho");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-boxes -5"), "max");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "threads");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --no-such-option"), "no-such-option");
+}
+
+TEST(CliTest, RefusesAnUnwritableJsonPath) {
+  const std::string path = "/nonexistent-dir/x.json";
+  const CliRun run = RunCli("solve " + Quote(SixR()) + " -q --json " + Quote(path));
+  EXPECT_NE(run.exit_code, 0);
+  const std::vector<std::string> lines = Lines(run.err);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_THAT(lines.back(), HasSubstr(path));
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(CliTest, RefusesADirectoryAsJsonPath) {
+  ScratchDir dir;
+  const std::string path = dir.Path("");
+  const CliRun run = RunCli("solve " + Quote(SixR()) + " -q --json " + Quote(path));
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_THAT(run.err, HasSubstr(path));
+}
+
+}  // namespace
+}  // namespace constraint
