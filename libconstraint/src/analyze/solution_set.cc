@@ -8,7 +8,6 @@
 
 #include "constraint/analyze/certification.h"
 #include "constraint/formulate/angle_chart.h"
-#include "constraint/solve/newton.h"
 
 namespace constraint {
 namespace {
@@ -136,67 +135,49 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
   }
   if (search.solution_boxes.empty()) return set;
 
-  std::map<Monomial, std::vector<MultiAffinePolynomial>> chart_primary;
-  auto primary = [&](Monomial far) -> const std::vector<MultiAffinePolynomial>& {
-    auto it = chart_primary.find(far);
-    if (it != chart_primary.end()) return it->second;
-    std::vector<MultiAffinePolynomial> eqs;
-    for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, far));
-    return chart_primary.emplace(far, std::move(eqs)).first->second;
-  };
-
-  struct Refined {
-    std::vector<double> x;
-    Monomial far_charts;
-    std::vector<double> values;
-    int rank;
-    double residual;
-  };
   const std::vector<std::vector<int>> clusters = TouchingClusters(search.solution_boxes);
   set.clusters = static_cast<int>(clusters.size());
+
+  // The dimension, from the rank of the Jacobian where Newton converged (median).
   std::vector<int> ranks;
-
-  std::vector<Refined> distinct;
-  std::vector<int> distinct_boxes;
-  for (const std::vector<int>& cluster : clusters) {
-    // The cluster's bounding box, a little enlarged: Newton's limit must lie near it.
-    Box hull = search.solution_boxes[cluster[0]].box;
-    for (int b : cluster) {
-      const Box& box = search.solution_boxes[b].box;
-      for (int i = 0; i < n; ++i) {
-        hull.lo[i] = std::min(hull.lo[i], box.lo[i]);
-        hull.hi[i] = std::max(hull.hi[i], box.hi[i]);
-      }
-    }
-    const double near = 2 * hull.MaxWidth() + 1e-9;
-    bool found = false;
-    for (int b : cluster) {
-      const Box& box = search.solution_boxes[b].box;
-      const NewtonResult newton = NewtonSolve(primary(box.far_charts), box.Center());
-      if (!newton.converged || !hull.Contains(newton.x, near)) continue;
-      ranks.push_back(newton.jacobian_rank);
-      Refined r{newton.x, box.far_charts, JointValues(system, box.far_charts, newton.x),
-                newton.jacobian_rank, newton.residual};
-      if (!InRanges(system, r.values)) continue;
-      found = true;
-      auto same = std::find_if(distinct.begin(), distinct.end(), [&](const Refined& d) {
-        return SameSolution(system, d.values, r.values, options.duplicate_tolerance);
-      });
-      if (same == distinct.end()) {
-        distinct.push_back(std::move(r));
-        distinct_boxes.push_back(1);
-      } else {
-        ++distinct_boxes[same - distinct.begin()];
-      }
-    }
-    set.unresolved_clusters += !found;
+  for (const SolutionBox& b : search.solution_boxes) {
+    if (b.refined) ranks.push_back(b.jacobian_rank);
   }
-
   if (ranks.empty()) {
     set.dimension = std::max(0, n - static_cast<int>(system.primary_equations().size()));
   } else {
     std::nth_element(ranks.begin(), ranks.begin() + ranks.size() / 2, ranks.end());
     set.dimension = n - ranks[ranks.size() / 2];
+  }
+
+  struct Refined {
+    std::vector<double> x;
+    Monomial far_charts;
+    std::vector<double> values;
+    double residual;
+    int boxes;
+  };
+  std::vector<Refined> distinct;
+  for (const std::vector<int>& cluster : clusters) {
+    bool found = false;
+    for (int index : cluster) {
+      const SolutionBox& b = search.solution_boxes[index];
+      if (!b.refined) continue;
+      found = true;
+      if (set.dimension > 0) continue;  // a motion set: its points are not solutions
+      Refined r{b.refined_point, b.box.far_charts,
+                JointValues(system, b.box.far_charts, b.refined_point), b.refined_residual, 1};
+      if (!InRanges(system, r.values)) continue;
+      auto same = std::find_if(distinct.begin(), distinct.end(), [&](const Refined& d) {
+        return SameSolution(system, d.values, r.values, options.duplicate_tolerance);
+      });
+      if (same == distinct.end()) {
+        distinct.push_back(std::move(r));
+      } else {
+        ++same->boxes;
+      }
+    }
+    set.unresolved_clusters += !found;
   }
   if (set.dimension > 0) return set;  // a motion set: the boxes are the answer
 
@@ -205,7 +186,7 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     Solution solution;
     solution.values = r.values;
     solution.equation_residual = r.residual;
-    solution.boxes = distinct_boxes[s];
+    solution.boxes = r.boxes;
     const Certificate certificate = CertifyRoot(system, r.far_charts, r.x);
     if (certificate.proven) {
       solution.certified_box = ToJointBox(system, certificate.box);

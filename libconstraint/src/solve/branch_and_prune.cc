@@ -192,18 +192,16 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
     InitializeTables(system, chart.equations, chart.magnitudes, view);
   }
 
-  std::vector<double> work(block);
   std::vector<double> before_lo(n), before_hi(n);
   double resolved = 0.0;
   stats.termination = Termination::kComplete;
+  // Boxes are reduced in place on top of the stack; a bisection pushes one copy.
   while (!stack.empty()) {
     if (options.max_boxes > 0 && stats.processed_boxes >= options.max_boxes) {
       stats.termination = Termination::kBoxLimit;
       break;
     }
-    std::memcpy(work.data(), stack.Top(), block * sizeof(double));
-    stack.Pop();
-    BoxView box(layout, work.data());
+    BoxView box(layout, stack.Top());
     ++stats.processed_boxes;
     if (options.progress && stats.processed_boxes % kProgressInterval == 0) {
       options.progress(std::min(1.0, resolved));
@@ -226,24 +224,35 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
     if (empty) {
       ++stats.empty_boxes;
       resolved += box.share();
+      stack.Pop();
       continue;
     }
     if (box.MaxWidth() < options.sigma) {
       ++stats.solution_boxes;
       resolved += box.share();
-      SolutionBox solution{ToBox(box), false, false};
+      SolutionBox solution;
+      solution.box = ToBox(box);
       solution.miranda = MirandaHolds(system, box);
-      solution.verified = solution.miranda;
-      if (!solution.verified) {
-        const ChartSystem& chart = charts.Get(box.far_charts());
-        const NewtonResult newton = NewtonSolve(chart.primary, solution.box.Center());
-        solution.verified = newton.converged && solution.box.Contains(newton.x);
+      stack.Pop();
+      // Newton from the centre (Alg. 3.2, line 13); followed only while it stays near
+      // the box, since a root found far away says nothing about this box.
+      NewtonOptions newton_options;
+      newton_options.max_distance = 8 * solution.box.MaxWidth() + 1e-9;
+      NewtonResult newton =
+          NewtonSolve(charts.Get(solution.box.far_charts).primary, solution.box.Center(), newton_options);
+      solution.verified = solution.miranda || (newton.converged && solution.box.Contains(newton.x));
+      if (newton.converged) {
+        solution.refined = true;
+        solution.refined_point = std::move(newton.x);
+        solution.jacobian_rank = newton.jacobian_rank;
+        solution.refined_residual = newton.residual;
       }
       stats.verified_boxes += solution.verified;
       result.solution_boxes.push_back(std::move(solution));
       continue;
     }
-    // Bisect the widest side; the lower half goes on top, so it is processed first.
+    // Bisect the widest side: the box becomes its upper half and a copy on top, its
+    // lower half, which is processed next.
     int axis = 0;
     for (int i = 1; i < n; ++i) {
       if (box.hi()[i] - box.lo()[i] > box.hi()[axis] - box.lo()[axis]) axis = i;
@@ -251,11 +260,9 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
     const double mid = 0.5 * (box.lo()[axis] + box.hi()[axis]);
     ++stats.bisections;
     box.share() *= 0.5;
-    stack.Push();
-    double* lower = stack.Push();  // a push may move the arena: take pointers after both
+    double* lower = stack.Push();  // a push may move the arena: take pointers after it
     double* upper = lower - block;
-    std::memcpy(upper, work.data(), block * sizeof(double));
-    std::memcpy(lower, work.data(), block * sizeof(double));
+    std::memcpy(lower, upper, block * sizeof(double));
     BoxView(layout, upper).lo()[axis] = mid;
     BoxView(layout, lower).hi()[axis] = mid;
   }

@@ -34,26 +34,34 @@ NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::
   const int n = static_cast<int>(x0.size());
   const int m = static_cast<int>(equations.size());
   NewtonResult result;
-  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(x0.data(), n);
+  const Eigen::VectorXd start = Eigen::Map<const Eigen::VectorXd>(x0.data(), n);
+  Eigen::VectorXd x = start;
   Eigen::VectorXd f(m);
   Eigen::MatrixXd jacobian(m, n);
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(m, n);
+  cod.setThreshold(1e-8);
   for (int it = 0; it < options.max_iterations; ++it) {
     EvaluateSystem(equations, x, &f, &jacobian);
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(jacobian);
+    cod.compute(jacobian);
     const Eigen::VectorXd step = cod.solve(-f);
     if (!step.allFinite()) break;
     x += step;
     result.iterations = it + 1;
-    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > options.divergence_bound) break;
+    result.jacobian_rank = static_cast<int>(cod.rank());
+    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > options.divergence_bound ||
+        (x - start).cwiseAbs().maxCoeff() > options.max_distance) {
+      break;
+    }
     if (step.cwiseAbs().maxCoeff() <= options.step_tolerance * (1 + x.cwiseAbs().maxCoeff())) {
       result.converged = true;
       break;
     }
   }
   if (x.allFinite()) {
-    EvaluateSystem(equations, x, &f, &jacobian);
+    for (int j = 0; j < m; ++j) {
+      f(j) = equations[j].Evaluate(std::span<const double>(x.data(), n));
+    }
     result.residual = m ? f.cwiseAbs().maxCoeff() : 0.0;
-    result.jacobian_rank = Rank(jacobian);
   } else {
     result.converged = false;
   }

@@ -25,6 +25,12 @@ struct SolutionBox {
   Box box;
   bool verified = false;  ///< Miranda's test or Newton from the centre (thesis §3.3).
   bool miranda = false;   ///< Miranda's test held (with rounding accounted for).
+  /// Newton from the centre (primary equations): its limit when it converged near
+  /// the box, for the analysis to refine and cluster without iterating again.
+  bool refined = false;
+  std::vector<double> refined_point;
+  int jacobian_rank = 0;  ///< At refined_point.
+  double refined_residual = 0.0;
 };
 
 }  // namespace constraint

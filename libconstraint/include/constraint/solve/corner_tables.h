@@ -68,12 +68,26 @@ class BoxView {
   const double* hi() const { return block_ + 2 + num_variables(); }
   double MaxWidth() const;
 
-  CornerTable table(int j) const;
+  CornerTable table(int j) const {
+    const std::span<const int> vars = layout_->variables(j);
+    double* p = block_ + layout_->offset(j);
+    const int nj = static_cast<int>(vars.size());
+    return {vars, p, p + nj, p + 2 * nj, p + 2 * nj + 1, p + 2 * nj + 2, p + 2 * nj + 3};
+  }
   /// Brings table j to the box's current bounds by interpolating along each axis
   /// that changed (DESIGN.md, "Corner tables"): O(2^n_j) per changed axis.
   void Refresh(int j);
   /// A bound on |computed − exact| for every corner value of table j.
-  double ErrorBound(int j) const;
+  double ErrorBound(int j) const {
+    const double* p = block_ + layout_->offset(j) + 2 * layout_->variables(j).size();
+    return p[1] + p[0] * kUpdateErrorFactor * p[2];  // initial + updates · factor · scale
+  }
+
+  /// Error added by one interpolation step, relative to the scale of the values:
+  /// f_lo + s (f_hi − f_lo) costs three roundings (≤ 4u·scale), and the rounding of s
+  /// moves the interpolated corner off the stored bound by ≤ 2u·width (≤ 4u·scale
+  /// more). Twice their sum leaves a margin.
+  static constexpr double kUpdateErrorFactor = 8 * std::numeric_limits<double>::epsilon();
 
  private:
   const CornerTableLayout* layout_;

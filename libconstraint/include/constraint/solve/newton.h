@@ -9,11 +9,14 @@
 namespace constraint {
 
 struct NewtonOptions {
-  int max_iterations = 40;
+  int max_iterations = 20;
   /// Converged when a step is below this, relative to 1 + |x|∞.
   double step_tolerance = 1e-13;
   /// Give up when an iterate leaves this bound (the chart coordinates are O(1)).
   double divergence_bound = 1e6;
+  /// Give up when an iterate is farther than this from x0 (max norm): a caller that
+  /// only wants a root near x0 need not follow Newton elsewhere.
+  double max_distance = 1e300;
 };
 
 struct NewtonResult {
@@ -21,7 +24,7 @@ struct NewtonResult {
   std::vector<double> x;
   double residual = 0.0;  ///< max |f_j(x)|.
   int iterations = 0;
-  int jacobian_rank = 0;  ///< Numerical rank of the Jacobian at x.
+  int jacobian_rank = 0;  ///< Numerical rank of the Jacobian at the last step (1e-8 relative).
 };
 
 /// Newton's method on f(x) = 0 from x0, with minimum-norm least-squares steps, so it
@@ -31,7 +34,7 @@ NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::
                          const NewtonOptions& options = {});
 
 /// Numerical rank of the Jacobian of `equations` at x (singular values above 1e-8
-/// relative to the largest).
+/// relative to the largest; SVD, so slower than the rank NewtonSolve reports).
 int JacobianRank(std::span<const MultiAffinePolynomial> equations, std::span<const double> x);
 
 }  // namespace constraint
