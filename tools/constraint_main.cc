@@ -28,7 +28,7 @@ struct SolveArgs {
   std::optional<double> rho;
   int threads = 1;
   std::optional<std::int64_t> max_boxes;
-  bool redundant = false;
+  std::optional<bool> redundant;
   bool quiet = false;
 };
 
@@ -115,7 +115,7 @@ int RunSolve(const SolveArgs& args) {
   if (args.sigma) options.sigma = *args.sigma;
   if (args.rho) options.rho = *args.rho;
   if (args.max_boxes) options.max_boxes = *args.max_boxes;
-  if (args.redundant) m.formulation.redundant_equation = true;
+  if (args.redundant) m.formulation.redundant_equation = *args.redundant;
   options.threads = args.threads;
   std::string why;
   if (!options.IsValid(&why)) {
@@ -176,8 +176,13 @@ int main(int argc, char** argv) {
   solve->add_option("--threads", args.threads, "Worker threads, >= 1 (this version uses 1)");
   solve->add_option("--max-boxes", args.max_boxes, "Stop after this many processed boxes (the "
                                                    "result is then marked incomplete; 0: no limit)");
-  solve->add_flag("--redundant", args.redundant, "Add the seventh (epsilon) closure equation "
-                                                 "per loop (thesis 5.1)");
+  solve->add_flag_callback(
+      "--redundant", [&args] { args.redundant = true; },
+      "Use the seventh, redundant epsilon closure equation per loop (thesis 5.1; the default "
+      "unless the file's options say otherwise)");
+  solve->add_flag_callback(
+      "--no-redundant", [&args] { args.redundant = false; },
+      "Only the six independent closure equations per loop (the thesis's basic formulation)");
   solve->add_option("--json", args.json_out, "Write the result file (JSON) here");
   solve->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   try {

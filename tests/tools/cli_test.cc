@@ -112,7 +112,7 @@ void ExpectOneLineError(const CliRun& run, const std::string& what) {
 }
 
 const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
-                                "--redundant", "--json", "-q", "--quiet"};
+                                "--redundant", "--no-redundant", "--json", "-q", "--quiet"};
 
 TEST(CliTest, HelpMentionsEveryOption) {
   for (const std::string args : {"--help", "solve --help"}) {

@@ -10,7 +10,10 @@ namespace constraint {
 
 /// Formulation choices for a DH chain.
 struct DhFormulationOptions {
-  bool redundant_equation = false;  ///< Add the ε component of §5.1 as a seventh equation.
+  /// Add the ε component (§5.1) as a seventh, redundant equation. On by default: it
+  /// prunes about a tenth of the boxes at no extra time (thesis Table 5.1, and ours),
+  /// and certification uses only the six independent equations either way.
+  bool redundant_equation = true;
 };
 
 /// The loop product of a DH chain against its target (Eqs. 2.10–2.11):
