@@ -4,6 +4,23 @@ add_library(constraint::constraint ALIAS constraint)
 target_include_directories(constraint PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(constraint PUBLIC Eigen3::Eigen PRIVATE Boost::boost nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(constraint PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::boost> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt>)
 target_compile_options(constraint PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 set_target_properties(constraint PROPERTIES CXX_VISIBILITY_PRESET default POSITION_INDEPENDENT_CODE ON)
+
+# Installable, so a CAD host can find_package(constraint) and link constraint::constraint.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS constraint EXPORT constraintTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/constraint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT constraintTargets NAMESPACE constraint:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/constraintConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/constraintConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/constraintConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)

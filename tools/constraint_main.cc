@@ -80,6 +80,8 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
   }
   fmt::print("\n{}", r.summary.FullReport());
   fmt::print("Solution clusters  {:>12}\n", set.clusters);
+  fmt::print("Total time [s]     {:>12.6f}   (with formulation, refinement and certification)\n",
+             r.total_time_s);
 }
 
 // Whether `path` can be written, checked before the (possibly long) search so that a

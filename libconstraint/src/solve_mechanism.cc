@@ -1,5 +1,6 @@
 #include "constraint/solve_mechanism.h"
 
+#include <chrono>
 #include <stdexcept>
 
 #include "constraint/analyze/solution_set.h"
@@ -9,6 +10,7 @@
 namespace constraint {
 
 StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
   SolveReport report;
   report.mechanism_path = mechanism.path;
   report.name = mechanism.name;
@@ -28,6 +30,8 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
       return ClosureResidual(mechanism.chain, values);
     };
     report.solutions = AnalyzeSolutions(system, search, analysis);
+    report.total_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   } catch (const std::invalid_argument& e) {
     return Status::Error(mechanism.path + ": " + e.what());
   }

@@ -344,6 +344,17 @@ TEST(MechanismFileTest, RefusesAParameterThatIsNotANumber) {
   ExpectRefused(doc, "dh_chain.links[1].theta");
 }
 
+TEST(MechanismFileTest, RefusesAValueForTheLinksOwnVariable) {
+  // θ of an R link and d of a P link are the joint variables: a value there (meant as
+  // an offset, say) would otherwise be dropped silently.
+  json doc = GoodDocument();
+  doc["dh_chain"]["links"][0]["theta"] = 0.3;
+  ExpectRefused(doc, "dh_chain.links[0].theta");
+  doc = GoodDocument();
+  doc["dh_chain"]["links"][1]["d"] = 0.3;
+  ExpectRefused(doc, "dh_chain.links[1].d");
+}
+
 TEST(MechanismFileTest, RefusesInfiniteNumbers) {
   // JSON has no infinity; 1e999 overflows a double.
   ExpectRefused(WithRawValue(GoodDocument(), "/dh_chain/links/1/alpha", "1e999"),

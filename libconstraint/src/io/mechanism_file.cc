@@ -118,6 +118,16 @@ DhLink ReadLink(const json& j, const std::string& where) {
   }
   link.alpha = Number(j["alpha"], where + ".alpha");
   link.a = Number(j["a"], where + ".a");
+  // A field that is the link's own variable has no constant value; accepting it would
+  // silently drop what the user meant (an offset, say).
+  if (link.theta_varies() && j.contains("theta")) {
+    Fail(where + ".theta", "θ is the variable of a \"" + type + "\" link and takes no value "
+                           "(limit it with \"range\")");
+  }
+  if (link.d_varies() && j.contains("d")) {
+    Fail(where + ".d", "d is the variable of a \"" + type + "\" link and takes no value (bound it "
+                       "with \"" + (link.joint == DhJoint::kPrismatic ? "range" : "d_range") + "\")");
+  }
   link.theta = NumberOr(j, "theta", where, 0.0);
   link.d = NumberOr(j, "d", where, 0.0);
   if (link.joint == DhJoint::kRevolute && !j.contains("d")) Fail(where + ".d", "missing");

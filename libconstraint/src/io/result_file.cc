@@ -47,7 +47,8 @@ std::string ResultJson(const SolveReport& report) {
   root["stats"] = {{"processed_boxes", s.processed_boxes}, {"box_reductions", s.box_reductions},
                    {"bisections", s.bisections},           {"empty_boxes", s.empty_boxes},
                    {"solution_boxes", s.solution_boxes},   {"verified_boxes", s.verified_boxes},
-                   {"initial_boxes", s.initial_boxes},     {"time_s", s.time_s}};
+                   {"initial_boxes", s.initial_boxes},     {"time_s", s.time_s},
+                   {"total_time_s", report.total_time_s}};
   root["warnings"] = report.warnings;
   return root.dump(1);
 }

@@ -18,10 +18,13 @@ constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
 CornerTableLayout::CornerTableLayout(const EquationSystem& system) : n_(system.num_variables()) {
   int offset = 2 + 2 * n_;
   for (int j = 0; j < system.num_equations(); ++j) {
+    // An angle of the loop that f does not involve (f₁ ≡ 0) appears in the far chart
+    // (f₁ − f₀ t'), so the table spans those angles too.
+    const Equation& eq = system.equations()[j];
+    const Monomial used = eq.polynomial.variables() |
+                          (system.loops()[eq.loop].variables() & system.angle_variables());
     std::vector<int> vars;
-    for (Monomial m = system.equations()[j].polynomial.variables(); m != 0; m &= m - 1) {
-      vars.push_back(std::countr_zero(m));
-    }
+    for (Monomial m = used; m != 0; m &= m - 1) vars.push_back(std::countr_zero(m));
     if (static_cast<int>(vars.size()) > kMaxTableVariables) {
       throw std::invalid_argument("equation " + std::to_string(j) + " has " +
                                   std::to_string(vars.size()) + " variables; corner tables "
@@ -91,6 +94,7 @@ void InitializeTables(const EquationSystem& system, std::span<const MultiAffineP
   for (int j = 0; j < box.num_equations(); ++j) {
     CornerTable t = box.table(j);
     const int nj = static_cast<int>(t.variables.size());
+    std::fill(local.begin(), local.end(), -1);
     for (int a = 0; a < nj; ++a) local[t.variables[a]] = a;
     // Dense coefficients over the equation's own variables, then one pass per axis
     // turns (f₀, f₁) into (f₀ + l f₁, f₀ + u f₁): the corner values, in O(n_j 2^n_j).
@@ -98,7 +102,14 @@ void InitializeTables(const EquationSystem& system, std::span<const MultiAffineP
       std::fill(dense, dense + t.size(), 0.0);
       for (const auto& term : p.terms()) {
         int index = 0;
-        for (Monomial m = term.monomial; m != 0; m &= m - 1) index |= 1 << local[std::countr_zero(m)];
+        for (Monomial m = term.monomial; m != 0; m &= m - 1) {
+          const int a = local[std::countr_zero(m)];
+          if (a < 0) {
+            throw std::logic_error("InitializeTables: equation " + std::to_string(j) +
+                                   " uses a variable outside its corner table");
+          }
+          index |= 1 << a;
+        }
         dense[index] += term.coefficient;
       }
     };

@@ -19,6 +19,9 @@ struct SolveReport {
   std::vector<std::string> variables;
   SolverSummary summary;
   SolutionSet solutions;
+  /// Formulation, search, clustering, refinement and certification (summary.time_s
+  /// is the search alone, the quantity of the thesis tables).
+  double total_time_s = 0.0;
   double sigma = 0.0;
   double rho = 0.0;
   std::vector<std::string> warnings;
