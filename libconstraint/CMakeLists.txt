@@ -6,6 +6,10 @@ target_include_directories(constraint PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(constraint PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::boost> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt>)
 target_compile_options(constraint PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+if(CONSTRAINT_WITH_TBB)
+  target_link_libraries(constraint PRIVATE TBB::tbb)
+  target_compile_definitions(constraint PRIVATE CONSTRAINT_HAVE_TBB=1)
+endif()
 set_target_properties(constraint PROPERTIES CXX_VISIBILITY_PRESET default POSITION_INDEPENDENT_CODE ON)
 
 # Installable, so a CAD host can find_package(constraint) and link constraint::constraint.

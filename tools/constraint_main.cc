@@ -130,11 +130,7 @@ int RunSolve(const SolveArgs& args) {
       return 2;
     }
   }
-  if (options.threads > 1) {
-    fmt::print(stderr, "constraint: note: --threads {} requested; this version solves on 1 thread\n",
-               options.threads);
-    options.threads = 1;
-  }
+
   for (const std::string& w : m.warnings) fmt::print(stderr, "constraint: warning: {}\n", w);
   const bool tty = isatty(fileno(stderr)) && !args.quiet;
   if (tty) {
@@ -175,7 +171,7 @@ int main(int argc, char** argv) {
   solve->add_option("--rho", args.rho, "Repeat box reduction while the volume shrinks below "
                                        "this ratio (default 0.5)");
   // Range checks are SolverOptions::IsValid's, so that their messages name the bound.
-  solve->add_option("--threads", args.threads, "Worker threads, >= 1 (this version uses 1)");
+  solve->add_option("--threads", args.threads, "Worker threads, >= 1 (parallel branch and prune on oneTBB; default 1)");
   solve->add_option("--max-boxes", args.max_boxes, "Stop after this many processed boxes (the "
                                                    "result is then marked incomplete; 0: no limit)");
   solve->add_flag_callback(

@@ -1,11 +1,19 @@
 #include "constraint/solve/branch_and_prune.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
+
+#if CONSTRAINT_HAVE_TBB
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for_each.h>
+#include <tbb/task_arena.h>
+#endif
 
 #include "constraint/formulate/angle_chart.h"
 #include "constraint/solve/corner_tables.h"
@@ -65,6 +73,7 @@ class BlockStack {
   }
   double* Top() { return data_.get() + top_ - block_; }
   void Pop() { top_ -= block_; }
+  size_t size() const { return top_ / block_; }
 
  private:
   size_t block_;
@@ -160,6 +169,194 @@ std::vector<Box> RootBoxes(const EquationSystem& system) {
 
 SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
                    const Pruner* pruner) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    SearchResult result;
+    result.summary.termination = Termination::kInvalidOptions;
+    result.summary.message = why;
+    return result;
+  }
+  return SolveFrom(system, RootBoxes(system), options, pruner);
+}
+
+namespace {
+
+// What every worker shares: read-only once the search starts.
+struct SearchContext {
+  SearchContext(const EquationSystem& s, const CornerTableLayout& l, const Pruner& p,
+                const SolverOptions& o, const std::map<Monomial, ChartSystem>& c)
+      : system(s), layout(l), pruner(p), options(o), charts(c) {}
+  const EquationSystem& system;
+  const CornerTableLayout& layout;
+  const Pruner& pruner;
+  const SolverOptions& options;
+  const std::map<Monomial, ChartSystem>& charts;  // one entry per chart combination of the roots
+  std::atomic<std::int64_t> processed{0};
+  std::atomic<bool> stopped{false};  // the box limit was reached
+  std::atomic<double> resolved{0.0};
+  std::mutex progress_mutex;
+};
+
+// One worker's state: its own stack, counts and solution boxes (merged at the end).
+struct Worker {
+  explicit Worker(int block, int n) : stack(block), before_lo(n), before_hi(n) {}
+  BlockStack stack;
+  std::vector<double> before_lo, before_hi;
+  SolverSummary stats;
+  std::vector<SolutionBox> solutions;
+};
+
+// Takes the box on top of the worker's stack through one step of Algorithm 3.1:
+// reduces it (Alg. 3.2) and pops it as empty or as a solution box, or replaces it by
+// its two halves (the lower on top). Returns false once the box limit is reached.
+bool ProcessTop(SearchContext& ctx, Worker& w) {
+  const int n = ctx.system.num_variables();
+  const std::int64_t count = ctx.processed.fetch_add(1, std::memory_order_relaxed) + 1;
+  if (ctx.options.max_boxes > 0 && count > ctx.options.max_boxes) {
+    ctx.stopped.store(true, std::memory_order_relaxed);
+    return false;
+  }
+  if (ctx.options.progress && count % kProgressInterval == 0) {
+    std::unique_lock<std::mutex> lock(ctx.progress_mutex, std::try_to_lock);
+    if (lock) ctx.options.progress(std::min(1.0, ctx.resolved.load(std::memory_order_relaxed)));
+  }
+  BoxView box(ctx.layout, w.stack.Top());
+  ++w.stats.processed_boxes;
+  double resolved = 0.0;
+  bool empty = false;
+  for (;;) {  // Algorithm 3.2: repeat until empty, small, or no longer shrinking
+    w.before_lo.assign(box.lo(), box.lo() + n);
+    w.before_hi.assign(box.hi(), box.hi() + n);
+    ++w.stats.box_reductions;
+    if (ctx.pruner.Prune(box) == PruneOutcome::kEmpty) {
+      empty = true;
+      break;
+    }
+    const double ratio = VolumeRatio(box.lo(), box.hi(), w.before_lo, w.before_hi);
+    resolved += box.share() * (1.0 - ratio);
+    box.share() *= ratio;
+    if (box.MaxWidth() < ctx.options.sigma || ratio > ctx.options.rho) break;
+  }
+  if (empty || box.MaxWidth() < ctx.options.sigma) resolved += box.share();
+  ctx.resolved.fetch_add(resolved, std::memory_order_relaxed);
+  if (empty) {
+    ++w.stats.empty_boxes;
+    w.stack.Pop();
+    return true;
+  }
+  if (box.MaxWidth() < ctx.options.sigma) {
+    ++w.stats.solution_boxes;
+    SolutionBox solution;
+    solution.box = ToBox(box);
+    solution.miranda = MirandaHolds(ctx.system, box);
+    w.stack.Pop();
+    // Newton from the centre (Alg. 3.2, line 13); followed only while it stays near
+    // the box, since a root found far away says nothing about this box.
+    NewtonOptions newton_options;
+    newton_options.max_distance = 8 * solution.box.MaxWidth() + 1e-9;
+    NewtonResult newton = NewtonSolve(ctx.charts.at(solution.box.far_charts).primary,
+                                      solution.box.Center(), newton_options);
+    solution.verified = solution.miranda || (newton.converged && solution.box.Contains(newton.x));
+    if (newton.converged) {
+      solution.refined = true;
+      solution.refined_point = std::move(newton.x);
+      solution.jacobian_rank = newton.jacobian_rank;
+      solution.refined_residual = newton.residual;
+    }
+    w.stats.verified_boxes += solution.verified;
+    w.solutions.push_back(std::move(solution));
+    return true;
+  }
+  // Bisect the widest side: the box becomes its upper half and a copy on top, its
+  // lower half, which is processed next.
+  int axis = 0;
+  for (int i = 1; i < n; ++i) {
+    if (box.hi()[i] - box.lo()[i] > box.hi()[axis] - box.lo()[axis]) axis = i;
+  }
+  const double mid = 0.5 * (box.lo()[axis] + box.hi()[axis]);
+  ++w.stats.bisections;
+  box.share() *= 0.5;
+  const int block = ctx.layout.block_size();
+  double* lower = w.stack.Push();  // a push may move the arena: take pointers after it
+  double* upper = lower - block;
+  std::memcpy(lower, upper, block * sizeof(double));
+  BoxView(ctx.layout, upper).lo()[axis] = mid;
+  BoxView(ctx.layout, lower).hi()[axis] = mid;
+  return true;
+}
+
+void RunSequential(SearchContext& ctx, std::vector<std::vector<double>>& roots, Worker& w) {
+  const int block = ctx.layout.block_size();
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
+    std::memcpy(w.stack.Push(), it->data(), block * sizeof(double));
+  }
+  while (!w.stack.empty()) {
+    if (!ProcessTop(ctx, w)) return;
+  }
+}
+
+#if CONSTRAINT_HAVE_TBB
+// Work stealing on oneTBB: each task runs a depth-first search on its worker's own
+// stack and hands the upper half of a bisection to the scheduler only while fewer
+// boxes wait than there are threads, so boxes stay local (no lock, no allocation)
+// except when another thread would otherwise idle.
+void RunParallel(SearchContext& ctx, std::vector<std::vector<double>>& roots,
+                 tbb::enumerable_thread_specific<Worker>& workers) {
+  const int block = ctx.layout.block_size();
+  const int threads = ctx.options.threads;
+  std::atomic<int> waiting{static_cast<int>(roots.size())};
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for_each(roots.begin(), roots.end(), [&](std::vector<double>& root,
+                                                           tbb::feeder<std::vector<double>>& feeder) {
+      waiting.fetch_sub(1, std::memory_order_relaxed);
+      Worker& w = workers.local();
+      const size_t base = w.stack.size();
+      std::memcpy(w.stack.Push(), root.data(), block * sizeof(double));
+      while (w.stack.size() > base) {
+        if (ctx.stopped.load(std::memory_order_relaxed) || !ProcessTop(ctx, w)) {
+          while (w.stack.size() > base) w.stack.Pop();
+          return;
+        }
+        // After a bisection the two halves are on top: give the upper one away if
+        // the scheduler is short of work.
+        if (w.stack.size() >= base + 2 && waiting.load(std::memory_order_relaxed) < 2 * threads) {
+          double* lower = w.stack.Top();
+          double* upper = lower - block;
+          std::vector<double> handed(upper, upper + block);
+          std::memcpy(upper, lower, block * sizeof(double));
+          w.stack.Pop();
+          waiting.fetch_add(1, std::memory_order_relaxed);
+          feeder.add(std::move(handed));
+        }
+      }
+    });
+  });
+}
+#endif
+
+// Sorts solution boxes so that the output does not depend on scheduling.
+void SortSolutionBoxes(std::vector<SolutionBox>* boxes) {
+  std::sort(boxes->begin(), boxes->end(), [](const SolutionBox& a, const SolutionBox& b) {
+    if (a.box.far_charts != b.box.far_charts) return a.box.far_charts < b.box.far_charts;
+    if (a.box.lo != b.box.lo) return a.box.lo < b.box.lo;
+    return a.box.hi < b.box.hi;
+  });
+}
+
+void Accumulate(const SolverSummary& from, SolverSummary* to) {
+  to->processed_boxes += from.processed_boxes;
+  to->box_reductions += from.box_reductions;
+  to->bisections += from.bisections;
+  to->empty_boxes += from.empty_boxes;
+  to->solution_boxes += from.solution_boxes;
+  to->verified_boxes += from.verified_boxes;
+}
+
+}  // namespace
+
+SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
+                       const SolverOptions& options, const Pruner* pruner) {
   SearchResult result;
   SolverSummary& stats = result.summary;
   std::string why;
@@ -175,97 +372,58 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
   const int n = system.num_variables();
   const CornerTableLayout layout(system);
   const int block = layout.block_size();
-  ChartCache charts(system);
-
-  // The search stack is one arena of fixed-size blocks: no allocation per box once
-  // it has grown to the deepest point of the search.
-  BlockStack stack(block);
-  const std::vector<Box> roots = RootBoxes(system);
-  stats.initial_boxes = static_cast<std::int64_t>(roots.size());
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
-    BoxView view(layout, stack.Push());
-    view.set_far_charts(it->far_charts);
+  for (const Box& root : roots) {
+    if (root.size() != n || root.hi.size() != root.lo.size()) {
+      throw std::invalid_argument("SolveFrom: a root box has the wrong number of variables");
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!(root.lo[i] <= root.hi[i])) throw std::invalid_argument("SolveFrom: a root box has lo > hi");
+    }
+  }
+  // The equations of every chart combination, derived before the search so that the
+  // workers only read them.
+  ChartCache cache(system);
+  std::map<Monomial, ChartSystem> charts;
+  std::vector<std::vector<double>> blocks;
+  for (const Box& root : roots) {
+    const ChartSystem& chart = cache.Get(root.far_charts);
+    charts.emplace(root.far_charts, chart);
+    std::vector<double> storage(block);
+    BoxView view(layout, storage.data());
+    view.set_far_charts(root.far_charts);
     view.share() = 1.0 / static_cast<double>(roots.size());
-    std::copy(it->lo.begin(), it->lo.end(), view.lo());
-    std::copy(it->hi.begin(), it->hi.end(), view.hi());
-    const ChartSystem& chart = charts.Get(it->far_charts);
+    std::copy(root.lo.begin(), root.lo.end(), view.lo());
+    std::copy(root.hi.begin(), root.hi.end(), view.hi());
     InitializeTables(system, chart.equations, chart.magnitudes, view);
+    blocks.push_back(std::move(storage));
   }
+  stats.initial_boxes = static_cast<std::int64_t>(roots.size());
 
-  std::vector<double> before_lo(n), before_hi(n);
-  double resolved = 0.0;
-  stats.termination = Termination::kComplete;
-  // Boxes are reduced in place on top of the stack; a bisection pushes one copy.
-  while (!stack.empty()) {
-    if (options.max_boxes > 0 && stats.processed_boxes >= options.max_boxes) {
-      stats.termination = Termination::kBoxLimit;
-      break;
+  SearchContext ctx(system, layout, *pruner, options, charts);
+  bool parallel = options.threads > 1;
+#if CONSTRAINT_HAVE_TBB
+  if (parallel) {
+    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(block, n); });
+    RunParallel(ctx, blocks, workers);
+    for (Worker& w : workers) {
+      Accumulate(w.stats, &stats);
+      for (SolutionBox& b : w.solutions) result.solution_boxes.push_back(std::move(b));
     }
-    BoxView box(layout, stack.Top());
-    ++stats.processed_boxes;
-    if (options.progress && stats.processed_boxes % kProgressInterval == 0) {
-      options.progress(std::min(1.0, resolved));
-    }
-
-    bool empty = false;
-    for (;;) {  // Algorithm 3.2: repeat until empty, small, or no longer shrinking
-      before_lo.assign(box.lo(), box.lo() + n);
-      before_hi.assign(box.hi(), box.hi() + n);
-      ++stats.box_reductions;
-      if (pruner->Prune(box) == PruneOutcome::kEmpty) {
-        empty = true;
-        break;
-      }
-      const double ratio = VolumeRatio(box.lo(), box.hi(), before_lo, before_hi);
-      resolved += box.share() * (1.0 - ratio);
-      box.share() *= ratio;
-      if (box.MaxWidth() < options.sigma || ratio > options.rho) break;
-    }
-    if (empty) {
-      ++stats.empty_boxes;
-      resolved += box.share();
-      stack.Pop();
-      continue;
-    }
-    if (box.MaxWidth() < options.sigma) {
-      ++stats.solution_boxes;
-      resolved += box.share();
-      SolutionBox solution;
-      solution.box = ToBox(box);
-      solution.miranda = MirandaHolds(system, box);
-      stack.Pop();
-      // Newton from the centre (Alg. 3.2, line 13); followed only while it stays near
-      // the box, since a root found far away says nothing about this box.
-      NewtonOptions newton_options;
-      newton_options.max_distance = 8 * solution.box.MaxWidth() + 1e-9;
-      NewtonResult newton =
-          NewtonSolve(charts.Get(solution.box.far_charts).primary, solution.box.Center(), newton_options);
-      solution.verified = solution.miranda || (newton.converged && solution.box.Contains(newton.x));
-      if (newton.converged) {
-        solution.refined = true;
-        solution.refined_point = std::move(newton.x);
-        solution.jacobian_rank = newton.jacobian_rank;
-        solution.refined_residual = newton.residual;
-      }
-      stats.verified_boxes += solution.verified;
-      result.solution_boxes.push_back(std::move(solution));
-      continue;
-    }
-    // Bisect the widest side: the box becomes its upper half and a copy on top, its
-    // lower half, which is processed next.
-    int axis = 0;
-    for (int i = 1; i < n; ++i) {
-      if (box.hi()[i] - box.lo()[i] > box.hi()[axis] - box.lo()[axis]) axis = i;
-    }
-    const double mid = 0.5 * (box.lo()[axis] + box.hi()[axis]);
-    ++stats.bisections;
-    box.share() *= 0.5;
-    double* lower = stack.Push();  // a push may move the arena: take pointers after it
-    double* upper = lower - block;
-    std::memcpy(lower, upper, block * sizeof(double));
-    BoxView(layout, upper).lo()[axis] = mid;
-    BoxView(layout, lower).hi()[axis] = mid;
   }
+#else
+  if (parallel) {
+    stats.message = "built without oneTBB: solved on one thread";
+    parallel = false;
+  }
+#endif
+  if (!parallel) {
+    Worker w(block, n);
+    RunSequential(ctx, blocks, w);
+    Accumulate(w.stats, &stats);
+    result.solution_boxes = std::move(w.solutions);
+  }
+  SortSolutionBoxes(&result.solution_boxes);
+  stats.termination = ctx.stopped.load() ? Termination::kBoxLimit : Termination::kComplete;
   if (options.progress && stats.complete()) options.progress(1.0);
   stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

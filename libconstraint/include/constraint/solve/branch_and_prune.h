@@ -32,6 +32,13 @@ std::vector<Box> RootBoxes(const EquationSystem& system);
 SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
                    const Pruner* pruner = nullptr);
 
+/// The same search started from `roots` (chart coordinates, with their charts)
+/// instead of RootBoxes: for example the solution boxes of a trapezoid search, to
+/// filter them with a stronger pruner (the thesis's hybrid strategy, §4.2.2).
+/// @throws std::invalid_argument if a root has the wrong size or lo > hi.
+SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
+                       const SolverOptions& options, const Pruner* pruner = nullptr);
+
 }  // namespace constraint
 
 #endif  // CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_

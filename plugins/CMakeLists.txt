@@ -1,0 +1,2 @@
+# Optional modules behind the plugin interfaces, one per folder.
+add_subdirectory(lp)
