@@ -67,17 +67,20 @@ double MultiAffinePolynomial::EvaluateWithGradient(std::span<const double> x,
                                                    std::span<double> gradient) const {
   std::fill(gradient.begin(), gradient.end(), 0.0);
   double sum = 0.0;
+  int vars[kMaxVariables];
+  double prefix[kMaxVariables + 1];
   for (const Term& t : terms_) {
-    double product = t.coefficient;
-    for (Monomial m = t.monomial; m != 0; m &= m - 1) product *= x[std::countr_zero(m)];
-    sum += product;
-    for (Monomial m = t.monomial; m != 0; m &= m - 1) {
-      const int i = std::countr_zero(m);
-      double partial = t.coefficient;  // the product without x_i (x_i may be zero)
-      for (Monomial r = t.monomial & ~(Monomial{1} << i); r != 0; r &= r - 1) {
-        partial *= x[std::countr_zero(r)];
-      }
-      gradient[i] += partial;
+    // ∂/∂x_i of c Π x is c times the product of the others: prefix × suffix products,
+    // so zeros among the x need no division.
+    int k = 0;
+    for (Monomial m = t.monomial; m != 0; m &= m - 1) vars[k++] = std::countr_zero(m);
+    prefix[0] = t.coefficient;
+    for (int i = 0; i < k; ++i) prefix[i + 1] = prefix[i] * x[vars[i]];
+    sum += prefix[k];
+    double suffix = 1.0;
+    for (int i = k - 1; i >= 0; --i) {
+      gradient[vars[i]] += prefix[i] * suffix;
+      suffix *= x[vars[i]];
     }
   }
   return sum;

@@ -100,15 +100,19 @@ bool MirandaHolds(const EquationSystem& system, BoxView box) {
   const int n = system.num_variables();
   if (static_cast<int>(primary.size()) != n) return false;
   std::vector<FaceSigns> signs(primary.size() * n, FaceSigns::kNone);
+  std::vector<FaceBounds> faces(CornerTableLayout::kMaxTableVariables);
+  std::vector<double> scratch;
   for (size_t r = 0; r < primary.size(); ++r) {
     const int j = primary[r];
     box.Refresh(j);
     const CornerTable t = box.table(j);
     const double e = box.ErrorBound(j);
     const int nj = static_cast<int>(t.variables.size());
+    scratch.resize(t.size());
+    ComputeAllFaceBounds(t.values, nj, faces.data(), scratch.data());
     for (int k = 0; k < nj; ++k) {
       if (!(t.hi[k] > t.lo[k])) continue;
-      const FaceBounds f = ComputeFaceBounds(t.values, nj, k);
+      const FaceBounds& f = faces[k];
       FaceSigns s = FaceSigns::kNone;
       if (f.lo_max + e < 0 && f.hi_min - e > 0) s = FaceSigns::kIncreasing;
       if (f.lo_min - e > 0 && f.hi_max + e < 0) s = FaceSigns::kDecreasing;
