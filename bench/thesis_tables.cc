@@ -1,17 +1,23 @@
-// Reproduces the thesis's tables: solves each mechanism of data/mechanisms single-
-// threaded and prints our statistics beside the published ones, as markdown.
+// Reproduces the thesis's tables: solves each mechanism of data/mechanisms and prints
+// our statistics beside the published ones, as markdown.
 //
-//   thesis_tables [--repeat N] [--max-boxes N] [NAME-SUBSTRING...]
+//   thesis_tables [--repeat N] [--threads N] [--lp] [--max-boxes N] [NAME-SUBSTRING...]
+//
+// Variants per case: the trapezoid method with the basic six equations per loop and
+// with the redundant ε equation (§5.1, our default), the default on --threads workers,
+// the hybrid (trapezoid, then the LP pruner on the solution boxes, §4.2.2) and, with
+// --lp, the LP method alone (slow: the thesis's LP column takes 4–65 s per case).
 //
 // Box counts compare across machines; times only side by side on one machine (the
-// thesis ran 8 threads on a 4.2 GHz i7). Time is the search (Algorithm 3.1 with the
-// Miranda/Newton verification of solution boxes, as in the thesis); "total" adds the
-// clustering, Newton refinement and interval certification of the solutions.
+// thesis ran 8 threads on a 4-core 4.2 GHz i7). "search" is Algorithm 3.1 with the
+// verification of solution boxes, the quantity of the thesis tables; "total" adds
+// the formulation, clustering, refinement and interval certification.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,18 +25,20 @@
 #include <nlohmann/json.hpp>
 
 #include "constraint/io/mechanism_file.h"
+#include "constraint/lp/lp_pruner.h"
+#include "constraint/plugin/pruner_registry.h"
 #include "constraint/solve_mechanism.h"
 
 namespace {
 
 using namespace constraint;
 
-struct Row {
-  std::string variant;
-  std::int64_t processed, reductions, bisected, empty, solution_boxes, verified;
-  std::string solutions;
-  double time_ms;
-  double total_ms;
+struct Variant {
+  std::string label;
+  bool redundant = true;
+  int threads = 1;
+  const Pruner* pruner = nullptr;
+  const Pruner* filter = nullptr;
 };
 
 std::string Cell(const nlohmann::json& stats, const char* key) {
@@ -43,17 +51,24 @@ std::string Cell(const nlohmann::json& stats, const char* key) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeat = 5;
+  int repeat = 3;
+  int threads = 2;
+  bool with_lp = false;
   std::int64_t max_boxes = 0;
   std::vector<std::string> filters;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--threads" && i + 1 < argc) {
+      threads = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--max-boxes" && i + 1 < argc) {
       max_boxes = std::atoll(argv[++i]);
+    } else if (a == "--lp") {
+      with_lp = true;
     } else if (a == "--help" || a == "-h") {
-      fmt::print("usage: thesis_tables [--repeat N] [--max-boxes N] [NAME-SUBSTRING...]\n");
+      fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--lp] [--max-boxes N] "
+                 "[NAME-SUBSTRING...]\n");
       return 0;
     } else {
       filters.push_back(a);
@@ -63,6 +78,21 @@ int main(int argc, char** argv) {
   nlohmann::json thesis;
   if (std::ifstream in(data + "/thesis-statistics.json"); in) thesis = nlohmann::json::parse(in)["cases"];
 
+  PrunerRegistry registry;
+  RegisterBuiltinPruners(&registry);
+  RegisterLpPruner(&registry);
+  std::unique_ptr<Pruner> lp;
+  if (StatusOr<std::unique_ptr<Pruner>> made = registry.Create("lp"); made.ok()) {
+    lp = std::move(made).value();
+  } else {
+    fmt::print(stderr, "note: {}; LP variants skipped\n", made.status().message());
+  }
+  std::vector<Variant> variants = {{"trapezoid, basic", false},
+                                   {"trapezoid, + ε eq.", true}};
+  if (threads > 1) variants.push_back({fmt::format("trapezoid, + ε eq., {} threads", threads), true, threads});
+  if (lp) variants.push_back({"hybrid: trapezoid + LP filter", true, 1, nullptr, lp.get()});
+  if (lp && with_lp) variants.push_back({"LP", true, 1, lp.get()});
+
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(data + "/mechanisms")) {
     if (e.path().extension() == ".json") files.push_back(e.path());
@@ -70,8 +100,9 @@ int main(int argc, char** argv) {
   std::sort(files.begin(), files.end());
 
   fmt::print("| case | variant | processed | reductions | bisected | empty | solution boxes | "
-             "verified | solutions (certified) | time [ms] | total [ms] |\n");
-  fmt::print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+             "verified | solutions (certified) | search [ms] | total [ms] | boxes/s/thread | "
+             "ns/reduction |\n");
+  fmt::print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& path : files) {
     const std::string name = path.stem().string();
     if (!filters.empty() && std::none_of(filters.begin(), filters.end(), [&](const std::string& f) {
@@ -84,50 +115,70 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "{}\n", file.status().message());
       continue;
     }
-    for (bool redundant : {false, true}) {
+    for (const Variant& v : variants) {
       MechanismFile m = file.value();
-      m.formulation.redundant_equation = redundant;
+      m.formulation.redundant_equation = v.redundant;
       SolverOptions options = m.solver;
+      options.threads = v.threads;
       if (max_boxes > 0) options.max_boxes = max_boxes;
-      Row row{};
-      row.variant = redundant ? "ours, + ε equation" : "ours, basic";
-      row.time_ms = row.total_ms = 1e300;
+      double best_search = 1e300, best_total = 1e300;
+      std::optional<SolveReport> last;
       for (int r = 0; r < repeat; ++r) {
         const auto start = std::chrono::steady_clock::now();
-        StatusOr<SolveReport> report = SolveMechanism(m, options);
+        StatusOr<SolveReport> report = SolveMechanism(m, options, {v.pruner, v.filter});
         const double total =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!report.ok()) {
           fmt::print(stderr, "{}\n", report.status().message());
           break;
         }
-        const SolverSummary& s = report->summary;
-        row.processed = s.processed_boxes;
-        row.reductions = s.box_reductions;
-        row.bisected = s.bisections;
-        row.empty = s.empty_boxes;
-        row.solution_boxes = s.solution_boxes;
-        row.verified = s.verified_boxes;
-        const SolutionSet& set = report->solutions;
-        row.solutions = set.dimension > 0
-                            ? fmt::format("dim {} ({} clusters)", set.dimension, set.clusters)
-                            : fmt::format("{} ({})", set.solutions.size(), set.certified());
-        if (!s.complete()) row.solutions += " incomplete";
-        row.time_ms = std::min(row.time_ms, 1000 * s.time_s);
-        row.total_ms = std::min(row.total_ms, total);
+        double search = report->summary.time_s;
+        if (v.filter) search += report->filter_summary.time_s;
+        best_search = std::min(best_search, search);
+        best_total = std::min(best_total, total);
+        last = std::move(report).value();
+        if (v.pruner && search > 5.0) break;  // a slow LP-only run: once is enough
       }
-      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} |\n", name,
-                 row.variant, row.processed, row.reductions, row.bisected, row.empty,
-                 row.solution_boxes, row.verified, row.solutions, row.time_ms, row.total_ms);
+      if (!last) continue;
+      // With a filter, the boxes are the filter's and the counts the sum of both passes.
+      SolverSummary s = last->summary;
+      if (v.filter) {
+        const SolverSummary& f = last->filter_summary;
+        s.processed_boxes += f.processed_boxes;
+        s.box_reductions += f.box_reductions;
+        s.bisections += f.bisections;
+        s.empty_boxes += f.empty_boxes;
+        s.solution_boxes = f.solution_boxes;
+        s.verified_boxes = f.verified_boxes;
+      }
+      const SolutionSet& set = last->solutions;
+      std::string solutions = set.dimension > 0
+                                  ? fmt::format("dim {} ({} clusters)", set.dimension, set.clusters)
+                                  : fmt::format("{} ({})", set.solutions.size(), set.certified());
+      if (!last->summary.complete()) solutions += ", incomplete";
+      const double main_time = last->summary.time_s;
+      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.3g} | {:.0f} |\n",
+                 name, v.label, s.processed_boxes, s.box_reductions, s.bisections, s.empty_boxes,
+                 s.solution_boxes, s.verified_boxes, solutions, 1000 * best_search,
+                 1000 * best_total,
+                 last->summary.processed_boxes / main_time / v.threads,
+                 1e9 * main_time * v.threads / std::max<std::int64_t>(1, last->summary.box_reductions));
     }
     if (thesis.contains(name)) {
-      for (const char* key : {"trapezoid", "trapezoid_redundant_equation"}) {
-        if (!thesis[name].contains(key)) continue;
-        const auto& t = thesis[name][key];
-        fmt::print("| {} | thesis{} | {} | {} | {} | {} | {} | {} | | {} (8 threads) | |\n", name,
-                   std::string(key) == "trapezoid" ? ", basic" : ", + ε equation", Cell(t, "processed"),
-                   Cell(t, "reductions"), Cell(t, "bisected"), Cell(t, "empty"),
-                   Cell(t, "solution_boxes"), Cell(t, "verified"), Cell(t, "time_s"));
+      const auto& t = thesis[name];
+      for (const auto& [key, label] : {std::pair{"trapezoid", "thesis: trapezoid, basic"},
+                                       std::pair{"trapezoid_redundant_equation", "thesis: + ε eq."},
+                                       std::pair{"lp", "thesis: LP"}}) {
+        if (!t.contains(key)) continue;
+        const auto& st = t[key];
+        fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | | {} (8 threads) | | | |\n", name, label,
+                   Cell(st, "processed"), Cell(st, "reductions"), Cell(st, "bisected"),
+                   Cell(st, "empty"), Cell(st, "solution_boxes"), Cell(st, "verified"),
+                   Cell(st, "time_s"));
+      }
+      if (t.contains("hybrid_time_s")) {
+        fmt::print("| {} | thesis: hybrid | | | | | | | | {:g} (8 threads) | | | |\n", name,
+                   1000 * t["hybrid_time_s"].get<double>());
       }
     }
   }

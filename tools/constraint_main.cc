@@ -15,6 +15,8 @@
 
 #include "constraint/io/mechanism_file.h"
 #include "constraint/io/result_file.h"
+#include "constraint/lp/lp_pruner.h"
+#include "constraint/plugin/pruner_registry.h"
 #include "constraint/solve_mechanism.h"
 
 namespace {
@@ -30,6 +32,8 @@ struct SolveArgs {
   std::optional<std::int64_t> max_boxes;
   std::optional<bool> redundant;
   bool quiet = false;
+  std::string pruner = "trapezoid";
+  std::string filter;
 };
 
 std::string Degrees(double radians) { return fmt::format("{:10.5f}", radians * 180 / std::numbers::pi); }
@@ -78,7 +82,10 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
                  set.unresolved_clusters);
     }
   }
-  fmt::print("\n{}", r.summary.FullReport());
+  fmt::print("\nPruner: {}\n{}", r.pruner, r.summary.FullReport());
+  if (!r.filter.empty()) {
+    fmt::print("\nFilter of the solution boxes: {}\n{}", r.filter, r.filter_summary.FullReport());
+  }
   fmt::print("Solution clusters  {:>12}\n", set.clusters);
   fmt::print("Total time [s]     {:>12.6f}   (with formulation, refinement and certification)\n",
              r.total_time_s);
@@ -131,6 +138,23 @@ int RunSolve(const SolveArgs& args) {
     }
   }
 
+  PrunerRegistry registry;
+  RegisterBuiltinPruners(&registry);
+  RegisterLpPruner(&registry);
+  StatusOr<std::unique_ptr<Pruner>> pruner = registry.Create(args.pruner);
+  if (!pruner.ok()) {
+    fmt::print(stderr, "constraint: --pruner: {}\n", pruner.status().message());
+    return 2;
+  }
+  std::unique_ptr<Pruner> filter;
+  if (!args.filter.empty()) {
+    StatusOr<std::unique_ptr<Pruner>> made = registry.Create(args.filter);
+    if (!made.ok()) {
+      fmt::print(stderr, "constraint: --filter: {}\n", made.status().message());
+      return 2;
+    }
+    filter = std::move(made).value();
+  }
   for (const std::string& w : m.warnings) fmt::print(stderr, "constraint: warning: {}\n", w);
   const bool tty = isatty(fileno(stderr)) && !args.quiet;
   if (tty) {
@@ -139,7 +163,8 @@ int RunSolve(const SolveArgs& args) {
       std::fflush(stderr);
     };
   }
-  StatusOr<SolveReport> report = SolveMechanism(m, options);
+  const SolveStrategy strategy{pruner.value().get(), filter.get()};
+  StatusOr<SolveReport> report = SolveMechanism(m, options, strategy);
   if (tty) fmt::print(stderr, "\r{:60}\r", "");
   if (!report.ok()) {
     fmt::print(stderr, "constraint: {}\n", report.status().message());
@@ -181,6 +206,11 @@ int main(int argc, char** argv) {
   solve->add_flag_callback(
       "--no-redundant", [&args] { args.redundant = false; },
       "Only the six independent closure equations per loop (the thesis's basic formulation)");
+  solve->add_option("--pruner", args.pruner,
+                    "Box reduction: trapezoid (default) or lp (thesis 3.2.1, CoinOR Clp)");
+  solve->add_option("--filter", args.filter,
+                    "Prune the solution boxes again with this pruner (e.g. lp: the thesis's "
+                    "hybrid strategy, which removes most of the clustering)");
   solve->add_option("--json", args.json_out, "Write the result file (JSON) here");
   solve->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   try {

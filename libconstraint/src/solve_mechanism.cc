@@ -9,7 +9,8 @@
 
 namespace constraint {
 
-StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options) {
+StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options,
+                                     const SolveStrategy& strategy) {
   const auto start = std::chrono::steady_clock::now();
   SolveReport report;
   report.mechanism_path = mechanism.path;
@@ -20,10 +21,18 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
   try {
     const EquationSystem system = BuildDhSystem(mechanism.chain, mechanism.formulation);
     report.variables = system.VariableNames();
-    const SearchResult search = Solve(system, options);
+    SearchResult search = Solve(system, options, strategy.pruner);
     report.summary = search.summary;
     if (search.summary.termination == Termination::kInvalidOptions) {
       return Status::Error(mechanism.path + ": options: " + search.summary.message);
+    }
+    if (strategy.pruner) report.pruner = strategy.pruner->name();
+    if (strategy.filter && search.summary.complete()) {
+      std::vector<Box> boxes;
+      for (const SolutionBox& b : search.solution_boxes) boxes.push_back(b.box);
+      search = SolveFrom(system, boxes, options, strategy.filter);
+      report.filter = strategy.filter->name();
+      report.filter_summary = search.summary;
     }
     AnalysisOptions analysis;
     analysis.closure_residual = [&](std::span<const double> values) {

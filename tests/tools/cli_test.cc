@@ -112,7 +112,7 @@ void ExpectOneLineError(const CliRun& run, const std::string& what) {
 }
 
 const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
-                                "--redundant", "--no-redundant", "--json", "-q", "--quiet"};
+                                "--redundant", "--no-redundant", "--pruner", "--filter", "--json", "-q", "--quiet"};
 
 TEST(CliTest, HelpMentionsEveryOption) {
   for (const std::string args : {"--help", "solve --help"}) {
@@ -244,6 +244,19 @@ TEST(CliTest, RefusesOtherInvalidOptions) {
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-boxes -5"), "max");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "threads");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --no-such-option"), "no-such-option");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --pruner simplex"), "simplex");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --filter simplex"), "simplex");
+}
+
+TEST(CliTest, HybridFilterCollapsesTheClustersOfTheSixR) {
+  // Thesis §4.2.2: the LP method on the trapezoid method's solution boxes only.
+  const CliRun run = RunCli("solve " + Quote(SixR()) + " --filter lp");
+  if (run.err.find("not available") != std::string::npos) GTEST_SKIP() << "no Clp";
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("16 solutions (16 certified)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("Filter of the solution boxes: lp"), std::string::npos);
+  // Of the 30 trapezoid solution boxes, exactly one per solution survives.
+  EXPECT_NE(run.out.find("Solution boxes               16"), std::string::npos) << run.out;
 }
 
 TEST(CliTest, RefusesAnUnwritableJsonPath) {

@@ -14,6 +14,14 @@ json BoxJson(const JointBox& box) {
               {"verified", box.verified}};
 }
 
+json StatsJson(const SolverSummary& s) {
+  return {{"processed_boxes", s.processed_boxes}, {"box_reductions", s.box_reductions},
+          {"bisections", s.bisections},           {"empty_boxes", s.empty_boxes},
+          {"solution_boxes", s.solution_boxes},   {"verified_boxes", s.verified_boxes},
+          {"initial_boxes", s.initial_boxes},     {"time_s", s.time_s},
+          {"complete", s.complete()}};
+}
+
 }  // namespace
 
 std::string ResultJson(const SolveReport& report) {
@@ -23,7 +31,8 @@ std::string ResultJson(const SolveReport& report) {
   if (!report.name.empty()) root["name"] = report.name;
   root["variables"] = report.variables;
   root["dimension"] = report.solutions.dimension;
-  root["complete"] = report.summary.complete();
+  root["complete"] =
+      report.summary.complete() && (report.filter.empty() || report.filter_summary.complete());
   root["settings"] = {{"sigma", report.sigma}, {"rho", report.rho}};
   json solutions = json::array();
   for (const Solution& s : report.solutions.solutions) {
@@ -43,12 +52,13 @@ std::string ResultJson(const SolveReport& report) {
   root["boxes"] = std::move(boxes);
   root["clusters"] = report.solutions.clusters;
   root["unresolved_clusters"] = report.solutions.unresolved_clusters;
-  const SolverSummary& s = report.summary;
-  root["stats"] = {{"processed_boxes", s.processed_boxes}, {"box_reductions", s.box_reductions},
-                   {"bisections", s.bisections},           {"empty_boxes", s.empty_boxes},
-                   {"solution_boxes", s.solution_boxes},   {"verified_boxes", s.verified_boxes},
-                   {"initial_boxes", s.initial_boxes},     {"time_s", s.time_s},
-                   {"total_time_s", report.total_time_s}};
+  root["pruner"] = report.pruner;
+  root["stats"] = StatsJson(report.summary);
+  root["stats"]["total_time_s"] = report.total_time_s;
+  if (!report.filter.empty()) {
+    root["filter"] = report.filter;
+    root["filter_stats"] = StatsJson(report.filter_summary);
+  }
   root["warnings"] = report.warnings;
   return root.dump(1);
 }

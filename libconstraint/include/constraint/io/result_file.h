@@ -18,6 +18,9 @@ struct SolveReport {
   std::string name;
   std::vector<std::string> variables;
   SolverSummary summary;
+  std::string pruner = "trapezoid";
+  std::string filter;             ///< Empty when no filter ran.
+  SolverSummary filter_summary;   ///< The filter pass over the solution boxes, if any.
   SolutionSet solutions;
   /// Formulation, search, clustering, refinement and certification (summary.time_s
   /// is the search alone, the quantity of the thesis tables).

@@ -1,0 +1,37 @@
+# The thesis's LP pruner (§3.2.1) on CoinOR Clp. Built as the real pruner when
+# CONSTRAINT_WITH_CLP is ON and Clp is found, otherwise as a stub that registers "lp"
+# as unavailable with the reason (so asking for it explains what is missing).
+set(CONSTRAINT_LP_HAVE_CLP OFF)
+if(CONSTRAINT_WITH_CLP)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(CLP IMPORTED_TARGET clp)
+  endif()
+  if(CLP_FOUND)
+    set(CONSTRAINT_LP_HAVE_CLP ON)
+  else()
+    message(WARNING "CoinOR Clp not found (pkg-config module clp): the LP pruner is built as a stub")
+  endif()
+endif()
+
+if(CONSTRAINT_LP_HAVE_CLP)
+  add_library(constraint_lp src/lp_pruner_clp.cc)
+  target_link_libraries(constraint_lp PRIVATE PkgConfig::CLP)
+else()
+  add_library(constraint_lp src/lp_pruner_stub.cc)
+endif()
+add_library(constraint::lp ALIAS constraint_lp)
+target_include_directories(constraint_lp PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(constraint_lp PUBLIC constraint::constraint)
+target_compile_options(constraint_lp PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+set_target_properties(constraint_lp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The thesis's LP column (Tables 4.1 and 4.5) beside this pruner's statistics.
+if(CONSTRAINT_BUILD_BENCH AND CONSTRAINT_LP_HAVE_CLP)
+  add_executable(lp_thesis_tables bench/lp_thesis_tables.cc)
+  target_link_libraries(lp_thesis_tables PRIVATE constraint::lp)
+  target_compile_options(lp_thesis_tables PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+  target_compile_definitions(lp_thesis_tables PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endif()
