@@ -40,6 +40,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(CGAL REQUIRED)  # header-only here: box intersection for clustering
 if(CONSTRAINT_WITH_TBB)
   find_package(TBB CONFIG)
   if(NOT TBB_FOUND)

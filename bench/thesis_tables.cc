@@ -1,12 +1,14 @@
 // Reproduces the thesis's tables: solves each mechanism of data/mechanisms and prints
 // our statistics beside the published ones, as markdown.
 //
-//   thesis_tables [--repeat N] [--threads N] [--lp] [--max-boxes N] [NAME-SUBSTRING...]
+//   thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--max-boxes N] [NAME...]
 //
 // Variants per case: the trapezoid method with the basic six equations per loop and
-// with the redundant ε equation (§5.1, our default), the default on --threads workers,
-// the hybrid (trapezoid, then the LP pruner on the solution boxes, §4.2.2) and, with
-// --lp, the LP method alone (slow: the thesis's LP column takes 4–65 s per case).
+// with the redundant ε equation (§5.1, our default), and the default on --threads
+// workers (2 unless given); with --hybrid, the trapezoid method followed by the LP
+// pruner on its solution boxes (§4.2.2; slow on motion sets, whose solution boxes
+// number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
+// column takes 4–65 s per case).
 //
 // Box counts compare across machines; times only side by side on one machine (the
 // thesis ran 8 threads on a 4-core 4.2 GHz i7). "search" is Algorithm 3.1 with the
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
   int repeat = 3;
   int threads = 2;
   bool with_lp = false;
+  bool with_hybrid = false;
   std::int64_t max_boxes = 0;
   std::vector<std::string> filters;
   for (int i = 1; i < argc; ++i) {
@@ -66,9 +69,11 @@ int main(int argc, char** argv) {
       max_boxes = std::atoll(argv[++i]);
     } else if (a == "--lp") {
       with_lp = true;
+    } else if (a == "--hybrid") {
+      with_hybrid = true;
     } else if (a == "--help" || a == "-h") {
-      fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--lp] [--max-boxes N] "
-                 "[NAME-SUBSTRING...]\n");
+      fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] "
+                 "[--max-boxes N] [NAME-SUBSTRING...]\n");
       return 0;
     } else {
       filters.push_back(a);
@@ -90,7 +95,7 @@ int main(int argc, char** argv) {
   std::vector<Variant> variants = {{"trapezoid, basic", false},
                                    {"trapezoid, + ε eq.", true}};
   if (threads > 1) variants.push_back({fmt::format("trapezoid, + ε eq., {} threads", threads), true, threads});
-  if (lp) variants.push_back({"hybrid: trapezoid + LP filter", true, 1, nullptr, lp.get()});
+  if (lp && with_hybrid) variants.push_back({"hybrid: trapezoid + LP filter", true, 1, nullptr, lp.get()});
   if (lp && with_lp) variants.push_back({"LP", true, 1, lp.get()});
 
   std::vector<std::filesystem::path> files;
@@ -163,6 +168,7 @@ int main(int argc, char** argv) {
                  1000 * best_total,
                  last->summary.processed_boxes / main_time / v.threads,
                  1e9 * main_time * v.threads / std::max<std::int64_t>(1, last->summary.box_reductions));
+      std::fflush(stdout);  // rows appear as they are measured
     }
     if (thesis.contains(name)) {
       const auto& t = thesis[name];

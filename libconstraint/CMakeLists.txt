@@ -4,7 +4,7 @@ add_library(constraint::constraint ALIAS constraint)
 target_include_directories(constraint PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(constraint PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::boost> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt>)
+target_link_libraries(constraint PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::boost> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt> $<BUILD_INTERFACE:CGAL::CGAL>)
 target_compile_options(constraint PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 if(CONSTRAINT_WITH_TBB)
   target_link_libraries(constraint PRIVATE TBB::tbb)

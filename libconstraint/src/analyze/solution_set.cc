@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 #include <numbers>
 
+#include "constraint/analyze/box_clusters.h"
 #include "constraint/analyze/certification.h"
 #include "constraint/formulate/angle_chart.h"
 
@@ -14,52 +14,6 @@ namespace {
 
 AngleChart ChartOf(Monomial far_charts, int i) {
   return (far_charts >> i) & 1 ? AngleChart::kFar : AngleChart::kNear;
-}
-
-// Union–find over box indices.
-class Components {
- public:
-  explicit Components(int size) : parent_(size) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int Find(int a) {
-    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
-    return a;
-  }
-  void Join(int a, int b) { parent_[Find(a)] = Find(b); }
-
- private:
-  std::vector<int> parent_;
-};
-
-// Groups of solution boxes that touch or overlap (same charts), by a sweep on axis 0.
-std::vector<std::vector<int>> TouchingClusters(const std::vector<SolutionBox>& boxes) {
-  const int count = static_cast<int>(boxes.size());
-  Components components(count);
-  std::vector<int> order(count);
-  std::iota(order.begin(), order.end(), 0);
-  if (count == 0) return {};
-  const int n = boxes[0].box.size();
-  auto tolerance = [&](int b) { return 1e-9 * (1 + boxes[b].box.MaxWidth()); };
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return boxes[a].box.lo[0] < boxes[b].box.lo[0]; });
-  for (int p = 0; p < count; ++p) {
-    const Box& a = boxes[order[p]].box;
-    for (int q = p + 1; q < count; ++q) {
-      const Box& b = boxes[order[q]].box;
-      if (b.lo[0] > a.hi[0] + tolerance(order[p])) break;
-      if (a.far_charts != b.far_charts) continue;
-      bool touch = true;
-      for (int i = 1; i < n && touch; ++i) {
-        const double tol = tolerance(order[p]);
-        touch = b.lo[i] <= a.hi[i] + tol && a.lo[i] <= b.hi[i] + tol;
-      }
-      if (touch) components.Join(order[p], order[q]);
-    }
-  }
-  std::map<int, std::vector<int>> groups;
-  for (int b = 0; b < count; ++b) groups[components.Find(b)].push_back(b);
-  std::vector<std::vector<int>> clusters;
-  for (auto& [root, members] : groups) clusters.push_back(std::move(members));
-  return clusters;
 }
 
 bool SameSolution(const EquationSystem& system, const std::vector<double>& a,
@@ -135,7 +89,15 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
   }
   if (search.solution_boxes.empty()) return set;
 
-  const std::vector<std::vector<int>> clusters = TouchingClusters(search.solution_boxes);
+  std::vector<Box> boxes;
+  double widest = 0.0;
+  for (const SolutionBox& b : search.solution_boxes) {
+    boxes.push_back(b.box);
+    widest = std::max(widest, b.box.MaxWidth());
+  }
+  // Boxes from one search touch exactly along bisection planes; clipping rounds outward
+  // by a few ulps, so a tolerance far below σ joins what touches and nothing else.
+  const std::vector<std::vector<int>> clusters = TouchingClusters(boxes, 1e-9 * (1 + widest));
   set.clusters = static_cast<int>(clusters.size());
 
   // The dimension, from the rank of the Jacobian where Newton converged (median).

@@ -1,0 +1,100 @@
+#include "constraint/analyze/box_clusters.h"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+#include <CGAL/Box_intersection_d/Box_with_info_d.h>
+#include <CGAL/box_intersection_d.h>
+
+namespace constraint {
+namespace {
+
+class UnionFind {
+ public:
+  explicit UnionFind(int size) : parent_(size) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int Find(int a) {
+    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
+    return a;
+  }
+  void Join(int a, int b) { parent_[Find(a)] = Find(b); }
+
+ private:
+  std::vector<int> parent_;
+};
+
+template <int D>
+void JoinTouching(const std::vector<Box>& boxes, const std::vector<int>& group, double tolerance,
+                  UnionFind* components) {
+  using CgalBox = CGAL::Box_intersection_d::Box_with_info_d<double, D, int>;
+  std::vector<CgalBox> cgal;
+  cgal.reserve(group.size());
+  double lo[D], hi[D];
+  for (int index : group) {
+    for (int i = 0; i < D; ++i) {
+      lo[i] = boxes[index].lo[i] - tolerance;
+      hi[i] = boxes[index].hi[i] + tolerance;
+    }
+    cgal.emplace_back(lo, hi, index);
+  }
+  CGAL::box_self_intersection_d(cgal.begin(), cgal.end(), [&](const CgalBox& a, const CgalBox& b) {
+    components->Join(a.info(), b.info());
+  });
+}
+
+// For more variables than the instantiated dimensions: a sweep along axis 0.
+void JoinTouchingBySweep(const std::vector<Box>& boxes, std::vector<int> group, double tolerance,
+                         UnionFind* components) {
+  std::sort(group.begin(), group.end(), [&](int a, int b) { return boxes[a].lo[0] < boxes[b].lo[0]; });
+  for (size_t p = 0; p < group.size(); ++p) {
+    const Box& a = boxes[group[p]];
+    for (size_t q = p + 1; q < group.size(); ++q) {
+      const Box& b = boxes[group[q]];
+      if (b.lo[0] > a.hi[0] + 2 * tolerance) break;
+      bool touch = true;
+      for (int i = 1; i < a.size() && touch; ++i) {
+        touch = b.lo[i] <= a.hi[i] + 2 * tolerance && a.lo[i] <= b.hi[i] + 2 * tolerance;
+      }
+      if (touch) components->Join(group[p], group[q]);
+    }
+  }
+}
+
+template <int D>
+bool Dispatch(int n, const std::vector<Box>& boxes, const std::vector<int>& group, double tolerance,
+              UnionFind* components) {
+  if constexpr (D > 16) {
+    return false;
+  } else {
+    if (n == D) {
+      JoinTouching<D>(boxes, group, tolerance, components);
+      return true;
+    }
+    return Dispatch<D + 1>(n, boxes, group, tolerance, components);
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, double tolerance) {
+  const int count = static_cast<int>(boxes.size());
+  if (count == 0) return {};
+  UnionFind components(count);
+  std::map<Monomial, std::vector<int>> by_chart;
+  for (int b = 0; b < count; ++b) by_chart[boxes[b].far_charts].push_back(b);
+  const int n = boxes[0].size();
+  for (const auto& [charts, group] : by_chart) {
+    if (group.size() < 2) continue;
+    if (!Dispatch<1>(n, boxes, group, tolerance, &components)) {
+      JoinTouchingBySweep(boxes, group, tolerance, &components);
+    }
+  }
+  std::map<int, std::vector<int>> groups;
+  for (int b = 0; b < count; ++b) groups[components.Find(b)].push_back(b);
+  std::vector<std::vector<int>> clusters;
+  for (auto& [root, members] : groups) clusters.push_back(std::move(members));
+  std::sort(clusters.begin(), clusters.end());
+  return clusters;
+}
+
+}  // namespace constraint

@@ -1,0 +1,45 @@
+#include "constraint/analyze/box_clusters.h"
+
+#include <gtest/gtest.h>
+
+namespace constraint {
+namespace {
+
+Box MakeBox(std::vector<double> lo, std::vector<double> hi, Monomial charts = 0) {
+  return Box{std::move(lo), std::move(hi), charts};
+}
+
+TEST(BoxClustersTest, ChainsOfTouchingBoxesAreOneCluster) {
+  std::vector<Box> boxes;
+  for (int i = 0; i < 5; ++i) boxes.push_back(MakeBox({i * 1.0, 0, 0}, {i + 1.0, 1, 1}));  // faces shared
+  boxes.push_back(MakeBox({10, 0, 0}, {11, 1, 1}));           // apart
+  boxes.push_back(MakeBox({5, 1, 1}, {6, 2, 2}));             // touches box 4 at a corner
+  boxes.push_back(MakeBox({0, 0, 0}, {1, 1, 1}, /*charts=*/1));  // same place, other chart
+  const auto clusters = TouchingClusters(boxes, 0.0);
+  ASSERT_EQ(clusters.size(), 3u);
+  EXPECT_EQ(clusters[0], (std::vector<int>{0, 1, 2, 3, 4, 6}));
+  EXPECT_EQ(clusters[1], (std::vector<int>{5}));
+  EXPECT_EQ(clusters[2], (std::vector<int>{7}));
+}
+
+TEST(BoxClustersTest, ToleranceBridgesSmallGaps) {
+  const std::vector<Box> boxes = {MakeBox({0, 0}, {1, 1}), MakeBox({1.001, 0}, {2, 1})};
+  EXPECT_EQ(TouchingClusters(boxes, 0.0).size(), 2u);
+  EXPECT_EQ(TouchingClusters(boxes, 0.001).size(), 1u);
+}
+
+TEST(BoxClustersTest, ManyVariablesUseTheSweep) {
+  std::vector<Box> boxes;
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> lo(20, 0.0), hi(20, 1.0);
+    lo[5] = 2.0 * i;
+    hi[5] = 2.0 * i + (i == 0 ? 2.0 : 1.0);  // box 0 reaches box 1; box 2 is apart
+    boxes.push_back(MakeBox(lo, hi));
+  }
+  const auto clusters = TouchingClusters(boxes, 0.0);
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[0], (std::vector<int>{0, 1}));
+}
+
+}  // namespace
+}  // namespace constraint
