@@ -46,7 +46,7 @@ struct Variant {
 std::string Cell(const nlohmann::json& stats, const char* key) {
   if (!stats.contains(key)) return "–";
   const auto& v = stats[key];
-  if (v.is_number_float()) return fmt::format("{:g}", v.get<double>() * 1000);
+  if (std::string(key) == "time_s") return fmt::format("{:g}", v.get<double>() * 1000);  // in ms
   return fmt::format("{}", v.get<std::int64_t>());
 }
 

@@ -1,6 +1,7 @@
 #include "constraint/solve/branch_and_prune.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -20,6 +21,7 @@
 #include "constraint/solve/miranda.h"
 #include "constraint/solve/newton.h"
 #include "constraint/solve/trapezoid_pruner.h"
+#include "corner_kernels.h"
 
 namespace constraint {
 namespace {
@@ -94,22 +96,24 @@ double VolumeRatio(const double* lo, const double* hi, const std::vector<double>
 }
 
 // Miranda's test on the box's current corner tables (thesis §3.3.1), with each
-// sign decided only beyond the table's error bound.
+// sign decided only beyond the table's error bound. Run on every solution box, so it
+// shares the vectorised kernels of the pruner.
+CONSTRAINT_HOT_CLONES
 bool MirandaHolds(const EquationSystem& system, BoxView box) {
   const std::vector<int>& primary = system.primary_equations();
   const int n = system.num_variables();
   if (static_cast<int>(primary.size()) != n) return false;
   std::vector<FaceSigns> signs(primary.size() * n, FaceSigns::kNone);
-  std::vector<FaceBounds> faces(CornerTableLayout::kMaxTableVariables);
+  std::array<FaceBounds, CornerTableLayout::kMaxTableVariables> faces;
   std::vector<double> scratch;
+  std::vector<bool> paired(n, false);
   for (size_t r = 0; r < primary.size(); ++r) {
-    const int j = primary[r];
-    box.Refresh(j);
-    const CornerTable t = box.table(j);
-    const double e = box.ErrorBound(j);
+    const CornerTable t = box.table(primary[r]);
+    *t.updates += kernels::RefreshTable(t, box.lo(), box.hi());
+    const double e = box.ErrorBound(primary[r]);
     const int nj = static_cast<int>(t.variables.size());
     scratch.resize(t.size());
-    ComputeAllFaceBounds(t.values, nj, faces.data(), scratch.data());
+    kernels::AllFaceBounds(t.values, nj, faces.data(), scratch.data());
     for (int k = 0; k < nj; ++k) {
       if (!(t.hi[k] > t.lo[k])) continue;
       const FaceBounds& f = faces[k];
@@ -117,8 +121,11 @@ bool MirandaHolds(const EquationSystem& system, BoxView box) {
       if (f.lo_max + e < 0 && f.hi_min - e > 0) s = FaceSigns::kIncreasing;
       if (f.lo_min - e > 0 && f.hi_max + e < 0) s = FaceSigns::kDecreasing;
       signs[r * n + t.variables[k]] = s;
+      if (s != FaceSigns::kNone) paired[t.variables[k]] = true;
     }
   }
+  // Most solution boxes fail here, before any matching is tried.
+  if (std::find(paired.begin(), paired.end(), false) != paired.end()) return false;
   return HasMirandaPairing(static_cast<int>(primary.size()), n, signs);
 }
 
