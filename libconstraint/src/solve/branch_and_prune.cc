@@ -202,7 +202,7 @@ struct SearchContext {
   const Pruner& pruner;
   const SolverOptions& options;
   const std::map<Monomial, ChartSystem>& charts;  // one entry per chart combination of the roots
-  std::atomic<std::int64_t> processed{0};
+  std::atomic<std::int64_t> processed{0};  // counted only under a box limit
   std::atomic<bool> stopped{false};  // the box limit was reached
   std::atomic<double> resolved{0.0};
   std::mutex progress_mutex;
@@ -215,6 +215,8 @@ struct Worker {
   std::vector<double> before_lo, before_hi;
   SolverSummary stats;
   std::vector<SolutionBox> solutions;
+  std::int64_t unreported_boxes = 0;
+  double unreported_resolved = 0.0;  // share of the volume resolved since the last report
 };
 
 // Takes the box on top of the worker's stack through one step of Algorithm 3.1:
@@ -222,14 +224,21 @@ struct Worker {
 // its two halves (the lower on top). Returns false once the box limit is reached.
 bool ProcessTop(SearchContext& ctx, Worker& w) {
   const int n = ctx.system.num_variables();
-  const std::int64_t count = ctx.processed.fetch_add(1, std::memory_order_relaxed) + 1;
-  if (ctx.options.max_boxes > 0 && count > ctx.options.max_boxes) {
-    ctx.stopped.store(true, std::memory_order_relaxed);
-    return false;
+  if (ctx.options.max_boxes > 0) {  // exact count, shared: only when there is a limit
+    if (ctx.processed.fetch_add(1, std::memory_order_relaxed) + 1 > ctx.options.max_boxes) {
+      ctx.stopped.store(true, std::memory_order_relaxed);
+      return false;
+    }
   }
-  if (ctx.options.progress && count % kProgressInterval == 0) {
+  // Progress is gathered per worker and published in batches, so that workers do not
+  // contend for one cache line on every box.
+  if (ctx.options.progress && ++w.unreported_boxes == kProgressInterval) {
+    w.unreported_boxes = 0;
+    const double resolved =
+        ctx.resolved.fetch_add(w.unreported_resolved, std::memory_order_relaxed) + w.unreported_resolved;
+    w.unreported_resolved = 0.0;
     std::unique_lock<std::mutex> lock(ctx.progress_mutex, std::try_to_lock);
-    if (lock) ctx.options.progress(std::min(1.0, ctx.resolved.load(std::memory_order_relaxed)));
+    if (lock) ctx.options.progress(std::min(1.0, resolved));
   }
   BoxView box(ctx.layout, w.stack.Top());
   ++w.stats.processed_boxes;
@@ -249,7 +258,7 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     if (box.MaxWidth() < ctx.options.sigma || ratio > ctx.options.rho) break;
   }
   if (empty || box.MaxWidth() < ctx.options.sigma) resolved += box.share();
-  ctx.resolved.fetch_add(resolved, std::memory_order_relaxed);
+  w.unreported_resolved += resolved;
   if (empty) {
     ++w.stats.empty_boxes;
     w.stack.Pop();
