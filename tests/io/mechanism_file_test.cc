@@ -1,6 +1,7 @@
 // Tests of ReadMechanismFile / ParseMechanism: a good file is read field by field, and
 // every bad input is refused with one line naming the file and the offending field.
 #include "constraint/io/mechanism_file.h"
+#include "test_support.h"
 
 #include <atomic>
 #include <cmath>
@@ -88,32 +89,6 @@ void ExpectRefused(const std::string& text, const std::string& field) {
   ExpectRefused(ParseMechanism(text, kFile), kFile, field);
 }
 
-// A fresh directory under the system temporary directory, removed at the end.
-class ScratchDir {
- public:
-  ScratchDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("mechanism_file_test-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-
-  std::string Write(const std::string& name, const std::string& text) const {
-    const std::filesystem::path file = path_ / name;
-    std::ofstream(file, std::ios::binary) << text;
-    return file.string();
-  }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 // ---------------------------------------------------------------------------------------
 // Good input.
@@ -225,7 +200,7 @@ TEST(MechanismFileTest, ReadsEveryExampleFile) {
 }
 
 TEST(MechanismFileTest, ReadsAFileFromDisk) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const std::string path = dir.Write("good.json", GoodDocument().dump());
   StatusOr<MechanismFile> result = ReadMechanismFile(path);
   ASSERT_TRUE(result.ok()) << result.status().message();
@@ -242,7 +217,7 @@ TEST(MechanismFileTest, RefusesANonexistentFile) {
 }
 
 TEST(MechanismFileTest, RefusesADirectory) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   ExpectRefused(ReadMechanismFile(dir.path().string()), dir.path().string(), "directory");
 }
 

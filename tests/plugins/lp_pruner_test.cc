@@ -152,18 +152,7 @@ TEST(LpPrunerTest, SearchFindsPlantedRoots) {
   SKIP_WITHOUT_CLP();
   const LpPruner lp;
   std::mt19937 rng(43);
-  std::uniform_real_distribution<double> u(-0.9, 0.9);
-  for (int trial = 0; trial < 5; ++trial) {
-    const std::vector<double> root = {u(rng), u(rng), u(rng)};
-    const EquationSystem system = testing::PlantedSystem(rng, 3, 3, root);
-    SolverOptions options;
-    options.sigma = 1e-6;
-    const SearchResult result = Solve(system, options, &lp);
-    ASSERT_TRUE(result.summary.complete());
-    bool found = false;
-    for (const SolutionBox& b : result.solution_boxes) found |= b.box.Contains(root);
-    EXPECT_TRUE(found) << "trial " << trial;
-  }
+  testing::ExpectSearchFindsPlantedRoots(lp, rng, 5);
 }
 
 TEST(LpPrunerTest, RegistersAsLp) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "constraint/solve/branch_and_prune.h"
 #include "constraint/solve/corner_tables.h"
 #include "constraint/solve/pruner.h"
 #include "solve/random_systems.h"
@@ -39,6 +40,26 @@ inline void ExpectPrunerKeepsPlantedRoots(const Pruner& pruner, std::mt19937& rn
       ASSERT_LE(box.lo()[i], root[i]) << pruner.name() << " cut the root on axis " << i;
       ASSERT_GE(box.hi()[i], root[i]) << pruner.name() << " cut the root on axis " << i;
     }
+  }
+}
+
+/// For pruner authors: a full search with `pruner` on random square systems with a
+/// planted root must end complete with the root in a solution box, and its counts
+/// must add up (every processed box is empty, a solution box or bisected).
+inline void ExpectSearchFindsPlantedRoots(const Pruner& pruner, std::mt19937& rng, int trials) {
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  for (int trial = 0; trial < trials; ++trial) {
+    const std::vector<double> root = {u(rng), u(rng), u(rng)};
+    const EquationSystem system = PlantedSystem(rng, 3, 3, root);
+    SolverOptions options;
+    options.sigma = 1e-6;
+    const SearchResult result = Solve(system, options, &pruner);
+    ASSERT_TRUE(result.summary.complete());
+    bool found = false;
+    for (const SolutionBox& b : result.solution_boxes) found |= b.box.Contains(root);
+    EXPECT_TRUE(found) << pruner.name() << ", trial " << trial;
+    EXPECT_EQ(result.summary.processed_boxes,
+              result.summary.empty_boxes + result.summary.solution_boxes + result.summary.bisections);
   }
 }
 

@@ -34,22 +34,9 @@ TEST(TrapezoidPrunerTest, NeverRemovesAPlantedRoot) {
 }
 
 TEST(TrapezoidPrunerTest, SearchFindsPlantedRoots) {
+  const TrapezoidPruner pruner;
   std::mt19937 rng(32);
-  std::uniform_real_distribution<double> u(-0.9, 0.9);
-  for (int trial = 0; trial < 10; ++trial) {
-    const std::vector<double> root = {u(rng), u(rng), u(rng)};
-    const EquationSystem system = testing::PlantedSystem(rng, 3, 3, root);
-    SolverOptions options;
-    options.sigma = 1e-6;
-    const SearchResult result = Solve(system, options);
-    ASSERT_TRUE(result.summary.complete());
-    bool found = false;
-    for (const SolutionBox& b : result.solution_boxes) found |= b.box.Contains(root);
-    EXPECT_TRUE(found) << "trial " << trial;
-    EXPECT_EQ(result.summary.processed_boxes, result.summary.empty_boxes +
-                                                  result.summary.solution_boxes +
-                                                  result.summary.bisections);
-  }
+  testing::ExpectSearchFindsPlantedRoots(pruner, rng, 10);
 }
 
 TEST(TrapezoidPrunerTest, SolveRejectsInvalidOptionsWithoutThrowing) {

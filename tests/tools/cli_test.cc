@@ -18,6 +18,7 @@
 
 #include "constraint/io/mechanism_file.h"
 #include "constraint/model/dh_chain.h"
+#include "test_support.h"
 
 namespace constraint {
 namespace {
@@ -49,31 +50,6 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-// A fresh directory under the system temporary directory, removed at the end.
-class ScratchDir {
- public:
-  ScratchDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("cli_test-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name, std::ios::binary) << text;
-    return Path(name);
-  }
-
- private:
-  std::filesystem::path path_;
-};
 
 struct CliRun {
   int exit_code = -1;
@@ -83,7 +59,7 @@ struct CliRun {
 
 // Runs the program with `args` (already shell-quoted), stdin closed, capturing both streams.
 CliRun RunCli(const std::string& args) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const std::string err_path = dir.Path("stderr.txt");
   const std::string command = Quote(kCli) + " " + args + " </dev/null 2>" + Quote(err_path);
   CliRun run;
@@ -131,7 +107,7 @@ TEST(CliTest, NoArgumentsIsAnError) {
 }
 
 TEST(CliTest, SolvesSixRWithSixteenCertifiedSolutions) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const std::string out = dir.Path("result.json");
   const CliRun run = RunCli("solve " + Quote(SixR()) + " --json " + Quote(out));
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -185,7 +161,7 @@ TEST(CliTest, QuietPrintsNothingOnStdout) {
 
 TEST(CliTest, ReportsThatNoSolutionExistsWithStatusZero) {
   // Two unit links cannot reach a point 10 away.
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const std::string file = dir.Write("unreachable.json", R"({
     "format": "constraint-mechanism/1",
     "dh_chain": {
@@ -199,7 +175,7 @@ TEST(CliTest, ReportsThatNoSolutionExistsWithStatusZero) {
 }
 
 TEST(CliTest, RefusesBadFilesWithOneLineNamingTheFile) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const std::vector<std::pair<std::string, std::string>> files = {
       {"malformed.json", "{\"format\": "},
       {"empty.json", ""},
@@ -270,7 +246,7 @@ TEST(CliTest, RefusesAnUnwritableJsonPath) {
 }
 
 TEST(CliTest, RefusesADirectoryAsJsonPath) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const std::string path = dir.Path("");
   const CliRun run = RunCli("solve " + Quote(SixR()) + " -q --json " + Quote(path));
   EXPECT_NE(run.exit_code, 0);
