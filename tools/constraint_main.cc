@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -52,9 +53,21 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
   } else if (set.dimension > 0) {
     int verified = 0;
     for (const JointBox& b : set.boxes) verified += b.verified;
-    fmt::print("\nThe solution set is a motion set of estimated dimension {}: {} boxes in {} "
-               "clusters, {} verified (see --json for the boxes).\n",
-               set.dimension, set.boxes.size(), set.clusters, verified);
+    fmt::print("\nThe solution set is a motion set of dimension {} (estimated): {} boxes in {} "
+               "components, {} verified (see --json for the boxes).\n",
+               set.dimension, set.boxes.size(), set.components.size(), verified);
+    std::vector<size_t> order(set.components.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return set.components[a].boxes > set.components[b].boxes;
+    });
+    const size_t shown = std::min<size_t>(order.size(), 8);
+    for (size_t k = 0; k < shown; ++k) {
+      const Component& c = set.components[order[k]];
+      fmt::print("  component {:>4}: dimension {:>2}, {:>7} boxes, {:5.1f}% verified, {} certified\n",
+                 order[k], c.dimension, c.boxes, 100.0 * c.verified / c.boxes, c.certified);
+    }
+    if (shown < order.size()) fmt::print("  ... and {} smaller components\n", order.size() - shown);
   } else {
     fmt::print("\n{} solution{} ({} certified):\n", set.solutions.size(),
                set.solutions.size() == 1 ? "" : "s", set.certified());
@@ -86,7 +99,7 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
   if (!r.filter.empty()) {
     fmt::print("\nFilter of the solution boxes: {}\n{}", r.filter, r.filter_summary.FullReport());
   }
-  fmt::print("Solution clusters  {:>12}\n", set.clusters);
+  fmt::print("Components         {:>12}\n", set.components.size());
   fmt::print("Total time [s]     {:>12.6f}   (with formulation, refinement and certification)\n",
              r.total_time_s);
 }

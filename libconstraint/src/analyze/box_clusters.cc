@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <numbers>
 #include <numeric>
 
 #include <CGAL/Box_intersection_d/Box_with_info_d.h>
@@ -22,6 +23,16 @@ class UnionFind {
  private:
   std::vector<int> parent_;
 };
+
+// The components as sorted lists of indices, in order of their smallest member.
+std::vector<std::vector<int>> Groups(UnionFind* components, int count) {
+  std::map<int, std::vector<int>> groups;
+  for (int b = 0; b < count; ++b) groups[components->Find(b)].push_back(b);
+  std::vector<std::vector<int>> clusters;
+  for (auto& [root, members] : groups) clusters.push_back(std::move(members));
+  std::sort(clusters.begin(), clusters.end());
+  return clusters;
+}
 
 template <int D>
 void JoinTouching(const std::vector<Box>& boxes, const std::vector<int>& group, double tolerance,
@@ -89,12 +100,35 @@ std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, do
       JoinTouchingBySweep(boxes, group, tolerance, &components);
     }
   }
-  std::map<int, std::vector<int>> groups;
-  for (int b = 0; b < count; ++b) groups[components.Find(b)].push_back(b);
-  std::vector<std::vector<int>> clusters;
-  for (auto& [root, members] : groups) clusters.push_back(std::move(members));
-  std::sort(clusters.begin(), clusters.end());
-  return clusters;
+  return Groups(&components, count);
+}
+
+std::vector<std::vector<int>> TouchingClustersOnCircle(const std::vector<Box>& boxes,
+                                                       Monomial periodic, double tolerance) {
+  const int count = static_cast<int>(boxes.size());
+  if (count == 0) return {};
+  // Copies shifted by -2π of the boxes that reach π stand for them beside -π.
+  std::vector<Box> extended(boxes);
+  std::vector<int> original(count);
+  std::iota(original.begin(), original.end(), 0);
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  for (int i = 0; i < boxes[0].size(); ++i) {
+    if (!((periodic >> i) & 1)) continue;
+    const size_t before = extended.size();
+    for (size_t b = 0; b < before; ++b) {
+      if (extended[b].hi[i] < std::numbers::pi - tolerance) continue;
+      Box copy = extended[b];
+      copy.lo[i] -= kTwoPi;
+      copy.hi[i] -= kTwoPi;
+      extended.push_back(std::move(copy));
+      original.push_back(original[b]);
+    }
+  }
+  UnionFind components(count);
+  for (const std::vector<int>& cluster : TouchingClusters(extended, tolerance)) {
+    for (int member : cluster) components.Join(original[member], original[cluster[0]]);
+  }
+  return Groups(&components, count);
 }
 
 }  // namespace constraint

@@ -89,23 +89,50 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
   }
   if (search.solution_boxes.empty()) return set;
 
-  std::vector<Box> boxes;
+  // Components in joint space, where the charts meet and angles wrap around.
+  std::vector<Box> joint_boxes;
   double widest = 0.0;
-  for (const SolutionBox& b : search.solution_boxes) {
-    boxes.push_back(b.box);
-    widest = std::max(widest, b.box.MaxWidth());
+  for (const JointBox& b : set.boxes) {
+    joint_boxes.push_back(Box{b.lo, b.hi, 0});
+    widest = std::max(widest, joint_boxes.back().MaxWidth());
   }
-  // Boxes from one search touch exactly along bisection planes; clipping rounds outward
-  // by a few ulps, so a tolerance far below σ joins what touches and nothing else.
-  const std::vector<std::vector<int>> clusters = TouchingClusters(boxes, 1e-9 * (1 + widest));
+  // Touching boxes share a face exactly (a root on it survives in both); the tolerance
+  // only absorbs the rounding of outward clipping and of t ↦ 2 atan t.
+  const std::vector<std::vector<int>> clusters =
+      TouchingClustersOnCircle(joint_boxes, system.angle_variables(), 1e-9 * (1 + widest));
   set.clusters = static_cast<int>(clusters.size());
+  for (const std::vector<int>& cluster : clusters) {
+    Component c;
+    std::vector<int> ranks;
+    c.bounds = set.boxes[cluster[0]];
+    for (int index : cluster) {
+      JointBox& b = set.boxes[index];
+      b.component = static_cast<int>(set.components.size());
+      ++c.boxes;
+      c.verified += b.verified;
+      c.certified += b.certified;
+      for (int i = 0; i < n; ++i) {
+        c.bounds.lo[i] = std::min(c.bounds.lo[i], b.lo[i]);
+        c.bounds.hi[i] = std::max(c.bounds.hi[i], b.hi[i]);
+      }
+      if (search.solution_boxes[index].refined) ranks.push_back(search.solution_boxes[index].jacobian_rank);
+    }
+    c.bounds.verified = c.bounds.certified = false;
+    c.bounds.component = static_cast<int>(set.components.size());
+    if (!ranks.empty()) {
+      std::nth_element(ranks.begin(), ranks.begin() + ranks.size() / 2, ranks.end());
+      c.dimension = n - ranks[ranks.size() / 2];
+    }
+    set.components.push_back(std::move(c));
+  }
 
-  // The dimension, from the rank of the Jacobian where Newton converged (median).
+  // The dimension of the set: the median over every refined point, so that the few
+  // singular points of a curve (where the rank drops) do not raise it.
   std::vector<int> ranks;
   for (const SolutionBox& b : search.solution_boxes) {
     if (b.refined) ranks.push_back(b.jacobian_rank);
   }
-  if (ranks.empty()) {
+  if (ranks.empty()) {  // Newton converged nowhere: what the equation count suggests
     set.dimension = std::max(0, n - static_cast<int>(system.primary_equations().size()));
   } else {
     std::nth_element(ranks.begin(), ranks.begin() + ranks.size() / 2, ranks.end());

@@ -10,8 +10,11 @@ namespace {
 using nlohmann::json;
 
 json BoxJson(const JointBox& box) {
-  return json{{"lo", box.lo}, {"hi", box.hi}, {"certified", box.certified},
-              {"verified", box.verified}};
+  return json{{"lo", box.lo},
+              {"hi", box.hi},
+              {"certified", box.certified},
+              {"verified", box.verified},
+              {"component", box.component}};
 }
 
 json StatsJson(const SolverSummary& s) {
@@ -50,6 +53,16 @@ std::string ResultJson(const SolveReport& report) {
   json boxes = json::array();
   for (const JointBox& b : report.solutions.boxes) boxes.push_back(BoxJson(b));
   root["boxes"] = std::move(boxes);
+  json components = json::array();
+  for (const Component& c : report.solutions.components) {
+    components.push_back({{"dimension", c.dimension},
+                          {"boxes", c.boxes},
+                          {"verified_boxes", c.verified},
+                          {"certified_boxes", c.certified},
+                          {"lo", c.bounds.lo},
+                          {"hi", c.bounds.hi}});
+  }
+  root["components"] = std::move(components);
   root["clusters"] = report.solutions.clusters;
   root["unresolved_clusters"] = report.solutions.unresolved_clusters;
   root["pruner"] = report.pruner;

@@ -14,6 +14,12 @@ namespace constraint {
 /// 16 variables, a sweep beyond.
 std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, double tolerance);
 
+/// The same for boxes in joint space whose coordinates in `periodic` are angles
+/// (period 2π, boxes within (-π, π] or straddling π): a box that reaches π also
+/// touches the boxes that reach -π, so a closed curve through ±π is one cluster.
+std::vector<std::vector<int>> TouchingClustersOnCircle(const std::vector<Box>& boxes,
+                                                       Monomial periodic, double tolerance);
+
 }  // namespace constraint
 
 #endif  // CONSTRAINT_ANALYZE_BOX_CLUSTERS_H_

@@ -18,6 +18,19 @@ struct JointBox {
   std::vector<double> hi;
   bool verified = false;   ///< Thesis sense: Miranda's test or Newton converging inside.
   bool certified = false;  ///< Proven: Miranda's test with rounding accounted for.
+  int component = -1;      ///< Index into SolutionSet::components.
+};
+
+/// A connected part of the solution set: boxes that touch, across charts and around
+/// ±π (thesis §3.2.2's clustering effect shows as many boxes per isolated solution).
+struct Component {
+  /// n − rank of the Jacobian where Newton converged in the component (median); -1
+  /// when Newton converged in none of its boxes.
+  int dimension = -1;
+  int boxes = 0;
+  int verified = 0;   ///< Thesis sense (Miranda or Newton inside the box).
+  int certified = 0;  ///< Miranda's test proven on the box.
+  JointBox bounds;    ///< The bounding box of its boxes (angles may run past π).
 };
 
 /// One isolated solution: Newton's refinement of a cluster of solution boxes.
@@ -32,11 +45,13 @@ struct Solution {
 
 /// The solution set of a search, as a kinematician reads it.
 struct SolutionSet {
-  /// Estimated dimension: n − rank of the Jacobian at refined points; -1 if empty.
+  /// Estimated dimension: n − rank of the Jacobian at the refined points (median over
+  /// all of them); -1 if the set is empty.
   int dimension = -1;
   std::vector<Solution> solutions;  ///< Isolated solutions (dimension 0), sorted.
   std::vector<JointBox> boxes;      ///< Every solution box, in joint space.
-  int clusters = 0;                 ///< Groups of touching solution boxes.
+  std::vector<Component> components;
+  int clusters = 0;                 ///< components.size().
   /// Clusters in which Newton found no root: boxes that may hold a root too
   /// ill-conditioned to refine, or none (the method is conservative).
   int unresolved_clusters = 0;
