@@ -2,7 +2,8 @@
 # Installs the Debian packages the build needs, when they are missing (apt-get).
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libboost-dev libboost-graph-dev libcgal-dev
-          nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev coinor-libclp-dev)
+          nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev coinor-libclp-dev
+          libplplot-dev plplot-driver-cairo)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -19,14 +19,21 @@
 #include "constraint/lp/lp_pruner.h"
 #include "constraint/plugin/pruner_registry.h"
 #include "constraint/solve_mechanism.h"
+#include "joint_plot.h"
+#include "joint_plot_options.h"
+#include "output_path.h"
+#include "plot_command.h"
+#include "plot_data.h"
 
 namespace {
 
 using namespace constraint;
+using cli::CheckWritable;
 
 struct SolveArgs {
   std::string file;
   std::string json_out;
+  std::string plot_out;
   std::optional<double> sigma;
   std::optional<double> rho;
   int threads = 1;
@@ -68,6 +75,21 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
                  order[k], c.dimension, c.boxes, 100.0 * c.verified / c.boxes, c.certified);
     }
     if (shown < order.size()) fmt::print("  ... and {} smaller components\n", order.size() - shown);
+    if (!r.singular_points.empty()) {
+      fmt::print("\n{} singular point{} (the Jacobian's rank drops: nodes or transitions):\n",
+                 r.singular_points.size(), r.singular_points.size() == 1 ? "" : "s");
+      for (size_t k = 0; k < r.singular_points.size(); ++k) {
+        const SingularPoint& p = r.singular_points[k];
+        std::string line = fmt::format("{:>4}  rank {}", k + 1, p.rank);
+        for (size_t i = 0; i < p.values.size(); ++i) {
+          const bool angle = r.variables[i].rfind("theta", 0) == 0;
+          line += angle ? fmt::format("  {}={:.6f} ({:.3f}°)", r.variables[i], p.values[i],
+                                      p.values[i] * 180 / std::numbers::pi)
+                        : fmt::format("  {}={:.6f}", r.variables[i], p.values[i]);
+        }
+        fmt::print("{}\n", line);
+      }
+    }
   } else {
     fmt::print("\n{} solution{} ({} certified):\n", set.solutions.size(),
                set.solutions.size() == 1 ? "" : "s", set.certified());
@@ -104,26 +126,26 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
              r.total_time_s);
 }
 
-// Whether `path` can be written, checked before the (possibly long) search so that a
-// bad --json is reported at once; an empty string if so, else the one-line reason.
-std::string CheckWritable(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path p(path);
-  if (fs::is_directory(p, ec)) return path + ": cannot write the result file: is a directory";
-  if (fs::exists(p, ec)) {
-    return access(path.c_str(), W_OK) == 0 ? "" : path + ": cannot write the result file: " +
-                                                       std::strerror(errno);
+// `solve --plot OUT`: the result as `constraint plot` would draw it, with its defaults.
+int PlotReport(const SolveReport& report, const std::string& out) {
+  StatusOr<cli::PlotData> data = cli::ParsePlotData(
+      ResultJson(report), report.name.empty() ? report.mechanism_path : report.name);
+  if (!data.ok()) {
+    fmt::print(stderr, "constraint: internal error: {}\n", data.status().message());
+    return 4;
   }
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) {
-    return path + ": cannot write the result file: the directory " + dir.string() +
-           " does not exist";
+  if (data->boxes.empty() && data->solutions.empty()) {
+    fmt::print(stderr, "constraint: warning: {}: not written: no solution to plot\n", out);
+    return 0;
   }
-  if (access(dir.c_str(), W_OK | X_OK) != 0) {
-    return path + ": cannot write the result file: " + std::strerror(errno);
+  cli::JointPlotOptions options;
+  options.out = out;
+  const Status drawn = cli::DrawJointPlot(*data, options);
+  if (!drawn.ok()) {
+    fmt::print(stderr, "constraint: {}\n", drawn.message());
+    return 3;
   }
-  return "";
+  return 0;
 }
 
 int RunSolve(const SolveArgs& args) {
@@ -145,7 +167,19 @@ int RunSolve(const SolveArgs& args) {
     return 2;
   }
   if (!args.json_out.empty()) {
-    if (const std::string bad = CheckWritable(args.json_out); !bad.empty()) {
+    if (const std::string bad = CheckWritable(args.json_out, "result file"); !bad.empty()) {
+      fmt::print(stderr, "constraint: {}\n", bad);
+      return 2;
+    }
+  }
+  if (!args.plot_out.empty()) {
+    std::string bad;
+    if (StatusOr<cli::PlotFormat> format = cli::PlotFormatFor(args.plot_out); !format.ok()) {
+      bad = "--plot: " + format.status().message();
+    } else {
+      bad = CheckWritable(args.plot_out, "plot");
+    }
+    if (!bad.empty()) {
       fmt::print(stderr, "constraint: {}\n", bad);
       return 2;
     }
@@ -191,6 +225,7 @@ int RunSolve(const SolveArgs& args) {
       return 3;
     }
   }
+  if (!args.plot_out.empty()) return PlotReport(*report, args.plot_out);
   return 0;
 }
 
@@ -225,12 +260,29 @@ int main(int argc, char** argv) {
                     "Prune the solution boxes again with this pruner (e.g. lp: the thesis's "
                     "hybrid strategy, which removes most of the clustering)");
   solve->add_option("--json", args.json_out, "Write the result file (JSON) here");
+  solve->add_option("--plot", args.plot_out,
+                    "Also draw the result as `constraint plot` does (input: the first "
+                    "variable, 1200x900) into this .png or .svg file");
   solve->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
+
+  cli::PlotArgs plot_args;
+  CLI::App* plot = app.add_subcommand(
+      "plot", "Draw a result file's input-output relations: every joint against an input "
+              "joint, one panel per joint, components in distinct colours (PNG or SVG)");
+  plot->add_option("result", plot_args.result, "Result file (JSON, from constraint solve --json)")
+      ->required();
+  plot->add_option("--input", plot_args.input,
+                   "Variable on the x axis of every panel (default: the first variable)");
+  plot->add_option("-o,--out", plot_args.out,
+                   "Image file; .png (cairo PNG) or .svg (cairo SVG) by its extension "
+                   "(default: RESULT with the extension .png)");
+  plot->add_option("--size", plot_args.size,
+                   "Image size WIDTHxHEIGHT in pixels (SVG: points), default 1200x900");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     // `constraint --help` describes the subcommands' options too (DESIGN.md).
-    if (!app.got_subcommand(solve)) {
+    if (!app.got_subcommand(solve) && !app.got_subcommand(plot)) {
       fmt::print("{}", app.help("", CLI::AppFormatMode::All));
       return 0;
     }
@@ -245,7 +297,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return RunSolve(args);
+    return app.got_subcommand(plot) ? cli::RunPlot(plot_args) : RunSolve(args);
   } catch (const std::exception& e) {
     fmt::print(stderr, "constraint: internal error: {}\n", e.what());
     return 4;

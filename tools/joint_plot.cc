@@ -14,6 +14,7 @@
 #include <mutex>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -127,24 +128,28 @@ int OnPlplotExit(PLCHAR_VECTOR message) {
 bool HasDevice(const char* device) {
   std::array<PLCHAR_VECTOR, 128> menu{};
   std::array<PLCHAR_VECTOR, 128> names{};
-  int n = static_cast<int>(names.size());
-  plgDevs(menu.data(), names.data(), &n);
+  PLCHAR_VECTOR* menu_ptr = menu.data();
+  PLCHAR_VECTOR* names_ptr = names.data();
+  int n = static_cast<int>(names.size());  // in: room in the arrays; out: devices listed
+  plgDevs(&menu_ptr, &names_ptr, &n);
   for (int i = 0; i < n; ++i) {
     if (names[i] != nullptr && std::strcmp(names[i], device) == 0) return true;
   }
   return false;
 }
 
-// One panel: `y` against `x` in the viewport [x0, x1] × [y0, y1] (normalized page
-// coordinates), points grouped by colour index.
+// One panel: a variable (y) against the input (x), in plot coordinates.
 struct Panel {
   Axis x;
   Axis y;
-  std::map<PLINT, std::pair<std::vector<PLFLT>, std::vector<PLFLT>>> boxes;
+  // Box centres by (component rank, verified), drawn in this order: the largest component
+  // first so that small ones stay visible, each one's verified boxes over its others.
+  std::map<std::pair<size_t, bool>, std::pair<std::vector<PLFLT>, std::vector<PLFLT>>> boxes;
   std::vector<PLFLT> solution_x;
   std::vector<PLFLT> solution_y;
 };
 
+// Draws `panel` in the viewport [x0, x1] × [y0, y1] (normalized page coordinates).
 void DrawPanel(const Panel& panel, double x0, double x1, double y0, double y1, double char_mm) {
   plvpor(x0, x1, y0, y1);
   plwind(panel.x.lo, panel.x.hi, panel.y.lo, panel.y.hi);
@@ -155,16 +160,12 @@ void DrawPanel(const Panel& panel, double x0, double x1, double y0, double y1, d
   plcol0(kInk);
   plwidth(1.0);
   plbox("bcnst", panel.x.major, panel.x.minor, "bcnst", panel.y.major, panel.y.minor);
-  plmtex("b", 2.8, 0.5, 0.5, panel.x.label.c_str());
-  plmtex("l", 2.6, 0.5, 0.5, panel.y.label.c_str());
-  // Unverified boxes first (odd indices), so that verified ones stay visible on top.
-  for (const bool verified : {false, true}) {
-    for (const auto& [colour, points] : panel.boxes) {
-      if (((colour - kFirstComponent) % 2 == 0) != verified) continue;
-      plcol0(colour);
-      plstring(static_cast<PLINT>(points.first.size()), points.first.data(), points.second.data(),
-               kBoxSymbol);
-    }
+  plmtex("b", 3.0, 0.5, 0.5, panel.x.label.c_str());
+  plmtex("l", 3.4, 0.5, 0.5, panel.y.label.c_str());
+  for (const auto& [key, points] : panel.boxes) {
+    plcol0(ComponentColour(key.first, key.second));
+    plstring(static_cast<PLINT>(points.first.size()), points.first.data(), points.second.data(),
+             kBoxSymbol);
   }
   if (!panel.solution_x.empty()) {
     plcol0(kSolution);
@@ -181,54 +182,73 @@ struct ComponentInfo {
   int verified = 0;
 };
 
-void DrawLegend(const std::vector<ComponentInfo>& components, size_t solutions,
-                int certified_solutions, double band_top, double char_mm) {
+// The key: one entry per component (the largest first, at most kMaxLegendComponents),
+// and one for the isolated solutions.
+struct Legend {
   std::vector<std::string> texts;
   std::vector<PLINT> colours;
   std::vector<std::string> symbols;
+
+  size_t size() const { return texts.size(); }
+  size_t longest() const {
+    size_t n = 0;
+    for (const std::string& t : texts) n = std::max(n, t.size());
+    return n;
+  }
+};
+
+Legend MakeLegend(const std::vector<ComponentInfo>& components, size_t solutions,
+                  int certified_solutions) {
+  Legend legend;
   const size_t shown = components.size() > static_cast<size_t>(kMaxLegendComponents)
                            ? kMaxLegendComponents - 1
                            : components.size();
   for (size_t r = 0; r < shown; ++r) {
     const ComponentInfo& c = components[r];
     const std::string label = c.id < 0 ? "no component" : fmt::format("component {}", c.id);
-    texts.push_back(fmt::format("{}: {} boxes, {} verified", label, c.boxes, c.verified));
-    colours.push_back(ComponentColour(r, true));
-    symbols.push_back(kBoxSymbol);
+    legend.texts.push_back(fmt::format("{}: {} box{}, {} verified", label, c.boxes,
+                                       c.boxes == 1 ? "" : "es", c.verified));
+    legend.colours.push_back(ComponentColour(r, true));
+    legend.symbols.push_back(kBoxSymbol);
   }
   if (shown < components.size()) {
     int boxes = 0;
     for (size_t r = shown; r < components.size(); ++r) boxes += components[r].boxes;
-    texts.push_back(fmt::format("{} more components: {} boxes (colours repeat)",
-                                components.size() - shown, boxes));
-    colours.push_back(ComponentColour(shown, true));
-    symbols.push_back(kBoxSymbol);
+    legend.texts.push_back(fmt::format("{} more components: {} boxes (colours repeat)",
+                                       components.size() - shown, boxes));
+    legend.colours.push_back(ComponentColour(shown, true));
+    legend.symbols.push_back(kBoxSymbol);
   }
   if (solutions > 0) {
-    texts.push_back(fmt::format("{} isolated solution{} ({} certified)", solutions,
-                                solutions == 1 ? "" : "s", certified_solutions));
-    colours.push_back(kSolution);
-    symbols.push_back(kSolutionSymbol);
+    legend.texts.push_back(fmt::format("{} isolated solution{} ({} certified)", solutions,
+                                       solutions == 1 ? "" : "s", certified_solutions));
+    legend.colours.push_back(kSolution);
+    legend.symbols.push_back(kSolutionSymbol);
   }
-  if (texts.empty()) return;
-  const PLINT n = static_cast<PLINT>(texts.size());
-  const PLINT columns = std::min<PLINT>(n, 3);
-  const PLINT rows = (n + columns - 1) / columns;
+  return legend;
+}
+
+constexpr double kLegendScale = 0.85;  // legend text, relative to the panels' characters
+
+// Draws `legend` in `rows` × `columns` at the top left of the viewport [x0, x1] × [y0, y1].
+void DrawLegend(const Legend& legend, PLINT rows, PLINT columns, double x0, double x1, double y0,
+                double y1, double char_mm) {
+  const PLINT n = static_cast<PLINT>(legend.size());
   std::vector<PLINT> opts(n, PL_LEGEND_SYMBOL);
   std::vector<PLINT> text_colours(n, kInk);
-  std::vector<PLFLT> scales(n, 1.0);
+  std::vector<PLFLT> scales(n, 1.4);
   std::vector<PLINT> numbers(n, 1);
-  std::vector<const char*> text_ptrs, symbol_ptrs;
-  for (const std::string& t : texts) text_ptrs.push_back(t.c_str());
-  for (const std::string& s : symbols) symbol_ptrs.push_back(s.c_str());
-  plvpor(0.02, 0.98, 0.0, band_top);
+  std::vector<const char*> texts, symbols;
+  for (const std::string& t : legend.texts) texts.push_back(t.c_str());
+  for (const std::string& s : legend.symbols) symbols.push_back(s.c_str());
+  plvpor(x0, x1, y0, y1);
   plwind(0, 1, 0, 1);
-  plschr(char_mm, 1.0);
+  plschr(char_mm, kLegendScale);
   PLFLT width = 0, height = 0;
-  pllegend(&width, &height, PL_LEGEND_ROW_MAJOR, PL_POSITION_TOP | PL_POSITION_INSIDE, 0.0, 0.05,
-           0.03, kBackground, kInk, 1, rows, columns, n, opts.data(), 1.0, 1.0, 2.0, 0.0,
-           text_colours.data(), text_ptrs.data(), nullptr, nullptr, nullptr, nullptr, nullptr,
-           nullptr, nullptr, colours.data(), scales.data(), numbers.data(), symbol_ptrs.data());
+  pllegend(&width, &height, PL_LEGEND_ROW_MAJOR, PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
+           0.0, 0.0, 0.02, kBackground, kInk, 1, rows, columns, n, opts.data(), 1.0, 1.0, 2.0,
+           0.0, text_colours.data(), texts.data(), nullptr, nullptr, nullptr, nullptr, nullptr,
+           nullptr, nullptr, legend.colours.data(), scales.data(), numbers.data(), symbols.data());
 }
 
 std::mutex& PlplotMutex() {
@@ -263,7 +283,8 @@ Status DrawJointPlot(const PlotData& data, const JointPlotOptions& options) {
   std::vector<std::vector<double>> all = centres;
   all.insert(all.end(), solutions.begin(), solutions.end());
 
-  // Components in increasing id; their rank picks the colour.
+  // Components ranked by size (then id), the largest first: the rank picks the colour,
+  // so that the largest ones get distinct colours when there are more than the palette's.
   std::map<int, ComponentInfo> by_id;
   for (const PlotBox& b : data.boxes) {
     ComponentInfo& c = by_id[b.component];
@@ -272,11 +293,11 @@ Status DrawJointPlot(const PlotData& data, const JointPlotOptions& options) {
     c.verified += b.verified;
   }
   std::vector<ComponentInfo> components;
+  for (const auto& [id, info] : by_id) components.push_back(info);
+  std::stable_sort(components.begin(), components.end(),
+                   [](const ComponentInfo& a, const ComponentInfo& b) { return a.boxes > b.boxes; });
   std::map<int, size_t> rank;
-  for (const auto& [id, info] : by_id) {
-    rank[id] = components.size();
-    components.push_back(info);
-  }
+  for (size_t r = 0; r < components.size(); ++r) rank[components[r].id] = r;
   int certified_solutions = 0;
   for (const PlotSolution& s : data.solutions) certified_solutions += s.certified;
   int verified_boxes = 0;
@@ -294,7 +315,7 @@ Status DrawJointPlot(const PlotData& data, const JointPlotOptions& options) {
     panel.x = x_axis;
     panel.y = AxisFor(data.variables[out], all, out);
     for (size_t k = 0; k < data.boxes.size(); ++k) {
-      auto& points = panel.boxes[ComponentColour(rank[data.boxes[k].component], data.boxes[k].verified)];
+      auto& points = panel.boxes[{rank[data.boxes[k].component], data.boxes[k].verified}];
       points.first.push_back(centres[k][input]);
       points.second.push_back(centres[k][out]);
     }
@@ -342,24 +363,51 @@ Status DrawJointPlot(const PlotData& data, const JointPlotOptions& options) {
   PLFLT page_x0 = 0, page_x1 = 0, page_y0 = 0, page_y1 = 0;
   plgspa(&page_x0, &page_x1, &page_y0, &page_y1);  // millimetres
   const double page_w = page_x1 - page_x0, page_h = page_y1 - page_y0;
-  const double char_mm = std::min(0.018 * page_h, 0.014 * page_w);
+  // Characters scale with the page, but stay legible (11 pixels) on a small one.
+  const double char_mm =
+      std::max(std::min(0.015 * page_h, 0.0115 * page_w), 11.0 * page_w / options.width);
   const double cx = char_mm / page_w, cy = char_mm / page_h;  // a character, normalized
 
-  // Title band on top, legend band at the bottom, panels between.
-  const size_t legend_entries = std::min(components.size(), static_cast<size_t>(kMaxLegendComponents)) +
-                                (solutions.empty() ? 0 : 1);
-  const size_t legend_rows = (legend_entries + 2) / 3;
-  const double title_band = 4.2 * cy;
-  const double legend_band = legend_rows == 0 ? 0.5 * cy : (2.0 * legend_rows + 1.0) * cy;
-  const auto [cols, rows] =
-      ChooseGrid(static_cast<int>(panels.size()), page_w / (page_h * (1 - title_band - legend_band)));
+  // Title band on top, panels below. The legend goes into the first empty cell of the
+  // panel grid, or else into a band at the bottom, in as many columns as fit.
+  const Legend legend = MakeLegend(components, solutions.size(), certified_solutions);
+  const double legend_char = kLegendScale * char_mm;
+  const double entry_mm = legend_char * (0.8 * static_cast<double>(legend.longest()) + 6.0);
+  const double title_band = 4.6 * cy;
+  const int panel_count = static_cast<int>(panels.size());
+  auto [cols, rows] = ChooseGrid(panel_count, page_w / (page_h * (1 - title_band)));
+  const double legend_height_mm = (1.9 * static_cast<double>(legend.size()) + 1.0) * legend_char;
+  const bool legend_in_cell = legend.size() > 0 && cols * rows > panel_count &&
+                              entry_mm <= page_w / cols - 7.2 * char_mm &&
+                              legend_height_mm <= page_h * (1 - title_band) / rows - 5.4 * char_mm;
+  PLINT legend_columns = 1;
+  double legend_band = 0.5 * cy;
+  if (legend.size() > 0 && !legend_in_cell) {
+    legend_columns = std::clamp<PLINT>(static_cast<PLINT>(0.96 * page_w / entry_mm), 1,
+                                       static_cast<PLINT>(legend.size()));
+    const PLINT legend_rows = (static_cast<PLINT>(legend.size()) + legend_columns - 1) / legend_columns;
+    legend_band = (1.9 * legend_rows + 1.0) * legend_char / page_h;
+    std::tie(cols, rows) = ChooseGrid(panel_count, page_w / (page_h * (1 - title_band - legend_band)));
+  }
   const double grid_top = 1 - title_band, grid_bottom = legend_band;
   const double cell_w = 1.0 / cols, cell_h = (grid_top - grid_bottom) / rows;
-  for (size_t p = 0; p < panels.size(); ++p) {
-    const int col = static_cast<int>(p) % cols, row = static_cast<int>(p) / cols;
-    const double x0 = col * cell_w + 5.0 * cx, x1 = (col + 1) * cell_w - 2.0 * cx;
-    const double y1 = grid_top - row * cell_h - 1.0 * cy, y0 = grid_top - (row + 1) * cell_h + 4.2 * cy;
+  // Margins in characters: tick labels and the axis label left of and below each panel.
+  const double left = 5.2 * cx, right = 2.0 * cx, top = 1.0 * cy, bottom = 4.4 * cy;
+  for (int p = 0; p < panel_count; ++p) {
+    const int col = p % cols, row = p / cols;
+    const double x0 = col * cell_w + left, x1 = (col + 1) * cell_w - right;
+    const double y1 = grid_top - row * cell_h - top, y0 = grid_top - (row + 1) * cell_h + bottom;
     if (x1 > x0 && y1 > y0) DrawPanel(panels[p], x0, x1, y0, y1, char_mm);
+  }
+  if (legend_in_cell) {
+    const int col = panel_count % cols, row = panel_count / cols;
+    DrawLegend(legend, static_cast<PLINT>(legend.size()), 1, col * cell_w + left,
+               (col + 1) * cell_w - right, grid_top - (row + 1) * cell_h + bottom,
+               grid_top - row * cell_h - top, char_mm);
+  } else if (legend.size() > 0) {
+    const PLINT legend_rows = (static_cast<PLINT>(legend.size()) + legend_columns - 1) / legend_columns;
+    DrawLegend(legend, legend_rows, legend_columns, 0.02, 0.98, 0.0, legend_band - 0.3 * cy,
+               char_mm);
   }
 
   plvpor(0, 1, 0, 1);
@@ -367,7 +415,7 @@ Status DrawJointPlot(const PlotData& data, const JointPlotOptions& options) {
   plcol0(kInk);
   plschr(char_mm, 1.15);
   const std::string name = data.name.empty() ? data.source : data.name;
-  plmtex("t", -1.5, 0.5, 0.5,
+  plmtex("t", -1.6, 0.5, 0.5,
          fmt::format("{}: input–output relations, input {}", name, data.variables[input]).c_str());
   plschr(char_mm, 0.85);
   std::string subtitle =
@@ -382,10 +430,7 @@ Status DrawJointPlot(const PlotData& data, const JointPlotOptions& options) {
     subtitle += fmt::format("{}{} isolated solution{} ({})", subtitle.empty() ? "" : " · ",
                             solutions.size(), solutions.size() == 1 ? "" : "s", kSolutionSymbol);
   }
-  plmtex("t", -3.4, 0.5, 0.5, subtitle.c_str());
-  if (legend_rows > 0) {
-    DrawLegend(components, solutions.size(), certified_solutions, legend_band, char_mm);
-  }
+  plmtex("t", -3.9, 0.5, 0.5, subtitle.c_str());
   plend1();
   plsstrm(previous_stream);
   plsexit(nullptr);

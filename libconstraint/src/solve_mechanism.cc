@@ -3,6 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "constraint/analyze/singular_points.h"
 #include "constraint/analyze/solution_set.h"
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/solve/branch_and_prune.h"
@@ -39,6 +40,9 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
       return ClosureResidual(mechanism.chain, values);
     };
     report.solutions = AnalyzeSolutions(system, search, analysis);
+    if (report.solutions.dimension > 0) {
+      report.singular_points = FindSingularPoints(system, search, report.solutions.dimension);
+    }
     report.total_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   } catch (const std::invalid_argument& e) {

@@ -41,5 +41,22 @@ TEST(BoxClustersTest, ManyVariablesUseTheSweep) {
   EXPECT_EQ(clusters[0], (std::vector<int>{0, 1}));
 }
 
+TEST(BoxClustersTest, ChartEdgesMeetAcrossCharts) {
+  // θ = π/2 is t = 1 in the near chart and t' = -1 in the far one; θ = -π/2 is t = -1
+  // near and t' = 1 far. Variable 1 is a length.
+  const std::vector<Box> boxes = {
+      MakeBox({0.9, 0.0}, {1.0, 0.1}, 0),     // near, on t = 1
+      MakeBox({-1.0, 0.05}, {-0.9, 0.2}, 1),  // far, on t' = -1, overlapping in d
+      MakeBox({0.9, 0.0}, {1.0, 0.1}, 1),     // far, on t' = 1 ...
+      MakeBox({-1.0, 0.0}, {-0.95, 0.1}, 0),  // ... meets near t = -1
+      MakeBox({-1.0, 5.0}, {-0.9, 5.1}, 1),   // far edge, but d far away
+  };
+  const auto clusters = TouchingClustersAcrossCharts(boxes, /*angles=*/1, 0.0);
+  ASSERT_EQ(clusters.size(), 3u);
+  EXPECT_EQ(clusters[0], (std::vector<int>{0, 1}));
+  EXPECT_EQ(clusters[1], (std::vector<int>{2, 3}));
+  EXPECT_EQ(clusters[2], (std::vector<int>{4}));
+}
+
 }  // namespace
 }  // namespace constraint

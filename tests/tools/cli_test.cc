@@ -1,14 +1,6 @@
 // Tests of the `constraint` program as a user runs it: exit status, what goes to stdout
 // and stderr, and the result file (DESIGN.md, "Command line" and "Result file").
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +10,7 @@
 
 #include "constraint/io/mechanism_file.h"
 #include "constraint/model/dh_chain.h"
+#include "cli_runner.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -26,69 +19,19 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using nlohmann::json;
+using testing::CliRun;
+using testing::ExpectOneLineError;
+using testing::Lines;
+using testing::Quote;
+using testing::ReadText;
+using testing::RunCli;
 
-const std::string kCli = CONSTRAINT_CLI;
 const std::string kData = CONSTRAINT_DATA_DIR;
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs the program with `args` (already shell-quoted), stdin closed, capturing both streams.
-CliRun RunCli(const std::string& args) {
-  testing::ScratchDir dir;
-  const std::string err_path = dir.Path("stderr.txt");
-  const std::string command = Quote(kCli) + " " + args + " </dev/null 2>" + Quote(err_path);
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "popen failed: " << command;
-    return run;
-  }
-  char buffer[4096];
-  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  run.err = ReadText(err_path);
-  return run;
-}
 
 std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
 
-// The refusal contract: status 2, nothing on stdout, one line on stderr naming `what`.
-void ExpectOneLineError(const CliRun& run, const std::string& what) {
-  EXPECT_EQ(run.exit_code, 2) << run.err;
-  EXPECT_THAT(run.out, IsEmpty());
-  const std::vector<std::string> lines = Lines(run.err);
-  ASSERT_EQ(lines.size(), 1u) << run.err;
-  EXPECT_THAT(lines[0], HasSubstr(what));
-}
-
 const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
-                                "--redundant", "--no-redundant", "--pruner", "--filter", "--json", "-q", "--quiet"};
+                                "--redundant", "--no-redundant", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet"};
 
 TEST(CliTest, HelpMentionsEveryOption) {
   for (const std::string args : {"--help", "solve --help"}) {

@@ -1,6 +1,7 @@
 #include "constraint/analyze/box_clusters.h"
 
 #include <algorithm>
+#include <bit>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -103,25 +104,27 @@ std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, do
   return Groups(&components, count);
 }
 
-std::vector<std::vector<int>> TouchingClustersOnCircle(const std::vector<Box>& boxes,
-                                                       Monomial periodic, double tolerance) {
+std::vector<std::vector<int>> TouchingClustersAcrossCharts(const std::vector<Box>& boxes,
+                                                           Monomial angles, double tolerance) {
   const int count = static_cast<int>(boxes.size());
   if (count == 0) return {};
-  // Copies shifted by -2π of the boxes that reach π stand for them beside -π.
+  // A box on a chart's edge gets a flat copy on the matching edge of the other chart.
   std::vector<Box> extended(boxes);
   std::vector<int> original(count);
   std::iota(original.begin(), original.end(), 0);
-  constexpr double kTwoPi = 2 * std::numbers::pi;
-  for (int i = 0; i < boxes[0].size(); ++i) {
-    if (!((periodic >> i) & 1)) continue;
-    const size_t before = extended.size();
-    for (size_t b = 0; b < before; ++b) {
-      if (extended[b].hi[i] < std::numbers::pi - tolerance) continue;
-      Box copy = extended[b];
-      copy.lo[i] -= kTwoPi;
-      copy.hi[i] -= kTwoPi;
-      extended.push_back(std::move(copy));
-      original.push_back(original[b]);
+  for (int b = 0; b < count; ++b) {
+    for (Monomial m = angles; m != 0; m &= m - 1) {
+      const int i = std::countr_zero(m);
+      for (const double edge : {1.0, -1.0}) {
+        const bool on_edge = edge > 0 ? boxes[b].hi[i] >= edge - tolerance
+                                      : boxes[b].lo[i] <= edge + tolerance;
+        if (!on_edge) continue;
+        Box face = boxes[b];
+        face.far_charts ^= Monomial{1} << i;
+        face.lo[i] = face.hi[i] = -edge;
+        extended.push_back(std::move(face));
+        original.push_back(b);
+      }
     }
   }
   UnionFind components(count);

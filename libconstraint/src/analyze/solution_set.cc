@@ -89,17 +89,17 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
   }
   if (search.solution_boxes.empty()) return set;
 
-  // Components in joint space, where the charts meet and angles wrap around.
-  std::vector<Box> joint_boxes;
+  // Components: boxes that touch, within a chart or across the charts' common edges.
+  std::vector<Box> boxes;
   double widest = 0.0;
-  for (const JointBox& b : set.boxes) {
-    joint_boxes.push_back(Box{b.lo, b.hi, 0});
-    widest = std::max(widest, joint_boxes.back().MaxWidth());
+  for (const SolutionBox& b : search.solution_boxes) {
+    boxes.push_back(b.box);
+    widest = std::max(widest, b.box.MaxWidth());
   }
   // Touching boxes share a face exactly (a root on it survives in both); the tolerance
-  // only absorbs the rounding of outward clipping and of t ↦ 2 atan t.
+  // only absorbs the outward rounding of clipping.
   const std::vector<std::vector<int>> clusters =
-      TouchingClustersOnCircle(joint_boxes, system.angle_variables(), 1e-9 * (1 + widest));
+      TouchingClustersAcrossCharts(boxes, system.angle_variables(), 1e-9 * (1 + widest));
   set.clusters = static_cast<int>(clusters.size());
   for (const std::vector<int>& cluster : clusters) {
     Component c;

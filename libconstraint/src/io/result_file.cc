@@ -63,6 +63,16 @@ std::string ResultJson(const SolveReport& report) {
                           {"hi", c.bounds.hi}});
   }
   root["components"] = std::move(components);
+  json singular = json::array();
+  for (const SingularPoint& p : report.singular_points) {
+    json joints = json::object();
+    for (size_t i = 0; i < p.values.size(); ++i) joints[report.variables[i]] = p.values[i];
+    singular.push_back({{"joints", joints},
+                        {"residual", p.residual},
+                        {"singular_value_ratio", p.singular_value_ratio},
+                        {"rank", p.rank}});
+  }
+  root["singular_points"] = std::move(singular);
   root["clusters"] = report.solutions.clusters;
   root["unresolved_clusters"] = report.solutions.unresolved_clusters;
   root["pruner"] = report.pruner;

@@ -14,11 +14,12 @@ namespace constraint {
 /// 16 variables, a sweep beyond.
 std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, double tolerance);
 
-/// The same for boxes in joint space whose coordinates in `periodic` are angles
-/// (period 2π, boxes within (-π, π] or straddling π): a box that reaches π also
-/// touches the boxes that reach -π, so a closed curve through ±π is one cluster.
-std::vector<std::vector<int>> TouchingClustersOnCircle(const std::vector<Box>& boxes,
-                                                       Monomial periodic, double tolerance);
+/// The same for boxes of a search in chart coordinates, joined also across charts:
+/// for an angle in `angles`, the face t = ±1 of one chart is the face t = ∓1 of the
+/// other (θ = ±π/2), so a curve that leaves a chart stays one cluster. (Within the far
+/// chart θ = π is interior, so no wrap-around is needed.)
+std::vector<std::vector<int>> TouchingClustersAcrossCharts(const std::vector<Box>& boxes,
+                                                           Monomial angles, double tolerance);
 
 }  // namespace constraint
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "constraint/analyze/singular_points.h"
 #include "constraint/analyze/solution_set.h"
 #include "constraint/solve/solver_summary.h"
 #include "constraint/status.h"
@@ -22,6 +23,7 @@ struct SolveReport {
   std::string filter;             ///< Empty when no filter ran.
   SolverSummary filter_summary;   ///< The filter pass over the solution boxes, if any.
   SolutionSet solutions;
+  std::vector<SingularPoint> singular_points;  ///< Of a motion set (dimension ≥ 1).
   /// Formulation, search, clustering, refinement and certification (summary.time_s
   /// is the search alone, the quantity of the thesis tables).
   double total_time_s = 0.0;

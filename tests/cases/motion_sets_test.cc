@@ -1,0 +1,80 @@
+// Positive-dimensional solution sets of the thesis (§4.3–4.4): components, dimension,
+// singular points.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "constraint/formulate/angle_chart.h"
+#include "constraint/solve_mechanism.h"
+#include "test_support.h"
+
+namespace constraint {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+SolveReport SolveCase(const std::string& name) {
+  const MechanismFile m = testing::LoadMechanism(name);
+  StatusOr<SolveReport> report = SolveMechanism(m, m.solver);
+  EXPECT_TRUE(report.ok()) << report.status().message();
+  return report.ok() ? report.value() : SolveReport{};
+}
+
+TEST(MotionSetsTest, ExactBennettIsOneCurve) {
+  const SolveReport r = SolveCase("bennett-4r-exact");
+  ASSERT_EQ(r.solutions.dimension, 1);
+  // The curve crosses chart edges and ±π; it must still be one component that holds
+  // almost every box (the rest are isolated boxes Newton finds no root in).
+  int largest = 0;
+  for (const Component& c : r.solutions.components) largest = std::max(largest, c.boxes);
+  EXPECT_GE(largest, 0.95 * r.solutions.boxes.size());
+  for (const Component& c : r.solutions.components) {
+    if (c.boxes == largest) {
+      EXPECT_EQ(c.dimension, 1);
+      EXPECT_GT(c.verified, c.boxes / 10);
+    }
+  }
+}
+
+// Table 4.26 lists ten nodes. Two of them, as printed (d = ±2, θ1 = θ2 = π, θ3 = 0), do
+// not close the loop (4×4 residual 2), so they are checked to be off the loop; the
+// other eight must be found. Every singular point found must close the loop.
+TEST(MotionSetsTest, C5rHasTheNodesOfTheThesis) {
+  const MechanismFile m = testing::LoadMechanism("c5r-bricard-cylindrical");
+  const SolveReport r = SolveCase("c5r-bricard-cylindrical");
+  ASSERT_EQ(r.solutions.dimension, 1);
+  const double h = kPi / 2, t = 2 * kPi / 3;
+  // Rows of Table 4.26: d, θ1 … θ6.
+  const std::vector<std::vector<double>> table = {
+      {2, kPi, kPi, 0, h, 0, h},     {-2, kPi, kPi, 0, -h, 0, -h}, {-2, kPi, h, 0, h, kPi, kPi},
+      {2, kPi, -h, 0, -h, kPi, kPi}, {-2, 0, kPi, 0, -h, 0, -h},   {-2, 0, h, 0, h, 0, kPi},
+      {0, 0, t, 0, t, 0, t},         {2, 0, kPi, 0, h, 0, h},      {2, 0, -h, 0, -h, 0, kPi},
+      {0, 0, -t, 0, -t, 0, -t}};
+  int closing = 0;
+  for (size_t k = 0; k < table.size(); ++k) {
+    const auto& row = table[k];
+    // The file's variable order: theta1, d1, theta2, ..., theta6.
+    const std::vector<double> node = {row[1], row[0], row[2], row[3], row[4], row[5], row[6]};
+    if (ClosureResidual(m.chain, node) > 1e-9) {
+      EXPECT_LT(k, 2u) << "node " << k + 1 << " of Table 4.26 does not close the loop";
+      continue;
+    }
+    ++closing;
+    bool found = false;
+    for (const SingularPoint& p : r.singular_points) {
+      double d = std::abs(p.values[1] - node[1]);
+      for (int i : {0, 2, 3, 4, 5, 6}) d = std::max(d, std::abs(WrapAngle(p.values[i] - node[i])));
+      found = found || d < 1e-6;
+    }
+    EXPECT_TRUE(found) << "node " << k + 1 << " of Table 4.26";
+  }
+  EXPECT_EQ(closing, 8);
+  for (const SingularPoint& p : r.singular_points) {
+    EXPECT_LT(ClosureResidual(m.chain, p.values), 1e-9);
+    EXPECT_LT(p.rank, 6);  // a curve in 7 variables (θ1, d1, θ2…θ6) has generic rank 6
+  }
+}
+
+}  // namespace
+}  // namespace constraint
