@@ -28,6 +28,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # -O3 (GCC bug 105329, a false positive fixed in GCC 13).
   list(APPEND CONSTRAINT_WARNING_FLAGS -Wno-restrict)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # The solver's 4-double vector type only passes between always-inline kernels, so
+  # GCC's notes about its (AVX) calling convention concern no real call.
+  list(APPEND CONSTRAINT_WARNING_FLAGS -Wno-psabi)
+endif()
 if(CONSTRAINT_WARNINGS_AS_ERRORS)
   list(APPEND CONSTRAINT_WARNING_FLAGS -Werror)
 endif()

@@ -14,4 +14,11 @@ if(TARGET constraint_cli)
   target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_CLI="$<TARGET_FILE:constraint_cli>")
   add_dependencies(constraint_tests constraint_cli)
 endif()
-gtest_discover_tests(constraint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+set(CONSTRAINT_TEST_ENVIRONMENT "")
+if(CONSTRAINT_SANITIZE)
+  # The plot command's font and drawing libraries keep memory until exit by design.
+  set(CONSTRAINT_TEST_ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
+gtest_discover_tests(constraint_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")

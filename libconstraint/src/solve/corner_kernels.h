@@ -10,9 +10,6 @@
 
 #include "constraint/solve/corner_tables.h"
 
-// The vector helpers are inline and internal; their ABI never crosses a call.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 /// Compiles a hot function twice, for AVX2 and for the baseline, with run-time dispatch.
 #define CONSTRAINT_HOT_CLONES __attribute__((target_clones("avx2", "default")))
