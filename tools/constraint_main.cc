@@ -40,6 +40,7 @@ struct SolveArgs {
   std::optional<std::int64_t> max_boxes;
   std::optional<bool> redundant;
   bool quiet = false;
+  bool verify_along = false;
   std::string pruner = "trapezoid";
   std::string filter;
 };
@@ -161,6 +162,7 @@ int RunSolve(const SolveArgs& args) {
   if (args.max_boxes) options.max_boxes = *args.max_boxes;
   if (args.redundant) m.formulation.redundant_equation = *args.redundant;
   options.threads = args.threads;
+  if (args.verify_along) options.verify_along_solution_set = true;
   std::string why;
   if (!options.IsValid(&why)) {
     fmt::print(stderr, "constraint: {}\n", why);
@@ -254,6 +256,9 @@ int main(int argc, char** argv) {
   solve->add_flag_callback(
       "--no-redundant", [&args] { args.redundant = false; },
       "Only the six independent closure equations per loop (the thesis's basic formulation)");
+  solve->add_flag("--verify-along", args.verify_along,
+                  "On motion sets, retry the Newton verification of a box from a point moved "
+                  "along the set towards its centre (about twice the verified boxes, slower)");
   solve->add_option("--pruner", args.pruner,
                     "Box reduction: trapezoid (default) or lp (thesis 3.2.1, CoinOR Clp)");
   solve->add_option("--filter", args.filter,

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/angle_chart.h"
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/solve/branch_and_prune.h"
 #include "constraint/solve_mechanism.h"
 #include "test_support.h"
 
@@ -35,6 +37,24 @@ TEST(MotionSetsTest, ExactBennettIsOneCurve) {
     if (c.boxes == largest) {
       EXPECT_EQ(c.dimension, 1);
       EXPECT_GT(c.verified, c.boxes / 10);
+    }
+  }
+}
+
+TEST(MotionSetsTest, VerifyingAlongTheSetVerifiesMoreBoxesOfACurve) {
+  const MechanismFile m = testing::LoadMechanism("bennett-4r-exact");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  SolverOptions options = m.solver;
+  const SearchResult plain = Solve(system, options);
+  options.verify_along_solution_set = true;
+  const SearchResult along = Solve(system, options);
+  EXPECT_EQ(plain.summary.processed_boxes, along.summary.processed_boxes);  // same search
+  EXPECT_GT(along.summary.verified_boxes, 3 * plain.summary.verified_boxes / 2);
+  // Each box verified the second way holds a converged Newton point inside it.
+  for (const SolutionBox& b : along.solution_boxes) {
+    if (b.verified && !b.miranda) {
+      ASSERT_TRUE(b.refined);
+      EXPECT_TRUE(b.box.Contains(b.refined_point));
     }
   }
 }

@@ -31,7 +31,7 @@ const std::string kData = CONSTRAINT_DATA_DIR;
 std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
 
 const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
-                                "--redundant", "--no-redundant", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet"};
+                                "--redundant", "--no-redundant", "--verify-along", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet"};
 
 TEST(CliTest, HelpMentionsEveryOption) {
   for (const std::string args : {"--help", "solve --help"}) {

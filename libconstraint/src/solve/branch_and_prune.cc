@@ -274,9 +274,21 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     // the box, since a root found far away says nothing about this box.
     NewtonOptions newton_options;
     newton_options.max_distance = 8 * solution.box.MaxWidth() + 1e-9;
-    NewtonResult newton = NewtonSolve(ctx.charts.at(solution.box.far_charts).primary,
-                                      solution.box.Center(), newton_options);
+    const std::vector<MultiAffinePolynomial>& primary = ctx.charts.at(solution.box.far_charts).primary;
+    const std::vector<double> centre = solution.box.Center();
+    NewtonResult newton = NewtonSolve(primary, centre, newton_options);
     solution.verified = solution.miranda || (newton.converged && solution.box.Contains(newton.x));
+    if (ctx.options.verify_along_solution_set && !solution.verified && newton.converged &&
+        newton.jacobian_rank < n) {
+      // On a motion set, Newton lands on the set beside the box: slide along the set
+      // towards the centre and try once more from there (the test of §3.3.2).
+      NewtonResult again =
+          NewtonSolve(primary, StepAlongSolutionSet(primary, newton.x, centre), newton_options);
+      if (again.converged && solution.box.Contains(again.x)) {
+        solution.verified = true;
+        newton = std::move(again);
+      }
+    }
     if (newton.converged) {
       solution.refined = true;
       solution.refined_point = std::move(newton.x);

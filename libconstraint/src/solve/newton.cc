@@ -69,6 +69,23 @@ NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::
   return result;
 }
 
+std::vector<double> StepAlongSolutionSet(std::span<const MultiAffinePolynomial> equations,
+                                         std::span<const double> x, std::span<const double> target) {
+  const int n = static_cast<int>(x.size());
+  const Eigen::Map<const Eigen::VectorXd> point(x.data(), n);
+  Eigen::VectorXd f(equations.size());
+  Eigen::MatrixXd jacobian(equations.size(), n);
+  EvaluateSystem(equations, point, &f, &jacobian);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < s.size(); ++i) rank += s(i) > 1e-8 * s(0);
+  const Eigen::MatrixXd null = svd.matrixV().rightCols(n - rank);
+  const Eigen::VectorXd towards = Eigen::Map<const Eigen::VectorXd>(target.data(), n) - point;
+  const Eigen::VectorXd moved = point + null * (null.transpose() * towards);
+  return std::vector<double>(moved.data(), moved.data() + n);
+}
+
 int JacobianRank(std::span<const MultiAffinePolynomial> equations, std::span<const double> x) {
   const int n = static_cast<int>(x.size());
   Eigen::VectorXd f(equations.size());

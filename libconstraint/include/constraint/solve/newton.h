@@ -33,6 +33,12 @@ struct NewtonResult {
 NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::vector<double> x0,
                          const NewtonOptions& options = {});
 
+/// From a point x of a positive-dimensional solution set, the point x + P (target − x)
+/// with P the projection onto the null space of the Jacobian at x (singular values
+/// below 1e-8 relative): a first-order step along the set towards `target`.
+std::vector<double> StepAlongSolutionSet(std::span<const MultiAffinePolynomial> equations,
+                                         std::span<const double> x, std::span<const double> target);
+
 /// Numerical rank of the Jacobian of `equations` at x (singular values above 1e-8
 /// relative to the largest; SVD, so slower than the rank NewtonSolve reports).
 int JacobianRank(std::span<const MultiAffinePolynomial> equations, std::span<const double> x);

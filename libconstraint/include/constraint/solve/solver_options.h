@@ -18,6 +18,11 @@ struct SolverOptions {
   double rho = 0.5;
   /// Worker threads; only 1 is implemented so far.
   int threads = 1;
+  /// On a motion set, Newton from a solution box's centre usually lands on the set
+  /// beside the box. When set, a second Newton run starts from that point moved along
+  /// the set towards the centre: about twice as many boxes of a curve are verified
+  /// (thesis sense, §3.3.2), for 1.3–1.6× the search time on motion sets.
+  bool verify_along_solution_set = false;
   /// Stop (incomplete) after this many processed boxes; 0 means no limit.
   std::int64_t max_boxes = 0;
   /// Called now and then with the share of the search volume already resolved
