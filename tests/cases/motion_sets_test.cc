@@ -2,15 +2,14 @@
 // singular points.
 #include <cmath>
 #include <numbers>
-#include <random>
 
-#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/angle_chart.h"
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/solve/branch_and_prune.h"
 #include "constraint/solve_mechanism.h"
+#include "cases/motion_points.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -59,51 +58,6 @@ TEST(MotionSetsTest, VerifyingAlongTheSetVerifiesMoreBoxesOfACurve) {
   }
 }
 
-// Points of a one-dimensional motion computed without the library: for fixed θ1, Newton
-// on the twelve entries of the 4×4 closure in the other angles (numerical Jacobian).
-std::vector<std::vector<double>> MotionPoints(const DhChain& chain) {
-  const int n = static_cast<int>(chain.links.size());
-  std::vector<std::vector<double>> points;
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(-kPi, kPi);
-  auto residual = [&](const std::vector<double>& q) {
-    const Eigen::Matrix4d m = ForwardKinematics(chain, q) - Eigen::Matrix4d::Identity();
-    Eigen::VectorXd r(12);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 4; ++j) r(4 * i + j) = m(i, j);
-    return r;
-  };
-  for (double theta1 : {-2.6, -1.3, -0.2, 0.5, 1.6, 2.9}) {
-    for (int start = 0; start < 16; ++start) {
-      std::vector<double> q(n);
-      q[0] = theta1;
-      for (int i = 1; i < n; ++i) q[i] = u(rng);
-      for (int it = 0; it < 80; ++it) {
-        const Eigen::VectorXd r = residual(q);
-        Eigen::MatrixXd jac(12, n - 1);
-        for (int k = 1; k < n; ++k) {
-          std::vector<double> h = q;
-          h[k] += 1e-7;
-          jac.col(k - 1) = (residual(h) - r) / 1e-7;
-        }
-        const Eigen::VectorXd step = jac.colPivHouseholderQr().solve(-r);
-        for (int k = 1; k < n; ++k) q[k] += step(k - 1);
-      }
-      if (residual(q).cwiseAbs().maxCoeff() < 1e-10) points.push_back(q);
-    }
-  }
-  return points;
-}
-
-bool InJointBox(const JointBox& b, const std::vector<double>& q, double slack) {
-  for (size_t i = 0; i < q.size(); ++i) {
-    double offset = std::fmod(q[i] - b.lo[i] + slack, 2 * kPi);  // angles modulo 2π
-    if (offset < 0) offset += 2 * kPi;
-    if (offset > b.hi[i] - b.lo[i] + 2 * slack) return false;
-  }
-  return true;
-}
-
 // The Goldberg 5R built from its defining conditions (the printed Table 4.12 is not
 // mobile): a curve, one main component, and every independently computed point of the
 // motion inside a returned box.
@@ -114,11 +68,11 @@ TEST(MotionSetsTest, ExactGoldbergIsACurveCoveringItsMotion) {
   int largest = 0;
   for (const Component& c : r.solutions.components) largest = std::max(largest, c.boxes);
   EXPECT_GE(largest, 0.9 * r.solutions.boxes.size());
-  const std::vector<std::vector<double>> points = MotionPoints(m.chain);
+  const std::vector<std::vector<double>> points = testing::MotionPoints(m.chain);
   ASSERT_GE(points.size(), 6u);
   for (const auto& q : points) {
     bool covered = false;
-    for (const JointBox& b : r.solutions.boxes) covered = covered || InJointBox(b, q, 1e-9);
+    for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
     EXPECT_TRUE(covered) << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << " " << q[4];
   }
 }

@@ -4,12 +4,12 @@
 #include <numbers>
 #include <random>
 
-#include <Eigen/QR>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "constraint/formulate/angle_chart.h"
 #include "constraint/solve_mechanism.h"
+#include "cases/motion_points.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -105,59 +105,16 @@ TEST(ThesisCasesTest, SphericalWristHasTwoSolutions) {
   EXPECT_LT(std::min(AngleDistance(s[0].values, flip), AngleDistance(s[1].values, flip)), 1e-9);
 }
 
-// Points of the Bennett motion computed without the library: for fixed θ1, Newton on
-// the twelve entries of the 4×4 closure in θ2..θ4 (numerical Jacobian).
-std::vector<std::vector<double>> BennettPoints(const DhChain& chain) {
-  std::vector<std::vector<double>> points;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-std::numbers::pi, std::numbers::pi);
-  auto residual = [&](const std::vector<double>& q) {
-    const Eigen::Matrix4d m = ForwardKinematics(chain, q) - Eigen::Matrix4d::Identity();
-    Eigen::VectorXd r(12);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 4; ++j) r(4 * i + j) = m(i, j);
-    return r;
-  };
-  for (double theta1 : {-2.5, -1.2, -0.3, 0.4, 1.5, 2.8}) {
-    for (int start = 0; start < 12; ++start) {
-      std::vector<double> q = {theta1, u(rng), u(rng), u(rng)};
-      for (int it = 0; it < 60; ++it) {
-        const Eigen::VectorXd r = residual(q);
-        Eigen::MatrixXd jac(12, 3);
-        for (int k = 0; k < 3; ++k) {
-          std::vector<double> h = q;
-          h[k + 1] += 1e-7;
-          jac.col(k) = (residual(h) - r) / 1e-7;
-        }
-        const Eigen::VectorXd step = jac.colPivHouseholderQr().solve(-r);
-        for (int k = 0; k < 3; ++k) q[k + 1] += step(k);
-      }
-      if (residual(q).cwiseAbs().maxCoeff() < 1e-10) points.push_back(q);
-    }
-  }
-  return points;
-}
-
-bool InJointBox(const JointBox& b, const std::vector<double>& q, double slack) {
-  for (size_t i = 0; i < q.size(); ++i) {
-    // Angle boxes may run past π: compare modulo 2π from the box's lower end.
-    double offset = std::fmod(q[i] - b.lo[i] + slack, 2 * std::numbers::pi);
-    if (offset < 0) offset += 2 * std::numbers::pi;
-    if (offset > b.hi[i] - b.lo[i] + 2 * slack) return false;
-  }
-  return true;
-}
-
 TEST(ThesisCasesTest, ExactBennettBoxesCoverItsMotion) {
   const MechanismFile m = testing::LoadMechanism("bennett-4r-exact");
   const SolveReport r = SolveCase("bennett-4r-exact");
   EXPECT_TRUE(r.summary.complete());
   EXPECT_EQ(r.solutions.dimension, 1);
-  const std::vector<std::vector<double>> points = BennettPoints(m.chain);
+  const std::vector<std::vector<double>> points = testing::MotionPoints(m.chain);
   ASSERT_GE(points.size(), 6u);
   for (const auto& q : points) {
     bool covered = false;
-    for (const JointBox& b : r.solutions.boxes) covered = covered || InJointBox(b, q, 1e-9);
+    for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
     EXPECT_TRUE(covered) << q[0] << " " << q[1] << " " << q[2] << " " << q[3];
   }
   int verified = 0;
