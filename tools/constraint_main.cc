@@ -91,6 +91,13 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
         fmt::print("{}\n", line);
       }
     }
+  } else if (set.solutions.empty()) {
+    fmt::print("\nNo solution was found in the {} solution boxes: Newton's method converged to "
+               "no root within the joint ranges in any of their {} components. They may hold "
+               "roots too ill-conditioned to refine, or none (the boxes only could not be "
+               "excluded at this sigma; a table rounded to few digits often leaves such "
+               "near-solutions).\n",
+               set.boxes.size(), set.components.size());
   } else {
     fmt::print("\n{} solution{} ({} certified):\n", set.solutions.size(),
                set.solutions.size() == 1 ? "" : "s", set.certified());
