@@ -27,11 +27,3 @@ target_include_directories(constraint_lp PUBLIC
 target_link_libraries(constraint_lp PUBLIC constraint::constraint)
 target_compile_options(constraint_lp PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 set_target_properties(constraint_lp PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# The thesis's LP column (Tables 4.1 and 4.5) beside this pruner's statistics.
-if(CONSTRAINT_BUILD_BENCH AND CONSTRAINT_LP_HAVE_CLP)
-  add_executable(lp_thesis_tables bench/lp_thesis_tables.cc)
-  target_link_libraries(lp_thesis_tables PRIVATE constraint::lp)
-  target_compile_options(lp_thesis_tables PRIVATE ${CONSTRAINT_WARNING_FLAGS})
-  target_compile_definitions(lp_thesis_tables PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-endif()

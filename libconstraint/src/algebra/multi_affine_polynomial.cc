@@ -115,13 +115,6 @@ MultiAffinePolynomial MultiAffinePolynomial::Abs() const {
   return p;
 }
 
-MultiAffinePolynomial MultiAffinePolynomial::Pruned(double tolerance) const {
-  std::vector<Term> out;
-  for (const Term& t : terms_) {
-    if (std::abs(t.coefficient) > tolerance) out.push_back(t);
-  }
-  return MultiAffinePolynomial(std::move(out));
-}
 
 std::string MultiAffinePolynomial::ToString(const std::vector<std::string>& names) const {
   if (terms_.empty()) return "0";

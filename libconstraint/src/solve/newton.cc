@@ -17,15 +17,6 @@ void EvaluateSystem(std::span<const MultiAffinePolynomial> equations, const Eige
   }
 }
 
-int Rank(const Eigen::MatrixXd& jacobian) {
-  if (jacobian.size() == 0) return 0;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
-  const auto& s = svd.singularValues();
-  if (s.size() == 0 || s(0) == 0.0) return 0;
-  int rank = 0;
-  for (int i = 0; i < s.size(); ++i) rank += s(i) > 1e-8 * s(0);
-  return rank;
-}
 
 }  // namespace
 
@@ -86,12 +77,5 @@ std::vector<double> StepAlongSolutionSet(std::span<const MultiAffinePolynomial> 
   return std::vector<double>(moved.data(), moved.data() + n);
 }
 
-int JacobianRank(std::span<const MultiAffinePolynomial> equations, std::span<const double> x) {
-  const int n = static_cast<int>(x.size());
-  Eigen::VectorXd f(equations.size());
-  Eigen::MatrixXd jacobian(equations.size(), n);
-  EvaluateSystem(equations, Eigen::Map<const Eigen::VectorXd>(x.data(), n), &f, &jacobian);
-  return Rank(jacobian);
-}
 
 }  // namespace constraint

@@ -49,8 +49,6 @@ class MultiAffinePolynomial {
   MultiAffinePolynomial FlipChart(int index) const;
   /// The polynomial with every coefficient replaced by its magnitude.
   MultiAffinePolynomial Abs() const;
-  /// Drops coefficients whose magnitude is at most `tolerance`.
-  MultiAffinePolynomial Pruned(double tolerance) const;
 
   std::string ToString(const std::vector<std::string>& names = {}) const;
 

@@ -39,10 +39,6 @@ NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::
 std::vector<double> StepAlongSolutionSet(std::span<const MultiAffinePolynomial> equations,
                                          std::span<const double> x, std::span<const double> target);
 
-/// Numerical rank of the Jacobian of `equations` at x (singular values above 1e-8
-/// relative to the largest; SVD, so slower than the rank NewtonSolve reports).
-int JacobianRank(std::span<const MultiAffinePolynomial> equations, std::span<const double> x);
-
 }  // namespace constraint
 
 #endif  // CONSTRAINT_SOLVE_NEWTON_H_
