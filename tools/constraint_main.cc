@@ -12,6 +12,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include "constraint/io/mechanism_file.h"
@@ -39,6 +40,8 @@ struct SolveArgs {
   int threads = 1;
   std::optional<std::int64_t> max_boxes;
   std::optional<bool> redundant;
+  bool redundant_loops = false;
+  std::string cyclic;
   bool quiet = false;
   bool verify_along = false;
   std::string pruner = "trapezoid";
@@ -47,11 +50,90 @@ struct SolveArgs {
 
 std::string Degrees(double radians) { return fmt::format("{:10.5f}", radians * 180 / std::numbers::pi); }
 
+bool IsAngle(const SolveReport& r, size_t i) {
+  return i < r.variable_kinds.size() && r.variable_kinds[i] == VariableKind::kAngle;
+}
+
+std::string JointValue(const std::string& name, double value, bool angle) {
+  return angle ? fmt::format("{}={:.6f} ({:.3f}°)", name, value, value * 180 / std::numbers::pi)
+               : fmt::format("{}={:.6f}", name, value);
+}
+
+void PrintAssemblyHeader(const AssemblyReport& a) {
+  const MobilityReport& m = a.mobility;
+  fmt::print("Assembly: {} bodies ({} after merging the fixed ones), {} joints, {} independent "
+             "loop{}{}\n",
+             a.bodies.size(), m.bodies, m.joints, m.loops, m.loops == 1 ? "" : "s",
+             m.redundant_loops > 0 ? fmt::format(" (+{} redundant)", m.redundant_loops) : "");
+  for (size_t l = 0; l < a.loops.size(); ++l) {
+    fmt::print("  loop {}{}: {}\n", l + 1, static_cast<int>(l) >= a.independent_loops ? " (redundant)" : "",
+               fmt::join(a.loops[l], " → "));
+  }
+  std::vector<std::string> fixed;
+  for (const JointVariableInfo& v : a.joint_variables) {
+    if (v.role == VariableRole::kDriven) fixed.push_back(fmt::format("{}={:g}", v.name, v.value));
+  }
+  if (!fixed.empty()) fmt::print("Driven: {}\n", fmt::join(fixed, ", "));
+}
+
+void PrintMobility(const AssemblyReport& a) {
+  const MobilityReport& m = a.mobility;
+  fmt::print("\nMobility: Grübler–Kutzbach count {} (6·({} − parts) − Σ(6 − f) over {} joints "
+             "with {} freedoms){}; found: {}\n",
+             m.grubler, m.bodies, m.joints, m.joint_freedoms,
+             m.driven > 0 ? fmt::format(", {} with {} driven", m.grubler - m.driven, m.driven) : "",
+             m.found < 0 ? "no assembly" : fmt::format("{} degree{} of freedom", m.found, m.found == 1 ? "" : "s"));
+  fmt::print("  {}\n", m.verdict);
+}
+
+void PrintConfigurations(const SolveReport& r) {
+  const AssemblyReport& a = *r.assembly;
+  const SolutionSet& set = r.solutions;
+  size_t width = 4;
+  for (const std::string& b : a.bodies) width = std::max(width, b.size());
+  for (size_t s = 0; s < set.solutions.size() && s < a.configurations.size(); ++s) {
+    const Solution& sol = set.solutions[s];
+    const AssemblyConfiguration& c = a.configurations[s];
+    fmt::print("{:>4}  {:<9}  residual {:.1e}\n", s + 1, sol.certified ? "certified" : "unproven",
+               sol.residual);
+    std::vector<std::string> joints;
+    for (size_t i = 0; i < c.joint_values.size(); ++i) {
+      const JointVariableInfo& v = a.joint_variables[i];
+      joints.push_back(JointValue(v.name, c.joint_values[i], v.kind == VariableKind::kAngle));
+    }
+    for (size_t i = 0; i < joints.size(); i += 3) {
+      std::vector<std::string> row(joints.begin() + static_cast<std::ptrdiff_t>(i),
+                                   joints.begin() + static_cast<std::ptrdiff_t>(std::min(i + 3, joints.size())));
+      fmt::print("      {}\n", fmt::join(row, "   "));
+    }
+    for (size_t b = 0; b < c.poses.size(); ++b) {
+      const Eigen::Matrix4d& p = c.poses[b];
+      Eigen::Quaterniond q(Eigen::Matrix3d(p.topLeftCorner<3, 3>()));
+      if (q.w() < 0) q.coeffs() = -q.coeffs();
+      fmt::print("      {:<{}}  position ({:10.6f}, {:10.6f}, {:10.6f})  quaternion ({:9.6f}, "
+                 "{:9.6f}, {:9.6f}, {:9.6f})\n",
+                 a.bodies[b], width, p(0, 3), p(1, 3), p(2, 3), q.w(), q.x(), q.y(), q.z());
+    }
+  }
+  fmt::print("(angles in radians with degrees in brackets, lengths in length units; poses in "
+             "the world frame, quaternion (w, x, y, z); residual: 4x4 closure error)\n");
+}
+
 void PrintReport(const SolveReport& r, const MechanismFile& m) {
   const SolutionSet& set = r.solutions;
   fmt::print("Mechanism: {}{}\n", m.path, r.name.empty() ? "" : " (" + r.name + ")");
-  fmt::print("Variables: {} ({} links), sigma = {:g}, rho = {:g}\n", fmt::join(r.variables, ", "),
-             m.chain.links.size(), r.sigma, r.rho);
+  if (r.assembly) {
+    PrintAssemblyHeader(*r.assembly);
+    fmt::print("Unknowns: {}, sigma = {:g}, rho = {:g}\n", fmt::join(r.variables, ", "), r.sigma,
+               r.rho);
+  } else {
+    fmt::print("Variables: {} ({} links), sigma = {:g}, rho = {:g}\n", fmt::join(r.variables, ", "),
+               m.chain.links.size(), r.sigma, r.rho);
+  }
+  if (r.assembly) {
+    for (const std::string& w : r.assembly->warnings) fmt::print("Note: {}\n", w);
+    PrintMobility(*r.assembly);
+  }
   if (!r.summary.complete()) {
     fmt::print("WARNING: the search is incomplete ({}); solutions may be missing.\n",
                r.summary.BriefReport());
@@ -83,10 +165,7 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
         const SingularPoint& p = r.singular_points[k];
         std::string line = fmt::format("{:>4}  rank {}", k + 1, p.rank);
         for (size_t i = 0; i < p.values.size(); ++i) {
-          const bool angle = r.variables[i].rfind("theta", 0) == 0;
-          line += angle ? fmt::format("  {}={:.6f} ({:.3f}°)", r.variables[i], p.values[i],
-                                      p.values[i] * 180 / std::numbers::pi)
-                        : fmt::format("  {}={:.6f}", r.variables[i], p.values[i]);
+          line += "  " + JointValue(r.variables[i], p.values[i], IsAngle(r, i));
         }
         fmt::print("{}\n", line);
       }
@@ -98,6 +177,10 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
                "excluded at this sigma; a table rounded to few digits often leaves such "
                "near-solutions).\n",
                set.boxes.size(), set.components.size());
+  } else if (r.assembly) {
+    fmt::print("\n{} configuration{} ({} certified):\n", set.solutions.size(),
+               set.solutions.size() == 1 ? "" : "s", set.certified());
+    PrintConfigurations(r);
   } else {
     fmt::print("\n{} solution{} ({} certified):\n", set.solutions.size(),
                set.solutions.size() == 1 ? "" : "s", set.certified());
@@ -111,8 +194,7 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
       std::string deg = fmt::format("{:>4}  {:<9}", "", "  [deg]");
       for (size_t i = 0; i < s.values.size(); ++i) {
         rad += fmt::format(" {:10.6f}", s.values[i]);
-        const bool angle = r.variables[i].rfind("theta", 0) == 0;
-        deg += angle ? " " + Degrees(s.values[i]) : fmt::format(" {:>10}", "");
+        deg += IsAngle(r, i) ? " " + Degrees(s.values[i]) : fmt::format(" {:>10}", "");
       }
       rad += fmt::format("   {:.1e}", s.residual);
       fmt::print("{}\n{}\n", rad, deg);
@@ -167,7 +249,21 @@ int RunSolve(const SolveArgs& args) {
   if (args.sigma) options.sigma = *args.sigma;
   if (args.rho) options.rho = *args.rho;
   if (args.max_boxes) options.max_boxes = *args.max_boxes;
-  if (args.redundant) m.formulation.redundant_equation = *args.redundant;
+  if (args.redundant) {
+    m.formulation.redundant_equation = *args.redundant;
+    m.assembly_formulation.redundant_equation = *args.redundant;
+  }
+  if (args.redundant_loops) m.assembly_formulation.redundant_loops = true;
+  if (!args.cyclic.empty()) {
+    const std::optional<CyclicPermutations> mode = ParseCyclicPermutations(args.cyclic);
+    if (!mode) {
+      fmt::print(stderr, "constraint: --cyclic: expected none, variables or all, got '{}'\n",
+                 args.cyclic);
+      return 2;
+    }
+    m.formulation.cyclic_permutations = *mode;
+    m.assembly_formulation.cyclic_permutations = *mode;
+  }
   options.threads = args.threads;
   if (args.verify_along) options.verify_along_solution_set = true;
   std::string why;
@@ -263,6 +359,12 @@ int main(int argc, char** argv) {
   solve->add_flag_callback(
       "--no-redundant", [&args] { args.redundant = false; },
       "Only the six independent closure equations per loop (the thesis's basic formulation)");
+  solve->add_flag("--redundant-loops", args.redundant_loops,
+                  "Assemblies: add the compositions of overlapping loops as redundant loops "
+                  "(thesis 5.3)");
+  solve->add_option("--cyclic", args.cyclic,
+                    "Add cyclic permutations of each loop as redundant equations (thesis 5.2): "
+                    "none (default), variables (start at each joint variable) or all");
   solve->add_flag("--verify-along", args.verify_along,
                   "On motion sets, retry the Newton verification of a box from a point moved "
                   "along the set towards its centre (about twice the verified boxes, slower)");

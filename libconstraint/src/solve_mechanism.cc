@@ -1,10 +1,13 @@
 #include "constraint/solve_mechanism.h"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 
+#include "constraint/analyze/assembly_report.h"
 #include "constraint/analyze/singular_points.h"
 #include "constraint/analyze/solution_set.h"
+#include "constraint/formulate/assembly_closure.h"
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/solve/branch_and_prune.h"
 
@@ -20,8 +23,19 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
   report.sigma = options.sigma;
   report.rho = options.rho;
   try {
-    const EquationSystem system = BuildDhSystem(mechanism.chain, mechanism.formulation);
+    // The assembly form keeps its formulation to map solutions back to joints and poses.
+    std::optional<AssemblyFormulation> formulation;
+    if (mechanism.is_assembly()) {
+      formulation.emplace(*mechanism.assembly, mechanism.assembly_formulation);
+      if (formulation->loops().independent == 0) {
+        throw std::invalid_argument("the assembly has no closed loop: nothing to solve (every "
+                                    "joint is free)");
+      }
+    }
+    const EquationSystem system =
+        formulation ? formulation->system() : BuildDhSystem(mechanism.chain, mechanism.formulation);
     report.variables = system.VariableNames();
+    for (const Variable& v : system.variables()) report.variable_kinds.push_back(v.kind);
     SearchResult search = Solve(system, options, strategy.pruner);
     report.summary = search.summary;
     if (search.summary.termination == Termination::kInvalidOptions) {
@@ -37,11 +51,16 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
     }
     AnalysisOptions analysis;
     analysis.closure_residual = [&](std::span<const double> values) {
-      return ClosureResidual(mechanism.chain, values);
+      return formulation ? formulation->ClosureResidual(values)
+                         : ClosureResidual(mechanism.chain, values);
     };
     report.solutions = AnalyzeSolutions(system, search, analysis);
     if (report.solutions.dimension > 0) {
       report.singular_points = FindSingularPoints(system, search, report.solutions.dimension);
+    }
+    if (formulation) {
+      report.assembly = MakeAssemblyReport(*formulation, report.solutions);
+      for (const std::string& w : report.assembly->warnings) report.warnings.push_back(w);
     }
     report.total_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

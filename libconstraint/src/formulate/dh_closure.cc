@@ -62,7 +62,11 @@ EquationSystem BuildDhSystem(const DhChain& chain, const DhFormulationOptions& o
     throw std::invalid_argument("the DH chain has more than 64 variables");
   }
   std::vector<LoopClosure> loops{DhLoopClosure(chain)};
-  return BuildClosureSystem(std::move(variables), std::move(loops), options.redundant_equation);
+  for (LoopClosure& p : CyclicPermutationsOf(loops.front(), options.cyclic_permutations)) {
+    loops.push_back(std::move(p));
+  }
+  return BuildClosureSystem(std::move(variables), std::move(loops), options.redundant_equation,
+                            /*independent_loops=*/1);
 }
 
 }  // namespace constraint

@@ -148,6 +148,139 @@ DhLink ReadLink(const json& j, const std::string& where) {
   return link;
 }
 
+Eigen::Vector3d ReadVector(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3) Fail(where, "expected [x, y, z]");
+  return {Number(j[0], where + "[0]"), Number(j[1], where + "[1]"), Number(j[2], where + "[2]")};
+}
+
+// Any unit vector orthogonal to z: x defaults to the world axis least aligned with z,
+// made orthogonal, so a revolute's zero angle is well defined without an "x".
+Eigen::Vector3d PerpendicularTo(const Eigen::Vector3d& z) {
+  const Eigen::Vector3d n = z.normalized();
+  Eigen::Index least = 0;
+  n.cwiseAbs().minCoeff(&least);
+  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(least);
+  return (axis - axis.dot(n) * n).normalized();
+}
+
+constraint::Frame ReadFrame(const json& j, const std::string& where) {
+  if (!j.is_object()) Fail(where, "expected an object with \"origin\", \"z\" and \"x\"");
+  CheckKeys(j, where, {"origin", "z", "x"});
+  constraint::Frame f;
+  if (j.contains("origin")) f.origin = ReadVector(j["origin"], where + ".origin");
+  if (j.contains("z")) f.z = ReadVector(j["z"], where + ".z");
+  if (j.contains("x")) {
+    f.x = ReadVector(j["x"], where + ".x");
+  } else if (j.contains("z") && f.z.allFinite() && f.z.norm() > 0) {
+    f.x = PerpendicularTo(f.z);
+  }
+  if (auto defect = FrameDefect(f)) throw ParseError{where + "." + *defect};
+  return f;
+}
+
+// "range": [lo, hi] for a joint of one variable, or {"theta": [lo, hi], …} by variable;
+// "value" likewise (a number, or an object by variable).
+void ReadSettings(const json& j, const std::string& where, Joint* joint) {
+  const auto specs = JointVariables(joint->type);
+  joint->variables.assign(specs.size(), {});
+  auto index_of = [&](const std::string& key, const std::string& field) -> size_t {
+    for (size_t v = 0; v < specs.size(); ++v) {
+      if (specs[v].suffix == key) return v;
+    }
+    std::string list;
+    for (const auto& s : specs) list += (list.empty() ? "" : ", ") + std::string(s.suffix);
+    Fail(field + "." + key, fmt::format("a {} joint has no variable '{}' (it has: {})",
+                                        JointTypeName(joint->type), key,
+                                        list.empty() ? "none" : list));
+  };
+  for (const char* key : {"range", "value"}) {
+    if (!j.contains(key)) continue;
+    const json& field = j[key];
+    const std::string fw = where + "." + key;
+    if (specs.empty()) Fail(fw, "a fixed joint has no variables");
+    const bool is_range = std::string(key) == "range";
+    auto set = [&](size_t v, const json& item, const std::string& iw) {
+      if (is_range) {
+        joint->variables[v].range = ReadRange(item, iw);
+      } else {
+        joint->variables[v].value = Number(item, iw);
+      }
+    };
+    if (field.is_object()) {
+      for (auto it = field.begin(); it != field.end(); ++it) {
+        set(index_of(it.key(), fw), it.value(), fw + "." + it.key());
+      }
+    } else if (specs.size() == 1) {
+      set(0, field, fw);
+    } else {
+      Fail(fw, fmt::format("a {} joint has {} variables: give an object by variable name",
+                           JointTypeName(joint->type), specs.size()));
+    }
+  }
+}
+
+Assembly ReadAssembly(const json& root, const std::string& path) {
+  AssemblyBuilder builder;
+  if (!root.contains("bodies")) Fail(path + ": bodies", "missing");
+  if (!root.contains("joints")) Fail(path + ": joints", "missing");
+  const json& bodies = root["bodies"];
+  const json& joints = root["joints"];
+  if (!bodies.is_array()) Fail(path + ": bodies", "expected an array");
+  if (!joints.is_array()) Fail(path + ": joints", "expected an array");
+  if (bodies.empty()) Fail(path + ": bodies", "the assembly has no bodies");
+  auto name_of = [&](const json& item, const std::string& where) {
+    if (!item.contains("name")) Fail(where + ".name", "missing");
+    if (!item["name"].is_string()) Fail(where + ".name", "expected a string, got " + TypeName(item["name"]));
+    const std::string name = item["name"].get<std::string>();
+    if (name.empty()) Fail(where + ".name", "empty");
+    return name;
+  };
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const std::string where = fmt::format("{}: bodies[{}]", path, i);
+    const json& b = bodies[i];
+    if (!b.is_object()) Fail(where, "expected an object");
+    CheckKeys(b, where, {"name", "fixed", "description"});
+    Body body{name_of(b, where), false};
+    if (b.contains("fixed")) {
+      if (!b["fixed"].is_boolean()) Fail(where + ".fixed", "expected true or false");
+      body.fixed = b["fixed"].get<bool>();
+    }
+    builder.AddBody(std::move(body));
+  }
+  for (size_t i = 0; i < joints.size(); ++i) {
+    std::string where = fmt::format("{}: joints[{}]", path, i);
+    const json& j = joints[i];
+    if (!j.is_object()) Fail(where, "expected an object");
+    Joint joint;
+    joint.name = name_of(j, where);
+    where += " (" + joint.name + ")";
+    CheckKeys(j, where, {"name", "type", "body_a", "frame_a", "body_b", "frame_b", "range",
+                         "value", "description"});
+    if (!j.contains("type")) Fail(where + ".type", "missing");
+    if (!j["type"].is_string()) Fail(where + ".type", "expected a string, got " + TypeName(j["type"]));
+    const std::optional<JointType> type = ParseJointType(j["type"].get<std::string>());
+    if (!type) {
+      Fail(where + ".type", "unknown joint type \"" + j["type"].get<std::string>() +
+                                "\" (expected revolute, prismatic, cylindrical, spherical, "
+                                "universal, planar or fixed)");
+    }
+    joint.type = *type;
+    for (const char* key : {"body_a", "body_b"}) {
+      if (!j.contains(key)) Fail(where + "." + key, "missing");
+      if (!j[key].is_string()) Fail(where + "." + key, "expected a body name, got " + TypeName(j[key]));
+    }
+    joint.body_a = j["body_a"].get<std::string>();
+    joint.body_b = j["body_b"].get<std::string>();
+    if (j.contains("frame_a")) joint.frame_a = ReadFrame(j["frame_a"], where + ".frame_a");
+    if (j.contains("frame_b")) joint.frame_b = ReadFrame(j["frame_b"], where + ".frame_b");
+    ReadSettings(j, where, &joint);
+    builder.AddJoint(std::move(joint));
+  }
+  StatusOr<Assembly> assembly = builder.Build();
+  if (!assembly.ok()) throw ParseError{path + ": " + assembly.status().message()};
+  return std::move(assembly).value();
+}
+
 // Follows the parser through the document so that a syntax error (or a number that
 // overflows a double, such as 1e999) can name the field it occurred in. Only used after
 // json::parse has failed; builds nothing.
@@ -238,25 +371,8 @@ std::string JsonErrorMessage(const std::string& text, const std::string& path,
   return path + ": " + (where.empty() ? "" : where + ": ") + "malformed JSON: " + what;
 }
 
-MechanismFile Parse(const json& root, const std::string& path) {
-  MechanismFile file;
-  file.path = path;
-  if (!root.is_object()) Fail(path, "expected a JSON object at the top level");
-  CheckKeys(root, path + ":", {"format", "name", "description", "source", "dh_chain", "options",
-                         "expected"});
-  if (!root.contains("format")) Fail(path + ": format", std::string("missing (expected \"") + kMechanismFormat + "\")");
-  if (root["format"] != kMechanismFormat) {
-    Fail(path + ": format", std::string("unsupported (expected \"") + kMechanismFormat + "\")");
-  }
-  if (root.contains("name")) {
-    if (!root["name"].is_string()) Fail(path + ": name", "expected a string");
-    file.name = root["name"].get<std::string>();
-  }
-  if (!root.contains("dh_chain")) {
-    Fail(path + ": dh_chain", "missing (this version reads DH chains; assemblies are not yet "
-                              "supported)");
-  }
-  const json& chain = root["dh_chain"];
+void ReadChain(const json& chain, const std::string& path, MechanismFile* out) {
+  MechanismFile& file = *out;
   const std::string where = path + ": dh_chain";
   if (!chain.is_object()) Fail(where, "expected an object");
   CheckKeys(chain, where, {"links", "target"});
@@ -275,11 +391,40 @@ MechanismFile Parse(const json& root, const std::string& path) {
     file.chain.target = ReadTarget(chain["target"], where + ".target", &file.warnings);
   }
   if (file.chain.VariableNames().size() > 64) Fail(where + ".links", "more than 64 joint variables");
+}
+
+MechanismFile Parse(const json& root, const std::string& path) {
+  MechanismFile file;
+  file.path = path;
+  if (!root.is_object()) Fail(path, "expected a JSON object at the top level");
+  CheckKeys(root, path + ":", {"format", "name", "description", "source", "dh_chain", "bodies",
+                               "joints", "options", "expected"});
+  if (!root.contains("format")) Fail(path + ": format", std::string("missing (expected \"") + kMechanismFormat + "\")");
+  if (root["format"] != kMechanismFormat) {
+    Fail(path + ": format", std::string("unsupported (expected \"") + kMechanismFormat + "\")");
+  }
+  if (root.contains("name")) {
+    if (!root["name"].is_string()) Fail(path + ": name", "expected a string");
+    file.name = root["name"].get<std::string>();
+  }
+  const bool assembly = root.contains("bodies") || root.contains("joints");
+  if (assembly && root.contains("dh_chain")) {
+    Fail(path + ": dh_chain", "a file holds a DH chain or an assembly (bodies and joints), not both");
+  }
+  if (!assembly && !root.contains("dh_chain")) {
+    Fail(path + ":", "missing \"dh_chain\" or \"bodies\" and \"joints\" (the mechanism)");
+  }
+  if (assembly) {
+    file.assembly = ReadAssembly(root, path);
+  } else {
+    ReadChain(root["dh_chain"], path, &file);
+  }
   if (root.contains("options")) {
     const json& o = root["options"];
     const std::string ow = path + ": options";
     if (!o.is_object()) Fail(ow, "expected an object");
-    CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "max_boxes"});
+    CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "redundant_loops",
+                      "cyclic_permutations", "max_boxes"});
     file.solver.sigma = NumberOr(o, "sigma", ow, file.solver.sigma);
     if (!(file.solver.sigma > 0)) {
       Fail(ow + ".sigma", fmt::format("must be > 0, got {}", file.solver.sigma));
@@ -299,6 +444,18 @@ MechanismFile Parse(const json& root, const std::string& path) {
     if (o.contains("redundant_equation")) {
       if (!o["redundant_equation"].is_boolean()) Fail(ow + ".redundant_equation", "expected true or false");
       file.formulation.redundant_equation = o["redundant_equation"].get<bool>();
+      file.assembly_formulation.redundant_equation = file.formulation.redundant_equation;
+    }
+    if (o.contains("redundant_loops")) {
+      if (!o["redundant_loops"].is_boolean()) Fail(ow + ".redundant_loops", "expected true or false");
+      file.assembly_formulation.redundant_loops = o["redundant_loops"].get<bool>();
+    }
+    if (o.contains("cyclic_permutations")) {
+      const json& c = o["cyclic_permutations"];
+      const auto mode = c.is_string() ? ParseCyclicPermutations(c.get<std::string>()) : std::nullopt;
+      if (!mode) Fail(ow + ".cyclic_permutations", "expected \"none\", \"variables\" or \"all\"");
+      file.assembly_formulation.cyclic_permutations = *mode;
+      file.formulation.cyclic_permutations = *mode;
     }
     std::string why;
     if (!file.solver.IsValid(&why)) Fail(ow, why);

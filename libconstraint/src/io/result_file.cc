@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 namespace constraint {
@@ -23,6 +24,74 @@ json StatsJson(const SolverSummary& s) {
           {"solution_boxes", s.solution_boxes},   {"verified_boxes", s.verified_boxes},
           {"initial_boxes", s.initial_boxes},     {"time_s", s.time_s},
           {"complete", s.complete()}};
+}
+
+// A body pose three ways: the 4×4 matrix (rows), the position, and the rotation as a
+// unit quaternion [w, x, y, z] with w ≥ 0.
+json PoseJson(const Eigen::Matrix4d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  Eigen::Quaterniond q(Eigen::Matrix3d(m.topLeftCorner<3, 3>()));
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return {{"matrix", rows},
+          {"position", {m(0, 3), m(1, 3), m(2, 3)}},
+          {"quaternion", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+std::string_view RoleName(VariableRole role) {
+  switch (role) {
+    case VariableRole::kUnknown: return "unknown";
+    case VariableRole::kDriven: return "driven";
+    case VariableRole::kFree: break;
+  }
+  return "free";
+}
+
+void AddAssembly(const AssemblyReport& a, json* root) {
+  json bodies = json::array();
+  for (size_t b = 0; b < a.bodies.size(); ++b) {
+    bodies.push_back({{"name", a.bodies[b]},
+                      {"pose_reference", a.pose_reference[b]},
+                      {"floating", static_cast<bool>(a.floating[b])}});
+  }
+  (*root)["bodies"] = std::move(bodies);
+  json variables = json::array();
+  for (const JointVariableInfo& v : a.joint_variables) {
+    json item{{"name", v.name}, {"role", RoleName(v.role)}};
+    if (v.role != VariableRole::kUnknown) item["value"] = v.value;
+    variables.push_back(std::move(item));
+  }
+  (*root)["joint_variables"] = std::move(variables);
+  json loops = json::array();
+  for (size_t l = 0; l < a.loops.size(); ++l) {
+    loops.push_back({{"joints", a.loops[l]}, {"redundant", static_cast<int>(l) >= a.independent_loops}});
+  }
+  (*root)["loops"] = std::move(loops);
+  const MobilityReport& m = a.mobility;
+  (*root)["mobility"] = {{"grubler_kutzbach", m.grubler},
+                         {"bodies", m.bodies},
+                         {"joints", m.joints},
+                         {"joint_freedoms", m.joint_freedoms},
+                         {"driven", m.driven},
+                         {"unknowns", m.unknowns},
+                         {"free_variables", m.free_variables},
+                         {"independent_loops", m.loops},
+                         {"redundant_loops", m.redundant_loops},
+                         {"dimension", m.dimension},
+                         {"degrees_of_freedom", m.found},
+                         {"dependent_conditions", m.dependent_conditions},
+                         {"verdict", m.verdict}};
+  json& solutions = (*root)["solutions"];
+  for (size_t s = 0; s < a.configurations.size() && s < solutions.size(); ++s) {
+    const AssemblyConfiguration& c = a.configurations[s];
+    json joints = json::object();
+    for (size_t i = 0; i < c.joint_values.size(); ++i) joints[a.joint_variables[i].name] = c.joint_values[i];
+    solutions[s]["joints"] = std::move(joints);
+    json poses = json::object();
+    for (size_t b = 0; b < c.poses.size(); ++b) poses[a.bodies[b]] = PoseJson(c.poses[b]);
+    solutions[s]["poses"] = std::move(poses);
+  }
 }
 
 }  // namespace
@@ -82,6 +151,7 @@ std::string ResultJson(const SolveReport& report) {
     root["filter"] = report.filter;
     root["filter_stats"] = StatsJson(report.filter_summary);
   }
+  if (report.assembly) AddAssembly(*report.assembly, &root);
   root["warnings"] = report.warnings;
   return root.dump(1);
 }

@@ -56,9 +56,11 @@ MultiAffinePolynomial EquationSystem::ChartMagnitudes(int index, Monomial far_ch
 }
 
 EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
-                                  bool with_redundant_equation) {
+                                  bool with_redundant_equation, int independent_loops) {
   std::vector<Equation> equations;
+  if (independent_loops < 0) independent_loops = static_cast<int>(loops.size());
   for (size_t l = 0; l < loops.size(); ++l) {
+    const bool implied = static_cast<int>(l) >= independent_loops;
     const DualQuaternion<MultiAffinePolynomial> product = loops[l].Expand();
     const DualQuaternion<MultiAffinePolynomial> magnitudes = loops[l].ExpandMagnitudes();
     double scale = 0.0;
@@ -71,7 +73,7 @@ EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<L
       equations.push_back({p, magnitudes.component(component), static_cast<int>(l), component,
                            redundant});
     };
-    for (int c : kPrimaryComponents) add(c, false);
+    for (int c : kPrimaryComponents) add(c, implied);
     if (with_redundant_equation) add(kRedundantComponent, true);
   }
   return EquationSystem(std::move(variables), std::move(loops), std::move(equations));

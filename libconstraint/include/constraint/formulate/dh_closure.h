@@ -1,6 +1,7 @@
 #ifndef CONSTRAINT_FORMULATE_DH_CLOSURE_H_
 #define CONSTRAINT_FORMULATE_DH_CLOSURE_H_
 
+#include "constraint/formulate/cyclic_permutation.h"
 #include "constraint/formulate/loop_closure.h"
 #include "constraint/formulate/variable.h"
 #include "constraint/model/dh_chain.h"
@@ -14,6 +15,8 @@ struct DhFormulationOptions {
   /// prunes about a tenth of the boxes at no extra time (thesis Table 5.1, and ours),
   /// and certification uses only the six independent equations either way.
   bool redundant_equation = true;
+  /// Cyclic permutations of the loop as redundant loops (§5.2).
+  CyclicPermutations cyclic_permutations = CyclicPermutations::kNone;
 };
 
 /// The loop product of a DH chain against its target (Eqs. 2.10–2.11):

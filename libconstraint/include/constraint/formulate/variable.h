@@ -4,12 +4,9 @@
 #include <string>
 
 #include "constraint/model/range.h"
+#include "constraint/model/variable_kind.h"
 
 namespace constraint {
-
-/// Whether a joint variable is an angle θ (searched as t = tan(θ/2) in two charts) or
-/// a length d (searched as itself).
-enum class VariableKind { kAngle, kLength };
 
 /// A joint variable of an equation system, with the range the search covers
 /// (radians for angles, a sub-range of one turn; length units for lengths).

@@ -4,7 +4,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "constraint/formulate/assembly_closure.h"
 #include "constraint/formulate/dh_closure.h"
+#include "constraint/model/assembly.h"
 #include "constraint/model/dh_chain.h"
 #include "constraint/solve/solver_options.h"
 #include "constraint/status.h"
@@ -13,16 +17,20 @@ namespace constraint {
 
 inline constexpr const char* kMechanismFormat = "constraint-mechanism/1";
 
-/// A mechanism file (DESIGN.md, "Mechanism file") as read: the chain, the settings
-/// the file asks for, and warnings about what was repaired (a target rotation that
-/// was not orthonormal).
+/// A mechanism file (DESIGN.md, "Mechanism file") as read: a DH chain or an assembly,
+/// the settings the file asks for, and warnings about what was repaired (a target
+/// rotation that was not orthonormal).
 struct MechanismFile {
   std::string path;
   std::string name;
-  DhChain chain;
+  DhChain chain;                     ///< The DH form (empty for an assembly).
+  std::optional<Assembly> assembly;  ///< The assembly form.
   SolverOptions solver;
   DhFormulationOptions formulation;
+  AssemblyFormulationOptions assembly_formulation;
   std::vector<std::string> warnings;
+
+  bool is_assembly() const { return assembly.has_value(); }
 };
 
 /// Reads and validates a mechanism file. Errors are one line naming the file, the

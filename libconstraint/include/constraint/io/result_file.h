@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "constraint/analyze/assembly_report.h"
 #include "constraint/analyze/singular_points.h"
 #include "constraint/analyze/solution_set.h"
 #include "constraint/solve/solver_summary.h"
@@ -18,12 +21,14 @@ struct SolveReport {
   std::string mechanism_path;
   std::string name;
   std::vector<std::string> variables;
+  std::vector<VariableKind> variable_kinds;  ///< Parallel to variables.
   SolverSummary summary;
   std::string pruner = "trapezoid";
   std::string filter;             ///< Empty when no filter ran.
   SolverSummary filter_summary;   ///< The filter pass over the solution boxes, if any.
   SolutionSet solutions;
   std::vector<SingularPoint> singular_points;  ///< Of a motion set (dimension ≥ 1).
+  std::optional<AssemblyReport> assembly;     ///< For the assembly form.
   /// Formulation, search, clustering, refinement and certification (summary.time_s
   /// is the search alone, the quantity of the thesis tables).
   double total_time_s = 0.0;

@@ -60,9 +60,11 @@ class EquationSystem {
 /// Builds the closure equations of `loops`: components i, j, k, εi, εj, εk of each
 /// product, plus ε (marked redundant) when `with_redundant_equation` (thesis §5.1).
 /// Components that vanish identically (e.g. the dual part of a spherical chain) are
-/// left out, since they constrain nothing.
+/// left out, since they constrain nothing. The loops from index `independent_loops`
+/// on are implied by the others (redundant loops, cyclic permutations; thesis ch. 5):
+/// all their equations are marked redundant. Negative means all loops are independent.
 EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
-                                  bool with_redundant_equation);
+                                  bool with_redundant_equation, int independent_loops = -1);
 
 }  // namespace constraint
 

@@ -1,0 +1,72 @@
+#ifndef CONSTRAINT_MODEL_JOINT_H_
+#define CONSTRAINT_MODEL_JOINT_H_
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "constraint/model/frame.h"
+#include "constraint/model/range.h"
+#include "constraint/model/variable_kind.h"
+
+namespace constraint {
+
+/// The lower pairs (DESIGN.md, "Mechanism file").
+enum class JointType { kRevolute, kPrismatic, kCylindrical, kSpherical, kUniversal, kPlanar, kFixed };
+
+/// The axis an elementary motion acts about (rotation) or along (translation), in the
+/// joint's moving frame.
+enum class Axis { kX, kY, kZ };
+
+/// One scalar variable of a joint: an elementary rotation or translation.
+struct JointVariableSpec {
+  std::string_view suffix;  ///< Name within the joint: "theta", "d", "theta1", "x"…
+  VariableKind kind;
+  Axis axis;
+};
+
+/// The joint's motion M(q) as a product of elementary motions, in order
+/// (Rz(θ₁)·Ry(θ₂)·Rx(θ₃) for a spherical joint); empty for a fixed joint.
+std::span<const JointVariableSpec> JointVariables(JointType type);
+
+std::string_view JointTypeName(JointType type);  ///< "revolute", "prismatic"…
+std::optional<JointType> ParseJointType(std::string_view name);
+
+/// Limits or a driven value of one joint variable.
+struct JointVariableSetting {
+  std::optional<Range> range;   ///< Joint limits (radians or length units).
+  std::optional<double> value;  ///< Driven: the variable is this constant, not unknown.
+};
+
+/// A joint between frame_a on body_a and frame_b on body_b. Its motion M(q) relates the
+/// two frames: X_b = X_a · F_a · M(q) · F_b⁻¹, so the frames coincide at q = 0.
+struct Joint {
+  std::string name;
+  JointType type = JointType::kRevolute;
+  std::string body_a;
+  Frame frame_a;
+  std::string body_b;
+  Frame frame_b;
+  /// One per variable of JointVariables(type), or empty (no limits, nothing driven).
+  std::vector<JointVariableSetting> variables;
+
+  /// The setting of variable i (default when `variables` is empty).
+  JointVariableSetting setting(size_t i) const {
+    return i < variables.size() ? variables[i] : JointVariableSetting{};
+  }
+};
+
+/// M(q) as a 4×4 matrix, q ordered as JointVariables(type).
+/// @throws std::invalid_argument if q has the wrong size.
+Eigen::Matrix4d JointMotionMatrix(JointType type, std::span<const double> q);
+
+/// F_a · M(q) · F_b⁻¹: the pose of body_b relative to body_a.
+Eigen::Matrix4d JointTransform(const Joint& joint, std::span<const double> q);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_MODEL_JOINT_H_

@@ -1,0 +1,211 @@
+#include "constraint/formulate/assembly_closure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "constraint/algebra/dual_quaternion.h"
+
+namespace constraint {
+namespace {
+
+constexpr double kHalfSqrt2 = std::numbers::sqrt2 / 2;
+
+DualQuaternion<double> Rotation(double w, double x, double y, double z) {
+  return {{w, x, y, z}, {0, 0, 0, 0}};
+}
+
+// A constant rotation taking z to `axis` (exact for z itself).
+DualQuaternion<double> ZTo(Axis axis) {
+  switch (axis) {
+    case Axis::kX: return Rotation(kHalfSqrt2, 0, kHalfSqrt2, 0);   // Ry(π/2)
+    case Axis::kY: return Rotation(kHalfSqrt2, -kHalfSqrt2, 0, 0);  // Rx(−π/2)
+    case Axis::kZ: break;
+  }
+  return Rotation(1, 0, 0, 0);
+}
+
+const DualQuaternion<double> kFlipZ = Rotation(0, 1, 0, 0);  // Rx(π): z → −z, exactly
+
+Eigen::Matrix4d Inverse(const Eigen::Matrix4d& m) {
+  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
+  inv.topLeftCorner<3, 3>() = m.topLeftCorner<3, 3>().transpose();
+  inv.topRightCorner<3, 1>() = -m.topLeftCorner<3, 3>().transpose() * m.topRightCorner<3, 1>();
+  return inv;
+}
+
+// Appends factors, multiplying consecutive constants together.
+class FactorList {
+ public:
+  void Constant(const DualQuaternion<double>& g) {
+    if (!factors_.empty() && factors_.back().kind == LoopFactor::Kind::kConstant) {
+      factors_.back().constant = factors_.back().constant * g;
+    } else {
+      factors_.push_back({LoopFactor::Kind::kConstant, g, -1});
+    }
+  }
+  void Motion(LoopFactor::Kind kind, int variable) { factors_.push_back({kind, {}, variable}); }
+  std::vector<LoopFactor> Take() { return std::move(factors_); }
+
+ private:
+  std::vector<LoopFactor> factors_;
+};
+
+std::vector<JointVariableInfo> ClassifyVariables(const Assembly& assembly, const LoopSet& loops,
+                                                 std::vector<int>* first_variable) {
+  std::vector<JointVariableInfo> result;
+  int unknowns = 0;
+  for (size_t j = 0; j < assembly.joints().size(); ++j) {
+    const Joint& joint = assembly.joints()[j];
+    first_variable->push_back(static_cast<int>(result.size()));
+    const auto specs = JointVariables(joint.type);
+    for (size_t v = 0; v < specs.size(); ++v) {
+      JointVariableInfo info;
+      info.name = JointVariableName(joint, v);
+      info.joint = static_cast<int>(j);
+      info.index = static_cast<int>(v);
+      info.kind = specs[v].kind;
+      const JointVariableSetting s = joint.setting(v);
+      if (s.value) {
+        info.role = VariableRole::kDriven;
+        info.value = *s.value;
+      } else if (loops.in_loop[j]) {
+        info.role = VariableRole::kUnknown;
+        info.unknown = unknowns++;
+      } else {
+        info.role = VariableRole::kFree;
+        info.value = s.range ? std::clamp(0.0, s.range->lo, s.range->hi) : 0.0;
+      }
+      result.push_back(std::move(info));
+    }
+  }
+  if (unknowns > kMaxVariables) {
+    throw std::invalid_argument(
+        fmt::format("the loops have {} unknown joint variables; at most {} are supported",
+                    unknowns, kMaxVariables));
+  }
+  return result;
+}
+
+// One joint step as loop factors: F_a · M(q) · F_b⁻¹ forward, F_b · M(q)⁻¹ · F_a⁻¹ back.
+void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& variables,
+                int first, const JointStep& step, FactorList* out) {
+  const Joint& joint = assembly.joints()[step.joint];
+  const auto specs = JointVariables(joint.type);
+  const DualQuaternion<double> fa = DualQuaternionFromTransform(joint.frame_a.Transform());
+  const DualQuaternion<double> fb = DualQuaternionFromTransform(joint.frame_b.Transform());
+  out->Constant(step.forward ? fa : fb);
+  for (size_t n = 0; n < specs.size(); ++n) {
+    const size_t v = step.forward ? n : specs.size() - 1 - n;
+    const JointVariableInfo& info = variables[first + v];
+    const JointVariableSpec& spec = specs[v];
+    const DualQuaternion<double> to_axis =
+        step.forward ? ZTo(spec.axis) : ZTo(spec.axis) * kFlipZ;
+    if (info.role == VariableRole::kUnknown) {
+      out->Constant(to_axis);
+      out->Motion(spec.kind == VariableKind::kAngle ? LoopFactor::Kind::kRotationZ
+                                                    : LoopFactor::Kind::kTranslationZ,
+                  info.unknown);
+      out->Constant(to_axis.Conjugate());
+    } else {
+      // Driven (a loop joint cannot be free): the elementary motion as a constant.
+      const double q = step.forward ? info.value : -info.value;
+      Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+      if (spec.kind == VariableKind::kAngle) {
+        const double h = q / 2;
+        out->Constant(ZTo(spec.axis) * Rotation(std::cos(h), 0, 0, std::sin(h)) *
+                      ZTo(spec.axis).Conjugate());
+      } else {
+        m(2, 3) = q;
+        out->Constant(ZTo(spec.axis) * DualQuaternionFromTransform(m) * ZTo(spec.axis).Conjugate());
+      }
+    }
+  }
+  out->Constant((step.forward ? fb : fa).Conjugate());
+}
+
+EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,
+                           const std::vector<JointVariableInfo>& variables,
+                           const std::vector<int>& first_variable,
+                           const AssemblyFormulationOptions& options) {
+  std::vector<Variable> unknowns;
+  for (const JointVariableInfo& info : variables) {
+    if (info.role != VariableRole::kUnknown) continue;
+    const JointVariableSetting s = assembly.joints()[info.joint].setting(info.index);
+    const JointVariableSpec& spec = JointVariables(assembly.joints()[info.joint].type)[info.index];
+    unknowns.push_back({info.name, spec.kind,
+                        s.range.value_or(Range{-std::numbers::pi, std::numbers::pi})});
+  }
+  std::vector<LoopClosure> independent, implied;
+  for (size_t l = 0; l < loops.loops.size(); ++l) {
+    FactorList factors;
+    for (const JointStep& step : loops.loops[l].steps) {
+      AppendStep(assembly, variables, first_variable[step.joint], step, &factors);
+    }
+    LoopClosure closure(factors.Take());
+    for (LoopClosure& p : CyclicPermutationsOf(closure, options.cyclic_permutations)) {
+      implied.push_back(std::move(p));
+    }
+    (static_cast<int>(l) < loops.independent ? independent : implied).push_back(std::move(closure));
+  }
+  const int num_independent = static_cast<int>(independent.size());
+  for (LoopClosure& p : implied) independent.push_back(std::move(p));
+  return BuildClosureSystem(std::move(unknowns), std::move(independent),
+                            options.redundant_equation, num_independent);
+}
+
+}  // namespace
+
+AssemblyFormulation::AssemblyFormulation(Assembly assembly,
+                                         const AssemblyFormulationOptions& options)
+    : assembly_(std::move(assembly)),
+      graph_(assembly_),
+      loops_(FindLoops(assembly_, graph_, {.redundant_loops = options.redundant_loops})),
+      variables_(ClassifyVariables(assembly_, loops_, &first_variable_)),
+      system_(BuildSystem(assembly_, loops_, variables_, first_variable_, options)) {}
+
+std::vector<double> AssemblyFormulation::JointValues(std::span<const double> unknowns) const {
+  if (unknowns.size() != static_cast<size_t>(system_.num_variables())) {
+    throw std::invalid_argument("AssemblyFormulation: wrong number of unknowns");
+  }
+  std::vector<double> values;
+  for (const JointVariableInfo& info : variables_) {
+    values.push_back(info.role == VariableRole::kUnknown ? unknowns[info.unknown] : info.value);
+  }
+  return values;
+}
+
+Eigen::Matrix4d AssemblyFormulation::StepTransform(const JointStep& step,
+                                                   std::span<const double> all) const {
+  const Joint& joint = assembly_.joints()[step.joint];
+  const Eigen::Matrix4d m = JointTransform(
+      joint, all.subspan(first_variable_[step.joint], JointVariables(joint.type).size()));
+  return step.forward ? m : Inverse(m);
+}
+
+std::vector<Eigen::Matrix4d> AssemblyFormulation::BodyPoses(std::span<const double> unknowns) const {
+  const std::vector<double> all = JointValues(unknowns);
+  std::vector<Eigen::Matrix4d> poses;
+  for (const std::vector<JointStep>& path : loops_.paths) {
+    Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+    for (const JointStep& step : path) pose = pose * StepTransform(step, all);
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+double AssemblyFormulation::ClosureResidual(std::span<const double> unknowns) const {
+  const std::vector<double> all = JointValues(unknowns);
+  double residual = 0.0;
+  for (int l = 0; l < loops_.independent; ++l) {
+    Eigen::Matrix4d product = Eigen::Matrix4d::Identity();
+    for (const JointStep& step : loops_.loops[l].steps) product = product * StepTransform(step, all);
+    residual = std::max(residual, (product - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff());
+  }
+  return residual;
+}
+
+}  // namespace constraint

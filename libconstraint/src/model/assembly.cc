@@ -1,0 +1,118 @@
+#include "constraint/model/assembly.h"
+
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+namespace constraint {
+namespace {
+
+std::optional<int> Find(const std::map<std::string, int, std::less<>>& index,
+                        std::string_view name) {
+  auto it = index.find(name);
+  if (it == index.end()) return std::nullopt;
+  return it->second;
+}
+
+}  // namespace
+
+std::optional<int> Assembly::FindBody(std::string_view name) const {
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].name == name) return static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
+std::optional<int> Assembly::FindJoint(std::string_view name) const {
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    if (joints_[i].name == name) return static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
+AssemblyBuilder& AssemblyBuilder::AddBody(Body body) {
+  bodies_.push_back(std::move(body));
+  return *this;
+}
+
+AssemblyBuilder& AssemblyBuilder::AddJoint(Joint joint) {
+  joints_.push_back(std::move(joint));
+  return *this;
+}
+
+StatusOr<Assembly> AssemblyBuilder::Build() const {
+  Assembly assembly;
+  std::map<std::string, int, std::less<>> bodies, joints;
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const Body& b = bodies_[i];
+    if (b.name.empty()) return Status::Error(fmt::format("body {}: name: empty", i + 1));
+    if (!bodies.emplace(b.name, static_cast<int>(i)).second) {
+      return Status::Error(fmt::format("body '{}': name: a second body has this name", b.name));
+    }
+  }
+  if (bodies_.empty()) return Status::Error("bodies: the assembly has no bodies");
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    Joint j = joints_[i];
+    if (j.name.empty()) return Status::Error(fmt::format("joint {}: name: empty", i + 1));
+    const std::string where = fmt::format("joint '{}'", j.name);
+    auto fail = [&](const std::string& field, const std::string& what) {
+      return Status::Error(where + ": " + field + ": " + what);
+    };
+    if (!joints.emplace(j.name, static_cast<int>(i)).second) {
+      return fail("name", "a second joint has this name");
+    }
+    const std::optional<int> a = Find(bodies, j.body_a), b = Find(bodies, j.body_b);
+    if (!a) return fail("body_a", fmt::format("no body named '{}'", j.body_a));
+    if (!b) return fail("body_b", fmt::format("no body named '{}'", j.body_b));
+    if (*a == *b) return fail("body_b", fmt::format("the joint joins body '{}' to itself", j.body_a));
+    if (auto defect = FrameDefect(j.frame_a)) return Status::Error(where + ": frame_a." + *defect);
+    if (auto defect = FrameDefect(j.frame_b)) return Status::Error(where + ": frame_b." + *defect);
+    j.frame_a = Normalized(j.frame_a);
+    j.frame_b = Normalized(j.frame_b);
+    const std::span<const JointVariableSpec> specs = JointVariables(j.type);
+    if (!j.variables.empty() && j.variables.size() != specs.size()) {
+      return fail("variables", fmt::format("{} settings for a {} joint with {} variables",
+                                           j.variables.size(), JointTypeName(j.type), specs.size()));
+    }
+    j.variables.resize(specs.size());
+    for (size_t v = 0; v < specs.size(); ++v) {
+      const JointVariableSetting& s = j.variables[v];
+      const std::string field = specs.size() == 1 ? std::string("range")
+                                                  : fmt::format("range.{}", specs[v].suffix);
+      if (s.range) {
+        if (!std::isfinite(s.range->lo) || !std::isfinite(s.range->hi)) {
+          return fail(field, "expected finite numbers");
+        }
+        if (s.range->lo > s.range->hi) {
+          return fail(field, fmt::format("lo > hi ({} > {})", s.range->lo, s.range->hi));
+        }
+      }
+      const std::string value_field = specs.size() == 1 ? std::string("value")
+                                                        : fmt::format("value.{}", specs[v].suffix);
+      if (s.value) {
+        if (!std::isfinite(*s.value)) return fail(value_field, "expected a finite number");
+        if (s.range && specs[v].kind == VariableKind::kLength && !s.range->Contains(*s.value)) {
+          return fail(value_field, fmt::format("{} is outside the range [{}, {}]", *s.value,
+                                               s.range->lo, s.range->hi));
+        }
+      }
+      if (specs[v].kind == VariableKind::kLength && !s.range && !s.value) {
+        return fail(field, fmt::format("missing: the {} variable '{}' needs bounds (the search "
+                                       "needs a bounded domain) or a value",
+                                       JointTypeName(j.type), specs[v].suffix));
+      }
+    }
+    assembly.body_a_.push_back(*a);
+    assembly.body_b_.push_back(*b);
+    assembly.joints_.push_back(std::move(j));
+  }
+  assembly.bodies_ = bodies_;
+  return assembly;
+}
+
+std::string JointVariableName(const Joint& joint, size_t index) {
+  return fmt::format("{}.{}", joint.name, JointVariables(joint.type)[index].suffix);
+}
+
+}  // namespace constraint

@@ -1,0 +1,44 @@
+#include "constraint/model/frame.h"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace constraint {
+
+Eigen::Matrix4d Frame::Transform() const {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<3, 1>(0, 0) = x;
+  m.block<3, 1>(0, 1) = z.cross(x);
+  m.block<3, 1>(0, 2) = z;
+  m.block<3, 1>(0, 3) = origin;
+  return m;
+}
+
+Frame Frame::FromTransform(const Eigen::Matrix4d& transform) {
+  Frame f;
+  f.x = transform.block<3, 1>(0, 0);
+  f.z = transform.block<3, 1>(0, 2);
+  f.origin = transform.block<3, 1>(0, 3);
+  return f;
+}
+
+std::optional<std::string> FrameDefect(const Frame& frame) {
+  if (!frame.origin.allFinite()) return "origin: expected finite numbers";
+  if (!frame.x.allFinite()) return "x: expected finite numbers";
+  if (!frame.z.allFinite()) return "z: expected finite numbers";
+  if (frame.z.norm() == 0.0) return "z: the axis is zero";
+  if (frame.x.norm() == 0.0) return "x: the axis is zero";
+  const double cosine = frame.x.dot(frame.z) / (frame.x.norm() * frame.z.norm());
+  if (std::abs(cosine) > 1e-6) return "x: not orthogonal to z";
+  return std::nullopt;
+}
+
+Frame Normalized(const Frame& frame) {
+  Frame f = frame;
+  f.z.normalize();
+  f.x = (f.x - f.x.dot(f.z) * f.z).normalized();
+  return f;
+}
+
+}  // namespace constraint
