@@ -70,4 +70,14 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
   return report;
 }
 
+StatusOr<SolveReport> SolveAssembly(const Assembly& assembly, const SolverOptions& options,
+                                    const AssemblyFormulationOptions& formulation,
+                                    const SolveStrategy& strategy) {
+  MechanismFile mechanism;
+  mechanism.path = "assembly";
+  mechanism.assembly = assembly;
+  mechanism.assembly_formulation = formulation;
+  return SolveMechanism(mechanism, options, strategy);
+}
+
 }  // namespace constraint

@@ -22,6 +22,12 @@ struct SolveStrategy {
 StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options,
                                      const SolveStrategy& strategy = {});
 
+/// The same for an assembly built in code (AssemblyBuilder): the report's `assembly`
+/// holds every configuration's joint values and body poses, and the mobility.
+StatusOr<SolveReport> SolveAssembly(const Assembly& assembly, const SolverOptions& options,
+                                    const AssemblyFormulationOptions& formulation = {},
+                                    const SolveStrategy& strategy = {});
+
 }  // namespace constraint
 
 #endif  // CONSTRAINT_SOLVE_MECHANISM_H_

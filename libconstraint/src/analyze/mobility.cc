@@ -35,8 +35,8 @@ MobilityReport AssessMobility(const AssemblyFormulation& formulation, int dimens
   m.dependent_conditions = std::max(0, m.found - counted);
   if (m.found == 0) {
     m.verdict = counted < 0
-                    ? fmt::format("rigid: isolated assembly modes ({} dependent closure "
-                                  "conditions: the count {} is below 0)",
+                    ? fmt::format("rigid: isolated assembly modes ({} closure conditions are "
+                                  "dependent: Grübler–Kutzbach counts {})",
                                   m.dependent_conditions, counted)
                     : "rigid: isolated assembly modes, as counted";
   } else if (m.found > counted) {

@@ -112,7 +112,7 @@ void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& 
       out->Constant(to_axis.Conjugate());
     } else {
       // Driven (a loop joint cannot be free): the elementary motion as a constant.
-      const double q = step.forward ? info.value : -info.value;
+      const double q = info.value;
       Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
       if (spec.kind == VariableKind::kAngle) {
         const double h = q / 2;
@@ -139,7 +139,9 @@ EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,
     unknowns.push_back({info.name, spec.kind,
                         s.range.value_or(Range{-std::numbers::pi, std::numbers::pi})});
   }
-  std::vector<LoopClosure> independent, implied;
+  // The loops in LoopSet order (independent, then redundant), so that system loop l is
+  // loop l of the LoopSet; then the cyclic permutations of each.
+  std::vector<LoopClosure> closures, permuted;
   for (size_t l = 0; l < loops.loops.size(); ++l) {
     FactorList factors;
     for (const JointStep& step : loops.loops[l].steps) {
@@ -147,14 +149,13 @@ EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,
     }
     LoopClosure closure(factors.Take());
     for (LoopClosure& p : CyclicPermutationsOf(closure, options.cyclic_permutations)) {
-      implied.push_back(std::move(p));
+      permuted.push_back(std::move(p));
     }
-    (static_cast<int>(l) < loops.independent ? independent : implied).push_back(std::move(closure));
+    closures.push_back(std::move(closure));
   }
-  const int num_independent = static_cast<int>(independent.size());
-  for (LoopClosure& p : implied) independent.push_back(std::move(p));
-  return BuildClosureSystem(std::move(unknowns), std::move(independent),
-                            options.redundant_equation, num_independent);
+  for (LoopClosure& p : permuted) closures.push_back(std::move(p));
+  return BuildClosureSystem(std::move(unknowns), std::move(closures), options.redundant_equation,
+                            loops.independent);
 }
 
 }  // namespace

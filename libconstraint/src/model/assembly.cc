@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -13,6 +14,17 @@ std::optional<int> Find(const std::map<std::string, int, std::less<>>& index,
   auto it = index.find(name);
   if (it == index.end()) return std::nullopt;
   return it->second;
+}
+
+// Whether angle `value` lies in `range` modulo one turn (a range of a turn or more holds
+// every angle), with a little slack for rounding at its ends.
+bool AngleInRange(double value, const Range& range) {
+  constexpr double kTurn = 2 * std::numbers::pi;
+  if (range.width() >= kTurn) return true;
+  const double slack = 1e-12 * (1 + std::abs(value) + std::abs(range.lo) + std::abs(range.hi));
+  double past = std::fmod(value - range.lo, kTurn);  // how far past lo, in [0, 2π)
+  if (past < 0) past += kTurn;
+  return past <= range.width() + slack || kTurn - past <= slack;
 }
 
 }  // namespace
@@ -95,6 +107,10 @@ StatusOr<Assembly> AssemblyBuilder::Build() const {
         if (s.range && specs[v].kind == VariableKind::kLength && !s.range->Contains(*s.value)) {
           return fail(value_field, fmt::format("{} is outside the range [{}, {}]", *s.value,
                                                s.range->lo, s.range->hi));
+        }
+        if (s.range && specs[v].kind == VariableKind::kAngle && !AngleInRange(*s.value, *s.range)) {
+          return fail(value_field, fmt::format("{} is outside the range [{}, {}] (modulo one turn)",
+                                               *s.value, s.range->lo, s.range->hi));
         }
       }
       if (specs[v].kind == VariableKind::kLength && !s.range && !s.value) {

@@ -59,7 +59,9 @@ class AssemblyFormulation {
   const LoopSet& loops() const { return loops_; }
   const EquationSystem& system() const { return system_; }
   const std::vector<JointVariableInfo>& joint_variables() const { return variables_; }
-  /// How many loop products the system holds (independent, redundant, permuted).
+  /// How many loop products the system holds (independent, redundant, permuted), in that
+  /// order: system().loops()[l] is the product of loops().loops[l] for every loop of the
+  /// LoopSet, and the cyclic permutations follow.
   int num_loop_products() const { return static_cast<int>(system_.loops().size()); }
 
   /// Every joint variable's value (joint order) at a solution of the system.

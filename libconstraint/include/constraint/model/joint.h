@@ -38,8 +38,8 @@ std::optional<JointType> ParseJointType(std::string_view name);
 
 /// Limits or a driven value of one joint variable.
 struct JointVariableSetting {
-  std::optional<Range> range;   ///< Joint limits (radians or length units).
-  std::optional<double> value;  ///< Driven: the variable is this constant, not unknown.
+  std::optional<Range> range = std::nullopt;   ///< Joint limits (radians or length units).
+  std::optional<double> value = std::nullopt;  ///< Driven: the variable is this constant.
 };
 
 /// A joint between frame_a on body_a and frame_b on body_b. Its motion M(q) relates the
