@@ -75,7 +75,8 @@ TEST_P(IsolatedCaseTest, AssemblyFormGivesTheSameCertifiedSolutions) {
 }
 
 INSTANTIATE_TEST_SUITE_P(DhCases, IsolatedCaseTest,
-                         ::testing::Values("6r-16-solutions", "6r-bad-eg0", "spherical-wrist"));
+                         ::testing::Values("6r-16-solutions", "6r-bad-eg0", "spherical-wrist",
+                                           "puma560-ik", "ur5-ik", "stanford-arm-ik"));
 
 // The mobile cases whose tables close exactly (the printed double-Hooke, Schatz and
 // Dietmaier tables are rounded and leave no motion to compare; C5R is tested in DH form).
