@@ -112,7 +112,7 @@ void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& 
       out->Constant(to_axis.Conjugate());
     } else {
       // Driven (a loop joint cannot be free): the elementary motion as a constant.
-      const double q = info.value;
+      const double q = step.forward ? info.value : -info.value;
       Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
       if (spec.kind == VariableKind::kAngle) {
         const double h = q / 2;

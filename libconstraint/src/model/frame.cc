@@ -27,16 +27,19 @@ std::optional<std::string> FrameDefect(const Frame& frame) {
   if (!frame.origin.allFinite()) return "origin: expected finite numbers";
   if (!frame.x.allFinite()) return "x: expected finite numbers";
   if (!frame.z.allFinite()) return "z: expected finite numbers";
-  if (frame.z.norm() == 0.0) return "z: the axis is zero";
-  if (frame.x.norm() == 0.0) return "x: the axis is zero";
-  const double cosine = frame.x.dot(frame.z) / (frame.x.norm() * frame.z.norm());
+  // stableNorm: the squared norm of a finite axis may overflow or underflow a double.
+  const double nz = frame.z.stableNorm(), nx = frame.x.stableNorm();
+  if (nz == 0.0) return "z: the axis is zero";
+  if (nx == 0.0) return "x: the axis is zero";
+  const double cosine = (frame.x / nx).dot(frame.z / nz);
   if (std::abs(cosine) > 1e-6) return "x: not orthogonal to z";
   return std::nullopt;
 }
 
 Frame Normalized(const Frame& frame) {
   Frame f = frame;
-  f.z.normalize();
+  f.z /= f.z.stableNorm();
+  f.x /= f.x.stableNorm();
   f.x = (f.x - f.x.dot(f.z) * f.z).normalized();
   return f;
 }
