@@ -59,7 +59,10 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
       report.singular_points = FindSingularPoints(system, search, report.solutions.dimension);
     }
     if (formulation) {
-      report.assembly = MakeAssemblyReport(*formulation, report.solutions);
+      report.assembly = MakeAssemblyReport(*formulation, report.solutions,
+                                           report.summary.complete() &&
+                                               (report.filter.empty() ||
+                                                report.filter_summary.complete()));
       for (const std::string& w : report.assembly->warnings) report.warnings.push_back(w);
     }
     report.total_time_s =

@@ -43,7 +43,9 @@ class StatusOr {
   T& value() & { return *value_; }
   T&& value() && { return std::move(*value_); }
   const T* operator->() const { return &*value_; }
+  T* operator->() { return &*value_; }
   const T& operator*() const { return *value_; }
+  T& operator*() { return *value_; }
 
  private:
   std::optional<T> value_;

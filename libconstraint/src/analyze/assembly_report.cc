@@ -4,7 +4,8 @@
 
 namespace constraint {
 
-AssemblyReport MakeAssemblyReport(const AssemblyFormulation& formulation, const SolutionSet& set) {
+AssemblyReport MakeAssemblyReport(const AssemblyFormulation& formulation, const SolutionSet& set,
+                                  bool complete) {
   AssemblyReport r;
   const Assembly& assembly = formulation.assembly();
   const LoopSet& loops = formulation.loops();
@@ -22,7 +23,7 @@ AssemblyReport MakeAssemblyReport(const AssemblyFormulation& formulation, const 
     r.loops.push_back(std::move(names));
   }
   r.independent_loops = loops.independent;
-  r.mobility = AssessMobility(formulation, set.dimension);
+  r.mobility = AssessMobility(formulation, set.dimension, complete);
   for (const Solution& s : set.solutions) {
     r.configurations.push_back({formulation.JointValues(s.values), formulation.BodyPoses(s.values)});
   }

@@ -6,7 +6,8 @@
 
 namespace constraint {
 
-MobilityReport AssessMobility(const AssemblyFormulation& formulation, int dimension) {
+MobilityReport AssessMobility(const AssemblyFormulation& formulation, int dimension,
+                              bool complete) {
   MobilityReport m;
   const Assembly& assembly = formulation.assembly();
   m.bodies = formulation.graph().num_vertices();
@@ -28,7 +29,9 @@ MobilityReport AssessMobility(const AssemblyFormulation& formulation, int dimens
   m.dimension = dimension;
   const int counted = m.grubler - m.driven;
   if (dimension < 0) {
-    m.verdict = "no configuration exists: the joints cannot all be closed within their ranges";
+    m.verdict = complete ? "no configuration exists: the joints cannot all be closed within "
+                           "their ranges (proven by the complete search)"
+                         : "no configuration was found, but the search was cut short";
     return m;
   }
   m.found = dimension + m.free_variables;

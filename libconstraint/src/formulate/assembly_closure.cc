@@ -54,6 +54,16 @@ class FactorList {
   std::vector<LoopFactor> factors_;
 };
 
+// Where a free variable is posed: 0 if its range holds it (an angle modulo 2π), else
+// the nearest end of the range.
+double RestValue(const Range& range, VariableKind kind) {
+  if (kind == VariableKind::kLength) return std::clamp(0.0, range.lo, range.hi);
+  const double turn = 2 * std::numbers::pi;
+  if (std::floor(range.hi / turn) * turn >= range.lo) return 0.0;  // some 2πk in range
+  auto distance = [&](double x) { return std::abs(std::remainder(x, turn)); };
+  return distance(range.lo) <= distance(range.hi) ? range.lo : range.hi;
+}
+
 std::vector<JointVariableInfo> ClassifyVariables(const Assembly& assembly, const LoopSet& loops,
                                                  std::vector<int>* first_variable) {
   std::vector<JointVariableInfo> result;
@@ -77,7 +87,7 @@ std::vector<JointVariableInfo> ClassifyVariables(const Assembly& assembly, const
         info.unknown = unknowns++;
       } else {
         info.role = VariableRole::kFree;
-        info.value = s.range ? std::clamp(0.0, s.range->lo, s.range->hi) : 0.0;
+        info.value = s.range ? RestValue(*s.range, info.kind) : 0.0;
       }
       result.push_back(std::move(info));
     }

@@ -34,7 +34,9 @@ struct AssemblyReport {
   std::vector<std::string> warnings;    ///< Floating parts, unconnected bodies, free joints.
 };
 
-AssemblyReport MakeAssemblyReport(const AssemblyFormulation& formulation, const SolutionSet& set);
+/// `complete`: the search covered the whole domain.
+AssemblyReport MakeAssemblyReport(const AssemblyFormulation& formulation, const SolutionSet& set,
+                                  bool complete = true);
 
 }  // namespace constraint
 

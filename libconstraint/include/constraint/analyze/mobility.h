@@ -30,8 +30,11 @@ struct MobilityReport {
   std::string verdict;       ///< One line: rigid, mobile, overconstrained, or no assembly.
 };
 
-/// Compares the count with `dimension`, the solver's estimate (SolutionSet::dimension).
-MobilityReport AssessMobility(const AssemblyFormulation& formulation, int dimension);
+/// Compares the count with `dimension`, the solver's estimate (SolutionSet::dimension);
+/// `complete` says whether the search covered the whole domain (only then does an
+/// empty set prove that nothing assembles).
+MobilityReport AssessMobility(const AssemblyFormulation& formulation, int dimension,
+                              bool complete = true);
 
 }  // namespace constraint
 

@@ -37,7 +37,7 @@ struct JointVariableInfo {
   VariableRole role = VariableRole::kUnknown;
   int unknown = -1;  ///< Index in the equation system, for kUnknown.
   /// For kDriven the given value; for kFree the value poses are reported at (0, or
-  /// the nearest end of the range when 0 is outside it).
+  /// the nearest end of the range when 0 — modulo 2π for an angle — is outside it).
   double value = 0.0;
 };
 

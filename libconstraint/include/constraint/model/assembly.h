@@ -21,7 +21,7 @@ struct Body {
 ///
 /// Invariants: names are unique and non-empty; every joint joins two distinct known
 /// bodies; frames are orthonormal (stored normalized); each joint has one setting per
-/// variable, ranges with lo ≤ hi, angle ranges within one turn, every length variable
+/// variable, ranges with lo ≤ hi (an angle range of a turn or more is the whole circle), every length variable
 /// bounded or driven, driven values within their ranges.
 class Assembly {
  public:

@@ -1,0 +1,109 @@
+#ifndef CONSTRAINT_HOST_ASSEMBLY_SESSION_H_
+#define CONSTRAINT_HOST_ASSEMBLY_SESSION_H_
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "constraint/host/diagnostics.h"
+#include "constraint/io/result_file.h"
+#include "constraint/model/assembly.h"
+#include "constraint/solve/solver_options.h"
+#include "constraint/status.h"
+
+namespace constraint {
+
+struct SessionOptions {
+  SolverOptions solver;                    ///< sigma 1e-4 by default: isolated modes.
+  AssemblyFormulationOptions formulation;
+  /// L of PlacementDistance; 0 means CharacteristicLength of the assembly.
+  double length_scale = 0.0;
+  /// Largest change of a dragged variable between two solves (radians or length units);
+  /// smaller steps follow a branch through closer configurations.
+  double max_drag_step = 0.05;
+};
+
+/// One configuration of the assembly as the host shows it.
+struct AssemblyMode {
+  std::vector<double> joint_values;     ///< Every joint variable, in joint order.
+  std::vector<Eigen::Matrix4d> poses;   ///< Every body's pose in the world.
+  bool certified = false;  ///< Proven to exist (isolated modes; a projection is not).
+  double distance = 0.0;   ///< PlacementDistance to the placement the solve started from.
+};
+
+/// How a drag ended.
+enum class DragOutcome {
+  kReached,      ///< At the requested value, on the same branch.
+  kBranchEnds,   ///< The branch ends (a limit or a turning point) before the value.
+  kInfeasible,   ///< No configuration exists at the first step: proven by a complete search.
+};
+
+struct DragResult {
+  DragOutcome outcome = DragOutcome::kReached;
+  double reached = 0.0;  ///< The value the variable has now (the last one on the branch).
+  int steps = 0;         ///< Solves done.
+  std::string message;   ///< One line for the host's user.
+};
+
+/// A CAD host's view of the solver: it holds an assembly and the configuration the
+/// host shows, finds every assembly mode with the one nearest the host's placement
+/// first, and drags a joint along the branch the assembly is on.
+///
+/// Movable: not thread-safe; separate sessions may be used from separate threads.
+class AssemblySession {
+ public:
+  /// @returns an error if the assembly has no closed loop.
+  static StatusOr<AssemblySession> Create(Assembly assembly, SessionOptions options = {});
+
+  const Assembly& assembly() const { return assembly_; }
+
+  /// The placement the host shows now, one pose per body (world frame); the next Solve
+  /// orders the modes by their distance to it. Before any call: every body at identity.
+  Status SetPlacement(std::vector<Eigen::Matrix4d> poses);
+
+  /// Finds every configuration. Isolated modes (a rigid assembly) are all listed,
+  /// nearest first; for an assembly that moves, the one mode is the placement projected
+  /// onto the motion set (Newton with minimum-norm steps from the joint values the
+  /// placement implies). The nearest becomes current.
+  Status Solve();
+  const std::vector<AssemblyMode>& modes() const { return modes_; }
+  /// The configuration the host should show (after Solve, SelectMode or Drag).
+  const std::optional<AssemblyMode>& current() const { return current_; }
+  Status SelectMode(size_t index);
+  /// -1: nothing assembles; 0: rigid (isolated modes); ≥ 1: the motion's dimension.
+  int dimension() const { return dimension_; }
+  /// The statistics, solutions and warnings of the last solve.
+  const SolveReport& last_report() const { return report_; }
+
+  /// Drives the variable "<joint>.<variable>" to `value` (it stays driven afterwards),
+  /// stepping from its current value and keeping at each step the configuration
+  /// nearest the previous one in joint space, so the assembly does not flip to another
+  /// mode. A step whose nearest and second-nearest candidates are not clearly apart is
+  /// halved. Needs a current configuration (Solve first).
+  StatusOr<DragResult> Drag(std::string_view variable, double value);
+
+  /// Degrees of freedom left, which joints carry them, redundant joints.
+  StatusOr<AssemblyDiagnostics> Diagnose() const;
+
+ private:
+  AssemblySession(Assembly assembly, SessionOptions options);
+  StatusOr<std::vector<AssemblyMode>> SolveAt(const Assembly& assembly,
+                                              const std::vector<double>& near_joint_values);
+
+  Assembly assembly_;
+  SessionOptions options_;
+  std::vector<Eigen::Matrix4d> placement_;
+  std::vector<AssemblyMode> modes_;
+  std::optional<AssemblyMode> current_;
+  int dimension_ = -1;
+  SolveReport report_;
+};
+
+std::string_view DragOutcomeName(DragOutcome outcome);  ///< "reached", "branch ends", …
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_HOST_ASSEMBLY_SESSION_H_

@@ -1,0 +1,134 @@
+#include "constraint/host/diagnostics.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <fmt/format.h>
+
+namespace constraint {
+namespace {
+
+Eigen::Matrix4d Inverse(const Eigen::Matrix4d& m) {
+  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
+  inv.topLeftCorner<3, 3>() = m.topLeftCorner<3, 3>().transpose();
+  inv.topRightCorner<3, 1>() = -m.topLeftCorner<3, 3>().transpose() * m.topRightCorner<3, 1>();
+  return inv;
+}
+
+// A small motion along one of the six twist directions (rotations about x, y, z, then
+// translations along them).
+Eigen::Matrix4d Twist(int direction, double h) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  if (direction < 3) {
+    m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(direction)).toRotationMatrix();
+  } else {
+    m(direction - 3, 3) = h;
+  }
+  return m;
+}
+
+// The closure of every independent loop as one vector (the top 3×4 of Π − I per loop),
+// with joint `released` (if ≥ 0) given the extra motion `extra` after its own.
+class Closure {
+ public:
+  explicit Closure(const AssemblyFormulation& f) : f_(f) {}
+  Eigen::VectorXd operator()(const std::vector<double>& all, int released = -1,
+                             const Eigen::Matrix4d& extra = Eigen::Matrix4d::Identity()) const {
+    const LoopSet& loops = f_.loops();
+    Eigen::VectorXd r(12 * loops.independent);
+    std::vector<int> first(f_.assembly().joints().size(), 0);
+    for (size_t k = 0, at = 0; k < first.size(); ++k) {
+      first[k] = static_cast<int>(at);
+      at += JointVariables(f_.assembly().joints()[k].type).size();
+    }
+    for (int l = 0; l < loops.independent; ++l) {
+      Eigen::Matrix4d p = Eigen::Matrix4d::Identity();
+      for (const JointStep& s : loops.loops[l].steps) {
+        const Joint& joint = f_.assembly().joints()[s.joint];
+        const size_t n = JointVariables(joint.type).size();
+        const std::span<const double> q(all.data() + first[s.joint], n);
+        Eigen::Matrix4d m = joint.frame_a.Transform() * JointMotionMatrix(joint.type, q);
+        if (s.joint == released) m = m * extra;
+        m = m * Inverse(joint.frame_b.Transform());
+        p = p * (s.forward ? m : Inverse(m));
+      }
+      for (int i = 0; i < 3; ++i) {
+        for (int c = 0; c < 4; ++c) r(12 * l + 4 * i + c) = p(i, c) - (i == c ? 1.0 : 0.0);
+      }
+    }
+    return r;
+  }
+
+ private:
+  const AssemblyFormulation& f_;
+};
+
+int Rank(const Eigen::MatrixXd& m) {
+  if (m.cols() == 0 || m.rows() == 0) return 0;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(m);
+  const Eigen::VectorXd s = svd.singularValues();
+  int rank = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) rank += s(i) > 1e-7 * std::max(1.0, s(0));
+  return rank;
+}
+
+}  // namespace
+
+AssemblyDiagnostics Diagnose(const AssemblyFormulation& formulation,
+                             std::span<const double> unknowns) {
+  AssemblyDiagnostics d;
+  const std::vector<double> all = formulation.JointValues(unknowns);
+  const std::vector<JointVariableInfo>& vars = formulation.joint_variables();
+  const Closure closure(formulation);
+  const double h = 1e-6;
+  const int rows = 12 * formulation.loops().independent;
+  std::vector<int> unknown_index;
+  for (size_t i = 0; i < vars.size(); ++i) {
+    if (vars[i].role == VariableRole::kUnknown) unknown_index.push_back(static_cast<int>(i));
+    if (vars[i].role == VariableRole::kFree) d.free_variables.push_back(vars[i].name);
+  }
+  Eigen::MatrixXd jac(rows, static_cast<Eigen::Index>(unknown_index.size()));
+  for (size_t c = 0; c < unknown_index.size(); ++c) {
+    std::vector<double> plus = all, minus = all;
+    plus[unknown_index[c]] += h;
+    minus[unknown_index[c]] -= h;
+    jac.col(static_cast<Eigen::Index>(c)) = (closure(plus) - closure(minus)) / (2 * h);
+  }
+  const int rank = Rank(jac);
+  d.degrees_of_freedom = static_cast<int>(unknown_index.size()) - rank +
+                         static_cast<int>(d.free_variables.size());
+  d.dependent_conditions = 6 * formulation.loops().independent - rank;
+  if (jac.cols() > rank) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(jac, Eigen::ComputeFullV);
+    const Eigen::MatrixXd null = svd.matrixV().rightCols(jac.cols() - rank);
+    for (Eigen::Index c = 0; c < jac.cols(); ++c) {
+      if (null.row(c).norm() > 1e-6) d.moving_variables.push_back(vars[unknown_index[c]].name);
+    }
+  }
+  for (size_t j = 0; j < formulation.assembly().joints().size(); ++j) {
+    if (!formulation.loops().in_loop[j]) continue;
+    Eigen::MatrixXd extended(rows, jac.cols() + 6);
+    extended.leftCols(jac.cols()) = jac;
+    for (int t = 0; t < 6; ++t) {
+      extended.col(jac.cols() + t) = (closure(all, static_cast<int>(j), Twist(t, h)) -
+                                      closure(all, static_cast<int>(j), Twist(t, -h))) / (2 * h);
+    }
+    // Removing the joint (replacing it by six freedoms, its own among them) changes
+    // the freedom by (6 − f) − (rank_ext − rank); none means all its conditions are
+    // implied by the other joints.
+    const int f = static_cast<int>(JointVariables(formulation.assembly().joints()[j].type).size());
+    if (Rank(extended) - rank == 6 - f) {
+      d.redundant_joints.push_back(formulation.assembly().joints()[j].name);
+    }
+  }
+  d.summary = fmt::format(
+      "{} degree{} of freedom{}{}; {} dependent closure condition{}{}", d.degrees_of_freedom,
+      d.degrees_of_freedom == 1 ? "" : "s",
+      d.moving_variables.empty() ? "" : fmt::format(" (moving: {})", fmt::join(d.moving_variables, ", ")),
+      d.free_variables.empty() ? "" : fmt::format(" (free: {})", fmt::join(d.free_variables, ", ")),
+      d.dependent_conditions, d.dependent_conditions == 1 ? "" : "s",
+      d.redundant_joints.empty() ? ""
+                                 : fmt::format("; redundant joints: {}", fmt::join(d.redundant_joints, ", ")));
+  return d;
+}
+
+}  // namespace constraint

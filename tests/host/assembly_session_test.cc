@@ -1,0 +1,242 @@
+// The host's view: modes nearest the placement first, dragging along one branch,
+// proofs of infeasibility, and the diagnostics a CAD user reads.
+#include "constraint/host/assembly_session.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "constraint/host/placement.h"
+#include "constraint/io/mechanism_file.h"
+#include "test_support.h"
+
+namespace constraint {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Frame At(double x, double y = 0, double z = 0) {
+  Frame f;
+  f.origin = {x, y, z};
+  return f;
+}
+
+// A planar four-bar: ground pivots (0,0) and (g,0), crank c, coupler l, rocker r.
+Assembly FourBar(double crank, double coupler, double rocker, double ground,
+                 std::vector<JointVariableSetting> crank_setting = {},
+                 std::vector<JointVariableSetting> c_setting = {}) {
+  AssemblyBuilder b;
+  b.AddBody({"ground", true}).AddBody({"crank"}).AddBody({"coupler"}).AddBody({"rocker"});
+  b.AddJoint({"A", JointType::kRevolute, "ground", At(0), "crank", At(0), crank_setting});
+  b.AddJoint({"B", JointType::kRevolute, "crank", At(crank), "coupler", At(0), {}});
+  b.AddJoint({"C", JointType::kRevolute, "coupler", At(coupler), "rocker", At(rocker), c_setting});
+  b.AddJoint({"D", JointType::kRevolute, "ground", At(ground), "rocker", At(0), {}});
+  StatusOr<Assembly> a = b.Build();
+  EXPECT_TRUE(a.ok()) << a.status().message();
+  return a.value();
+}
+
+Assembly SliderCrank(double slider_lo, double slider_hi) {
+  Frame along_x;
+  along_x.z = {1, 0, 0};
+  along_x.x = {0, 1, 0};
+  AssemblyBuilder b;
+  b.AddBody({"ground", true}).AddBody({"crank"}).AddBody({"rod"}).AddBody({"slider"});
+  b.AddJoint({"A", JointType::kRevolute, "ground", At(0), "crank", At(0), {{.value = 0.4}}});
+  b.AddJoint({"B", JointType::kRevolute, "crank", At(1), "rod", At(0), {}});
+  b.AddJoint({"C", JointType::kRevolute, "rod", At(3), "slider", At(0), {}});
+  b.AddJoint({"S", JointType::kPrismatic, "ground", along_x, "slider", along_x,
+              {{.range = Range{slider_lo, slider_hi}}}});
+  StatusOr<Assembly> a = b.Build();
+  EXPECT_TRUE(a.ok()) << a.status().message();
+  return a.value();
+}
+
+SessionOptions Options() {
+  SessionOptions o;
+  o.solver.sigma = 1e-2;  // the modes come from Newton refinement either way
+  return o;
+}
+
+double Wrapped(double a) { return std::remainder(a, 2 * kPi); }
+
+// The rocker pivot angle of a four-bar at crank angle a, on the branch `sign`, from the
+// intersection of the circles about the crank pin (radius l) and the rocker pivot (r).
+double RockerAngle(double a, double c, double l, double r, double g, double sign) {
+  const double px = c * std::cos(a), py = c * std::sin(a);
+  const double dx = px - g, dy = py;  // from the rocker pivot to the crank pin
+  const double d = std::hypot(dx, dy);
+  const double along = (r * r - l * l + d * d) / (2 * d);
+  const double across = std::sqrt(std::max(0.0, r * r - along * along));
+  const double base = std::atan2(dy, dx);
+  return base + sign * std::atan2(across, along);
+}
+
+TEST(AssemblySessionTest, ModesAreOrderedByDistanceToThePlacement) {
+  StatusOr<AssemblySession> session = AssemblySession::Create(SliderCrank(-5, 5), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_EQ(session->modes().size(), 2u);
+  EXPECT_EQ(session->dimension(), 0);
+  for (const AssemblyMode& m : session->modes()) EXPECT_TRUE(m.certified);
+  // Show the second mode in the host, solve again: it comes first now.
+  const AssemblyMode other = session->modes()[1];
+  ASSERT_TRUE(session->SetPlacement(other.poses).ok());
+  ASSERT_TRUE(session->Solve().ok());
+  EXPECT_NEAR(session->current()->distance, 0.0, 1e-9);
+  EXPECT_NEAR(session->current()->poses[3](0, 3), other.poses[3](0, 3), 1e-9);
+  EXPECT_GT(session->modes()[1].distance, 1.0);
+  EXPECT_FALSE(session->SetPlacement({}).ok());
+}
+
+TEST(AssemblySessionTest, DraggingACrankThroughAFullTurnStaysOnOneBranch) {
+  const double c = 1, l = 3, r = 2.5, g = 3.5;  // Grashof crank-rocker: the crank turns fully
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(c, l, r, g), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_GE(session->dimension(), 1);
+  ASSERT_TRUE(session->current().has_value());
+  const std::vector<double> start = session->current()->joint_values;
+  // Which branch: the rocker's absolute angle D.theta against both closed forms.
+  const double a0 = start[0];
+  const double sign = std::abs(Wrapped(start[3] - RockerAngle(a0, c, l, r, g, 1))) <
+                              std::abs(Wrapped(start[3] - RockerAngle(a0, c, l, r, g, -1)))
+                          ? 1.0
+                          : -1.0;
+  ASSERT_LT(std::abs(Wrapped(start[3] - RockerAngle(a0, c, l, r, g, sign))), 1e-8);
+  std::vector<double> previous = start;
+  const int steps = 72;
+  for (int k = 1; k <= steps; ++k) {
+    const double a = a0 + 2 * kPi * k / steps;
+    StatusOr<DragResult> drag = session->Drag("A.theta", a);
+    ASSERT_TRUE(drag.ok()) << drag.status().message();
+    ASSERT_EQ(drag->outcome, DragOutcome::kReached) << drag->message;
+    const std::vector<double>& q = session->current()->joint_values;
+    EXPECT_NEAR(Wrapped(q[0] - a), 0.0, 1e-12);
+    // On the same branch as the closed form, with no jump from the previous step.
+    EXPECT_LT(std::abs(Wrapped(q[3] - RockerAngle(a, c, l, r, g, sign))), 1e-8) << "step " << k;
+    for (size_t i = 0; i < q.size(); ++i) EXPECT_LT(std::abs(Wrapped(q[i] - previous[i])), 0.3);
+    previous = q;
+  }
+  // A full turn of the crank brings the linkage back to where it started.
+  for (size_t i = 0; i < start.size(); ++i) EXPECT_NEAR(Wrapped(previous[i] - start[i]), 0.0, 1e-8);
+  // The crank is now driven: no freedom is left.
+  StatusOr<AssemblyDiagnostics> d = session->Diagnose();
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->degrees_of_freedom, 0) << d->summary;
+}
+
+TEST(AssemblySessionTest, DraggingPastTheLimitOfANonGrashofLinkageIsInfeasible) {
+  // Crank 2, coupler 2, rocker 2, ground 3.5: s + l = 5.5 > p + q = 4, so no link turns
+  // fully. The crank's limit: the pin is 4 = l + r from the rocker pivot:
+  // cos a = (c² + g² − 16) / (2 c g).
+  const double c = 2, l = 2, r = 2, g = 3.5;
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(c, l, r, g), Options());
+  ASSERT_TRUE(session.ok());
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_TRUE(session->current().has_value());
+  const double limit = std::acos((c * c + g * g - 16) / (2 * c * g));
+  // Start inside the range, then drag beyond the limit.
+  StatusOr<DragResult> start = session->Drag("A.theta", 0.5 * limit);
+  ASSERT_TRUE(start.ok());
+  ASSERT_EQ(start->outcome, DragOutcome::kReached) << start->message;
+  StatusOr<DragResult> drag = session->Drag("A.theta", limit + 0.3);
+  ASSERT_TRUE(drag.ok());
+  EXPECT_EQ(drag->outcome, DragOutcome::kInfeasible) << drag->message;  // nothing at all there
+  StatusOr<DragResult> back = session->Drag("A.theta", limit - 1e-3);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->outcome, DragOutcome::kReached) << back->message;
+}
+
+TEST(AssemblySessionTest, ABranchThatLeavesAJointRangeEndsWhereTheOtherContinues) {
+  // Crank-rocker with the coupler–rocker angle C limited to [−1.5, 2]: the branch with
+  // C < 0 (C from −0.93 at crank 0 to −1.91 at crank π) leaves the range near crank
+  // 100°; the other branch (C in [0.93, 1.91]) stays inside, so crank π still assembles.
+  const double c = 1, l = 3, r = 2.5, g = 3.5;
+  StatusOr<AssemblySession> session = AssemblySession::Create(
+      FourBar(c, l, r, g, {{.value = 0.0}}, {{.range = Range{-1.5, 2.0}}}), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_EQ(session->modes().size(), 2u);
+  const size_t negative = session->modes()[0].joint_values[2] < 0 ? 0 : 1;
+  ASSERT_TRUE(session->SelectMode(negative).ok());
+  StatusOr<DragResult> drag = session->Drag("A.theta", kPi);
+  ASSERT_TRUE(drag.ok()) << drag.status().message();
+  EXPECT_EQ(drag->outcome, DragOutcome::kBranchEnds) << drag->message;
+  // Where C reaches −1.5 on that branch (closed form, the test's own).
+  double exit = 0;
+  for (double a = 0; a < kPi; a += 1e-5) {
+    const double psi = RockerAngle(a, c, l, r, g, 1);
+    const double phi = std::atan2(r * std::sin(psi) - c * std::sin(a),
+                                  g + r * std::cos(psi) - c * std::cos(a));
+    if (Wrapped(psi - phi) < -1.5) {
+      exit = a;
+      break;
+    }
+  }
+  ASSERT_GT(exit, 1.0);
+  EXPECT_NEAR(drag->reached, exit, 1e-3);
+  EXPECT_NEAR(session->current()->joint_values[2], -1.5, 1e-2);
+  EXPECT_FALSE(session->SelectMode(7).ok());
+}
+
+TEST(AssemblySessionTest, AValueWhereNothingAssemblesIsProvenInfeasible) {
+  // Slider stroke [3.5, 5]: with the crank at π the slider would be at 2 (or −4).
+  StatusOr<AssemblySession> session = AssemblySession::Create(SliderCrank(3.5, 5), Options());
+  ASSERT_TRUE(session.ok());
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_EQ(session->modes().size(), 1u);
+  const double before = session->current()->joint_values[3];
+  StatusOr<DragResult> drag = session->Drag("A.theta", kPi);
+  ASSERT_TRUE(drag.ok());
+  EXPECT_EQ(drag->outcome, DragOutcome::kInfeasible);
+  EXPECT_NE(drag->message.find("proven"), std::string::npos) << drag->message;
+  EXPECT_EQ(session->current()->joint_values[3], before);
+  // Part of the way is possible: x = cos a + √(9 − sin² a) ≥ 3.5 while cos a ≥ ~0.6.
+  StatusOr<DragResult> partial = session->Drag("A.theta", 0.2);
+  ASSERT_TRUE(partial.ok());
+  EXPECT_EQ(partial->outcome, DragOutcome::kReached) << partial->message;
+  EXPECT_FALSE(session->Drag("Z.theta", 1.0).ok());
+}
+
+TEST(AssemblySessionTest, DiagnosticsNameTheMovingJointsAndTheRedundantOnes) {
+  // The four-bar moves with one freedom carried by all four joints.
+  StatusOr<AssemblySession> four = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), Options());
+  ASSERT_TRUE(four.ok());
+  ASSERT_TRUE(four->Solve().ok());
+  StatusOr<AssemblyDiagnostics> d = four->Diagnose();
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->degrees_of_freedom, 1) << d->summary;
+  EXPECT_EQ(d->moving_variables.size(), 4u) << d->summary;
+  EXPECT_EQ(d->dependent_conditions, 3);  // a planar loop seen as spatial
+  // A door on two hinges along the same axis: the second hinge is redundant.
+  AssemblyBuilder b;
+  b.AddBody({"frame", true}).AddBody({"door"});
+  b.AddJoint({"upper", JointType::kRevolute, "frame", At(0, 0, 2), "door", At(0, 0, 2), {}});
+  b.AddJoint({"lower", JointType::kRevolute, "frame", At(0, 0, 0), "door", At(0, 0, 0), {}});
+  StatusOr<AssemblySession> door = AssemblySession::Create(b.Build().value(), Options());
+  ASSERT_TRUE(door.ok());
+  ASSERT_TRUE(door->Solve().ok());
+  ASSERT_TRUE(door->current().has_value());
+  d = door->Diagnose();
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->degrees_of_freedom, 1) << d->summary;
+  EXPECT_EQ(d->dependent_conditions, 5) << d->summary;
+  EXPECT_EQ(d->redundant_joints.size(), 2u) << d->summary;  // either hinge alone suffices
+}
+
+TEST(AssemblySessionTest, PlacementRoundTripsThroughJointValues) {
+  const Assembly a = SliderCrank(-5, 5);
+  StatusOr<AssemblySession> session = AssemblySession::Create(a, Options());
+  ASSERT_TRUE(session.ok());
+  ASSERT_TRUE(session->Solve().ok());
+  for (const AssemblyMode& m : session->modes()) {
+    const std::vector<double> q = JointValuesFromPlacements(a, m.poses);
+    ASSERT_EQ(q.size(), m.joint_values.size());
+    for (size_t i = 0; i < q.size(); ++i) EXPECT_NEAR(Wrapped(q[i] - m.joint_values[i]), 0.0, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace constraint
