@@ -4,3 +4,9 @@ foreach(example inverse_kinematics solve_file slider_crank)
   target_link_libraries(${example} PRIVATE constraint::constraint fmt::fmt)
   target_compile_options(${example} PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 endforeach()
+
+# Embedding from C: links only the C interface.
+add_executable(drag_four_bar drag_four_bar.c)
+target_link_libraries(drag_four_bar PRIVATE constraint::c)
+set_target_properties(drag_four_bar PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
+target_compile_options(drag_four_bar PRIVATE -Wall -Wextra -Wpedantic)

@@ -28,3 +28,4 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVer
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/constraintConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
+add_subdirectory(c_api)

@@ -22,3 +22,14 @@ if(CONSTRAINT_SANITIZE)
 endif()
 gtest_discover_tests(constraint_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+
+# The C interface from a C program (no C++ in the test itself).
+add_executable(c_api_test c_api/c_api_test.c)
+target_link_libraries(c_api_test PRIVATE constraint::c m)
+set_target_properties(c_api_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
+target_compile_options(c_api_test PRIVATE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
+add_test(NAME CApi.FromAPlainCProgram
+         COMMAND c_api_test ${PROJECT_SOURCE_DIR}/data/assemblies/four-bar.json)
+set_tests_properties(CApi.FromAPlainCProgram PROPERTIES TIMEOUT 120
+                     ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")

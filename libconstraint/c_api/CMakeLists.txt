@@ -1,0 +1,13 @@
+# The stable C interface for CAD hosts (DESIGN.md, "Layout": c_api/).
+add_library(constraint_c constraint_c.cc)
+add_library(constraint::c ALIAS constraint_c)
+target_include_directories(constraint_c PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/constraint/c_api>)
+target_link_libraries(constraint_c PUBLIC constraint PRIVATE $<BUILD_INTERFACE:fmt::fmt>)
+target_compile_options(constraint_c PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+set_target_properties(constraint_c PROPERTIES POSITION_INDEPENDENT_CODE ON)
+install(TARGETS constraint_c EXPORT constraintTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES constraint_c.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/constraint/c_api)

@@ -1,0 +1,394 @@
+// The C interface over AssemblySession: every entry point catches everything, so no
+// exception crosses into the host, and records its message on the handle.
+#include "constraint_c.h"
+
+#include <cmath>
+#include <exception>
+#include <map>
+#include <new>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "constraint/host/assembly_session.h"
+#include "constraint/io/mechanism_file.h"
+
+struct constraint_assembly {
+  std::vector<constraint::Body> bodies;
+  std::vector<constraint::Joint> joints;
+  std::map<std::string, Eigen::Matrix4d> placement;
+  constraint::SessionOptions options;
+  std::optional<constraint::AssemblySession> session;  // built at solve; reset by edits
+  std::string error;
+  std::string message;
+};
+
+namespace {
+
+using constraint::AssemblySession;
+using constraint::JointVariables;
+
+// Runs `body` (which returns a status), turning errors and exceptions into a status and
+// a message on the handle.
+template <typename F>
+constraint_status Guard(const constraint_assembly* a, F&& body) {
+  if (a == nullptr) return CONSTRAINT_INVALID_ARGUMENT;
+  auto* handle = const_cast<constraint_assembly*>(a);  // the message is not state
+  handle->error.clear();
+  try {
+    return body(*handle);
+  } catch (const std::bad_alloc&) {
+    handle->error = "out of memory";
+  } catch (const std::exception& e) {
+    handle->error = std::string("internal error: ") + e.what();
+  } catch (...) {
+    handle->error = "internal error";
+  }
+  return CONSTRAINT_INTERNAL;
+}
+
+constraint_status Fail(constraint_assembly& a, constraint_status status, std::string message) {
+  a.error = std::move(message);
+  return status;
+}
+
+bool Named(const char* s) { return s != nullptr && s[0] != '\0'; }
+
+constraint::Frame ToFrame(const constraint_frame* f) {
+  constraint::Frame frame;
+  if (f == nullptr) return frame;
+  frame.origin = {f->origin[0], f->origin[1], f->origin[2]};
+  frame.z = {f->z[0], f->z[1], f->z[2]};
+  frame.x = {f->x[0], f->x[1], f->x[2]};
+  return frame;
+}
+
+// The joint and variable index of "<joint>.<variable>".
+struct VariableRef {
+  constraint::Joint* joint = nullptr;
+  size_t index = 0;
+};
+
+std::optional<VariableRef> FindVariable(constraint_assembly& a, const std::string& name) {
+  for (constraint::Joint& j : a.joints) {
+    const auto specs = JointVariables(j.type);
+    for (size_t v = 0; v < specs.size(); ++v) {
+      if (constraint::JointVariableName(j, v) == name) {
+        j.variables.resize(specs.size());
+        return VariableRef{&j, v};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+const constraint::AssemblyMode* ModeOf(const constraint_assembly& a, int mode) {
+  if (!a.session) return nullptr;
+  if (mode == -1) return a.session->current() ? &*a.session->current() : nullptr;
+  if (mode < 0 || static_cast<size_t>(mode) >= a.session->modes().size()) return nullptr;
+  return &a.session->modes()[static_cast<size_t>(mode)];
+}
+
+constraint_status NoMode(constraint_assembly& a, int mode) {
+  if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
+  return Fail(a, CONSTRAINT_NOT_FOUND,
+              fmt::format("mode {}: there are {} modes{}", mode, a.session->modes().size(),
+                          mode == -1 ? " and no current configuration" : ""));
+}
+
+}  // namespace
+
+extern "C" {
+
+constraint_assembly* constraint_assembly_create(void) {
+  try {
+    return new constraint_assembly();
+  } catch (...) {
+    return nullptr;
+  }
+}
+
+void constraint_assembly_destroy(constraint_assembly* assembly) { delete assembly; }
+
+const char* constraint_last_error(const constraint_assembly* assembly) {
+  return assembly == nullptr ? "null handle" : assembly->error.c_str();
+}
+
+const char* constraint_last_message(const constraint_assembly* assembly) {
+  return assembly == nullptr ? "" : assembly->message.c_str();
+}
+
+constraint_status constraint_load_file(constraint_assembly* assembly, const char* path) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!Named(path)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "load_file: no path");
+    constraint::StatusOr<constraint::MechanismFile> file = constraint::ReadMechanismFile(path);
+    if (!file.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, file.status().message());
+    if (!file->is_assembly()) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  std::string(path) + ": a DH chain, not an assembly of bodies and joints");
+    }
+    a.bodies = file->assembly->bodies();
+    a.joints = file->assembly->joints();
+    a.placement.clear();
+    a.options.solver = file->solver;
+    a.options.formulation = file->assembly_formulation;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_add_body(constraint_assembly* assembly, const char* name, int fixed) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!Named(name)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "add_body: empty name");
+    a.bodies.push_back({name, fixed != 0});
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_add_joint(constraint_assembly* assembly, const char* name,
+                                       const char* type, const char* body_a,
+                                       const constraint_frame* frame_a, const char* body_b,
+                                       const constraint_frame* frame_b) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!Named(name)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "add_joint: empty name");
+    const std::string where = fmt::format("joint '{}'", name);
+    if (type == nullptr) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, where + ": type: missing");
+    const std::optional<constraint::JointType> t = constraint::ParseJointType(type);
+    if (!t) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("{}: type: unknown joint type '{}'", where, type));
+    }
+    if (!Named(body_a) || !Named(body_b)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, where + ": body_a/body_b: missing");
+    }
+    constraint::Joint joint;
+    joint.name = name;
+    joint.type = *t;
+    joint.body_a = body_a;
+    joint.body_b = body_b;
+    joint.frame_a = ToFrame(frame_a);
+    joint.frame_b = ToFrame(frame_b);
+    a.joints.push_back(std::move(joint));
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_range(constraint_assembly* assembly, const char* variable,
+                                       double lo, double hi) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    const std::string name = variable == nullptr ? "" : variable;
+    std::optional<VariableRef> ref = FindVariable(a, name);
+    if (!ref) return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("no joint variable named '{}'", name));
+    if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("{}: range: expected finite lo <= hi, got [{}, {}]", name, lo, hi));
+    }
+    ref->joint->variables[ref->index].range = constraint::Range{lo, hi};
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_value(constraint_assembly* assembly, const char* variable,
+                                       double value) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    const std::string name = variable == nullptr ? "" : variable;
+    std::optional<VariableRef> ref = FindVariable(a, name);
+    if (!ref) return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("no joint variable named '{}'", name));
+    if (!std::isfinite(value)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, name + ": value: not a finite number");
+    }
+    ref->joint->variables[ref->index].value = value;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_sigma(constraint_assembly* assembly, double sigma) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!(sigma > 0) || !std::isfinite(sigma)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, fmt::format("sigma: must be > 0, got {}", sigma));
+    }
+    a.options.solver.sigma = sigma;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_placement(constraint_assembly* assembly, const char* body,
+                                           const double pose[16]) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!Named(body) || pose == nullptr) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "set_placement: missing body or pose");
+    }
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) m(r, c) = pose[4 * r + c];
+    }
+    if (!m.allFinite()) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, fmt::format("body '{}': pose: not finite", body));
+    }
+    a.placement[body] = m;
+    if (a.session) {
+      // Keep the session (its drag state); only the next solve's ordering changes.
+      std::vector<Eigen::Matrix4d> poses;
+      for (const constraint::Body& b : a.session->assembly().bodies()) {
+        auto it = a.placement.find(b.name);
+        poses.push_back(it == a.placement.end() ? Eigen::Matrix4d::Identity() : it->second);
+      }
+      const constraint::Status set = a.session->SetPlacement(std::move(poses));
+      if (!set.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, set.message());
+    }
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_solve(constraint_assembly* assembly, int* mode_count) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!a.session) {
+      constraint::AssemblyBuilder builder;
+      for (const constraint::Body& b : a.bodies) builder.AddBody(b);
+      for (const constraint::Joint& j : a.joints) builder.AddJoint(j);
+      constraint::StatusOr<constraint::Assembly> built = builder.Build();
+      if (!built.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, built.status().message());
+      for (const auto& [name, pose] : a.placement) {
+        if (!built->FindBody(name)) {
+          return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("placement: no body named '{}'", name));
+        }
+      }
+      constraint::StatusOr<AssemblySession> session =
+          AssemblySession::Create(std::move(built).value(), a.options);
+      if (!session.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, session.status().message());
+      a.session.emplace(std::move(session).value());
+      std::vector<Eigen::Matrix4d> poses;
+      for (const constraint::Body& b : a.session->assembly().bodies()) {
+        auto it = a.placement.find(b.name);
+        poses.push_back(it == a.placement.end() ? Eigen::Matrix4d::Identity() : it->second);
+      }
+      const constraint::Status set = a.session->SetPlacement(std::move(poses));
+      if (!set.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, set.message());
+    }
+    const constraint::Status solved = a.session->Solve();
+    if (!solved.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, solved.message());
+    const size_t modes = a.session->modes().size();
+    if (mode_count != nullptr) *mode_count = static_cast<int>(modes);
+    const int dim = a.session->dimension();
+    a.message = dim < 0 ? (a.session->last_report().summary.complete()
+                               ? std::string("no configuration exists (proven: the search was complete)")
+                               : std::string("no configuration found (the search was cut short)"))
+              : dim == 0 ? fmt::format("{} assembly mode{}", modes, modes == 1 ? "" : "s")
+                         : fmt::format("the assembly moves ({} degree{} of freedom)", dim,
+                                       dim == 1 ? "" : "s");
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_get_dimension(const constraint_assembly* assembly, int* dimension) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
+    if (dimension != nullptr) *dimension = a.session->dimension();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_select_mode(constraint_assembly* assembly, int mode) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (mode < 0 || ModeOf(a, mode) == nullptr) return NoMode(a, mode);
+    const constraint::Status s = a.session->SelectMode(static_cast<size_t>(mode));
+    if (!s.ok()) return Fail(a, CONSTRAINT_NOT_FOUND, s.message());
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_get_pose(const constraint_assembly* assembly, int mode,
+                                      const char* body, double pose[16]) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    const constraint::AssemblyMode* m = ModeOf(a, mode);
+    if (m == nullptr) return NoMode(a, mode);
+    const std::optional<int> b = a.session->assembly().FindBody(body == nullptr ? "" : body);
+    if (!b) {
+      return Fail(a, CONSTRAINT_NOT_FOUND,
+                  fmt::format("no body named '{}'", body == nullptr ? "" : body));
+    }
+    if (pose == nullptr) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "get_pose: no output array");
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) pose[4 * r + c] = m->poses[static_cast<size_t>(*b)](r, c);
+    }
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_get_joint_value(const constraint_assembly* assembly, int mode,
+                                             const char* variable, double* value) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    const constraint::AssemblyMode* m = ModeOf(a, mode);
+    if (m == nullptr) return NoMode(a, mode);
+    const std::string name = variable == nullptr ? "" : variable;
+    size_t at = 0;
+    for (const constraint::Joint& j : a.session->assembly().joints()) {
+      for (size_t v = 0; v < JointVariables(j.type).size(); ++v, ++at) {
+        if (constraint::JointVariableName(j, v) == name) {
+          if (value != nullptr) *value = m->joint_values[at];
+          return CONSTRAINT_OK;
+        }
+      }
+    }
+    return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("no joint variable named '{}'", name));
+  });
+}
+
+constraint_status constraint_get_certified(const constraint_assembly* assembly, int mode,
+                                           int* certified) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    const constraint::AssemblyMode* m = ModeOf(a, mode);
+    if (m == nullptr) return NoMode(a, mode);
+    if (certified != nullptr) *certified = m->certified ? 1 : 0;
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_drag(constraint_assembly* assembly, const char* variable,
+                                  double value, constraint_drag_outcome* outcome,
+                                  double* reached) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
+    const std::string name = variable == nullptr ? "" : variable;
+    constraint::StatusOr<constraint::DragResult> r = a.session->Drag(name, value);
+    if (!r.ok()) {
+      const bool unknown = r.status().message().find("no joint variable") != std::string::npos;
+      return Fail(a, unknown ? CONSTRAINT_NOT_FOUND : CONSTRAINT_INVALID_ARGUMENT,
+                  r.status().message());
+    }
+    if (outcome != nullptr) {
+      *outcome = r->outcome == constraint::DragOutcome::kReached      ? CONSTRAINT_DRAG_REACHED
+                 : r->outcome == constraint::DragOutcome::kBranchEnds ? CONSTRAINT_DRAG_BRANCH_ENDS
+                                                                       : CONSTRAINT_DRAG_INFEASIBLE;
+    }
+    if (reached != nullptr) *reached = r->reached;
+    a.message = r->message;
+    // Keep the joint lists in step with the session: the variable is now driven there.
+    if (std::optional<VariableRef> ref = FindVariable(a, name)) {
+      ref->joint->variables[ref->index].value = r->reached;
+    }
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_diagnose(constraint_assembly* assembly, int* degrees_of_freedom,
+                                      int* redundant_joints) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
+    constraint::StatusOr<constraint::AssemblyDiagnostics> d = a.session->Diagnose();
+    if (!d.ok()) return Fail(a, CONSTRAINT_BAD_STATE, d.status().message());
+    if (degrees_of_freedom != nullptr) *degrees_of_freedom = d->degrees_of_freedom;
+    if (redundant_joints != nullptr) *redundant_joints = static_cast<int>(d->redundant_joints.size());
+    a.message = d->summary;
+    return CONSTRAINT_OK;
+  });
+}
+
+}  // extern "C"

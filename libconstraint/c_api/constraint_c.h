@@ -1,0 +1,113 @@
+/* libconstraint's stable C interface for CAD hosts.
+ *
+ * A host builds an assembly from its parts (bodies) and mates (joints), solves it, and
+ * reads back every assembly mode, the one nearest its current placement first. Handles
+ * are opaque; every call returns a status, and constraint_last_error() gives a one-line
+ * message for the last failing call on that handle. No C++ exception crosses this
+ * interface. A handle must not be used from two threads at once; separate handles are
+ * independent and may be used from separate threads.
+ *
+ * Conventions: lengths in the host's units; angles in radians; a pose is a 4x4
+ * homogeneous matrix as 16 doubles in row-major order, body to world. Joint variables
+ * are named "<joint>.<variable>": "pin.theta", "slide.d", "ball.theta2" (see the README,
+ * "Assembly form"). Modes are numbered from 0 in order of distance to the placement;
+ * the mode index -1 means the current configuration.
+ */
+#ifndef CONSTRAINT_C_API_CONSTRAINT_C_H_
+#define CONSTRAINT_C_API_CONSTRAINT_C_H_
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct constraint_assembly constraint_assembly;
+
+typedef enum constraint_status {
+  CONSTRAINT_OK = 0,
+  CONSTRAINT_INVALID_ARGUMENT = 1, /* a bad name, field or value; a file that cannot be read */
+  CONSTRAINT_NOT_FOUND = 2,        /* no such body, joint variable or mode */
+  CONSTRAINT_BAD_STATE = 3,        /* e.g. reading modes before solving */
+  CONSTRAINT_INTERNAL = 4          /* a bug: please report the message */
+} constraint_status;
+
+typedef enum constraint_drag_outcome {
+  CONSTRAINT_DRAG_REACHED = 0,     /* at the value, on the same branch */
+  CONSTRAINT_DRAG_BRANCH_ENDS = 1, /* the branch ends before the value; stopped there */
+  CONSTRAINT_DRAG_INFEASIBLE = 2   /* nothing assembles at the value (proven); not moved */
+} constraint_drag_outcome;
+
+/* A frame on a body, in body coordinates: origin, z axis (the joint axis), x axis. */
+typedef struct constraint_frame {
+  double origin[3];
+  double z[3];
+  double x[3];
+} constraint_frame;
+
+/* A new, empty assembly; NULL only when out of memory. */
+constraint_assembly* constraint_assembly_create(void);
+/* Frees the handle and everything it owns; NULL is allowed. */
+void constraint_assembly_destroy(constraint_assembly* assembly);
+/* The message of the last call on this handle that failed, or "" after a success.
+ * Valid until the next call on the handle. */
+const char* constraint_last_error(const constraint_assembly* assembly);
+/* A one-line description of the last solve, drag or diagnosis ("" before any). */
+const char* constraint_last_message(const constraint_assembly* assembly);
+
+/* Replaces the assembly by the one in a mechanism file (assembly form, JSON), with its
+ * options. */
+constraint_status constraint_load_file(constraint_assembly* assembly, const char* path);
+/* Adds a body; fixed != 0 makes it part of the ground. */
+constraint_status constraint_add_body(constraint_assembly* assembly, const char* name, int fixed);
+/* Adds a joint of type "revolute", "prismatic", "cylindrical", "spherical", "universal",
+ * "planar" or "fixed" between frame_a on body_a and frame_b on body_b (NULL frames are
+ * the bodies' own). Checked when the assembly is solved. */
+constraint_status constraint_add_joint(constraint_assembly* assembly, const char* name,
+                                       const char* type, const char* body_a,
+                                       const constraint_frame* frame_a, const char* body_b,
+                                       const constraint_frame* frame_b);
+/* Limits of a joint variable. */
+constraint_status constraint_set_range(constraint_assembly* assembly, const char* variable,
+                                       double lo, double hi);
+/* Drives a joint variable at a value (a motor angle, a leg length). */
+constraint_status constraint_set_value(constraint_assembly* assembly, const char* variable,
+                                       double value);
+/* The search resolution (default 1e-4; the modes are refined beyond it either way). */
+constraint_status constraint_set_sigma(constraint_assembly* assembly, double sigma);
+/* The host's current pose of a body (default: identity); the modes are ordered by their
+ * distance to these poses at the next solve. */
+constraint_status constraint_set_placement(constraint_assembly* assembly, const char* body,
+                                           const double pose[16]);
+
+/* Finds every configuration; *mode_count receives the number of modes (isolated modes;
+ * 1 for an assembly that moves: the placement projected onto its motion; 0 when nothing
+ * assembles, which is then proven). mode_count may be NULL. */
+constraint_status constraint_solve(constraint_assembly* assembly, int* mode_count);
+/* -1: nothing assembles; 0: rigid; >= 1: the dimension of the motion. */
+constraint_status constraint_get_dimension(const constraint_assembly* assembly, int* dimension);
+/* Makes mode `mode` the current configuration. */
+constraint_status constraint_select_mode(constraint_assembly* assembly, int mode);
+/* The pose of a body in a mode (or -1: the current configuration). */
+constraint_status constraint_get_pose(const constraint_assembly* assembly, int mode,
+                                      const char* body, double pose[16]);
+/* The value of a joint variable in a mode (or -1). */
+constraint_status constraint_get_joint_value(const constraint_assembly* assembly, int mode,
+                                             const char* variable, double* value);
+/* Whether a mode is proven to exist (isolated modes are certified when proven). */
+constraint_status constraint_get_certified(const constraint_assembly* assembly, int mode,
+                                           int* certified);
+
+/* Drives `variable` from its current value to `value` along the current branch. */
+constraint_status constraint_drag(constraint_assembly* assembly, const char* variable,
+                                  double value, constraint_drag_outcome* outcome,
+                                  double* reached);
+/* Degrees of freedom left at the current configuration, and how many joints are
+ * redundant (their constraints are implied by the others); either may be NULL. The
+ * message names the moving and redundant joints. */
+constraint_status constraint_diagnose(constraint_assembly* assembly, int* degrees_of_freedom,
+                                      int* redundant_joints);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CONSTRAINT_C_API_CONSTRAINT_C_H_ */

@@ -1,0 +1,135 @@
+/* The C interface from a C program: build, solve, read placements, drag, errors,
+ * destroy. Plain C99 and assert-free: every check prints what failed and the program
+ * exits non-zero, so ctest reports it. Run under AddressSanitizer (CONSTRAINT_SANITIZE),
+ * it also shows that nothing leaks. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "constraint_c.h"
+
+static int failures = 0;
+
+#define CHECK(cond, what)                                                   \
+  do {                                                                      \
+    if (!(cond)) {                                                          \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, what); \
+      ++failures;                                                           \
+    }                                                                       \
+  } while (0)
+
+static constraint_frame at(double x, double y) {
+  constraint_frame f = {{x, y, 0}, {0, 0, 1}, {1, 0, 0}};
+  return f;
+}
+
+/* A slider-crank: crank 1 at 0.4 rad, rod 3, slider on the x axis. */
+static constraint_assembly* slider_crank(void) {
+  constraint_assembly* a = constraint_assembly_create();
+  constraint_frame origin = at(0, 0), pin = at(1, 0), rod_end = at(3, 0);
+  constraint_frame along_x = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  CHECK(constraint_add_body(a, "ground", 1) == CONSTRAINT_OK, "add ground");
+  CHECK(constraint_add_body(a, "crank", 0) == CONSTRAINT_OK, "add crank");
+  CHECK(constraint_add_body(a, "rod", 0) == CONSTRAINT_OK, "add rod");
+  CHECK(constraint_add_body(a, "slider", 0) == CONSTRAINT_OK, "add slider");
+  CHECK(constraint_add_joint(a, "A", "revolute", "ground", &origin, "crank", &origin) == CONSTRAINT_OK, "A");
+  CHECK(constraint_add_joint(a, "B", "revolute", "crank", &pin, "rod", NULL) == CONSTRAINT_OK, "B");
+  CHECK(constraint_add_joint(a, "C", "revolute", "rod", &rod_end, "slider", NULL) == CONSTRAINT_OK, "C");
+  CHECK(constraint_add_joint(a, "S", "prismatic", "ground", &along_x, "slider", &along_x) == CONSTRAINT_OK, "S");
+  CHECK(constraint_set_range(a, "S.d", -5, 5) == CONSTRAINT_OK, "range");
+  CHECK(constraint_set_value(a, "A.theta", 0.4) == CONSTRAINT_OK, "drive");
+  return a;
+}
+
+static void solves_and_reads_placements(void) {
+  constraint_assembly* a = slider_crank();
+  int modes = -1, dimension = -2, certified = 0;
+  double pose[16], value = 0;
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(modes == 2, "two modes");
+  CHECK(constraint_get_dimension(a, &dimension) == CONSTRAINT_OK && dimension == 0, "rigid");
+  CHECK(constraint_get_certified(a, 0, &certified) == CONSTRAINT_OK && certified == 1, "certified");
+  /* The slider sits at cos 0.4 ± sqrt(9 − sin² 0.4). With every body at identity in the
+   * host, the mode ahead comes first: behind, the rod is turned by about π. */
+  {
+    const double ahead = cos(0.4) + sqrt(9 - sin(0.4) * sin(0.4));
+    const double behind = cos(0.4) - sqrt(9 - sin(0.4) * sin(0.4));
+    const char* bodies[4] = {"ground", "crank", "rod", "slider"};
+    double other[4][16];
+    int b;
+    CHECK(constraint_get_pose(a, 0, "slider", pose) == CONSTRAINT_OK, "pose 0");
+    CHECK(fabs(pose[3] - ahead) < 1e-9, "nearest mode first: the slider ahead");
+    CHECK(constraint_get_pose(a, 1, "slider", pose) == CONSTRAINT_OK, "pose 1");
+    CHECK(fabs(pose[3] - behind) < 1e-9, "the other mode: the slider behind");
+    /* Show the other mode in the host: it is nearest at the next solve. */
+    for (b = 0; b < 4; ++b) {
+      CHECK(constraint_get_pose(a, 1, bodies[b], other[b]) == CONSTRAINT_OK, "pose of mode 1");
+    }
+    for (b = 0; b < 4; ++b) {
+      CHECK(constraint_set_placement(a, bodies[b], other[b]) == CONSTRAINT_OK, "placement");
+    }
+    CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, "solve again");
+    CHECK(constraint_get_pose(a, -1, "slider", pose) == CONSTRAINT_OK, "current pose");
+    CHECK(fabs(pose[3] - behind) < 1e-9, "the shown mode is now current");
+  }
+  CHECK(constraint_get_joint_value(a, -1, "A.theta", &value) == CONSTRAINT_OK && fabs(value - 0.4) < 1e-15,
+        "joint value");
+  constraint_assembly_destroy(a);
+}
+
+static void drags_and_diagnoses(void) {
+  constraint_assembly* a = slider_crank();
+  constraint_drag_outcome outcome = CONSTRAINT_DRAG_INFEASIBLE;
+  double reached = 0, pose[16];
+  int dof = -1, redundant = -1, modes = 0;
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, "solve");
+  CHECK(constraint_drag(a, "A.theta", 1.2, &outcome, &reached) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(outcome == CONSTRAINT_DRAG_REACHED && fabs(reached - 1.2) < 1e-15, "drag reached");
+  CHECK(constraint_get_pose(a, -1, "slider", pose) == CONSTRAINT_OK, "pose after drag");
+  CHECK(fabs(pose[3] - (cos(1.2) + sqrt(9 - sin(1.2) * sin(1.2)))) < 1e-9, "same branch after drag");
+  CHECK(constraint_diagnose(a, &dof, &redundant) == CONSTRAINT_OK, "diagnose");
+  CHECK(dof == 0 && redundant == 0, constraint_last_message(a));
+  constraint_assembly_destroy(a);
+}
+
+static void reports_errors(void) {
+  constraint_assembly* a = constraint_assembly_create();
+  int modes = 0;
+  double pose[16];
+  CHECK(constraint_get_pose(a, 0, "x", pose) == CONSTRAINT_BAD_STATE, "pose before solve");
+  CHECK(strstr(constraint_last_error(a), "solve") != NULL, constraint_last_error(a));
+  CHECK(constraint_add_joint(a, "j", "hinge", "a", NULL, "b", NULL) == CONSTRAINT_INVALID_ARGUMENT, "type");
+  CHECK(strstr(constraint_last_error(a), "hinge") != NULL, constraint_last_error(a));
+  CHECK(constraint_add_body(a, "a", 1) == CONSTRAINT_OK, "body a");
+  CHECK(constraint_add_joint(a, "j", "revolute", "a", NULL, "nobody", NULL) == CONSTRAINT_OK, "joint j");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_INVALID_ARGUMENT, "unknown body");
+  CHECK(strstr(constraint_last_error(a), "nobody") != NULL, constraint_last_error(a));
+  CHECK(constraint_set_value(a, "k.theta", 1) == CONSTRAINT_NOT_FOUND, "unknown variable");
+  CHECK(constraint_set_range(a, "j.theta", 2, 1) == CONSTRAINT_INVALID_ARGUMENT, "lo > hi");
+  CHECK(constraint_load_file(a, "/nonexistent/file.json") == CONSTRAINT_INVALID_ARGUMENT, "missing file");
+  CHECK(strstr(constraint_last_error(a), "/nonexistent/file.json") != NULL, constraint_last_error(a));
+  CHECK(constraint_solve(NULL, &modes) == CONSTRAINT_INVALID_ARGUMENT, "null handle");
+  CHECK(constraint_add_body(a, "b", 0) == CONSTRAINT_OK && strcmp(constraint_last_error(a), "") == 0,
+        "error cleared after success");
+  constraint_assembly_destroy(a);
+  constraint_assembly_destroy(NULL);
+}
+
+static void loads_a_file(const char* path) {
+  constraint_assembly* a = constraint_assembly_create();
+  int modes = 0, dimension = -2;
+  CHECK(constraint_load_file(a, path) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(constraint_get_dimension(a, &dimension) == CONSTRAINT_OK && dimension == 1, "four-bar moves");
+  CHECK(modes == 1, "the placement projected onto the motion");
+  constraint_assembly_destroy(a);
+}
+
+int main(int argc, char** argv) {
+  solves_and_reads_placements();
+  drags_and_diagnoses();
+  reports_errors();
+  if (argc > 1) loads_a_file(argv[1]);
+  if (failures == 0) printf("c_api_test: all checks passed\n");
+  return failures == 0 ? 0 : 1;
+}
