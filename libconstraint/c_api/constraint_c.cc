@@ -277,7 +277,7 @@ constraint_status constraint_solve(constraint_assembly* assembly, int* mode_coun
     const size_t modes = a.session->modes().size();
     if (mode_count != nullptr) *mode_count = static_cast<int>(modes);
     const int dim = a.session->dimension();
-    a.message = dim < 0 ? (a.session->last_report().summary.complete()
+    a.message = dim < 0 ? (a.session->complete()
                                ? std::string("no configuration exists (proven: the search was complete)")
                                : std::string("no configuration found (the search was cut short)"))
               : dim == 0 ? fmt::format("{} assembly mode{}", modes, modes == 1 ? "" : "s")

@@ -226,6 +226,38 @@ TEST(AssemblySessionTest, DiagnosticsNameTheMovingJointsAndTheRedundantOnes) {
   EXPECT_EQ(d->redundant_joints.size(), 2u) << d->summary;  // either hinge alone suffices
 }
 
+// Two four-bars on one ground, each with its crank driven: independent parts. Their
+// modes multiply (2 × 2), and a drag of one crank re-solves only its own linkage.
+TEST(AssemblySessionTest, IndependentPartsAreSolvedSeparately) {
+  AssemblyBuilder b;
+  b.AddBody({"ground", true});
+  for (const std::string side : {"L", "R"}) {
+    const double y = side == "L" ? 0 : 10;
+    b.AddBody({side + "crank"}).AddBody({side + "coupler"}).AddBody({side + "rocker"});
+    b.AddJoint({side + "A", JointType::kRevolute, "ground", At(0, y), side + "crank", At(0), {{.value = 0.3}}});
+    b.AddJoint({side + "B", JointType::kRevolute, side + "crank", At(1), side + "coupler", At(0), {}});
+    b.AddJoint({side + "C", JointType::kRevolute, side + "coupler", At(3), side + "rocker", At(2.5), {}});
+    b.AddJoint({side + "D", JointType::kRevolute, "ground", At(3.5, y), side + "rocker", At(0), {}});
+  }
+  StatusOr<Assembly> assembly = b.Build();
+  ASSERT_TRUE(assembly.ok()) << assembly.status().message();
+  StatusOr<AssemblySession> session = AssemblySession::Create(*assembly, Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_EQ(session->modes().size(), 4u);
+  for (const AssemblyMode& m : session->modes()) EXPECT_TRUE(m.certified);
+  const std::vector<double> before = session->current()->joint_values;
+  StatusOr<DragResult> drag = session->Drag("LA.theta", 0.6);
+  ASSERT_TRUE(drag.ok()) << drag.status().message();
+  ASSERT_EQ(drag->outcome, DragOutcome::kReached) << drag->message;
+  const std::vector<double>& after = session->current()->joint_values;
+  for (size_t i = 4; i < 8; ++i) EXPECT_EQ(after[i], before[i]) << i;  // the right linkage
+  EXPECT_EQ(session->last_report().variables.size(), 3u);  // only the left one was solved
+  EXPECT_LT(std::min(std::abs(Wrapped(after[3] - RockerAngle(0.6, 1, 3, 2.5, 3.5, 1))),
+                     std::abs(Wrapped(after[3] - RockerAngle(0.6, 1, 3, 2.5, 3.5, -1)))),
+            1e-8);  // the left rocker on one of its closed-form branches
+}
+
 TEST(AssemblySessionTest, PlacementRoundTripsThroughJointValues) {
   const Assembly a = SliderCrank(-5, 5);
   StatusOr<AssemblySession> session = AssemblySession::Create(a, Options());

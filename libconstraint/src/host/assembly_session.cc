@@ -1,6 +1,8 @@
 #include "constraint/host/assembly_session.h"
 
 #include <algorithm>
+#include <map>
+#include <set>
 #include <cmath>
 #include <numbers>
 
@@ -57,8 +59,9 @@ std::optional<std::vector<double>> NewtonFrom(const EquationSystem& system,
 // The point of the motion set near the joint values `near`: Newton from them, and from
 // the centre of the solution box nearest them (robust where `near` is far from the set
 // or at a singular configuration); the converged point nearest `near` wins.
-std::optional<AssemblyMode> Project(const AssemblyFormulation& f, const SolutionSet& set,
-                                    const std::vector<double>& near) {
+std::optional<std::vector<double>> ProjectJointValues(const AssemblyFormulation& f,
+                                                      const SolutionSet& set,
+                                                      const std::vector<double>& near) {
   const EquationSystem& system = f.system();
   std::vector<double> start(static_cast<size_t>(system.num_variables()), 0.0);
   for (size_t i = 0; i < f.joint_variables().size(); ++i) {
@@ -91,7 +94,60 @@ std::optional<AssemblyMode> Project(const AssemblyFormulation& f, const Solution
     if (!best || distance(*found) < distance(*best)) best = found;
   }
   if (!best) return std::nullopt;
-  return AssemblyMode{f.JointValues(*best), f.BodyPoses(*best), false, 0.0};
+  return f.JointValues(*best);
+}
+
+// The independent parts of an assembly: its loops grouped by the unknowns they share
+// (a part's configurations do not depend on another's). Each part as its joints, sorted.
+std::vector<std::vector<int>> IndependentParts(const AssemblyFormulation& f) {
+  const LoopSet& loops = f.loops();
+  const int n = loops.independent;
+  std::vector<int> parent(static_cast<size_t>(n));
+  for (int l = 0; l < n; ++l) parent[l] = l;
+  auto root = [&](int l) {
+    while (parent[l] != l) l = parent[l] = parent[parent[l]];
+    return l;
+  };
+  std::vector<int> owner(f.joint_variables().size(), -1);  // a loop using each unknown
+  std::vector<int> first(f.assembly().joints().size(), 0);
+  for (size_t j = 0, at = 0; j < first.size(); ++j) {
+    first[j] = static_cast<int>(at);
+    at += JointVariables(f.assembly().joints()[j].type).size();
+  }
+  for (int l = 0; l < n; ++l) {
+    for (const JointStep& s : loops.loops[l].steps) {
+      const size_t count = JointVariables(f.assembly().joints()[s.joint].type).size();
+      for (size_t v = 0; v < count; ++v) {
+        const size_t i = static_cast<size_t>(first[s.joint]) + v;
+        if (f.joint_variables()[i].role != VariableRole::kUnknown) continue;
+        if (owner[i] < 0) {
+          owner[i] = l;
+        } else {
+          parent[root(l)] = root(owner[i]);
+        }
+      }
+    }
+  }
+  std::map<int, std::set<int>> parts;
+  for (int l = 0; l < n; ++l) {
+    for (const JointStep& s : loops.loops[l].steps) parts[root(l)].insert(s.joint);
+  }
+  std::vector<std::vector<int>> result;
+  for (const auto& [r, joints] : parts) result.emplace_back(joints.begin(), joints.end());
+  return result;
+}
+
+// The assembly of just these joints and the bodies they join.
+StatusOr<Assembly> SubAssembly(const Assembly& assembly, const std::vector<int>& joints) {
+  std::set<int> bodies;
+  for (int j : joints) {
+    bodies.insert(assembly.BodyA(j));
+    bodies.insert(assembly.BodyB(j));
+  }
+  AssemblyBuilder builder;
+  for (int b : bodies) builder.AddBody(assembly.bodies()[static_cast<size_t>(b)]);
+  for (int j : joints) builder.AddJoint(assembly.joints()[static_cast<size_t>(j)]);
+  return builder.Build();
 }
 
 // The assembly with variable `index` of joint `joint` driven at `value`.
@@ -154,23 +210,88 @@ Status AssemblySession::SetPlacement(std::vector<Eigen::Matrix4d> poses) {
 }
 
 StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
-    const Assembly& assembly, const std::vector<double>& near_joint_values) {
-  StatusOr<SolveReport> report = SolveAssembly(assembly, options_.solver, options_.formulation);
-  if (!report.ok()) return report.status();
-  report_ = std::move(report).value();
-  dimension_ = report_.solutions.dimension;
+    const Assembly& assembly, const std::vector<double>& near_joint_values, int only_joint) {
+  const AssemblyFormulation full(assembly, options_.formulation);
+  const std::vector<std::vector<int>> parts = IndependentParts(full);
+  std::vector<int> first(assembly.joints().size(), 0);
+  for (size_t j = 0, at = 0; j < first.size(); ++j) {
+    first[j] = static_cast<int>(at);
+    at += JointVariables(assembly.joints()[j].type).size();
+  }
+  // Each part touched is solved alone; the others keep the values they have.
+  struct PartModes {
+    std::vector<int> joints;
+    std::vector<std::vector<double>> values;  // per mode, the part's joint values in order
+    std::vector<bool> certified;
+  };
+  std::vector<PartModes> solved;
+  int dimension = -1;
+  bool any_solved = false;
+  complete_ = true;
+  for (const std::vector<int>& part : parts) {
+    if (only_joint >= 0 && std::find(part.begin(), part.end(), only_joint) == part.end()) continue;
+    StatusOr<Assembly> sub = SubAssembly(assembly, part);
+    if (!sub.ok()) return sub.status();
+    StatusOr<SolveReport> report = SolveAssembly(*sub, options_.solver, options_.formulation);
+    if (!report.ok()) return report.status();
+    report_ = std::move(report).value();
+    complete_ = complete_ && report_.summary.complete();
+    const int part_dimension = report_.solutions.dimension;
+    PartModes modes{part, {}, {}};
+    if (part_dimension == 0) {
+      for (size_t k = 0; k < report_.assembly->configurations.size(); ++k) {
+        modes.values.push_back(report_.assembly->configurations[k].joint_values);
+        modes.certified.push_back(report_.solutions.solutions[k].certified);
+      }
+    } else if (part_dimension > 0) {
+      const AssemblyFormulation f(*sub, options_.formulation);
+      std::vector<double> near;
+      for (int j : part) {
+        const size_t n = JointVariables(assembly.joints()[j].type).size();
+        for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[first[j] + v]);
+      }
+      if (std::optional<std::vector<double>> q = ProjectJointValues(f, report_.solutions, near)) {
+        modes.values.push_back(*q);
+        modes.certified.push_back(false);
+      }
+    }
+    if (modes.values.empty()) {  // this part cannot close: nothing assembles
+      dimension_ = -1;
+      return std::vector<AssemblyMode>{};
+    }
+    dimension = std::max(dimension, part_dimension);
+    any_solved = true;
+    solved.push_back(std::move(modes));
+  }
+  dimension_ = only_joint >= 0 && dimension_ > dimension ? dimension_ : dimension;
+  if (!any_solved) dimension_ = std::max(dimension_, 0);
+
+  // Every combination of the parts' modes (a rigid assembly of independent parts has the
+  // product of their modes), capped so that a host is not flooded.
+  constexpr size_t kMaxModes = 4096;
   std::vector<AssemblyMode> modes;
-  if (dimension_ == 0) {
-    const AssemblyReport& a = *report_.assembly;
-    for (size_t s = 0; s < a.configurations.size(); ++s) {
-      modes.push_back({a.configurations[s].joint_values, a.configurations[s].poses,
-                       report_.solutions.solutions[s].certified, 0.0});
+  std::vector<size_t> pick(solved.size(), 0);
+  while (modes.size() < kMaxModes) {
+    std::vector<double> all = near_joint_values;
+    bool certified = true;
+    for (size_t p = 0; p < solved.size(); ++p) {
+      const std::vector<double>& q = solved[p].values[pick[p]];
+      size_t at = 0;
+      for (int j : solved[p].joints) {
+        const size_t n = JointVariables(assembly.joints()[j].type).size();
+        for (size_t v = 0; v < n; ++v) all[first[j] + v] = q[at++];
+      }
+      certified = certified && solved[p].certified[pick[p]];
     }
-  } else if (dimension_ > 0) {
-    const AssemblyFormulation f(assembly, options_.formulation);
-    if (std::optional<AssemblyMode> m = Project(f, report_.solutions, near_joint_values)) {
-      modes.push_back(*m);
+    std::vector<double> unknowns(static_cast<size_t>(full.system().num_variables()));
+    for (size_t i = 0; i < full.joint_variables().size(); ++i) {
+      const JointVariableInfo& v = full.joint_variables()[i];
+      if (v.role == VariableRole::kUnknown) unknowns[v.unknown] = all[i];
     }
+    modes.push_back({full.JointValues(unknowns), full.BodyPoses(unknowns), certified, 0.0});
+    size_t p = 0;
+    while (p < solved.size() && ++pick[p] == solved[p].values.size()) pick[p++] = 0;
+    if (p == solved.size()) break;
   }
   return modes;
 }
@@ -222,14 +343,14 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
   StatusOr<Assembly> target = WithDriven(assembly_, joint, index, value);
   if (!target.ok()) return Status::Error("drag: " + target.status().message());
   {
-    StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*target, current_->joint_values);
+    StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*target, current_->joint_values, joint);
     if (!modes.ok()) return modes.status();
     ++result.steps;
     if (modes->empty()) {
       result.outcome = DragOutcome::kInfeasible;
       result.reached = at;
       result.message =
-          report_.summary.complete()
+          complete_
               ? fmt::format("no configuration exists with {} = {:g} (proven: the search of the "
                             "whole domain found none); the assembly stays at {:g}",
                             variable, value, at)
@@ -252,7 +373,7 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
     StatusOr<Assembly> driven = WithDriven(assembly_, joint, index, next);
     std::vector<AssemblyMode> candidates;
     if (driven.ok()) {
-      StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*driven, previous.joint_values);
+      StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*driven, previous.joint_values, joint);
       if (!modes.ok()) return modes.status();
       ++result.steps;
       candidates = std::move(modes).value();

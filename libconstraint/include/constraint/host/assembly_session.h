@@ -75,8 +75,13 @@ class AssemblySession {
   Status SelectMode(size_t index);
   /// -1: nothing assembles; 0: rigid (isolated modes); ≥ 1: the motion's dimension.
   int dimension() const { return dimension_; }
-  /// The statistics, solutions and warnings of the last solve.
+  /// The statistics, solutions and warnings of the last part solved. (Independent
+  /// parts, loops that share no unknown, are solved separately, and a drag re-solves
+  /// only the parts through the dragged joint.)
   const SolveReport& last_report() const { return report_; }
+  /// Whether the last solve searched the whole domain of every part it solved, so that
+  /// "no mode" is a proof.
+  bool complete() const { return complete_; }
 
   /// Drives the variable "<joint>.<variable>" to `value` (it stays driven afterwards),
   /// stepping from its current value and keeping at each step the configuration
@@ -90,8 +95,12 @@ class AssemblySession {
 
  private:
   AssemblySession(Assembly assembly, SessionOptions options);
+  // Every configuration of `assembly`: its independent parts (loops that share no
+  // unknown) are solved one by one, only those through `only_joint` when it is ≥ 0
+  // (the others keep their values from `near_joint_values`).
   StatusOr<std::vector<AssemblyMode>> SolveAt(const Assembly& assembly,
-                                              const std::vector<double>& near_joint_values);
+                                              const std::vector<double>& near_joint_values,
+                                              int only_joint = -1);
 
   Assembly assembly_;
   SessionOptions options_;
@@ -99,6 +108,7 @@ class AssemblySession {
   std::vector<AssemblyMode> modes_;
   std::optional<AssemblyMode> current_;
   int dimension_ = -1;
+  bool complete_ = true;  // the last solve searched the whole domain of every part it solved
   SolveReport report_;
 };
 
