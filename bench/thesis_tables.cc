@@ -1,14 +1,16 @@
 // Reproduces the thesis's tables: solves each mechanism of data/mechanisms and prints
 // our statistics beside the published ones, as markdown.
 //
-//   thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--max-boxes N] [NAME...]
+//   thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--cyclic] [--max-boxes N] [NAME...]
 //
 // Variants per case: the trapezoid method with the basic six equations per loop and
 // with the redundant ε equation (§5.1, our default), and the default on --threads
 // workers (2 unless given); with --hybrid, the trapezoid method followed by the LP
 // pruner on its solution boxes (§4.2.2; slow on motion sets, whose solution boxes
 // number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
-// column takes 4–65 s per case).
+// column takes 4–65 s per case); with --cyclic, the cyclic permutations of §5.2 (of the
+// variables, and of all factors). The assemblies of data/assemblies are solved too (the
+// 3-RPS platform only when named: it needs the elimination of chapter 6).
 //
 // Box counts compare across machines; times only side by side on one machine (the
 // thesis ran 8 threads on a 4-core 4.2 GHz i7). "search" is Algorithm 3.1 with the
@@ -41,7 +43,11 @@ struct Variant {
   int threads = 1;
   const Pruner* pruner = nullptr;
   const Pruner* filter = nullptr;
+  CyclicPermutations cyclic = CyclicPermutations::kNone;
 };
+
+// Cases too slow for a default run (hours without elimination); run when named.
+bool SlowUnlessNamed(const std::string& name) { return name == "3-rps"; }
 
 std::string Cell(const nlohmann::json& stats, const char* key) {
   if (!stats.contains(key)) return "–";
@@ -57,6 +63,7 @@ int main(int argc, char** argv) {
   int threads = 2;
   bool with_lp = false;
   bool with_hybrid = false;
+  bool with_cyclic = false;
   std::int64_t max_boxes = 0;
   std::vector<std::string> filters;
   for (int i = 1; i < argc; ++i) {
@@ -71,8 +78,10 @@ int main(int argc, char** argv) {
       with_lp = true;
     } else if (a == "--hybrid") {
       with_hybrid = true;
+    } else if (a == "--cyclic") {
+      with_cyclic = true;
     } else if (a == "--help" || a == "-h") {
-      fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] "
+      fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--cyclic] "
                  "[--max-boxes N] [NAME-SUBSTRING...]\n");
       return 0;
     } else {
@@ -97,10 +106,17 @@ int main(int argc, char** argv) {
   if (threads > 1) variants.push_back({fmt::format("trapezoid, + ε eq., {} threads", threads), true, threads});
   if (lp && with_hybrid) variants.push_back({"hybrid: trapezoid + LP filter", true, 1, nullptr, lp.get()});
   if (lp && with_lp) variants.push_back({"LP", true, 1, lp.get()});
+  if (with_cyclic) {
+    variants.push_back({"+ cyclic perm. (variables)", true, 1, nullptr, nullptr,
+                        CyclicPermutations::kVariables});
+    variants.push_back({"+ cyclic perm. (all)", true, 1, nullptr, nullptr, CyclicPermutations::kAll});
+  }
 
   std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(data + "/mechanisms")) {
-    if (e.path().extension() == ".json") files.push_back(e.path());
+  for (const char* dir : {"/mechanisms", "/assemblies"}) {
+    for (const auto& e : std::filesystem::directory_iterator(data + dir)) {
+      if (e.path().extension() == ".json") files.push_back(e.path());
+    }
   }
   std::sort(files.begin(), files.end());
 
@@ -110,11 +126,10 @@ int main(int argc, char** argv) {
   fmt::print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& path : files) {
     const std::string name = path.stem().string();
-    if (!filters.empty() && std::none_of(filters.begin(), filters.end(), [&](const std::string& f) {
-          return name.find(f) != std::string::npos;
-        })) {
-      continue;
-    }
+    const bool named = std::any_of(filters.begin(), filters.end(), [&](const std::string& f) {
+      return name.find(f) != std::string::npos;
+    });
+    if ((!filters.empty() && !named) || (SlowUnlessNamed(name) && !named)) continue;
     StatusOr<MechanismFile> file = ReadMechanismFile(path.string());
     if (!file.ok()) {
       fmt::print(stderr, "{}\n", file.status().message());
@@ -123,6 +138,9 @@ int main(int argc, char** argv) {
     for (const Variant& v : variants) {
       MechanismFile m = file.value();
       m.formulation.redundant_equation = v.redundant;
+      m.formulation.cyclic_permutations = v.cyclic;
+      m.assembly_formulation.redundant_equation = v.redundant;
+      m.assembly_formulation.cyclic_permutations = v.cyclic;
       SolverOptions options = m.solver;
       options.threads = v.threads;
       if (max_boxes > 0) options.max_boxes = max_boxes;
@@ -174,6 +192,8 @@ int main(int argc, char** argv) {
       const auto& t = thesis[name];
       for (const auto& [key, label] : {std::pair{"trapezoid", "thesis: trapezoid, basic"},
                                        std::pair{"trapezoid_redundant_equation", "thesis: + ε eq."},
+                                       std::pair{"trapezoid_cyclic_variables", "thesis: cyclic perm. (variables)"},
+                                       std::pair{"trapezoid_cyclic_all", "thesis: cyclic perm. (all)"},
                                        std::pair{"lp", "thesis: LP"}}) {
         if (!t.contains(key)) continue;
         const auto& st = t[key];
