@@ -14,6 +14,11 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   const int n = system.num_variables();
   const std::vector<int>& primary = system.primary_equations();
   if (static_cast<int>(primary.size()) != n || n == 0 || n > 20) return certificate;
+  // An equation that is not one component of its loop (a combination left by variable
+  // elimination) has no exact interval evaluation here: nothing is proven on it.
+  for (int j : primary) {
+    if (system.equations()[j].component < 0) return certificate;
+  }
 
   std::vector<MultiAffinePolynomial> chart;
   for (int j : primary) chart.push_back(system.ChartPolynomial(j, far_charts));

@@ -18,7 +18,9 @@ struct Equation {
   /// (LoopClosure::ExpandMagnitudes), for rounding-error bounds.
   MultiAffinePolynomial magnitudes;
   int loop = 0;          ///< Index into EquationSystem::loops().
-  int component = 0;     ///< DualQuaternion component 0..7.
+  /// DualQuaternion component 0..7; -1 for a linear combination of the loop's
+  /// components (variable elimination, thesis §6.1), which certification does not use.
+  int component = 0;
   bool redundant = false;  ///< Implied by the others (thesis ch. 5); not used to certify.
 };
 

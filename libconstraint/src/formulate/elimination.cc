@@ -1,0 +1,171 @@
+#include "constraint/formulate/elimination.h"
+
+#include <bit>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+
+#include <Eigen/QR>
+#include <fmt/format.h>
+
+namespace constraint {
+namespace {
+
+constexpr double kUnit = 0x1p-53;
+
+// The conjugate of a factor product, as a loop product: conj(ab) = conj(b) conj(a), and
+// conj(1 + t k) = 1 − t k = Rx(π) (1 + t k) Rx(π)⁻¹ (likewise for t_z), so each variable
+// still occurs in one factor.
+std::vector<LoopFactor> Conjugated(const std::vector<LoopFactor>& factors) {
+  const DualQuaternion<double> flip{{0, 1, 0, 0}, {0, 0, 0, 0}};
+  std::vector<LoopFactor> out;
+  for (auto it = factors.rbegin(); it != factors.rend(); ++it) {
+    if (it->kind == LoopFactor::Kind::kConstant) {
+      out.push_back({LoopFactor::Kind::kConstant, it->constant.Conjugate(), -1});
+    } else {
+      out.push_back({LoopFactor::Kind::kConstant, flip, -1});
+      out.push_back(*it);
+      out.push_back({LoopFactor::Kind::kConstant, flip.Conjugate(), -1});
+    }
+  }
+  return out;
+}
+
+MultiAffinePolynomial Scaled(const MultiAffinePolynomial& p, double s) {
+  return p * MultiAffinePolynomial(s);
+}
+
+}  // namespace
+
+StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int loop,
+                                              Monomial variables) {
+  if (loop < 0 || loop >= static_cast<int>(full.loops().size())) {
+    return Status::Error("elimination: no such loop");
+  }
+  const std::vector<LoopFactor>& factors = full.loops()[loop].factors();
+  const int n = static_cast<int>(factors.size());
+  if ((full.loops()[loop].variables() & variables) != variables || variables == 0) {
+    return Status::Error("elimination: the variables are not all in the loop");
+  }
+  // The eliminated variable factors must be consecutive around the loop: find the run
+  // that starts at an eliminated factor preceded (cyclically) by a kept one.
+  auto eliminated = [&](int i) {
+    const LoopFactor& f = factors[static_cast<size_t>((i % n + n) % n)];
+    return f.kind != LoopFactor::Kind::kConstant && (variables >> f.variable & 1);
+  };
+  auto kept_variable = [&](int i) {
+    const LoopFactor& f = factors[static_cast<size_t>((i % n + n) % n)];
+    return f.kind != LoopFactor::Kind::kConstant && !(variables >> f.variable & 1);
+  };
+  int first = -1;
+  for (int i = 0; i < n && first < 0; ++i) {
+    if (!eliminated(i)) continue;
+    int back = i - 1;
+    while (!eliminated(back) && !kept_variable(back)) --back;  // skip constants
+    if (kept_variable(back)) first = i;
+  }
+  if (first < 0) return Status::Error("elimination: every variable of the loop would be eliminated");
+  int last = first;
+  int count = 0;
+  for (int i = first; i < first + n; ++i) {
+    if (kept_variable(i)) break;
+    if (eliminated(i)) last = i, ++count;
+  }
+  if (count != std::popcount(variables)) {
+    return Status::Error("elimination: the eliminated variables must be consecutive in the loop");
+  }
+  // Right side: factors first..last; left side: the rest, from last + 1 around to
+  // first − 1 (a cyclic permutation of the loop, which still equals c; as in the thesis's
+  // Eq. 6.6, the constants beside the right side's ends stay on the left, since a constant
+  // at an end of R would only precondition its monomials).
+  std::vector<LoopFactor> right, left;
+  for (int i = first; i <= last; ++i) right.push_back(factors[static_cast<size_t>(i % n)]);
+  for (int i = last + 1; i < first + n; ++i) left.push_back(factors[static_cast<size_t>(i % n)]);
+  Monomial left_vars = 0, right_vars = 0;
+  for (const LoopFactor& f : left) {
+    if (f.kind != LoopFactor::Kind::kConstant) left_vars |= Monomial{1} << f.variable;
+  }
+  for (const LoopFactor& f : right) {
+    if (f.kind != LoopFactor::Kind::kConstant) right_vars |= Monomial{1} << f.variable;
+  }
+  if (left_vars == 0 || right_vars == 0) {
+    return Status::Error("elimination: each side needs a variable");
+  }
+  for (const LoopFactor& f : right) {
+    if (f.kind == LoopFactor::Kind::kTranslationZ) {
+      return Status::Error("elimination: only angles can be eliminated (a length's monomials "
+                           "are not bounded by 1)");
+    }
+    if (f.kind == LoopFactor::Kind::kConstant &&
+        std::abs(f.constant.real.w * f.constant.real.w + f.constant.real.x * f.constant.real.x +
+                 f.constant.real.y * f.constant.real.y + f.constant.real.z * f.constant.real.z -
+                 1.0) > 1e-12) {
+      return Status::Error("elimination: a constant factor is not a unit dual quaternion");
+    }
+  }
+  for (size_t l = 0; l < full.loops().size(); ++l) {
+    if (static_cast<int>(l) != loop && (full.loops()[l].variables() & right_vars)) {
+      return Status::Error("elimination: another loop shares the eliminated variables");
+    }
+  }
+
+  // Reduced numbering: the kept variables in order.
+  EliminatedSystem result{EquationSystem({}, {}, {}), {}, right_vars};
+  std::vector<int> index(static_cast<size_t>(full.num_variables()), -1);
+  std::vector<Variable> kept_variables;
+  for (int i = 0; i < full.num_variables(); ++i) {
+    if (right_vars >> i & 1) continue;
+    index[i] = static_cast<int>(result.kept.size());
+    result.kept.push_back(i);
+    kept_variables.push_back(full.variables()[i]);
+  }
+  std::vector<LoopFactor> left_reduced = left;
+  for (LoopFactor& f : left_reduced) {
+    if (f.kind != LoopFactor::Kind::kConstant) f.variable = index[f.variable];
+  }
+  const LoopClosure left_closure(left_reduced);
+  const DualQuaternion<MultiAffinePolynomial> l = left_closure.Expand();
+  const DualQuaternion<MultiAffinePolynomial> l_mag = left_closure.ExpandMagnitudes();
+
+  // C_r: the eight components of R̄ over the monomials of the right-hand variables.
+  const DualQuaternion<MultiAffinePolynomial> r = LoopClosure(Conjugated(right)).Expand();
+  std::map<Monomial, int> columns;
+  for (int c = 0; c < 8; ++c) {
+    for (const auto& term : r.component(c).terms()) columns.emplace(term.monomial, 0);
+  }
+  int next = 0;
+  for (auto& [m, col] : columns) col = next++;
+  Eigen::MatrixXd cr = Eigen::MatrixXd::Zero(8, next);
+  for (int c = 0; c < 8; ++c) {
+    for (const auto& term : r.component(c).terms()) cr(c, columns[term.monomial]) = term.coefficient;
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(cr);
+  qr.setThreshold(1e-12);
+  const int rank = static_cast<int>(qr.rank());
+  if (rank >= 8) return Status::Error("elimination: the right side spans every component");
+  const Eigen::MatrixXd q = qr.householderQ();
+  const Eigen::MatrixXd q2 = q.rightCols(8 - rank);
+  // At a solution, Q₂ᵀ L = c′ Q₂ᵀ C_r t_r, which vanishes only in exact arithmetic. Its
+  // size is at most Σ|Q₂ᵀC_r| · |c′ t_r|, and |c′ t_r| ≤ |L|: every right-hand monomial
+  // is at most 1 in a chart (|t| ≤ 1) and |c′| = |L₀|/|R₀| ≤ |L₀| for unit constants (the
+  // rotation parts' norms; |1 + t k| ≥ 1). That residue, and the roundings of the
+  // combination, enter the magnitude bound as multiples of the unit roundoff.
+  const double residue = (q2.transpose() * cr).cwiseAbs().sum();
+  const double eta = residue / kUnit + 32.0;
+  std::vector<Equation> equations;
+  for (int row = 0; row < 8 - rank; ++row) {
+    MultiAffinePolynomial p, mag;
+    for (int c = 0; c < 8; ++c) {
+      const double w = q2(c, row);
+      if (w != 0.0) p += Scaled(l.component(c), w);
+      mag += Scaled(l_mag.component(c), std::abs(w) + eta);
+    }
+    if (p.MaxAbsCoefficient() <= 1e-13 * mag.MaxAbsCoefficient()) continue;  // vanishes
+    equations.push_back({p, mag, 0, -1, false});
+  }
+  if (equations.empty()) return Status::Error("elimination: no equation is left");
+  result.reduced = EquationSystem(std::move(kept_variables), {left_closure}, std::move(equations));
+  return result;
+}
+
+}  // namespace constraint

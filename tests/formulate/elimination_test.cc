@@ -1,0 +1,128 @@
+// Variable elimination (thesis §6.1) and the two-phase search: the reduced system's
+// solutions contain every solution of the full one, and the two phases find exactly the
+// solutions the plain search finds, certified on the original equations.
+#include "constraint/formulate/elimination.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "constraint/analyze/solution_set.h"
+#include "constraint/formulate/angle_chart.h"
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/solve/two_phase_search.h"
+#include "test_support.h"
+
+namespace constraint {
+namespace {
+
+double AngleDistance(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(WrapAngle(a[i] - b[i])));
+  return d;
+}
+
+Monomial Mask(std::initializer_list<int> variables) {
+  Monomial m = 0;
+  for (int v : variables) m |= Monomial{1} << v;
+  return m;
+}
+
+struct Compared {
+  SolutionSet plain, eliminated;
+  TwoPhaseResult phases;
+  SearchResult plain_search;
+};
+
+Compared SolveBoth(const DhChain& chain, Monomial eliminate, const SolverOptions& options) {
+  const EquationSystem full = BuildDhSystem(chain);
+  Compared c;
+  c.plain_search = Solve(full, options);
+  AnalysisOptions analysis;
+  analysis.closure_residual = [&](std::span<const double> q) { return ClosureResidual(chain, q); };
+  c.plain = AnalyzeSolutions(full, c.plain_search, analysis);
+  StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, eliminate);
+  EXPECT_TRUE(e.ok()) << e.status().message();
+  if (!e.ok()) return c;
+  c.phases = SolveTwoPhase(full, *e, options);
+  c.eliminated = AnalyzeSolutions(full, c.phases.full, analysis);
+  return c;
+}
+
+void ExpectSameSolutions(const Compared& c) {
+  ASSERT_EQ(c.eliminated.solutions.size(), c.plain.solutions.size());
+  for (const Solution& s : c.plain.solutions) {
+    double best = 1e9;
+    const Solution* match = nullptr;
+    for (const Solution& t : c.eliminated.solutions) {
+      if (const double d = AngleDistance(s.values, t.values); d < best) best = d, match = &t;
+    }
+    ASSERT_NE(match, nullptr);
+    EXPECT_LT(best, 1e-8);
+    EXPECT_EQ(match->certified, s.certified);
+    EXPECT_LT(match->residual, 1e-9);
+  }
+}
+
+// θ6 and θ1, consecutive around the loop through the target (thesis Table 6.1). (θ5 and
+// θ6 would not do: their axes intersect, a₅ = d₆ = 0, and the reduced equations are
+// then dependent.)
+TEST(EliminationTest, SixteenSolutionsWithT1T6Eliminated) {
+  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const Compared c = SolveBoth(m.chain, Mask({0, 5}), m.solver);
+  ExpectSameSolutions(c);
+  EXPECT_EQ(c.eliminated.certified(), 16);
+  std::printf("  6r-16: plain %lld boxes; eliminated: phase 1 %lld, phase 2 %lld\n",
+              static_cast<long long>(c.plain_search.summary.processed_boxes),
+              static_cast<long long>(c.phases.reduced.summary.processed_boxes),
+              static_cast<long long>(c.phases.full.summary.processed_boxes));
+}
+
+TEST(EliminationTest, BadEg0WithTheWristEliminated) {
+  const MechanismFile m = testing::LoadMechanism("6r-bad-eg0");
+  const Compared c = SolveBoth(m.chain, Mask({3, 4, 5}), m.solver);  // the wrist
+  ExpectSameSolutions(c);
+  EXPECT_EQ(c.eliminated.solutions.size(), 8u);
+  std::printf("  bad-eg0: plain %lld boxes; eliminated: phase 1 %lld, phase 2 %lld\n",
+              static_cast<long long>(c.plain_search.summary.processed_boxes),
+              static_cast<long long>(c.phases.reduced.summary.processed_boxes),
+              static_cast<long long>(c.phases.full.summary.processed_boxes));
+}
+
+// Random 6R inverse-kinematics problems posed by forward kinematics: the same solutions
+// with and without elimination, and the posing configuration among them.
+TEST(EliminationTest, RandomInverseKinematicsAgreesWithThePlainSearch) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 4; ++trial) {
+    DhChain chain;
+    for (int i = 0; i < 6; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    std::vector<double> q;
+    for (int i = 0; i < 6; ++i) q.push_back(3 * u(rng));
+    chain.target = ForwardKinematics(chain, q);
+    const Compared c = SolveBoth(chain, Mask({0, 5}), SolverOptions{});
+    ExpectSameSolutions(c);
+    bool posed = false;
+    for (const Solution& s : c.eliminated.solutions) posed |= AngleDistance(s.values, q) < 1e-7;
+    EXPECT_TRUE(posed) << "trial " << trial;
+  }
+}
+
+TEST(EliminationTest, RefusesWhatItCannotEliminate) {
+  DhChain chain;
+  chain.links = {DhLink::Revolute(0.1, 0.5, 1), DhLink::Prismatic(0.2, 0.3, 0.4, Range{-1, 1}),
+                 DhLink::Revolute(0.3, 0.7, 1), DhLink::Revolute(0.2, 0.1, 1)};
+  const EquationSystem s = BuildDhSystem(chain);  // variables θ1, d2, θ3, θ4
+  EXPECT_FALSE(EliminateVariables(s, 0, 0).ok());
+  EXPECT_FALSE(EliminateVariables(s, 1, Mask({0})).ok());
+  EXPECT_FALSE(EliminateVariables(s, 0, Mask({0, 1, 2, 3})).ok());  // nothing kept
+  EXPECT_FALSE(EliminateVariables(s, 0, Mask({0, 2})).ok());        // not consecutive
+  EXPECT_FALSE(EliminateVariables(s, 0, Mask({1})).ok());           // a length
+  EXPECT_TRUE(EliminateVariables(s, 0, Mask({3, 0})).ok());         // θ4, θ1: around the loop
+}
+
+}  // namespace
+}  // namespace constraint
