@@ -21,6 +21,7 @@ option(CONSTRAINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(CONSTRAINT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(CONSTRAINT_WITH_TBB "Parallel branch and prune on oneTBB (--threads)" ON)
 option(CONSTRAINT_WITH_CLP "The LP pruner plugin on CoinOR Clp (plugins/lp)" ON)
+option(CONSTRAINT_WITH_OCCT "The STEP assembly plugin on OpenCASCADE (plugins/step)" ON)
 
 set(CONSTRAINT_WARNING_FLAGS -Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

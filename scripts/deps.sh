@@ -3,7 +3,9 @@
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libboost-dev libboost-graph-dev libcgal-dev
           nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev coinor-libclp-dev
-          libplplot-dev plplot-driver-cairo)
+          libplplot-dev plplot-driver-cairo
+          libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
+          libocct-visualization-dev libocct-ocaf-dev libocct-data-exchange-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -7,6 +7,11 @@ endif()
 add_executable(constraint_tests ${CONSTRAINT_TEST_SOURCES})
 target_link_libraries(constraint_tests PRIVATE constraint::constraint GTest::gtest_main GTest::gmock fmt::fmt nlohmann_json::nlohmann_json)
 target_link_libraries(constraint_tests PRIVATE constraint::lp)  # the real LP pruner or its stub
+target_link_libraries(constraint_tests PRIVATE constraint::asmt)  # the .asmt reader
+if(TARGET constraint::step)  # the STEP plugin (OpenCASCADE); its tests skip without it
+  target_link_libraries(constraint_tests PRIVATE constraint::step TKPrim TKBO TKTopAlgo TKGeomBase)
+  target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_HAVE_STEP=1)
+endif()
 target_include_directories(constraint_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(constraint_tests PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include "constraint/asmt/asmt_file.h"
 #include "constraint/io/mechanism_file.h"
 #include "constraint/io/result_file.h"
 #include "constraint/lp/lp_pruner.h"
@@ -46,6 +47,8 @@ struct SolveArgs {
   bool verify_along = false;
   std::string pruner = "trapezoid";
   std::string filter;
+  bool skip_unsupported = false;  // .asmt: leave out joints that are not lower pairs
+  bool free_motions = false;      // .asmt: do not drive the joints the file's motions drive
 };
 
 std::string Degrees(double radians) { return fmt::format("{:10.5f}", radians * 180 / std::numbers::pi); }
@@ -94,8 +97,11 @@ void PrintConfigurations(const SolveReport& r) {
   for (size_t s = 0; s < set.solutions.size() && s < a.configurations.size(); ++s) {
     const Solution& sol = set.solutions[s];
     const AssemblyConfiguration& c = a.configurations[s];
-    fmt::print("{:>4}  {:<9}  residual {:.1e}\n", s + 1, sol.certified ? "certified" : "unproven",
-               sol.residual);
+    fmt::print("{:>4}  {:<9}  residual {:.1e}{}\n", s + 1, sol.certified ? "certified" : "unproven",
+               sol.residual,
+               c.distance >= 0 ? fmt::format("  distance to the file's placement {:.3g}{}",
+                                             c.distance, s == 0 ? " (nearest)" : "")
+                               : "");
     std::vector<std::string> joints;
     for (size_t i = 0; i < c.joint_values.size(); ++i) {
       const JointVariableInfo& v = a.joint_variables[i];
@@ -238,8 +244,19 @@ int PlotReport(const SolveReport& report, const std::string& out) {
   return 0;
 }
 
+// A mechanism file, or an OndselSolver (FreeCAD Assembly) file by its .asmt extension.
+StatusOr<MechanismFile> ReadInput(const SolveArgs& args) {
+  if (std::filesystem::path(args.file).extension() != ".asmt") return ReadMechanismFile(args.file);
+  AsmtReadOptions options;
+  options.skip_unsupported_joints = args.skip_unsupported;
+  options.apply_motions = !args.free_motions;
+  StatusOr<AsmtFile> asmt = ReadAsmtFile(args.file, options);
+  if (!asmt.ok()) return asmt.status();
+  return ToMechanismFile(*asmt);
+}
+
 int RunSolve(const SolveArgs& args) {
-  StatusOr<MechanismFile> mechanism = ReadMechanismFile(args.file);
+  StatusOr<MechanismFile> mechanism = ReadInput(args);
   if (!mechanism.ok()) {
     fmt::print(stderr, "constraint: {}\n", mechanism.status().message());
     return 2;
@@ -341,7 +358,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   SolveArgs args;
   CLI::App* solve = app.add_subcommand("solve", "Solve a mechanism file and print the solutions");
-  solve->add_option("file", args.file, "Mechanism file (JSON, format constraint-mechanism/1)")
+  solve->add_option("file", args.file,
+                    "Mechanism file (JSON, format constraint-mechanism/1), or an OndselSolver / "
+                    "FreeCAD Assembly file (.asmt)")
       ->required();
   solve->add_option("--sigma", args.sigma,
                     "Resolution: largest side of a solution box, in t = tan(theta/2) and length "
@@ -373,6 +392,11 @@ int main(int argc, char** argv) {
   solve->add_option("--filter", args.filter,
                     "Prune the solution boxes again with this pruner (e.g. lp: the thesis's "
                     "hybrid strategy, which removes most of the clustering)");
+  solve->add_flag("--skip-unsupported", args.skip_unsupported,
+                  ".asmt: leave out joints that are not lower pairs (gears, rack and pinion, "
+                  "screws...), each with a warning, instead of refusing the file");
+  solve->add_flag("--free-motions", args.free_motions,
+                  ".asmt: do not drive the joints the file's motions drive (at its start time)");
   solve->add_option("--json", args.json_out, "Write the result file (JSON) here");
   solve->add_option("--plot", args.plot_out,
                     "Also draw the result as `constraint plot` does (input: the first "

@@ -1,5 +1,6 @@
 #include "constraint/solve_mechanism.h"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <stdexcept>
@@ -9,9 +10,37 @@
 #include "constraint/analyze/solution_set.h"
 #include "constraint/formulate/assembly_closure.h"
 #include "constraint/formulate/dh_closure.h"
+#include "constraint/host/placement.h"
 #include "constraint/solve/branch_and_prune.h"
 
 namespace constraint {
+namespace {
+
+// With a placement from the source, the configurations nearest it come first (a CAD
+// user's current assembly mode), solutions and configurations reordered together.
+void OrderByPlacement(const Assembly& assembly, const std::vector<Eigen::Matrix4d>& placement,
+                      SolveReport* report) {
+  if (placement.size() != assembly.bodies().size() || !report->assembly) return;
+  std::vector<AssemblyConfiguration>& configs = report->assembly->configurations;
+  std::vector<Solution>& solutions = report->solutions.solutions;
+  if (configs.size() != solutions.size()) return;
+  const double length = CharacteristicLength(assembly);
+  for (AssemblyConfiguration& c : configs) c.distance = PlacementDistance(c.poses, placement, length);
+  std::vector<size_t> order(configs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return configs[a].distance < configs[b].distance; });
+  std::vector<AssemblyConfiguration> c2;
+  std::vector<Solution> s2;
+  for (size_t i : order) {
+    c2.push_back(std::move(configs[i]));
+    s2.push_back(std::move(solutions[i]));
+  }
+  configs = std::move(c2);
+  solutions = std::move(s2);
+}
+
+}  // namespace
 
 StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options,
                                      const SolveStrategy& strategy) {
@@ -64,6 +93,7 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
                                                (report.filter.empty() ||
                                                 report.filter_summary.complete()));
       for (const std::string& w : report.assembly->warnings) report.warnings.push_back(w);
+      OrderByPlacement(*mechanism.assembly, mechanism.placement, &report);
     }
     report.total_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

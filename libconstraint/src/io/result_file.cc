@@ -91,6 +91,7 @@ void AddAssembly(const AssemblyReport& a, json* root) {
     json poses = json::object();
     for (size_t b = 0; b < c.poses.size(); ++b) poses[a.bodies[b]] = PoseJson(c.poses[b]);
     solutions[s]["poses"] = std::move(poses);
+    if (c.distance >= 0) solutions[s]["placement_distance"] = c.distance;
   }
 }
 

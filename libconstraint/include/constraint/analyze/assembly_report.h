@@ -16,6 +16,8 @@ namespace constraint {
 struct AssemblyConfiguration {
   std::vector<double> joint_values;     ///< Every joint variable, as joint_variables.
   std::vector<Eigen::Matrix4d> poses;   ///< Every body's pose, as bodies.
+  /// PlacementDistance to the source's placement; -1 when it gave none.
+  double distance = -1.0;
 };
 
 /// What a solve tells about an assembly beyond the joint-space solution set.

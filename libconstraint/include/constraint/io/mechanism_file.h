@@ -28,6 +28,9 @@ struct MechanismFile {
   SolverOptions solver;
   DhFormulationOptions formulation;
   AssemblyFormulationOptions assembly_formulation;
+  /// The placement the source shows (a CAD file's part poses, one per body), if any: the
+  /// configurations are then listed nearest to it first (PlacementDistance).
+  std::vector<Eigen::Matrix4d> placement;
   std::vector<std::string> warnings;
 
   bool is_assembly() const { return assembly.has_value(); }

@@ -1,0 +1,9 @@
+# Reader of OndselSolver (FreeCAD Assembly) .asmt files; no external dependency.
+add_library(constraint_asmt src/asmt_file.cc)
+add_library(constraint::asmt ALIAS constraint_asmt)
+target_include_directories(constraint_asmt PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(constraint_asmt PUBLIC constraint::constraint PRIVATE fmt::fmt)
+target_compile_options(constraint_asmt PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+set_target_properties(constraint_asmt PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,481 @@
+// The OndselSolver (.asmt) reader: every sample loads or is refused by name, the file's
+// placement closes the joints it declares, the mode nearest it reproduces it, the
+// compound joints keep OndselSolver's definitions, and no input crashes the reader.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "constraint/asmt/asmt_file.h"
+#include "constraint/host/assembly_session.h"
+#include "constraint/host/placement.h"
+#include "constraint/solve_mechanism.h"
+#include "test_support.h"
+
+namespace constraint {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string Sample(const std::string& name) { return testing::DataPath("asmt/" + name); }
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+AsmtFile Load(const std::string& name, const AsmtReadOptions& options = {}) {
+  StatusOr<AsmtFile> file = ReadAsmtFile(Sample(name), options);
+  EXPECT_TRUE(file.ok()) << file.status().message();
+  return file.ok() ? file.value() : AsmtFile{};
+}
+
+Eigen::Matrix4d Inverse(const Eigen::Matrix4d& t) {
+  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
+  inv.block<3, 3>(0, 0) = t.block<3, 3>(0, 0).transpose();
+  inv.block<3, 1>(0, 3) = -inv.block<3, 3>(0, 0) * t.block<3, 1>(0, 3);
+  return inv;
+}
+
+// F_a⁻¹ X_a⁻¹ X_b F_b for joint j in the placement: the joint's motion M(q) if the
+// placement satisfies it.
+Eigen::Matrix4d Relative(const AsmtFile& f, size_t j) {
+  const Joint& joint = f.assembly.joints()[j];
+  const Eigen::Matrix4d xa =
+      f.placements[static_cast<size_t>(f.assembly.BodyA(static_cast<int>(j)))];
+  const Eigen::Matrix4d xb =
+      f.placements[static_cast<size_t>(f.assembly.BodyB(static_cast<int>(j)))];
+  return Inverse(xa * joint.frame_a.Transform()) * xb * joint.frame_b.Transform();
+}
+
+double MaxPoseDifference(const std::vector<Eigen::Matrix4d>& a,
+                         const std::vector<Eigen::Matrix4d>& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    d = std::max(d, (a[i] - b[i]).cwiseAbs().maxCoeff());
+  return a.size() == b.size() ? d : 1e300;
+}
+
+const char* kSamples[] = {"CylSphJt.asmt",         "RevCylJt.asmt",     "RevRevJt.asmt",
+                          "SphSphJt.asmt",         "cirpendu.asmt",     "crank_slider.asmt",
+                          "dragCrankSlider.asmt",  "fixplnplnpln.asmt", "fourbar.asmt",
+                          "limits.asmt",           "part32.asmt",       "piston.asmt",
+                          "pistonWithLimits.asmt", "rackPinion.asmt"};
+
+TEST(AsmtTest, EverySampleLoadsOrIsRefusedNamingTheUnsupportedJoint) {
+  for (const char* name : kSamples) {
+    SCOPED_TRACE(name);
+    StatusOr<AsmtFile> file = ReadAsmtFile(Sample(name));
+    if (std::string(name) == "rackPinion.asmt") {
+      ASSERT_FALSE(file.ok());
+      const std::string& m = file.status().message();
+      EXPECT_NE(m.find(Sample(name) + ": "), std::string::npos) << m;
+      EXPECT_NE(m.find("'rackPinion#RackPinion' (RackPinionJoint, not a lower pair)"),
+                std::string::npos)
+          << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+      continue;
+    }
+    ASSERT_TRUE(file.ok()) << file.status().message();
+    EXPECT_EQ(file->placements.size(), file->assembly.bodies().size());
+    EXPECT_TRUE(file->assembly.bodies()[0].fixed);
+  }
+}
+
+TEST(AsmtTest, SkippingUnsupportedJointsWarnsForEachByName) {
+  AsmtReadOptions options;
+  options.skip_unsupported_joints = true;
+  const AsmtFile f = Load("rackPinion.asmt", options);
+  EXPECT_EQ(f.assembly.joints().size(), 5u);  // the grounding, three revolutes, the slider
+  bool named = false;
+  for (const std::string& w : f.warnings)
+    named |= w.find("'rackPinion#RackPinion'") != std::string::npos;
+  EXPECT_TRUE(named);
+  EXPECT_FALSE(f.assembly.FindJoint("rackPinion#RackPinion").has_value());
+}
+
+TEST(AsmtTest, FourBarReadsPartsMarkersAndTheMotion) {
+  const AsmtFile f = Load("fourbar.asmt");
+  ASSERT_EQ(f.assembly.bodies().size(), 4u);
+  EXPECT_EQ(f.name, "Assembly1");
+  EXPECT_EQ(f.assembly.bodies()[0].name, "Assembly1");
+  EXPECT_EQ(f.assembly.bodies()[2].name, "Part2");
+  // Part2's placement as printed in the file (rows of its RotationMatrix).
+  const Eigen::Matrix4d& p2 = f.placements[2];
+  EXPECT_NEAR(p2(0, 3), 0.80296435866847, 1e-12);
+  EXPECT_NEAR(p2(1, 3), -0.1413902845944, 1e-12);
+  EXPECT_NEAR(p2(0, 0), 0.69212962962963, 1e-12);
+  EXPECT_NEAR(p2(0, 1), -0.72177321631434, 1e-12);
+  EXPECT_NEAR(p2(1, 0), 0.72177321631434, 1e-12);
+  ASSERT_EQ(f.assembly.joints().size(), 4u);
+  for (const Joint& j : f.assembly.joints()) EXPECT_EQ(j.type, JointType::kRevolute) << j.name;
+  // Joint2: Part1's Marker2 is RefPoint (0, 0, 0.1) then (0.9, 0.1, 0).
+  const Joint& j2 = f.assembly.joints()[1];
+  EXPECT_EQ(j2.body_a, "Part1");
+  EXPECT_TRUE(j2.frame_a.origin.isApprox(Eigen::Vector3d(0.9, 0.1, 0.1)));
+  // Motion1 drives Joint1 at 2π·time, time 0.
+  ASSERT_TRUE(f.assembly.joints()[0].setting(0).value.has_value());
+  EXPECT_NEAR(*f.assembly.joints()[0].setting(0).value, 0.0, 1e-15);
+}
+
+TEST(AsmtTest, FourBarPlacementClosesEveryJoint) {
+  const AsmtFile f = Load("fourbar.asmt");
+  ASSERT_EQ(f.assembly.joints().size(), 4u);
+  for (size_t j = 0; j < 4; ++j) {
+    const Eigen::Matrix4d m = Relative(f, j);
+    // A revolute: a rotation about z, nothing else.
+    const double offset = m.block<3, 1>(0, 3).norm();
+    EXPECT_LT(offset, 1e-9) << j;
+    EXPECT_NEAR(m(2, 2), 1.0, 1e-9) << j;
+    EXPECT_NEAR(std::hypot(m(0, 2), m(1, 2)), 0.0, 1e-9) << j;
+  }
+}
+
+TEST(AsmtTest, FourBarWithItsCrankFreeIsAOneDimensionalMotion) {
+  AsmtReadOptions options;
+  options.apply_motions = false;
+  const AsmtFile f = Load("fourbar.asmt", options);
+  ASSERT_FALSE(f.assembly.joints()[0].setting(0).value.has_value());
+  EXPECT_FALSE(f.warnings.empty());  // the motion not applied is said
+  SolverOptions solver;
+  solver.sigma = 0.05;
+  StatusOr<SolveReport> report = SolveAssembly(f.assembly, solver);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  EXPECT_TRUE(report->summary.complete());
+  EXPECT_EQ(report->solutions.dimension, 1);
+}
+
+// With the motion applied (the crank at its time-0 angle) the assembly is rigid; the
+// mode nearest the file's placement is that placement.
+// (The crank-slider modes, with a cylindrical joint whose spin is locked, are found and
+// refined to a residual near 1e-16 but not certified by this version: not checked.)
+void ExpectNearestModeIsThePlacement(const std::string& name, size_t expected_modes,
+                                     bool certified) {
+  SCOPED_TRACE(name);
+  const AsmtFile f = Load(name);
+  ASSERT_FALSE(f.assembly.joints().empty());
+  // The file's placement closes its loops: every joint's relative placement is the
+  // motion of its own joint values.
+  const std::vector<double> q = JointValuesFromPlacements(f.assembly, f.placements);
+  size_t k = 0;
+  for (size_t j = 0; j < f.assembly.joints().size(); ++j) {
+    const Joint& joint = f.assembly.joints()[j];
+    const size_t n = JointVariables(joint.type).size();
+    const Eigen::Matrix4d m =
+        JointMotionMatrix(joint.type, std::span<const double>(q).subspan(k, n));
+    const double gap = (Relative(f, j) - m).cwiseAbs().maxCoeff();
+    EXPECT_LT(gap, 1e-9) << joint.name;
+    k += n;
+  }
+  SessionOptions options;
+  options.solver.sigma = 1e-2;
+  StatusOr<AssemblySession> session = AssemblySession::Create(f.assembly, options);
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->SetPlacement(f.placements).ok());
+  ASSERT_TRUE(session->Solve().ok());
+  EXPECT_EQ(session->dimension(), 0);
+  EXPECT_EQ(session->modes().size(), expected_modes);
+  ASSERT_TRUE(session->current().has_value());
+  if (certified) {
+    EXPECT_TRUE(session->current()->certified);
+  }
+  EXPECT_LT(MaxPoseDifference(session->current()->poses, f.placements), 1e-6);
+}
+
+TEST(AsmtTest, FourBarNearestModeReproducesTheFilePlacement) {
+  ExpectNearestModeIsThePlacement("fourbar.asmt", 2, true);
+}
+
+TEST(AsmtTest, CrankSliderNearestModeReproducesTheFilePlacement) {
+  ExpectNearestModeIsThePlacement("crank_slider.asmt", 2, false);
+}
+
+TEST(AsmtTest, PistonNearestModeReproducesTheFilePlacement) {
+  ExpectNearestModeIsThePlacement("piston.asmt", 2, false);
+}
+
+TEST(AsmtTest, NearlyOrthonormalRotationsAreProjectedWithOneWarning) {
+  // cirpendu.asmt prints its rotations scaled by 1.0000005.
+  const AsmtFile f = Load("cirpendu.asmt");
+  ASSERT_EQ(f.warnings.size(), 1u);
+  EXPECT_NE(f.warnings[0].find("9 rotation matrices were not orthonormal"), std::string::npos)
+      << f.warnings[0];
+  EXPECT_NE(f.warnings[0].find("part 'Part3': marker 'Marker1'"), std::string::npos)
+      << f.warnings[0];
+  for (const Eigen::Matrix4d& p : f.placements) {
+    const Eigen::Matrix3d r = p.block<3, 3>(0, 0);
+    EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(AsmtTest, LimitsBecomeRanges) {
+  const AsmtFile f = Load("pistonWithLimits.asmt");
+  const std::optional<int> j1 = f.assembly.FindJoint("Joint1");
+  const std::optional<int> j4 = f.assembly.FindJoint("Joint4");
+  ASSERT_TRUE(j1 && j4);
+  const std::optional<Range> r1 = f.assembly.joints()[static_cast<size_t>(*j1)].setting(0).range;
+  ASSERT_TRUE(r1.has_value());
+  EXPECT_DOUBLE_EQ(r1->lo, 0.0);  // θ ≥ 0, completed by π
+  EXPECT_DOUBLE_EQ(r1->hi, kPi);
+  const std::optional<Range> r4 = f.assembly.joints()[static_cast<size_t>(*j4)].setting(1).range;
+  ASSERT_TRUE(r4.has_value());
+  EXPECT_DOUBLE_EQ(r4->hi, 1.2);  // d ≤ 1.2
+  EXPECT_DOUBLE_EQ(r4->lo, -f.length_bound);
+  // An unlimited slide is bounded by the assembly's size.
+  const AsmtFile c = Load("crank_slider.asmt");
+  const std::optional<Range> d = c.assembly.joints()[3].setting(1).range;
+  ASSERT_TRUE(d.has_value());
+  EXPECT_GT(c.length_bound, 1.0);
+  EXPECT_DOUBLE_EQ(d->lo, -c.length_bound);
+  EXPECT_DOUBLE_EQ(d->hi, c.length_bound);
+}
+
+// OndselSolver's definitions (RevRevJoint.cpp etc.): distancexy is the distance of J's
+// origin from I's z axis; RevRev and RevCyl keep z_J ∥ z_I, RevRev also J in I's plane;
+// SphSph keeps the distance of the origins. Marker J relative to the first joint's
+// frame_a (marker I, for SphSph turned about its origin) is M₁ · F₁b⁻¹ · F₂a · M₂.
+TEST(AsmtTest, CompoundJointsKeepOndselSolversDefinitions) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  struct Case {
+    const char* file;
+    const char* joint;
+    bool parallel, in_plane, distance_xy;
+  };
+  for (const Case& c : {Case{"RevRevJt.asmt", "part32#RevRevJoint", true, true, true},
+                        Case{"RevCylJt.asmt", "part32#RevCylJoint", true, false, true},
+                        Case{"CylSphJt.asmt", "part32#CylSphJoint", false, false, true},
+                        Case{"SphSphJt.asmt", "part32#SphSphJoint", false, false, false}}) {
+    SCOPED_TRACE(c.file);
+    const AsmtFile f = Load(c.file);
+    ASSERT_EQ(f.assembly.bodies().size(), 4u);  // the assembly, two parts, the link
+    EXPECT_EQ(f.assembly.bodies()[3].name, std::string(c.joint) + "/link");
+    const std::optional<int> ji = f.assembly.FindJoint(std::string(c.joint) + "/I");
+    const std::optional<int> jj = f.assembly.FindJoint(std::string(c.joint) + "/J");
+    ASSERT_TRUE(ji && jj);
+    const Joint& first = f.assembly.joints()[static_cast<size_t>(*ji)];
+    const Joint& second = f.assembly.joints()[static_cast<size_t>(*jj)];
+    EXPECT_EQ(first.body_b, second.body_a);
+    auto values = [&](const Joint& j) {
+      std::vector<double> v;
+      for (size_t i = 0; i < JointVariables(j.type).size(); ++i) v.push_back(angle(rng));
+      return v;
+    };
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::Matrix4d rel = JointMotionMatrix(first.type, values(first)) *
+                                  Inverse(first.frame_b.Transform()) * second.frame_a.Transform() *
+                                  JointMotionMatrix(second.type, values(second));
+      const Eigen::Vector3d p = rel.block<3, 1>(0, 3);
+      EXPECT_NEAR(c.distance_xy ? std::hypot(p.x(), p.y()) : p.norm(), 2.0, 1e-9);
+      if (c.parallel) {
+        EXPECT_NEAR(rel(2, 2), 1.0, 1e-9);
+      }
+      if (c.in_plane) {
+        EXPECT_NEAR(p.z(), 0.0, 1e-9);
+      }
+    }
+  }
+}
+
+// A minimal file: a ground marker at the origin and one part whose marker is its own
+// frame, the part at `position` ("x\ty\tz") turned by `rotation`, joined by one joint of
+// `type` (with `fields`: extra lines under the joint) and `motions` (lines under Motions).
+std::string MinimalFile(const std::string& type, const std::string& position,
+                        const Eigen::Matrix3d& rotation, const std::string& fields = "",
+                        const std::string& motions = "") {
+  std::ostringstream rows;
+  rows.precision(17);
+  for (int i = 0; i < 3; ++i) {
+    rows << "\t\t\t\t" << rotation(i, 0) << "\t" << rotation(i, 1) << "\t" << rotation(i, 2)
+         << "\n";
+  }
+  return "OndselSolver\nAssembly\n\tNotes\n\t\t(Text string: '')\n\tName\n\t\tA\n"
+         "\tPosition3D\n\t\t0\t0\t0\n\tRotationMatrix\n\t\t1\t0\t0\n\t\t0\t1\t0\n\t\t0\t0\t1\n"
+         "\tRefPoints\n\t\tRefPoint\n\t\t\tPosition3D\n\t\t\t\t0\t0\t0\n\t\t\tRotationMatrix\n"
+         "\t\t\t\t1\t0\t0\n\t\t\t\t0\t1\t0\n\t\t\t\t0\t0\t1\n\t\t\tMarkers\n\t\t\t\tMarker\n"
+         "\t\t\t\t\tName\n\t\t\t\t\t\tM\n\t\t\t\t\tPosition3D\n\t\t\t\t\t\t0\t0\t0\n"
+         "\t\t\t\t\tRotationMatrix\n\t\t\t\t\t\t1\t0\t0\n\t\t\t\t\t\t0\t1\t0\n\t\t\t\t\t\t0\t0\t1\n"
+         "\tParts\n\t\tPart\n\t\t\tName\n\t\t\t\tP\n\t\t\tPosition3D\n\t\t\t\t" +
+         position + "\n\t\t\tRotationMatrix\n" + rows.str() +
+         "\t\t\tRefPoints\n\t\t\t\tRefPoint\n\t\t\t\t\tPosition3D\n\t\t\t\t\t\t0\t0\t0\n"
+         "\t\t\t\t\tRotationMatrix\n\t\t\t\t\t\t1\t0\t0\n\t\t\t\t\t\t0\t1\t0\n\t\t\t\t\t\t0\t0\t1\n"
+         "\t\t\t\t\tMarkers\n\t\t\t\t\t\tMarker\n\t\t\t\t\t\t\tName\n\t\t\t\t\t\t\t\tM\n"
+         "\t\t\t\t\t\t\tPosition3D\n\t\t\t\t\t\t\t\t0\t0\t0\n\t\t\t\t\t\t\tRotationMatrix\n"
+         "\t\t\t\t\t\t\t\t1\t0\t0\n\t\t\t\t\t\t\t\t0\t1\t0\n\t\t\t\t\t\t\t\t0\t0\t1\n"
+         "\tKinematicIJs\n\tConstraintSets\n\t\tJoints\n\t\t\t" +
+         type +
+         "\n\t\t\t\tName\n"
+         "\t\t\t\t\tJ\n\t\t\t\tMarkerI\n\t\t\t\t\t/A/M\n\t\t\t\tMarkerJ\n\t\t\t\t\t/A/P/M\n" +
+         fields + "\t\tMotions\n" + motions +
+         "\t\tGeneralConstraintSets\n\tForceTorques\n\tConstantGravity\n\t\t0\t0\t0\n"
+         "\tSimulationParameters\n\t\ttstart\n\t\t\t0."
+         "5\n\tAnimationParameters\n\t\tnframe\n\t\t\t1\n";
+}
+
+Eigen::Matrix3d Turn(double angle, const Eigen::Vector3d& axis) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+AsmtFile ParseMinimal(const std::string& text) {
+  StatusOr<AsmtFile> f = ParseAsmt(text, "m.asmt");
+  EXPECT_TRUE(f.ok()) << f.status().message();
+  return f.ok() ? f.value() : AsmtFile{};
+}
+
+TEST(AsmtTest, UniversalJointCrossesTheTwoMarkersZAxes) {
+  // The part's z along the world x (OndselSolver's universal: z_I ⊥ z_J), turned about it.
+  const AsmtFile f = ParseMinimal(
+      MinimalFile("UniversalJoint", "0\t0\t0",
+                  Turn(kPi / 2, Eigen::Vector3d::UnitY()) * Turn(0.7, Eigen::Vector3d::UnitZ())));
+  ASSERT_EQ(f.assembly.joints().size(), 1u);
+  const Joint& joint = f.assembly.joints()[0];
+  EXPECT_EQ(joint.type, JointType::kUniversal);
+  // The placement satisfies OndselSolver's universal, so ours reproduces it.
+  const std::vector<double> q = JointValuesFromPlacements(f.assembly, f.placements);
+  const double gap =
+      (JointMotionMatrix(JointType::kUniversal, q) - Relative(f, 0)).cwiseAbs().maxCoeff();
+  EXPECT_LT(gap, 1e-9);
+  // Every configuration of ours keeps z_J ⊥ z_I (the part is marker J; ground at identity).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Matrix4d xb = JointTransform(joint, std::vector<double>{u(rng), u(rng)});
+    EXPECT_NEAR((xb.block<3, 1>(0, 2).dot(Eigen::Vector3d::UnitZ())), 0.0, 1e-12);
+  }
+}
+
+TEST(AsmtTest, AxisJointsFollowThePlacementsBranch) {
+  // OndselSolver's revolute allows z_J = −z_I: the part upside down still closes it.
+  AsmtFile f =
+      ParseMinimal(MinimalFile("RevoluteJoint", "0\t0\t0", Turn(kPi, Eigen::Vector3d(1, 1, 0))));
+  Eigen::Matrix4d m = Relative(f, 0);
+  EXPECT_NEAR(m(2, 2), 1.0, 1e-12);
+  EXPECT_LT((m.block<3, 1>(0, 3).norm()), 1e-12);
+  // A translational joint with the part turned half about z: four orientations allowed.
+  f = ParseMinimal(
+      MinimalFile("TranslationalJoint", "0\t0\t2.5", Turn(kPi, Eigen::Vector3d::UnitZ())));
+  EXPECT_EQ(f.assembly.joints()[0].type, JointType::kPrismatic);
+  m = Relative(f, 0);
+  EXPECT_TRUE((m.block<3, 3>(0, 0).isIdentity(1e-12)));
+  EXPECT_NEAR(m(2, 3), 2.5, 1e-12);
+  // A planar joint holds J at +offset along z_I.
+  f = ParseMinimal(MinimalFile("PlanarJoint", "0.3\t0.4\t0.5", Turn(0.2, Eigen::Vector3d::UnitZ()),
+                               "\t\t\t\toffset\n\t\t\t\t\t0.5\n"));
+  EXPECT_EQ(f.assembly.joints()[0].type, JointType::kPlanar);
+  m = Relative(f, 0);
+  EXPECT_NEAR(m(2, 3), 0.0, 1e-12);
+  EXPECT_NEAR(m(2, 2), 1.0, 1e-12);
+  EXPECT_NEAR(m(0, 3), 0.3, 1e-12);
+}
+
+TEST(AsmtTest, MotionsDriveTheirJointAtTheStartTime) {
+  const std::string rotation =
+      "\t\t\tRotationalMotion\n\t\t\t\tName\n\t\t\t\t\tM1\n\t\t\t\tMotionJoint\n"
+      "\t\t\t\t\t/A/J\n\t\t\t\tRotationZ\n\t\t\t\t\t30.0d*pi/180.0 + 2.0d*time^2\n";
+  AsmtFile f = ParseMinimal(
+      MinimalFile("CylindricalJoint", "0\t0\t0", Eigen::Matrix3d::Identity(), "", rotation));
+  const Joint& c = f.assembly.joints()[0];
+  ASSERT_TRUE(c.setting(0).value.has_value());
+  EXPECT_NEAR(*c.setting(0).value, kPi / 6 + 0.5, 1e-15);  // tstart = 0.5
+  EXPECT_FALSE(c.setting(1).value.has_value());
+  // A translation along a cylindrical joint drives its d; beyond the default bound the
+  // range widens to hold it.
+  const std::string slide =
+      "\t\t\tTranslationalMotion\n\t\t\t\tName\n\t\t\t\t\tM2\n\t\t\t\tMotionJoint\n"
+      "\t\t\t\t\t/A/J\n\t\t\t\tTranslationZ\n\t\t\t\t\t-1.0e3*(1+time)\n";
+  f = ParseMinimal(
+      MinimalFile("CylindricalJoint", "0\t0\t0", Eigen::Matrix3d::Identity(), "", slide));
+  ASSERT_TRUE(f.assembly.joints()[0].setting(1).value.has_value());
+  EXPECT_DOUBLE_EQ(*f.assembly.joints()[0].setting(1).value, -1500.0);
+  EXPECT_LE(f.assembly.joints()[0].setting(1).range->lo, -1500.0);
+  // An expression it cannot evaluate leaves the joint free, with a warning.
+  const std::string unknown =
+      "\t\t\tRotationalMotion\n\t\t\t\tName\n\t\t\t\t\tM3\n\t\t\t\tMotionJoint\n"
+      "\t\t\t\t\t/A/J\n\t\t\t\tRotationZ\n\t\t\t\t\tspline(time)\n";
+  f = ParseMinimal(
+      MinimalFile("RevoluteJoint", "0\t0\t0", Eigen::Matrix3d::Identity(), "", unknown));
+  EXPECT_FALSE(f.assembly.joints()[0].setting(0).value.has_value());
+  ASSERT_EQ(f.warnings.size(), 1u);
+  EXPECT_NE(f.warnings[0].find("motion 'M3': RotationZ: cannot evaluate 'spline(time)'"),
+            std::string::npos)
+      << f.warnings[0];
+}
+
+TEST(AsmtTest, BadInputIsOneLineNamingFileItemAndField) {
+  auto refused = [](const std::string& text, const std::string& expected) {
+    StatusOr<AsmtFile> f = ParseAsmt(text, "bad.asmt");
+    ASSERT_FALSE(f.ok()) << expected;
+    EXPECT_EQ(f.status().message().rfind("bad.asmt: ", 0), 0u) << f.status().message();
+    EXPECT_NE(f.status().message().find(expected), std::string::npos) << f.status().message();
+    EXPECT_EQ(f.status().message().find('\n'), std::string::npos);
+  };
+  const std::string four = ReadText(Sample("fourbar.asmt"));
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = four;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  refused(replaced("/Assembly1/Part2/Marker1", "/Assembly1/Part9/Marker1"),
+          "joint 'Joint2': MarkerJ: no marker '/Assembly1/Part9/Marker1'");
+  refused(replaced("0.69212962962963 \t-0.72177321631434", "0.79212962962963 \t-0.72177321631434"),
+          "part 'Part2': RotationMatrix: not a rotation");
+  refused(replaced("\t\t\t\t0.80296435866847 \t-0.1413902845944 \t-4.8572257327351e-17",
+                   "\t\t\t\t0.80296435866847 \t-0.1413902845944"),
+          "part 'Part2': Position3D: expected 3 numbers, got 2");
+  refused(replaced("0.80296435866847", "0.8029x"), "part 'Part2': Position3D: expected a number");
+  refused(four.substr(0, four.find("\tConstraintSets")), "missing ConstraintSets");
+  refused("", "empty");
+  refused("hello\nworld\n", "not an .asmt file");
+  StatusOr<AsmtFile> missing = ReadAsmtFile("/nonexistent/x.asmt");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().message().rfind("/nonexistent/x.asmt: cannot open", 0), 0u);
+}
+
+// Every prefix of a sample is refused with a message naming the file, or loads; so is
+// the file with bytes overwritten at random.
+TEST(AsmtTest, TruncatedAndCorruptFilesNeverCrash) {
+  const std::string small = ReadText(Sample("RevRevJt.asmt"));
+  ASSERT_GT(small.size(), 1000u);
+  int loaded = 0;
+  for (size_t n = 0; n <= small.size(); ++n) {
+    StatusOr<AsmtFile> f = ParseAsmt(small.substr(0, n), "p.asmt");
+    if (f.ok()) {
+      ++loaded;
+    } else {
+      EXPECT_EQ(f.status().message().rfind("p.asmt: ", 0), 0u) << n;
+    }
+  }
+  EXPECT_GT(loaded, 0);  // the whole file and prefixes cut in its last section
+  // The four-bar up to its time series, at every line and every 7th byte.
+  const std::string four = ReadText(Sample("fourbar.asmt"));
+  const std::string head = four.substr(0, four.find("TimeSeries"));
+  for (size_t n = 0; n <= head.size(); n += (head[n < head.size() ? n : 0] == '\n' ? 1 : 7)) {
+    StatusOr<AsmtFile> f = ParseAsmt(head.substr(0, n), "p.asmt");
+    if (!f.ok()) {
+      EXPECT_EQ(f.status().message().rfind("p.asmt: ", 0), 0u) << n;
+    }
+  }
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<size_t> at(0, head.size() - 1);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string t = head;
+    for (int k = 0; k < 3; ++k) t[at(rng)] = static_cast<char>(byte(rng));
+    StatusOr<AsmtFile> f = ParseAsmt(t, "c.asmt");
+    if (!f.ok()) {
+      EXPECT_EQ(f.status().message().rfind("c.asmt: ", 0), 0u);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace constraint

@@ -1,0 +1,429 @@
+// The STEP plugin: assemblies built with OpenCASCADE in the test, written as STEP, read
+// back, joints inferred or read from a side file, solved, written per mode, read again
+// and checked geometrically on the output shapes; the real STEP files of data/step.
+#include <gtest/gtest.h>
+
+#ifndef CONSTRAINT_HAVE_STEP
+
+TEST(StepPlugin, Available) {
+  GTEST_SKIP() << "built without the STEP plugin (CONSTRAINT_WITH_OCCT=OFF or OpenCASCADE not "
+                  "found): install OpenCASCADE with scripts/deps.sh";
+}
+
+#else
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <iterator>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRep_Builder.hxx>
+#include <Eigen/Geometry>
+#include <TopoDS_Compound.hxx>
+#include <gp_Ax2.hxx>
+#include <gp_Pnt.hxx>
+
+#include "constraint/solve_mechanism.h"
+#include "constraint/step/joint_file.h"
+#include "constraint/step/joint_inference.h"
+#include "constraint/step/part_features.h"
+#include "constraint/step/step_assembly.h"
+#include "constraint/step/step_mechanism.h"
+
+namespace constraint::step {
+namespace {
+
+constexpr double kPinRadius = 0.05;
+
+std::string TempPath(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "constraint_step_test";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string DataPath(const std::string& name) { return std::string(CONSTRAINT_DATA_DIR) + "/step/" + name; }
+
+// A z-axis cylinder of radius kPinRadius at (x, 0) from z0 to z1.
+TopoDS_Shape Pin(double x, double z0, double z1) {
+  return BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, 0, z0), gp::DZ()), kPinRadius, z1 - z0).Shape();
+}
+
+// A link along its local x axis: a bar from x = 0 to `length` (with margins) in the
+// layer z0…z1, with pin holes at `holes` and pins from pin_z0 to pin_z1 at `pins`.
+TopoDS_Shape Link(double length, double z0, double z1, std::vector<double> holes,
+                  std::vector<double> pins, double pin_z0, double pin_z1) {
+  TopoDS_Shape bar = BRepPrimAPI_MakeBox(gp_Pnt(-0.15, -0.1, z0), gp_Pnt(length + 0.15, 0.1, z1)).Shape();
+  for (double x : holes) bar = BRepAlgoAPI_Cut(bar, Pin(x, z0 - 0.1, z1 + 0.1)).Shape();
+  TopoDS_Compound compound;
+  BRep_Builder builder;
+  builder.MakeCompound(compound);
+  builder.Add(compound, bar);
+  for (double x : pins) builder.Add(compound, Pin(x, pin_z0, pin_z1));
+  return compound;
+}
+
+// A placement in the xy plane: a turn by `angle` about z, then a shift to (x, y).
+Eigen::Matrix4d PlanarPlacement(double x, double y, double angle) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  m(0, 3) = x;
+  m(1, 3) = y;
+  return m;
+}
+
+// The planar four-bar of data/assemblies/four-bar.json (ground 3.5, crank 1, coupler 3,
+// rocker 2.5) at crank angle 0.4 on its upper branch, with real pins in real holes.
+std::vector<NewPart> FourBarParts() {
+  const double crank = 0.4;
+  const Eigen::Vector2d b(std::cos(crank), std::sin(crank)), d(3.5, 0);
+  // C: |C − B| = 3, |C − D| = 2.5, above the line BD.
+  const Eigen::Vector2d bd = d - b;
+  const double l = bd.norm(), a = (9.0 - 6.25 + l * l) / (2 * l), h = std::sqrt(9.0 - a * a);
+  const Eigen::Vector2d u = bd / l, c = b + a * u + h * Eigen::Vector2d(-u.y(), u.x());
+  std::vector<NewPart> parts(4);
+  parts[0] = {"ground", Link(3.5, 0.0, 0.2, {}, {0.0, 3.5}, 0.1, 0.55), Eigen::Matrix4d::Identity(),
+              Rgb{0.5, 0.5, 0.5}};
+  parts[1] = {"crank", Link(1.0, 0.3, 0.5, {0.0}, {1.0}, 0.4, 0.85), PlanarPlacement(0, 0, crank),
+              Rgb{0.8, 0.1, 0.1}};
+  parts[2] = {"coupler", Link(3.0, 0.6, 0.8, {0.0, 3.0}, {}, 0, 0),
+              PlanarPlacement(b.x(), b.y(), std::atan2((c - b).y(), (c - b).x())), Rgb{0.1, 0.6, 0.1}};
+  parts[3] = {"rocker", Link(2.5, 0.3, 0.5, {0.0}, {2.5}, 0.4, 0.85),
+              PlanarPlacement(d.x(), d.y(), std::atan2((c - d).y(), (c - d).x())), Rgb{0.1, 0.1, 0.8}};
+  return parts;
+}
+
+// Writes `parts` as a STEP file and reads it back.
+StepAssembly WriteAndRead(const std::string& name, const std::vector<NewPart>& parts) {
+  StatusOr<StepAssembly> created = CreateStepAssembly(name, parts);
+  EXPECT_TRUE(created.ok()) << created.status().message();
+  const std::string path = TempPath(name + ".step");
+  const Status written = WriteStepAssembly(*created, created->Placements(), path);
+  EXPECT_TRUE(written.ok()) << written.message();
+  StatusOr<StepAssembly> read = ReadStepAssembly(path);
+  EXPECT_TRUE(read.ok()) << read.status().message();
+  return *read;
+}
+
+// The face `face` of part `part` of `step`, in the world.
+FaceFeature WorldFace(const StepAssembly& step, int part, int face) {
+  const std::vector<FaceFeature> faces = FaceFeatures(step.parts[part].shape);
+  EXPECT_LE(face, static_cast<int>(faces.size()));
+  return Transformed(faces.at(face - 1), step.parts[part].placement);
+}
+
+// The two faces' axis lines coincide: parallel, and each point on the other's line.
+void ExpectCoaxial(const FaceFeature& a, const FaceFeature& b, double tol, const std::string& what) {
+  ASSERT_EQ(a.kind, FaceKind::kCylinder) << what;
+  ASSERT_EQ(b.kind, FaceKind::kCylinder) << what;
+  EXPECT_LE(a.direction.cross(b.direction).norm(), tol) << what;
+  EXPECT_LE((b.point - a.point).cross(a.direction).norm(), tol) << what;
+}
+
+int PartIndex(const StepAssembly& step, const std::string& name) {
+  StatusOr<int> p = step.FindPart(name);
+  EXPECT_TRUE(p.ok()) << p.status().message();
+  return p.ok() ? *p : -1;
+}
+
+// The cylindrical face of `part` whose axis passes through world point (x, y, ·).
+int CylinderThrough(const StepAssembly& step, int part, double x, double y) {
+  const std::vector<FaceFeature> faces = FaceFeatures(step.parts[part].shape);
+  for (const FaceFeature& f : faces) {
+    const FaceFeature w = Transformed(f, step.parts[part].placement);
+    if (w.kind == FaceKind::kCylinder &&
+        (Eigen::Vector3d(x, y, w.point.z()) - w.point).cross(w.direction).norm() < 1e-9) {
+      return f.index;
+    }
+  }
+  ADD_FAILURE() << "no cylinder through (" << x << ", " << y << ") on " << step.parts[part].name;
+  return 0;
+}
+
+TEST(StepAssembly, FourBarRoundTripInferSolveWriteCheck) {
+  const StepAssembly step = WriteAndRead("four-bar", FourBarParts());
+  ASSERT_EQ(step.parts.size(), 4u);
+  EXPECT_EQ(step.parts[1].name, "crank");
+  ASSERT_TRUE(step.parts[1].color.has_value());
+  EXPECT_NEAR((*step.parts[1].color)[0], 0.8, 1e-3);
+  EXPECT_LT((step.parts[1].placement - PlanarPlacement(0, 0, 0.4)).cwiseAbs().maxCoeff(), 1e-12);
+
+  // Exactly the four pins in their holes.
+  const std::vector<JointCandidate> candidates = InferJoints(step);
+  ASSERT_EQ(candidates.size(), 4u);
+  std::vector<std::pair<int, int>> pairs;
+  for (const JointCandidate& c : candidates) {
+    EXPECT_EQ(c.match, FeatureMatch::kCoaxialCylinders);
+    EXPECT_NEAR(c.radius_a, kPinRadius, 1e-12);
+    EXPECT_NEAR(c.radius_b, kPinRadius, 1e-12);
+    pairs.emplace_back(c.part_a, c.part_b);
+  }
+  EXPECT_EQ(pairs, (std::vector<std::pair<int, int>>{{0, 1}, {0, 3}, {1, 2}, {2, 3}}));
+
+  // Drive the crank 0.3 rad on from the file's placement: two assembly modes.
+  std::vector<StepJoint> joints;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    joints.push_back(candidates[i].ToJoint(std::string(1, static_cast<char>('A' + i))));
+  }
+  joints[0].variables = {{.value = 0.3}};
+  const int ground = PartIndex(step, "ground");
+  StatusOr<StepMechanism> mechanism = MakeStepMechanism(step, joints, std::vector<int>{ground});
+  ASSERT_TRUE(mechanism.ok()) << mechanism.status().message();
+  StatusOr<SolveReport> report = SolveAssembly(mechanism->assembly, SolverOptions{});
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  const AssemblyReport& result = *report->assembly;
+  ASSERT_EQ(result.configurations.size(), 2u);
+
+  for (size_t m = 0; m < result.configurations.size(); ++m) {
+    const std::vector<Eigen::Matrix4d> placements =
+        PartPlacements(step, *mechanism, result.configurations[m].poses, result.pose_reference);
+    const std::string path = TempPath("four-bar-mode" + std::to_string(m + 1) + ".step");
+    const Status written = WriteStepAssembly(step, placements, path);
+    ASSERT_TRUE(written.ok()) << written.message();
+    StatusOr<StepAssembly> out = ReadStepAssembly(path);
+    ASSERT_TRUE(out.ok()) << out.status().message();
+    ASSERT_EQ(out->parts.size(), 4u);
+    for (size_t p = 0; p < 4; ++p) {
+      EXPECT_EQ(out->parts[p].path, step.parts[p].path);  // names and tree kept
+      EXPECT_EQ(out->parts[p].color.has_value(), step.parts[p].color.has_value());
+      EXPECT_LT(RigidDefect(out->parts[p].placement), 1e-12);
+      EXPECT_LT((out->parts[p].placement - placements[p]).cwiseAbs().maxCoeff(), 1e-12);
+    }
+    // Every pin still in its hole, on the shapes as written.
+    for (const JointCandidate& c : candidates) {
+      ExpectCoaxial(WorldFace(*out, c.part_a, c.face_a), WorldFace(*out, c.part_b, c.face_b), 1e-9,
+                    "mode " + std::to_string(m + 1) + ", parts " + out->parts[c.part_a].name + "–" +
+                        out->parts[c.part_b].name);
+    }
+    // The crank turned by 0.3 from 0.4 (ground unchanged).
+    EXPECT_LT((out->parts[1].placement - PlanarPlacement(0, 0, 0.7)).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((out->parts[0].placement - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-15);
+  }
+  // The two modes are the two branches: the rocker in two different places.
+  const Eigen::Matrix4d r1 = PartPlacements(step, *mechanism, result.configurations[0].poses)[3];
+  const Eigen::Matrix4d r2 = PartPlacements(step, *mechanism, result.configurations[1].poses)[3];
+  EXPECT_GT((r1 - r2).cwiseAbs().maxCoeff(), 0.1);
+}
+
+// A slider-crank (crank 1, rod 3, slider on the x axis through the crank pivot) whose
+// revolutes are named by face in a side file and whose prismatic joint has explicit
+// frames.
+TEST(StepAssembly, SliderCrankSideFileSolveWriteCheck) {
+  const double crank = 0.4, rod = 3.0;
+  const double x0 = std::cos(crank) + std::sqrt(rod * rod - std::sin(crank) * std::sin(crank));
+  const Eigen::Vector2d b(std::cos(crank), std::sin(crank));
+  std::vector<NewPart> parts(4);
+  parts[0] = {"ground", Link(0.5, 0.0, 0.2, {}, {0.0}, 0.1, 0.55), Eigen::Matrix4d::Identity(), {}};
+  parts[1] = {"crank", Link(1.0, 0.3, 0.5, {0.0}, {1.0}, 0.4, 0.85), PlanarPlacement(0, 0, crank), {}};
+  parts[2] = {"rod", Link(rod, 0.6, 0.8, {0.0}, {rod}, 0.25, 0.7),
+              PlanarPlacement(b.x(), b.y(), std::atan2(-b.y(), x0 - b.x())), {}};
+  parts[3] = {"slider", Link(0.0, 0.3, 0.5, {0.0}, {}, 0, 0), PlanarPlacement(x0, 0, 0), {}};
+  const StepAssembly step = WriteAndRead("slider-crank", parts);
+  ASSERT_EQ(step.parts.size(), 4u);
+  const int g = PartIndex(step, "ground"), c = PartIndex(step, "crank"), r = PartIndex(step, "rod"),
+            s = PartIndex(step, "slider");
+  auto face = [&](int part, double x, double y) { return std::to_string(CylinderThrough(step, part, x, y)); };
+  const std::string joints_path = TempPath("slider-crank.json");
+  std::ofstream(joints_path) << R"({
+    "format": "constraint-step-joints/1",
+    "fixed": ["ground"],
+    "joints": [
+      {"name": "A", "type": "revolute", "a": {"part": "ground", "face": )" << face(g, 0, 0) << R"(},
+       "b": {"part": "crank", "face": )" << face(c, 0, 0) << R"(}, "value": 0.3},
+      {"name": "B", "type": "revolute", "a": {"part": "crank", "face": )" << face(c, b.x(), b.y()) << R"(},
+       "b": {"part": "rod", "face": )" << face(r, b.x(), b.y()) << R"(}},
+      {"name": "C", "type": "revolute", "a": {"part": "slider", "face": )" << face(s, x0, 0) << R"(},
+       "b": {"part": "four-bar-unused/rod", "face": 1}},
+      {"name": "S", "type": "prismatic", "a": {"part": "ground", "frame": {"z": [1, 0, 0]}},
+       "b": "slider", "range": [-8, 8]}
+    ]})";
+  // The path of the rod is "slider-crank/rod": the wrong path above must be an error.
+  StatusOr<StepMechanism> bad = ReadJointFile(joints_path, step);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("joints[2] (C).b.part: no part named 'four-bar-unused/rod'"),
+            std::string::npos)
+      << bad.status().message();
+  {
+    std::ifstream in(joints_path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(text.find("four-bar-unused/rod"), 19, "slider-crank/rod");
+    text.replace(text.find("\"face\": 1}"), 10, "\"face\": " + face(r, x0, 0) + "}");
+    std::ofstream(joints_path) << text;
+  }
+  StatusOr<StepMechanism> mechanism = ReadJointFile(joints_path, step);
+  ASSERT_TRUE(mechanism.ok()) << mechanism.status().message();
+  StatusOr<SolveReport> report = SolveAssembly(mechanism->assembly, SolverOptions{});
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  const AssemblyReport& result = *report->assembly;
+  ASSERT_EQ(result.configurations.size(), 2u);
+
+  // Independently: the slider at x = cos θ ± √(9 − sin² θ), θ = 0.7.
+  const double theta = crank + 0.3;
+  const double root = std::sqrt(rod * rod - std::sin(theta) * std::sin(theta));
+  std::vector<double> expected = {std::cos(theta) - root, std::cos(theta) + root}, found;
+  for (size_t m = 0; m < 2; ++m) {
+    const std::vector<Eigen::Matrix4d> placements =
+        PartPlacements(step, *mechanism, result.configurations[m].poses, result.pose_reference);
+    const std::string path = TempPath("slider-crank-mode" + std::to_string(m + 1) + ".step");
+    ASSERT_TRUE(WriteStepAssembly(step, placements, path).ok());
+    StatusOr<StepAssembly> out = ReadStepAssembly(path);
+    ASSERT_TRUE(out.ok()) << out.status().message();
+    const std::string mode = "mode " + std::to_string(m + 1);
+    // The pins in their holes, on the written shapes (faces found in the input file).
+    ExpectCoaxial(WorldFace(*out, g, CylinderThrough(step, g, 0, 0)),
+                  WorldFace(*out, c, CylinderThrough(step, c, 0, 0)), 1e-9, mode + " A");
+    ExpectCoaxial(WorldFace(*out, c, CylinderThrough(step, c, b.x(), b.y())),
+                  WorldFace(*out, r, CylinderThrough(step, r, b.x(), b.y())), 1e-9, mode + " B");
+    ExpectCoaxial(WorldFace(*out, s, CylinderThrough(step, s, x0, 0)),
+                  WorldFace(*out, r, CylinderThrough(step, r, x0, 0)), 1e-9, mode + " C");
+    const Eigen::Matrix4d& slider = out->parts[s].placement;
+    EXPECT_LT((slider.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_NEAR(slider(1, 3), 0.0, 1e-12);
+    found.push_back(slider(0, 3));
+  }
+  std::sort(found.begin(), found.end());
+  EXPECT_NEAR(found[0], expected[0], 1e-9);
+  EXPECT_NEAR(found[1], expected[1], 1e-9);
+}
+
+TEST(StepAssembly, RealFilesLoadWithTreeAndRigidPlacements) {
+  struct Case {
+    const char* file;
+    size_t parts;
+  };
+  for (const Case& c : {Case{"as1-oc-214.stp", 18}, Case{"as1_pe_203.stp", 18}, Case{"eight_cyl.stp", 8},
+                        Case{"stp_multiple_shp_at_root.stp", 3}}) {
+    SCOPED_TRACE(c.file);
+    StatusOr<StepAssembly> step = ReadStepAssembly(DataPath(c.file));
+    ASSERT_TRUE(step.ok()) << step.status().message();
+    EXPECT_EQ(step->parts.size(), c.parts);
+    for (const StepPart& part : step->parts) {
+      EXPECT_LT(RigidDefect(part.placement), 1e-9) << part.path;
+      EXPECT_FALSE(part.shape.IsNull()) << part.path;
+      EXPECT_FALSE(FaceFeatures(part.shape).empty()) << part.path;
+      // The tree leads from a root to every part.
+      int depth = 0;
+      for (int n = part.node; n >= 0; n = step->tree[n].parent) ++depth;
+      EXPECT_GE(depth, 1);
+    }
+    // Inference runs on real geometry and writing back with unchanged placements works.
+    (void)InferJoints(*step);
+    EXPECT_TRUE(WriteStepAssembly(*step, step->Placements(), TempPath(std::string("copy-") + c.file)).ok());
+  }
+}
+
+// AS1's cylinders are exported as rational B-splines: each of the six bolts is found
+// coaxial with its nut and with the plate, the rod with both brackets, and the AP203 and
+// AP214 exports (inches and millimetres) give the same candidates.
+TEST(StepAssembly, As1BoltsInHolesAreCoaxialCandidates) {
+  std::vector<size_t> counts;
+  for (const char* file : {"as1-oc-214.stp", "as1_pe_203.stp"}) {
+    SCOPED_TRACE(file);
+    StatusOr<StepAssembly> step = ReadStepAssembly(DataPath(file));
+    ASSERT_TRUE(step.ok()) << step.status().message();
+    InferenceOptions options;
+    options.linear_tolerance = 1e-4;  // the files' model precision (mm)
+    const std::vector<JointCandidate> candidates = InferJoints(*step, options);
+    auto lower = [](std::string s) {
+      for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      return s;
+    };
+    // The path down to the nut-bolt assembly occurrence.
+    auto group = [&](const std::string& path) {
+      const size_t at = lower(path).find("bolt");
+      return path.substr(0, path.find('/', at));
+    };
+    auto coaxial = [&](int part, const std::string& other) {
+      int n = 0;
+      for (const JointCandidate& c : candidates) {
+        if (c.match != FeatureMatch::kCoaxialCylinders || (c.part_a != part && c.part_b != part)) continue;
+        const StepPart& o = step->parts[c.part_a == part ? c.part_b : c.part_a];
+        n += lower(o.name).find(other) != std::string::npos &&
+             // a nut of the same nut-bolt assembly, or any part otherwise
+             (other != "nut" || group(o.path) == group(step->parts[part].path));
+      }
+      return n;
+    };
+    int bolts = 0, rods = 0;
+    for (size_t p = 0; p < step->parts.size(); ++p) {
+      const std::string name = lower(step->parts[p].name);
+      if (name.find("bolt") != std::string::npos) {
+        ++bolts;
+        EXPECT_EQ(coaxial(static_cast<int>(p), "nut"), 1) << step->parts[p].path;
+        EXPECT_EQ(coaxial(static_cast<int>(p), "plate"), 1) << step->parts[p].path;
+      }
+      if (name.find("rod") != std::string::npos) {
+        ++rods;
+        EXPECT_EQ(coaxial(static_cast<int>(p), "bracket"), 2) << step->parts[p].path;
+      }
+    }
+    EXPECT_EQ(bolts, 6);
+    EXPECT_EQ(rods, 1);
+    counts.push_back(candidates.size());
+  }
+  EXPECT_EQ(counts[0], counts[1]);
+}
+
+TEST(StepAssembly, BadInputIsAOneLineErrorNamingTheFile) {
+  StatusOr<StepAssembly> missing = ReadStepAssembly(TempPath("no-such-file.step"));
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("no-such-file.step: cannot open"), std::string::npos);
+
+  const std::string corrupt = TempPath("corrupt.step");
+  std::ofstream(corrupt) << "ISO-10303-21;\nHEADER;\nthis is not STEP at all (((\n";
+  StatusOr<StepAssembly> bad = ReadStepAssembly(corrupt);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message().rfind(corrupt + ": ", 0), 0u) << bad.status().message();
+  EXPECT_EQ(bad.status().message().find('\n'), std::string::npos);
+
+  const std::string empty = TempPath("empty.step");
+  std::ofstream(empty) << "";
+  StatusOr<StepAssembly> nothing = ReadStepAssembly(empty);
+  ASSERT_FALSE(nothing.ok());
+  EXPECT_EQ(nothing.status().message().rfind(empty + ": ", 0), 0u) << nothing.status().message();
+}
+
+TEST(StepAssembly, SideFileErrorsNameTheItem) {
+  const StepAssembly step = WriteAndRead("four-bar-errors", FourBarParts());
+  const int crank = PartIndex(step, "crank");
+  int plane = 0;
+  for (const FaceFeature& f : FaceFeatures(step.parts[crank].shape)) {
+    if (f.kind == FaceKind::kPlane && plane == 0) plane = f.index;
+  }
+  ASSERT_GT(plane, 0);
+  auto error = [&](const std::string& joints) {
+    StatusOr<JointFile> file = ParseJointFile(
+        R"({"format": "constraint-step-joints/1", "fixed": ["ground"], "joints": [)" + joints + "]}",
+        "j.json", step);
+    if (!file.ok()) return file.status().message();
+    StatusOr<StepMechanism> m = MakeStepMechanism(step, file->joints, file->fixed_parts);
+    return m.ok() ? std::string("no error") : m.status().message();
+  };
+  EXPECT_EQ(error(R"({"name": "A", "type": "revolute", "a": "ground", "b": "crnk"})"),
+            "j.json: joints[0] (A).b: no part named 'crnk' (parts: 'four-bar-errors/ground', "
+            "'four-bar-errors/crank', 'four-bar-errors/coupler', 'four-bar-errors/rocker')");
+  EXPECT_EQ(error(R"({"name": "A", "type": "revolute", "a": "ground", "b": {"part": "crank", "face": )" +
+                  std::to_string(plane) + "}}"),
+            "joint 'A': b.face: face " + std::to_string(plane) +
+                " of part 'four-bar-errors/crank' is a plane, not what a revolute joint needs (a "
+                "cylindrical face)");
+  EXPECT_NE(error(R"({"name": "A", "type": "revolute", "a": "ground", "b": {"part": "crank", "face": 999}})")
+                .find("b.face: part 'four-bar-errors/crank' has no face 999"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"name": "A", "type": "hinge", "a": "ground", "b": "crank"})").find("(A).type: unknown"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"name": "A", "type": "revolute", "a": "ground", "b": "crank", "colour": 1})")
+                .find("(A).colour: unknown field"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace constraint::step
+
+#endif  // CONSTRAINT_HAVE_STEP
