@@ -258,6 +258,39 @@ TEST(AssemblySessionTest, IndependentPartsAreSolvedSeparately) {
             1e-8);  // the left rocker on one of its closed-form branches
 }
 
+// A serial arm has no closed loop: its one mode is the host's placement, and dragging
+// a joint moves the bodies beyond it, with plain kinematics.
+TEST(AssemblySessionTest, AnOpenChainKeepsThePlacementAndDrags) {
+  AssemblyBuilder b;
+  b.AddBody({"base", true}).AddBody({"upper"}).AddBody({"fore"});
+  b.AddJoint({"shoulder", JointType::kRevolute, "base", At(0), "upper", At(0), {}});
+  b.AddJoint({"elbow", JointType::kRevolute, "upper", At(2), "fore", At(0), {}});
+  StatusOr<AssemblySession> session = AssemblySession::Create(b.Build().value(), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  // The host shows the arm with the shoulder at 0.3 and the elbow at −0.5.
+  auto rz = [](double a, double x, double y) {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<2, 2>() << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+    m(0, 3) = x;
+    m(1, 3) = y;
+    return m;
+  };
+  const Eigen::Matrix4d upper = rz(0.3, 0, 0);
+  const Eigen::Matrix4d fore = rz(-0.2, 2 * std::cos(0.3), 2 * std::sin(0.3));
+  ASSERT_TRUE(session->SetPlacement({Eigen::Matrix4d::Identity(), upper, fore}).ok());
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_EQ(session->modes().size(), 1u);
+  EXPECT_NEAR(session->current()->distance, 0.0, 1e-12);
+  EXPECT_NEAR(session->current()->joint_values[1], -0.5, 1e-12);
+  StatusOr<DragResult> drag = session->Drag("shoulder.theta", 1.0);
+  ASSERT_TRUE(drag.ok()) << drag.status().message();
+  EXPECT_EQ(drag->outcome, DragOutcome::kReached) << drag->message;
+  const Eigen::Matrix4d& moved = session->current()->poses[2];
+  EXPECT_NEAR(moved(0, 3), 2 * std::cos(1.0), 1e-12);
+  EXPECT_NEAR(moved(1, 3), 2 * std::sin(1.0), 1e-12);
+  EXPECT_NEAR(std::atan2(moved(1, 0), moved(0, 0)), 0.5, 1e-12);  // the elbow kept −0.5
+}
+
 TEST(AssemblySessionTest, PlacementRoundTripsThroughJointValues) {
   const Assembly a = SliderCrank(-5, 5);
   StatusOr<AssemblySession> session = AssemblySession::Create(a, Options());

@@ -198,7 +198,14 @@ Eigen::Matrix4d AssemblyFormulation::StepTransform(const JointStep& step,
 }
 
 std::vector<Eigen::Matrix4d> AssemblyFormulation::BodyPoses(std::span<const double> unknowns) const {
-  const std::vector<double> all = JointValues(unknowns);
+  return PosesAtJointValues(JointValues(unknowns));
+}
+
+std::vector<Eigen::Matrix4d> AssemblyFormulation::PosesAtJointValues(
+    std::span<const double> all) const {
+  if (all.size() != variables_.size()) {
+    throw std::invalid_argument("AssemblyFormulation: wrong number of joint values");
+  }
   std::vector<Eigen::Matrix4d> poses;
   for (const std::vector<JointStep>& path : loops_.paths) {
     Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();

@@ -185,10 +185,7 @@ StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOpti
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
   if (!(options.max_drag_step > 0)) return Status::Error("options: max_drag_step must be > 0");
   try {
-    const AssemblyFormulation f(assembly, options.formulation);
-    if (f.loops().independent == 0) {
-      return Status::Error("the assembly has no closed loop: every joint is free");
-    }
+    const AssemblyFormulation f(assembly, options.formulation);  // e.g. more than 64 unknowns
   } catch (const std::invalid_argument& e) {
     return Status::Error(e.what());
   }
@@ -283,12 +280,13 @@ StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
       }
       certified = certified && solved[p].certified[pick[p]];
     }
-    std::vector<double> unknowns(static_cast<size_t>(full.system().num_variables()));
+    // Driven variables at their values; free ones (on no loop) stay where the host has
+    // them; the parts just solved at their modes.
     for (size_t i = 0; i < full.joint_variables().size(); ++i) {
       const JointVariableInfo& v = full.joint_variables()[i];
-      if (v.role == VariableRole::kUnknown) unknowns[v.unknown] = all[i];
+      if (v.role == VariableRole::kDriven) all[i] = v.value;
     }
-    modes.push_back({full.JointValues(unknowns), full.BodyPoses(unknowns), certified, 0.0});
+    modes.push_back({all, full.PosesAtJointValues(all), certified, 0.0});
     size_t p = 0;
     while (p < solved.size() && ++pick[p] == solved[p].values.size()) pick[p++] = 0;
     if (p == solved.size()) break;

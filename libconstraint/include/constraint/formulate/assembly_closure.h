@@ -69,6 +69,9 @@ class AssemblyFormulation {
   /// Each body's pose in the world (its part's root for a free-floating part) as a
   /// 4×4 matrix, computed with plain matrix products along the spanning tree.
   std::vector<Eigen::Matrix4d> BodyPoses(std::span<const double> unknowns) const;
+  /// The same from every joint variable's value (joint order), e.g. with the free
+  /// joints where a host shows them.
+  std::vector<Eigen::Matrix4d> PosesAtJointValues(std::span<const double> joint_values) const;
   /// Largest entry of Π(step transforms) − I over the independent loops, with plain 4×4
   /// matrices: a check independent of the dual-quaternion equations.
   double ClosureResidual(std::span<const double> unknowns) const;

@@ -55,7 +55,8 @@ struct DragResult {
 /// Movable: not thread-safe; separate sessions may be used from separate threads.
 class AssemblySession {
  public:
-  /// @returns an error if the assembly has no closed loop.
+  /// An assembly without closed loops is fine: its one mode is the host's placement
+  /// (every joint free). @returns an error for invalid options or too many unknowns.
   static StatusOr<AssemblySession> Create(Assembly assembly, SessionOptions options = {});
 
   const Assembly& assembly() const { return assembly_; }
@@ -67,13 +68,16 @@ class AssemblySession {
   /// Finds every configuration. Isolated modes (a rigid assembly) are all listed,
   /// nearest first; for an assembly that moves, the one mode is the placement projected
   /// onto the motion set (Newton with minimum-norm steps from the joint values the
-  /// placement implies). The nearest becomes current.
+  /// placement implies). Joints on no loop keep the values the placement implies. The
+  /// nearest becomes current.
   Status Solve();
   const std::vector<AssemblyMode>& modes() const { return modes_; }
   /// The configuration the host should show (after Solve, SelectMode or Drag).
   const std::optional<AssemblyMode>& current() const { return current_; }
   Status SelectMode(size_t index);
-  /// -1: nothing assembles; 0: rigid (isolated modes); ≥ 1: the motion's dimension.
+  /// Of the loops' solution set: -1 nothing assembles; 0 rigid (isolated modes, and an
+  /// assembly without loops); ≥ 1 the motion's dimension. Joints on no loop add their
+  /// freedoms on top (see Diagnose).
   int dimension() const { return dimension_; }
   /// The statistics, solutions and warnings of the last part solved. (Independent
   /// parts, loops that share no unknown, are solved separately, and a drag re-solves
