@@ -10,7 +10,9 @@
 // number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
 // column takes 4–65 s per case); with --cyclic, the cyclic permutations of §5.2 (of the
 // variables, and of all factors). The assemblies of data/assemblies are solved too (the
-// 3-RPS platform only when named: it needs the elimination of chapter 6).
+// 3-RPS platform only when named: it needs the elimination of chapter 6); with
+// --elimination, the thesis's hand-chosen eliminations in two phases (Tables 6.1–6.2;
+// the row adds both phases' boxes).
 //
 // Box counts compare across machines; times only side by side on one machine (the
 // thesis ran 8 threads on a 4-core 4.2 GHz i7). "search" is Algorithm 3.1 with the
@@ -21,6 +23,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,7 +47,13 @@ struct Variant {
   const Pruner* pruner = nullptr;
   const Pruner* filter = nullptr;
   CyclicPermutations cyclic = CyclicPermutations::kNone;
+  bool eliminate = false;  // the hand-chosen elimination of kElimination, if the case has one
 };
+
+// The thesis's hand-chosen eliminations (Tables 6.1, 6.2), until a planner chooses.
+const std::map<std::string, std::vector<std::string>> kElimination = {
+    {"6r-16-solutions", {"theta1", "theta6"}},
+    {"6r-bad-eg0", {"theta4", "theta5", "theta6"}}};
 
 // Cases too slow for a default run (hours without elimination); run when named.
 bool SlowUnlessNamed(const std::string& name) { return name == "3-rps"; }
@@ -64,6 +73,7 @@ int main(int argc, char** argv) {
   bool with_lp = false;
   bool with_hybrid = false;
   bool with_cyclic = false;
+  bool with_elimination = false;
   std::int64_t max_boxes = 0;
   std::vector<std::string> filters;
   for (int i = 1; i < argc; ++i) {
@@ -80,9 +90,11 @@ int main(int argc, char** argv) {
       with_hybrid = true;
     } else if (a == "--cyclic") {
       with_cyclic = true;
+    } else if (a == "--elimination") {
+      with_elimination = true;
     } else if (a == "--help" || a == "-h") {
       fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--cyclic] "
-                 "[--max-boxes N] [NAME-SUBSTRING...]\n");
+                 "[--elimination] [--max-boxes N] [NAME-SUBSTRING...]\n");
       return 0;
     } else {
       filters.push_back(a);
@@ -111,6 +123,10 @@ int main(int argc, char** argv) {
                         CyclicPermutations::kVariables});
     variants.push_back({"+ cyclic perm. (all)", true, 1, nullptr, nullptr, CyclicPermutations::kAll});
   }
+  if (with_elimination) {
+    variants.push_back({"elimination (thesis's choice), two phases", true, 1, nullptr, nullptr,
+                        CyclicPermutations::kNone, true});
+  }
 
   std::vector<std::filesystem::path> files;
   for (const char* dir : {"/mechanisms", "/assemblies"}) {
@@ -136,7 +152,9 @@ int main(int argc, char** argv) {
       continue;
     }
     for (const Variant& v : variants) {
+      if (v.eliminate && !kElimination.count(name)) continue;
       MechanismFile m = file.value();
+      if (v.eliminate) m.eliminate = kElimination.at(name);
       m.formulation.redundant_equation = v.redundant;
       m.formulation.cyclic_permutations = v.cyclic;
       m.assembly_formulation.redundant_equation = v.redundant;
@@ -157,6 +175,7 @@ int main(int argc, char** argv) {
         }
         double search = report->summary.time_s;
         if (v.filter) search += report->filter_summary.time_s;
+        if (v.eliminate) search += report->reduced_summary.time_s;  // both phases
         best_search = std::min(best_search, search);
         best_total = std::min(best_total, total);
         last = std::move(report).value();
@@ -173,6 +192,13 @@ int main(int argc, char** argv) {
         s.empty_boxes += f.empty_boxes;
         s.solution_boxes = f.solution_boxes;
         s.verified_boxes = f.verified_boxes;
+      }
+      if (v.eliminate) {  // both phases, as the thesis's Tables 6.1–6.2 add them
+        const SolverSummary& p = last->reduced_summary;
+        s.processed_boxes += p.processed_boxes;
+        s.box_reductions += p.box_reductions;
+        s.bisections += p.bisections;
+        s.empty_boxes += p.empty_boxes;
       }
       const SolutionSet& set = last->solutions;
       std::string solutions = set.dimension > 0
@@ -194,6 +220,7 @@ int main(int argc, char** argv) {
                                        std::pair{"trapezoid_redundant_equation", "thesis: + ε eq."},
                                        std::pair{"trapezoid_cyclic_variables", "thesis: cyclic perm. (variables)"},
                                        std::pair{"trapezoid_cyclic_all", "thesis: cyclic perm. (all)"},
+                                       std::pair{"trapezoid_elimination_t1_t6", "thesis: elimination t1, t6"},
                                        std::pair{"lp", "thesis: LP"}}) {
         if (!t.contains(key)) continue;
         const auto& st = t[key];

@@ -43,6 +43,7 @@ struct SolveArgs {
   std::optional<bool> redundant;
   bool redundant_loops = false;
   std::string cyclic;
+  std::vector<std::string> eliminate;
   bool quiet = false;
   bool verify_along = false;
   std::string pruner = "trapezoid";
@@ -213,6 +214,11 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
                  set.unresolved_clusters);
     }
   }
+  if (!r.eliminated.empty()) {
+    fmt::print("\nPhase 1: the reduced system, {} eliminated\n{}", fmt::join(r.eliminated, ", "),
+               r.reduced_summary.FullReport());
+    fmt::print("\nPhase 2: the full system on phase 1's solution boxes");
+  }
   fmt::print("\nPruner: {}\n{}", r.pruner, r.summary.FullReport());
   if (!r.filter.empty()) {
     fmt::print("\nFilter of the solution boxes: {}\n{}", r.filter, r.filter_summary.FullReport());
@@ -271,6 +277,7 @@ int RunSolve(const SolveArgs& args) {
     m.assembly_formulation.redundant_equation = *args.redundant;
   }
   if (args.redundant_loops) m.assembly_formulation.redundant_loops = true;
+  if (!args.eliminate.empty()) m.eliminate = args.eliminate;
   if (!args.cyclic.empty()) {
     const std::optional<CyclicPermutations> mode = ParseCyclicPermutations(args.cyclic);
     if (!mode) {
@@ -378,6 +385,10 @@ int main(int argc, char** argv) {
   solve->add_flag_callback(
       "--no-redundant", [&args] { args.redundant = false; },
       "Only the six independent closure equations per loop (the thesis's basic formulation)");
+  solve->add_option("--eliminate", args.eliminate,
+                    "Eliminate these variables (consecutive around one loop, e.g. "
+                    "theta1,theta6), then search in two phases (thesis 6.1)")
+      ->delimiter(',');
   solve->add_flag("--redundant-loops", args.redundant_loops,
                   "Assemblies: add the compositions of overlapping loops as redundant loops "
                   "(thesis 5.3)");

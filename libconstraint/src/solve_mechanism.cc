@@ -12,6 +12,7 @@
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/host/placement.h"
 #include "constraint/solve/branch_and_prune.h"
+#include "constraint/solve/two_phase_search.h"
 
 namespace constraint {
 namespace {
@@ -65,7 +66,37 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
         formulation ? formulation->system() : BuildDhSystem(mechanism.chain, mechanism.formulation);
     report.variables = system.VariableNames();
     for (const Variable& v : system.variables()) report.variable_kinds.push_back(v.kind);
-    SearchResult search = Solve(system, options, strategy.pruner);
+    SearchResult search;
+    if (mechanism.eliminate.empty()) {
+      search = Solve(system, options, strategy.pruner);
+    } else {
+      Monomial mask = 0;
+      for (const std::string& name : mechanism.eliminate) {
+        int found = -1;
+        for (int i = 0; i < system.num_variables(); ++i) {
+          if (system.variables()[i].name == name) found = i;
+        }
+        if (found < 0) {
+          return Status::Error(mechanism.path + ": options.eliminate: no unknown named '" +
+                               name + "'");
+        }
+        mask |= Monomial{1} << found;
+      }
+      int loop = -1;
+      for (size_t l = 0; l < system.loops().size() && loop < 0; ++l) {
+        if ((system.loops()[l].variables() & mask) == mask) loop = static_cast<int>(l);
+      }
+      StatusOr<EliminatedSystem> reduced =
+          loop < 0 ? StatusOr<EliminatedSystem>(Status::Error("elimination: the variables are not in one loop"))
+                   : EliminateVariables(system, loop, mask);
+      if (!reduced.ok()) {
+        return Status::Error(mechanism.path + ": options.eliminate: " + reduced.status().message());
+      }
+      TwoPhaseResult phases = SolveTwoPhase(system, *reduced, options, strategy.pruner);
+      report.eliminated = mechanism.eliminate;
+      report.reduced_summary = phases.reduced.summary;
+      search = std::move(phases.full);
+    }
     report.summary = search.summary;
     if (search.summary.termination == Termination::kInvalidOptions) {
       return Status::Error(mechanism.path + ": options: " + search.summary.message);

@@ -18,6 +18,7 @@ TEST(StepPlugin, Available) {
 #include <filesystem>
 #include <iterator>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ TEST(StepPlugin, Available) {
 #include <Eigen/Geometry>
 #include <TopoDS_Compound.hxx>
 #include <gp_Ax2.hxx>
+#include <gp_Dir.hxx>
 #include <gp_Pnt.hxx>
 
 #include "constraint/solve_mechanism.h"
@@ -97,6 +99,67 @@ std::vector<NewPart> FourBarParts() {
   parts[3] = {"rocker", Link(2.5, 0.3, 0.5, {0.0}, {2.5}, 0.4, 0.85),
               PlanarPlacement(d.x(), d.y(), std::atan2((c - d).y(), (c - d).x())), Rgb{0.1, 0.1, 0.8}};
   return parts;
+}
+
+// The Bennett linkage: links a, b, a, b with twists α, β, α, β, a / sin α = b / sin β and
+// no offsets. Frame k has its z axis on joint axis k and its x axis along the common
+// normal to axis k + 1 (mod 4), which link k spans: W₀ = I and
+// W_{k+1} = W_k · Tx(a_k) · Rx(α_k) · Rz(θ_{k+1}).
+struct Bennett {
+  double a = 1.0, alpha = std::numbers::pi / 3, beta = 2 * std::numbers::pi / 9;
+
+  double Length(int k) const { return k % 2 == 0 ? a : a * std::sin(beta) / std::sin(alpha); }
+  double Twist(int k) const { return k % 2 == 0 ? alpha : beta; }
+
+  // Tx(a_k) · Rx(α_k) · Rz(θ): from frame k to frame k + 1.
+  Eigen::Matrix4d Step(int k, double theta) const {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(Twist(k), Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()))
+                                  .toRotationMatrix();
+    m(0, 3) = Length(k);
+    return m;
+  }
+
+  // The joint angles θ₀…θ₃ for θ₁ = theta, in closed form:
+  // tan(θ₀/2) · tan(θ₁/2) = sin((β + α)/2) / sin((β − α)/2), θ₂ = −θ₀, θ₃ = −θ₁.
+  std::vector<double> Angles(double theta) const {
+    const double k = std::sin((beta + alpha) / 2) / std::sin((beta - alpha) / 2);
+    const double theta0 = 2 * std::atan(k / std::tan(theta / 2));
+    return {theta0, theta, -theta0, -theta};
+  }
+
+  // W₀…W₃ for θ₁ = theta.
+  std::vector<Eigen::Matrix4d> Frames(double theta) const {
+    const std::vector<double> t = Angles(theta);
+    std::vector<Eigen::Matrix4d> w = {Eigen::Matrix4d::Identity()};
+    for (int k = 0; k < 3; ++k) w.push_back(w.back() * Step(k, t[k + 1]));
+    return w;
+  }
+
+  // How far the loop is from closing: W₃ · Tx(a₃) · Rx(α₃) · Rz(θ₀) against W₀ = I.
+  double ClosureDefect(double theta) const {
+    return (Frames(theta)[3] * Step(3, Angles(theta)[0]) - Eigen::Matrix4d::Identity())
+        .cwiseAbs()
+        .maxCoeff();
+  }
+};
+
+// Link k of a Bennett linkage in its frame: a bar along x in the layer z = 0.05…0.2 with
+// a pin hole on axis k (the z axis) and, at x = `length`, a pin along axis k + 1 (z
+// turned by `twist` about x) from −0.5 to 0.5 about the common normal's foot.
+TopoDS_Shape BennettLink(double length, double twist) {
+  TopoDS_Shape bar = BRepPrimAPI_MakeBox(gp_Pnt(-0.15, -0.1, 0.05), gp_Pnt(length + 0.15, 0.1, 0.2)).Shape();
+  bar = BRepAlgoAPI_Cut(bar, Pin(0.0, -0.05, 0.3)).Shape();
+  const double s = std::sin(twist), c = std::cos(twist);
+  TopoDS_Compound compound;
+  BRep_Builder builder;
+  builder.MakeCompound(compound);
+  builder.Add(compound, bar);
+  builder.Add(compound, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(length, 0.5 * s, -0.5 * c), gp_Dir(0, -s, c)),
+                                                 kPinRadius, 1.0)
+                            .Shape());
+  return compound;
 }
 
 // Writes `parts` as a STEP file and reads it back.
@@ -290,6 +353,109 @@ TEST(StepAssembly, SliderCrankSideFileSolveWriteCheck) {
   std::sort(found.begin(), found.end());
   EXPECT_NEAR(found[0], expected[0], 1e-9);
   EXPECT_NEAR(found[1], expected[1], 1e-9);
+}
+
+// A spatial, overconstrained loop: the Bennett linkage (a = 1, α = 60°, β = 40°) with
+// real pins in real holes on four skew axes, closed at θ₁ = 2.5. Grübler counts −2, yet
+// it moves (dimension 1); driving one joint makes it rigid with isolated modes, each of
+// them the closed form at the driven angle.
+TEST(StepAssembly, BennettSpatialOverconstrainedInferSolveWriteCheck) {
+  const Bennett bennett;
+  const double theta = 2.5, drive = 0.3;
+  ASSERT_LT(bennett.ClosureDefect(theta), 1e-12);
+  const std::vector<Eigen::Matrix4d> frames = bennett.Frames(theta);
+  const std::vector<std::string> names = {"ground", "link1", "link2", "link3"};
+  const std::vector<Rgb> colors = {{0.5, 0.5, 0.5}, {0.8, 0.1, 0.1}, {0.1, 0.6, 0.1}, {0.1, 0.1, 0.8}};
+  std::vector<NewPart> parts(4);
+  for (int k = 0; k < 4; ++k) {
+    parts[k] = {names[k], BennettLink(bennett.Length(k), bennett.Twist(k)), frames[k], colors[k]};
+  }
+  const StepAssembly step = WriteAndRead("bennett", parts);
+  ASSERT_EQ(step.parts.size(), 4u);
+  for (size_t p = 0; p < 4; ++p) {
+    EXPECT_EQ(step.parts[p].name, names[p]);
+    EXPECT_LT((step.parts[p].placement - frames[p]).cwiseAbs().maxCoeff(), 1e-12) << names[p];
+  }
+
+  // Exactly the four pins in their holes: link k's pin in link k + 1's hole.
+  const std::vector<JointCandidate> candidates = InferJoints(step);
+  ASSERT_EQ(candidates.size(), 4u);
+  std::vector<std::pair<int, int>> pairs;
+  for (const JointCandidate& c : candidates) {
+    EXPECT_EQ(c.match, FeatureMatch::kCoaxialCylinders);
+    EXPECT_EQ(c.type, JointType::kRevolute);
+    EXPECT_NEAR(c.radius_a, kPinRadius, 1e-12);
+    EXPECT_NEAR(c.radius_b, kPinRadius, 1e-12);
+    pairs.emplace_back(c.part_a, c.part_b);
+  }
+  ASSERT_EQ(pairs, (std::vector<std::pair<int, int>>{{0, 1}, {0, 3}, {1, 2}, {2, 3}}));
+  std::vector<StepJoint> joints;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    joints.push_back(candidates[i].ToJoint(std::string(1, static_cast<char>('A' + i))));
+  }
+  const int ground = PartIndex(step, "ground");
+
+  // Free: a one-dimensional motion set where Grübler–Kutzbach counts 6·3 − 4·5 = −2.
+  {
+    StatusOr<StepMechanism> mechanism = MakeStepMechanism(step, joints, std::vector<int>{ground});
+    ASSERT_TRUE(mechanism.ok()) << mechanism.status().message();
+    SolverOptions options;
+    options.sigma = 1e-2;
+    StatusOr<SolveReport> report = SolveAssembly(mechanism->assembly, options);
+    ASSERT_TRUE(report.ok()) << report.status().message();
+    ASSERT_TRUE(report->assembly.has_value());
+    const MobilityReport& mobility = report->assembly->mobility;
+    EXPECT_EQ(mobility.grubler, -2);
+    EXPECT_EQ(mobility.dimension, 1);
+    EXPECT_EQ(mobility.found, 1);
+    EXPECT_EQ(mobility.dependent_conditions, 3);
+    EXPECT_NE(mobility.verdict.find("overconstrained"), std::string::npos) << mobility.verdict;
+  }
+
+  // Driven: joint A (ground–link1, on axis 1) turned by 0.3 from the file's placement,
+  // which turns θ₁ by ±0.3 as the joint's z axis runs along axis 1 or against it.
+  joints[0].variables = {{.value = drive}};
+  const Eigen::Vector3d joint_z =
+      step.parts[candidates[0].part_a].placement.topLeftCorner<3, 3>() * candidates[0].frame_a.z;
+  const double sign = joint_z.dot(frames[1].col(2).head<3>()) > 0 ? 1.0 : -1.0;
+  EXPECT_NEAR(std::abs(joint_z.normalized().dot(frames[1].col(2).head<3>())), 1.0, 1e-12);
+  const double driven = theta + sign * drive;
+  ASSERT_LT(bennett.ClosureDefect(driven), 1e-12);
+  const std::vector<Eigen::Matrix4d> expected = bennett.Frames(driven);
+
+  StatusOr<StepMechanism> mechanism = MakeStepMechanism(step, joints, std::vector<int>{ground});
+  ASSERT_TRUE(mechanism.ok()) << mechanism.status().message();
+  StatusOr<SolveReport> report = SolveAssembly(mechanism->assembly, SolverOptions{});
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  const AssemblyReport& result = *report->assembly;
+  ASSERT_GE(result.configurations.size(), 1u);
+  EXPECT_EQ(result.mobility.found, 0);
+
+  for (size_t m = 0; m < result.configurations.size(); ++m) {
+    const std::string mode = "mode " + std::to_string(m + 1);
+    const std::vector<Eigen::Matrix4d> placements =
+        PartPlacements(step, *mechanism, result.configurations[m].poses, result.pose_reference);
+    const std::string path = TempPath("bennett-mode" + std::to_string(m + 1) + ".step");
+    const Status written = WriteStepAssembly(step, placements, path);
+    ASSERT_TRUE(written.ok()) << written.message();
+    StatusOr<StepAssembly> out = ReadStepAssembly(path);
+    ASSERT_TRUE(out.ok()) << out.status().message();
+    ASSERT_EQ(out->parts.size(), 4u);
+    for (size_t p = 0; p < 4; ++p) {
+      EXPECT_EQ(out->parts[p].path, step.parts[p].path);
+      EXPECT_LT(RigidDefect(out->parts[p].placement), 1e-12);
+      EXPECT_LT((out->parts[p].placement - placements[p]).cwiseAbs().maxCoeff(), 1e-12);
+      // Independently: the closed form at the driven angle.
+      EXPECT_LT((out->parts[p].placement - expected[p]).cwiseAbs().maxCoeff(), 1e-9)
+          << mode << " " << names[p];
+    }
+    // Every pin still in its hole on its skew axis, on the shapes as written.
+    for (const JointCandidate& c : candidates) {
+      ExpectCoaxial(WorldFace(*out, c.part_a, c.face_a), WorldFace(*out, c.part_b, c.face_b), 1e-9,
+                    mode + ", parts " + out->parts[c.part_a].name + "–" + out->parts[c.part_b].name);
+    }
+    EXPECT_LT((out->parts[0].placement - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-15);
+  }
 }
 
 TEST(StepAssembly, RealFilesLoadWithTreeAndRigidPlacements) {

@@ -31,7 +31,8 @@ const std::string kData = CONSTRAINT_DATA_DIR;
 std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
 
 const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
-                                "--redundant", "--no-redundant", "--verify-along", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet"};
+                                "--redundant", "--no-redundant", "--verify-along", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet",
+                                "--cyclic", "--redundant-loops", "--eliminate", "--skip-unsupported", "--free-motions"};
 
 TEST(CliTest, HelpMentionsEveryOption) {
   for (const std::string args : {"--help", "solve --help"}) {
@@ -94,6 +95,36 @@ TEST(CliTest, SolvesSixRWithSixteenCertifiedSolutions) {
   }
   EXPECT_GT(stats.at("processed_boxes").get<double>(), 0);
   EXPECT_GE(stats.at("solution_boxes").get<double>(), 16);
+}
+
+// Elimination from the command line: both phases in the summary and the result file, the
+// same 16 certified solutions; a name that is not an unknown is a one-line error.
+TEST(CliTest, EliminatesInTwoPhases) {
+  testing::ScratchDir dir;
+  const std::string out = dir.Path("result.json");
+  const CliRun run = RunCli("solve " + Quote(SixR()) + " --eliminate theta1,theta6 --json " + Quote(out));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("16 solutions (16 certified)"));
+  EXPECT_THAT(run.out, HasSubstr("Phase 1"));
+  const json result = json::parse(ReadText(out));
+  EXPECT_EQ(result["elimination"]["variables"], json({"theta1", "theta6"}));
+  EXPECT_GT(result["elimination"]["phase1_stats"]["processed_boxes"].get<int>(), 0);
+  EXPECT_EQ(result["solutions"].size(), 16u);
+  const CliRun bad =
+      RunCli("solve " + Quote(kData + "/mechanisms/spherical-wrist.json") + " --eliminate theta9");
+  EXPECT_EQ(bad.exit_code, 2);
+  ExpectOneLineError(bad, "theta9");
+}
+
+// A FreeCAD assembly file: every mode, the one nearest the file's placement first.
+TEST(CliTest, SolvesAFreeCadAssemblyFileNearestModeFirst) {
+  const CliRun run = RunCli("solve " + Quote(kData + "/asmt/fourbar.asmt"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("2 configurations (2 certified)"));
+  EXPECT_THAT(run.out, HasSubstr("(nearest)"));
+  const CliRun refused = RunCli("solve " + Quote(kData + "/asmt/rackPinion.asmt"));
+  EXPECT_EQ(refused.exit_code, 2);
+  ExpectOneLineError(refused, "RackPinion");
 }
 
 TEST(CliTest, QuietPrintsNothingOnStdout) {

@@ -424,7 +424,15 @@ MechanismFile Parse(const json& root, const std::string& path) {
     const std::string ow = path + ": options";
     if (!o.is_object()) Fail(ow, "expected an object");
     CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "redundant_loops",
-                      "cyclic_permutations", "max_boxes"});
+                      "cyclic_permutations", "eliminate", "max_boxes"});
+    if (o.contains("eliminate")) {
+      const json& e = o["eliminate"];
+      if (!e.is_array()) Fail(ow + ".eliminate", "expected an array of variable names");
+      for (size_t i = 0; i < e.size(); ++i) {
+        if (!e[i].is_string()) Fail(fmt::format("{}.eliminate[{}]", ow, i), "expected a variable name");
+        file.eliminate.push_back(e[i].get<std::string>());
+      }
+    }
     file.solver.sigma = NumberOr(o, "sigma", ow, file.solver.sigma);
     if (!(file.solver.sigma > 0)) {
       Fail(ow + ".sigma", fmt::format("must be > 0, got {}", file.solver.sigma));

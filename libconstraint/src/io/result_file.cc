@@ -105,7 +105,8 @@ std::string ResultJson(const SolveReport& report) {
   root["variables"] = report.variables;
   root["dimension"] = report.solutions.dimension;
   root["complete"] =
-      report.summary.complete() && (report.filter.empty() || report.filter_summary.complete());
+      report.summary.complete() && (report.filter.empty() || report.filter_summary.complete()) &&
+      (report.eliminated.empty() || report.reduced_summary.complete());
   root["settings"] = {{"sigma", report.sigma}, {"rho", report.rho}};
   json solutions = json::array();
   for (const Solution& s : report.solutions.solutions) {
@@ -148,6 +149,10 @@ std::string ResultJson(const SolveReport& report) {
   root["pruner"] = report.pruner;
   root["stats"] = StatsJson(report.summary);
   root["stats"]["total_time_s"] = report.total_time_s;
+  if (!report.eliminated.empty()) {
+    root["elimination"] = {{"variables", report.eliminated},
+                           {"phase1_stats", StatsJson(report.reduced_summary)}};
+  }
   if (!report.filter.empty()) {
     root["filter"] = report.filter;
     root["filter_stats"] = StatsJson(report.filter_summary);

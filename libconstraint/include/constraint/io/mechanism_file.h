@@ -31,6 +31,9 @@ struct MechanismFile {
   /// The placement the source shows (a CAD file's part poses, one per body), if any: the
   /// configurations are then listed nearest to it first (PlacementDistance).
   std::vector<Eigen::Matrix4d> placement;
+  /// Variables to eliminate (thesis §6.1) before a two-phase search, by name; they must
+  /// be consecutive around one loop. Empty: the plain search.
+  std::vector<std::string> eliminate;
   std::vector<std::string> warnings;
 
   bool is_assembly() const { return assembly.has_value(); }

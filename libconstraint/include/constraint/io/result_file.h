@@ -26,6 +26,10 @@ struct SolveReport {
   std::string pruner = "trapezoid";
   std::string filter;             ///< Empty when no filter ran.
   SolverSummary filter_summary;   ///< The filter pass over the solution boxes, if any.
+  /// With elimination: the eliminated variables and phase 1 (the reduced system);
+  /// `summary` is then phase 2 (the full system on phase 1's boxes).
+  std::vector<std::string> eliminated;
+  SolverSummary reduced_summary;
   SolutionSet solutions;
   std::vector<SingularPoint> singular_points;  ///< Of a motion set (dimension ≥ 1).
   std::optional<AssemblyReport> assembly;     ///< For the assembly form.
