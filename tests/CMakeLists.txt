@@ -30,7 +30,8 @@ gtest_discover_tests(constraint_tests DISCOVERY_TIMEOUT 60
 
 # The C interface from a C program (no C++ in the test itself).
 add_executable(c_api_test c_api/c_api_test.c)
-target_link_libraries(c_api_test PRIVATE constraint::c m)
+find_package(Threads REQUIRED)
+target_link_libraries(c_api_test PRIVATE constraint::c m Threads::Threads)
 set_target_properties(c_api_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
 target_compile_options(c_api_test PRIVATE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)

@@ -3,6 +3,7 @@
  * exits non-zero, so ctest reports it. Run under AddressSanitizer (CONSTRAINT_SANITIZE),
  * it also shows that nothing leaks. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -125,10 +126,37 @@ static void loads_a_file(const char* path) {
   constraint_assembly_destroy(a);
 }
 
+/* Separate handles on separate threads: each solves its own slider-crank. */
+static void* solve_on_a_thread(void* result) {
+  constraint_assembly* a = slider_crank();
+  int modes = 0, step;
+  constraint_drag_outcome outcome;
+  double reached;
+  *(int*)result = constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2;
+  for (step = 1; step <= 10 && *(int*)result; ++step) {
+    *(int*)result = constraint_drag(a, "A.theta", 0.4 + 0.1 * step, &outcome, &reached) == CONSTRAINT_OK &&
+                    outcome == CONSTRAINT_DRAG_REACHED;
+  }
+  constraint_assembly_destroy(a);
+  return NULL;
+}
+
+static void separate_handles_on_separate_threads(void) {
+  pthread_t threads[4];
+  int ok[4] = {0, 0, 0, 0};
+  int t;
+  for (t = 0; t < 4; ++t) CHECK(pthread_create(&threads[t], NULL, solve_on_a_thread, &ok[t]) == 0, "thread");
+  for (t = 0; t < 4; ++t) {
+    pthread_join(threads[t], NULL);
+    CHECK(ok[t], "a thread's solve and drags");
+  }
+}
+
 int main(int argc, char** argv) {
   solves_and_reads_placements();
   drags_and_diagnoses();
   reports_errors();
+  separate_handles_on_separate_threads();
   if (argc > 1) loads_a_file(argv[1]);
   if (failures == 0) printf("c_api_test: all checks passed\n");
   return failures == 0 ? 0 : 1;
