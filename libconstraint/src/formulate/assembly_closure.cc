@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "constraint/model/rigid_transform.h"
+
 #include "constraint/algebra/dual_quaternion.h"
 
 namespace constraint {
@@ -29,13 +31,6 @@ DualQuaternion<double> ZTo(Axis axis) {
 }
 
 const DualQuaternion<double> kFlipZ = Rotation(0, 1, 0, 0);  // Rx(π): z → −z, exactly
-
-Eigen::Matrix4d Inverse(const Eigen::Matrix4d& m) {
-  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
-  inv.topLeftCorner<3, 3>() = m.topLeftCorner<3, 3>().transpose();
-  inv.topRightCorner<3, 1>() = -m.topLeftCorner<3, 3>().transpose() * m.topRightCorner<3, 1>();
-  return inv;
-}
 
 // Appends factors, multiplying consecutive constants together.
 class FactorList {
@@ -194,7 +189,7 @@ Eigen::Matrix4d AssemblyFormulation::StepTransform(const JointStep& step,
   const Joint& joint = assembly_.joints()[step.joint];
   const Eigen::Matrix4d m = JointTransform(
       joint, all.subspan(first_variable_[step.joint], JointVariables(joint.type).size()));
-  return step.forward ? m : Inverse(m);
+  return step.forward ? m : RigidInverse(m);
 }
 
 std::vector<Eigen::Matrix4d> AssemblyFormulation::BodyPoses(std::span<const double> unknowns) const {

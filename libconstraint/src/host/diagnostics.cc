@@ -4,15 +4,10 @@
 #include <Eigen/SVD>
 #include <fmt/format.h>
 
+#include "constraint/model/rigid_transform.h"
+
 namespace constraint {
 namespace {
-
-Eigen::Matrix4d Inverse(const Eigen::Matrix4d& m) {
-  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
-  inv.topLeftCorner<3, 3>() = m.topLeftCorner<3, 3>().transpose();
-  inv.topRightCorner<3, 1>() = -m.topLeftCorner<3, 3>().transpose() * m.topRightCorner<3, 1>();
-  return inv;
-}
 
 // A small motion along one of the six twist directions (rotations about x, y, z, then
 // translations along them).
@@ -48,8 +43,8 @@ class Closure {
         const std::span<const double> q(all.data() + first[s.joint], n);
         Eigen::Matrix4d m = joint.frame_a.Transform() * JointMotionMatrix(joint.type, q);
         if (s.joint == released) m = m * extra;
-        m = m * Inverse(joint.frame_b.Transform());
-        p = p * (s.forward ? m : Inverse(m));
+        m = m * RigidInverse(joint.frame_b.Transform());
+        p = p * (s.forward ? m : RigidInverse(m));
       }
       for (int i = 0; i < 3; ++i) {
         for (int c = 0; c < 4; ++c) r(12 * l + 4 * i + c) = p(i, c) - (i == c ? 1.0 : 0.0);

@@ -8,14 +8,6 @@
 namespace constraint {
 namespace {
 
-// A unit vector orthogonal to z: the world axis least aligned with it, made orthogonal.
-Eigen::Vector3d Perpendicular(const Eigen::Vector3d& z) {
-  Eigen::Index least = 0;
-  z.cwiseAbs().minCoeff(&least);
-  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(least);
-  return (axis - axis.dot(z) * z).normalized();
-}
-
 StatusOr<Frame> FrameOf(const MateFeature& f, bool flip, const std::string& where) {
   if (f.part.empty()) return Status::Error(where + ".part: empty");
   if (!f.point.allFinite()) return Status::Error(where + ".point: not finite");
@@ -32,7 +24,7 @@ StatusOr<Frame> FrameOf(const MateFeature& f, bool flip, const std::string& wher
     if (x.norm() < 1e-6 * r.norm()) return Status::Error(where + ".reference: parallel to the direction");
     frame.x = x.normalized();
   } else {
-    frame.x = Perpendicular(frame.z);
+    frame.x = PerpendicularTo(frame.z);
   }
   return frame;
 }

@@ -5,15 +5,10 @@
 
 #include <Eigen/Geometry>
 
+#include "constraint/model/rigid_transform.h"
+
 namespace constraint {
 namespace {
-
-Eigen::Matrix4d Inverse(const Eigen::Matrix4d& m) {
-  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
-  inv.topLeftCorner<3, 3>() = m.topLeftCorner<3, 3>().transpose();
-  inv.topRightCorner<3, 1>() = -m.topLeftCorner<3, 3>().transpose() * m.topRightCorner<3, 1>();
-  return inv;
-}
 
 }  // namespace
 
@@ -44,8 +39,8 @@ std::vector<double> JointValuesFromPlacements(const Assembly& assembly,
   std::vector<double> values;
   for (size_t j = 0; j < assembly.joints().size(); ++j) {
     const Joint& joint = assembly.joints()[j];
-    const Eigen::Matrix4d m = Inverse(joint.frame_a.Transform()) *
-                              Inverse(poses[assembly.BodyA(static_cast<int>(j))]) *
+    const Eigen::Matrix4d m = RigidInverse(joint.frame_a.Transform()) *
+                              RigidInverse(poses[assembly.BodyA(static_cast<int>(j))]) *
                               poses[assembly.BodyB(static_cast<int>(j))] * joint.frame_b.Transform();
     const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
     const Eigen::Vector3d t = m.topRightCorner<3, 1>();

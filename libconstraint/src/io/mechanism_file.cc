@@ -153,16 +153,6 @@ Eigen::Vector3d ReadVector(const json& j, const std::string& where) {
   return {Number(j[0], where + "[0]"), Number(j[1], where + "[1]"), Number(j[2], where + "[2]")};
 }
 
-// Any unit vector orthogonal to z: x defaults to the world axis least aligned with z,
-// made orthogonal, so a revolute's zero angle is well defined without an "x".
-Eigen::Vector3d PerpendicularTo(const Eigen::Vector3d& z) {
-  const Eigen::Vector3d n = z.normalized();
-  Eigen::Index least = 0;
-  n.cwiseAbs().minCoeff(&least);
-  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(least);
-  return (axis - axis.dot(n) * n).normalized();
-}
-
 constraint::Frame ReadFrame(const json& j, const std::string& where) {
   if (!j.is_object()) Fail(where, "expected an object with \"origin\", \"z\" and \"x\"");
   CheckKeys(j, where, {"origin", "z", "x"});
@@ -172,7 +162,7 @@ constraint::Frame ReadFrame(const json& j, const std::string& where) {
   if (j.contains("x")) {
     f.x = ReadVector(j["x"], where + ".x");
   } else if (j.contains("z") && f.z.allFinite() && f.z.norm() > 0) {
-    f.x = PerpendicularTo(f.z);
+    f.x = PerpendicularTo(f.z);  // a revolute's zero angle is well defined without an "x"
   }
   if (auto defect = FrameDefect(f)) throw ParseError{where + "." + *defect};
   return f;

@@ -36,6 +36,14 @@ std::optional<std::string> FrameDefect(const Frame& frame) {
   return std::nullopt;
 }
 
+Eigen::Vector3d PerpendicularTo(const Eigen::Vector3d& z) {
+  const Eigen::Vector3d n = z / z.stableNorm();
+  Eigen::Index least = 0;
+  n.cwiseAbs().minCoeff(&least);
+  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(least);
+  return (axis - axis.dot(n) * n).normalized();
+}
+
 Frame Normalized(const Frame& frame) {
   Frame f = frame;
   f.z /= f.z.stableNorm();

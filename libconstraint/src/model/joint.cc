@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include "constraint/model/rigid_transform.h"
+
 namespace constraint {
 namespace {
 
@@ -91,11 +93,8 @@ Eigen::Matrix4d JointMotionMatrix(JointType type, std::span<const double> q) {
 }
 
 Eigen::Matrix4d JointTransform(const Joint& joint, std::span<const double> q) {
-  Eigen::Matrix4d fb_inverse = Eigen::Matrix4d::Identity();
-  const Eigen::Matrix4d fb = joint.frame_b.Transform();
-  fb_inverse.block<3, 3>(0, 0) = fb.block<3, 3>(0, 0).transpose();
-  fb_inverse.block<3, 1>(0, 3) = -fb.block<3, 3>(0, 0).transpose() * fb.block<3, 1>(0, 3);
-  return joint.frame_a.Transform() * JointMotionMatrix(joint.type, q) * fb_inverse;
+  return joint.frame_a.Transform() * JointMotionMatrix(joint.type, q) *
+         RigidInverse(joint.frame_b.Transform());
 }
 
 }  // namespace constraint

@@ -27,6 +27,10 @@ struct Frame {
 /// orthogonal to within 1e-6 in the cosine of their angle.
 std::optional<std::string> FrameDefect(const Frame& frame);
 
+/// A unit vector orthogonal to `z`: the world axis least aligned with z, made orthogonal
+/// to it. The default x of a frame given by its z alone. @pre z is non-zero and finite.
+Eigen::Vector3d PerpendicularTo(const Eigen::Vector3d& z);
+
 /// The same frame with unit axes, x made exactly orthogonal to z.
 /// @pre FrameDefect(frame) is empty.
 Frame Normalized(const Frame& frame);
