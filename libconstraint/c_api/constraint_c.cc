@@ -91,6 +91,16 @@ const constraint::AssemblyMode* ModeOf(const constraint_assembly& a, int mode) {
   return &a.session->modes()[static_cast<size_t>(mode)];
 }
 
+// The host's poses in the session's body order (identity where none was given).
+std::vector<Eigen::Matrix4d> SessionPlacement(const constraint_assembly& a) {
+  std::vector<Eigen::Matrix4d> poses;
+  for (const constraint::Body& b : a.session->assembly().bodies()) {
+    auto it = a.placement.find(b.name);
+    poses.push_back(it == a.placement.end() ? Eigen::Matrix4d::Identity() : it->second);
+  }
+  return poses;
+}
+
 constraint_status NoMode(constraint_assembly& a, int mode) {
   if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
   return Fail(a, CONSTRAINT_NOT_FOUND,
@@ -235,12 +245,7 @@ constraint_status constraint_set_placement(constraint_assembly* assembly, const 
     a.placement[body] = m;
     if (a.session) {
       // Keep the session (its drag state); only the next solve's ordering changes.
-      std::vector<Eigen::Matrix4d> poses;
-      for (const constraint::Body& b : a.session->assembly().bodies()) {
-        auto it = a.placement.find(b.name);
-        poses.push_back(it == a.placement.end() ? Eigen::Matrix4d::Identity() : it->second);
-      }
-      const constraint::Status set = a.session->SetPlacement(std::move(poses));
+      const constraint::Status set = a.session->SetPlacement(SessionPlacement(a));
       if (!set.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, set.message());
     }
     return CONSTRAINT_OK;
@@ -264,12 +269,7 @@ constraint_status constraint_solve(constraint_assembly* assembly, int* mode_coun
           AssemblySession::Create(std::move(built).value(), a.options);
       if (!session.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, session.status().message());
       a.session.emplace(std::move(session).value());
-      std::vector<Eigen::Matrix4d> poses;
-      for (const constraint::Body& b : a.session->assembly().bodies()) {
-        auto it = a.placement.find(b.name);
-        poses.push_back(it == a.placement.end() ? Eigen::Matrix4d::Identity() : it->second);
-      }
-      const constraint::Status set = a.session->SetPlacement(std::move(poses));
+      const constraint::Status set = a.session->SetPlacement(SessionPlacement(a));
       if (!set.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, set.message());
     }
     const constraint::Status solved = a.session->Solve();

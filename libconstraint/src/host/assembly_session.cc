@@ -109,16 +109,11 @@ std::vector<std::vector<int>> IndependentParts(const AssemblyFormulation& f) {
     return l;
   };
   std::vector<int> owner(f.joint_variables().size(), -1);  // a loop using each unknown
-  std::vector<int> first(f.assembly().joints().size(), 0);
-  for (size_t j = 0, at = 0; j < first.size(); ++j) {
-    first[j] = static_cast<int>(at);
-    at += JointVariables(f.assembly().joints()[j].type).size();
-  }
   for (int l = 0; l < n; ++l) {
     for (const JointStep& s : loops.loops[l].steps) {
       const size_t count = JointVariables(f.assembly().joints()[s.joint].type).size();
       for (size_t v = 0; v < count; ++v) {
-        const size_t i = static_cast<size_t>(first[s.joint]) + v;
+        const size_t i = static_cast<size_t>(f.first_variable(s.joint)) + v;
         if (f.joint_variables()[i].role != VariableRole::kUnknown) continue;
         if (owner[i] < 0) {
           owner[i] = l;
@@ -210,11 +205,6 @@ StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
     const Assembly& assembly, const std::vector<double>& near_joint_values, int only_joint) {
   const AssemblyFormulation full(assembly, options_.formulation);
   const std::vector<std::vector<int>> parts = IndependentParts(full);
-  std::vector<int> first(assembly.joints().size(), 0);
-  for (size_t j = 0, at = 0; j < first.size(); ++j) {
-    first[j] = static_cast<int>(at);
-    at += JointVariables(assembly.joints()[j].type).size();
-  }
   // Each part touched is solved alone; the others keep the values they have.
   struct PartModes {
     std::vector<int> joints;
@@ -245,7 +235,7 @@ StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
       std::vector<double> near;
       for (int j : part) {
         const size_t n = JointVariables(assembly.joints()[j].type).size();
-        for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[first[j] + v]);
+        for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[full.first_variable(j) + v]);
       }
       if (std::optional<std::vector<double>> q = ProjectJointValues(f, report_.solutions, near)) {
         modes.values.push_back(*q);
@@ -276,7 +266,7 @@ StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
       size_t at = 0;
       for (int j : solved[p].joints) {
         const size_t n = JointVariables(assembly.joints()[j].type).size();
-        for (size_t v = 0; v < n; ++v) all[first[j] + v] = q[at++];
+        for (size_t v = 0; v < n; ++v) all[full.first_variable(j) + v] = q[at++];
       }
       certified = certified && solved[p].certified[pick[p]];
     }

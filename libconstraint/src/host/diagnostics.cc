@@ -30,17 +30,12 @@ class Closure {
                              const Eigen::Matrix4d& extra = Eigen::Matrix4d::Identity()) const {
     const LoopSet& loops = f_.loops();
     Eigen::VectorXd r(12 * loops.independent);
-    std::vector<int> first(f_.assembly().joints().size(), 0);
-    for (size_t k = 0, at = 0; k < first.size(); ++k) {
-      first[k] = static_cast<int>(at);
-      at += JointVariables(f_.assembly().joints()[k].type).size();
-    }
     for (int l = 0; l < loops.independent; ++l) {
       Eigen::Matrix4d p = Eigen::Matrix4d::Identity();
       for (const JointStep& s : loops.loops[l].steps) {
         const Joint& joint = f_.assembly().joints()[s.joint];
         const size_t n = JointVariables(joint.type).size();
-        const std::span<const double> q(all.data() + first[s.joint], n);
+        const std::span<const double> q(all.data() + f_.first_variable(s.joint), n);
         Eigen::Matrix4d m = joint.frame_a.Transform() * JointMotionMatrix(joint.type, q);
         if (s.joint == released) m = m * extra;
         m = m * RigidInverse(joint.frame_b.Transform());

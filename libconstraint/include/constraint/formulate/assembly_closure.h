@@ -59,6 +59,8 @@ class AssemblyFormulation {
   const LoopSet& loops() const { return loops_; }
   const EquationSystem& system() const { return system_; }
   const std::vector<JointVariableInfo>& joint_variables() const { return variables_; }
+  /// Where joint j's variables start in joint_variables() (and in joint-value vectors).
+  int first_variable(int joint) const { return first_variable_[static_cast<size_t>(joint)]; }
   /// How many loop products the system holds (independent, redundant, permuted), in that
   /// order: system().loops()[l] is the product of loops().loops[l] for every loop of the
   /// LoopSet, and the cyclic permutations follow.
