@@ -82,13 +82,13 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
         }
         mask |= Monomial{1} << found;
       }
-      int loop = -1;
-      for (size_t l = 0; l < system.loops().size() && loop < 0; ++l) {
-        if ((system.loops()[l].variables() & mask) == mask) loop = static_cast<int>(l);
+      // Grouped by loop: the variables of one loop are eliminated together.
+      std::vector<LoopElimination> groups;
+      for (size_t l = 0; l < system.loops().size(); ++l) {
+        const Monomial in_loop = system.loops()[l].variables() & mask;
+        if (in_loop) groups.push_back({static_cast<int>(l), in_loop});
       }
-      StatusOr<EliminatedSystem> reduced =
-          loop < 0 ? StatusOr<EliminatedSystem>(Status::Error("elimination: the variables are not in one loop"))
-                   : EliminateVariables(system, loop, mask);
+      StatusOr<EliminatedSystem> reduced = EliminateVariables(system, groups);
       if (!reduced.ok()) {
         return Status::Error(mechanism.path + ": options.eliminate: " + reduced.status().message());
       }

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <Eigen/QR>
 #include <fmt/format.h>
@@ -37,8 +38,17 @@ MultiAffinePolynomial Scaled(const MultiAffinePolynomial& p, double s) {
 
 }  // namespace
 
-StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int loop,
-                                              Monomial variables) {
+namespace {
+
+// One loop's share of an elimination: the left closure (in full-system variables) and
+// the equations Q₂ᵀ C_l t_l = 0, also in full-system variables.
+struct ReducedLoop {
+  LoopClosure left;
+  std::vector<Equation> equations;
+};
+
+StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial variables,
+                                 EliminationSplit split) {
   if (loop < 0 || loop >= static_cast<int>(full.loops().size())) {
     return Status::Error("elimination: no such loop");
   }
@@ -75,10 +85,21 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int lo
     return Status::Error("elimination: the eliminated variables must be consecutive in the loop");
   }
   // Right side: factors first..last; left side: the rest, from last + 1 around to
-  // first − 1 (a cyclic permutation of the loop, which still equals c; as in the thesis's
-  // Eq. 6.6, the constants beside the right side's ends stay on the left, since a constant
-  // at an end of R would only precondition its monomials).
+  // first − 1 (a cyclic permutation of the loop, which still equals c).
   std::vector<LoopFactor> right, left;
+  // The constants beside the run can join the right side (Eq. 6.6 keeps the one after
+  // the last eliminated joint there). The conditions are the same; their linear
+  // combinations, and so the trapezoid method's pruning, differ a lot (thesis §6.2.1).
+  auto is_constant = [&](int i) {
+    return factors[static_cast<size_t>((i % n + n) % n)].kind == LoopFactor::Kind::kConstant;
+  };
+  const bool leading = split == EliminationSplit::kWithLeadingConstant ||
+                       split == EliminationSplit::kWithBothConstants;
+  const bool trailing = split == EliminationSplit::kWithTrailingConstant ||
+                        split == EliminationSplit::kWithBothConstants;
+  if (trailing && is_constant(last + 1) && last + 1 < first + n - 1) last += 1;
+  if (leading && is_constant(first - 1) && first - 1 > last - n + 1) first -= 1;
+  if (first < 0) first += n, last += n;
   for (int i = first; i <= last; ++i) right.push_back(factors[static_cast<size_t>(i % n)]);
   for (int i = last + 1; i < first + n; ++i) left.push_back(factors[static_cast<size_t>(i % n)]);
   Monomial left_vars = 0, right_vars = 0;
@@ -109,23 +130,9 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int lo
     }
   }
 
-  // Reduced numbering: the kept variables in order.
-  EliminatedSystem result{EquationSystem({}, {}, {}), {}, right_vars};
-  std::vector<int> index(static_cast<size_t>(full.num_variables()), -1);
-  std::vector<Variable> kept_variables;
-  for (int i = 0; i < full.num_variables(); ++i) {
-    if (right_vars >> i & 1) continue;
-    index[i] = static_cast<int>(result.kept.size());
-    result.kept.push_back(i);
-    kept_variables.push_back(full.variables()[i]);
-  }
-  std::vector<LoopFactor> left_reduced = left;
-  for (LoopFactor& f : left_reduced) {
-    if (f.kind != LoopFactor::Kind::kConstant) f.variable = index[f.variable];
-  }
-  const LoopClosure left_closure(left_reduced);
-  const DualQuaternion<MultiAffinePolynomial> l = left_closure.Expand();
-  const DualQuaternion<MultiAffinePolynomial> l_mag = left_closure.ExpandMagnitudes();
+  ReducedLoop result{LoopClosure(left), {}};
+  const DualQuaternion<MultiAffinePolynomial> l = result.left.Expand();
+  const DualQuaternion<MultiAffinePolynomial> l_mag = result.left.ExpandMagnitudes();
 
   // C_r: the eight components of R̄ over the monomials of the right-hand variables.
   const DualQuaternion<MultiAffinePolynomial> r = LoopClosure(Conjugated(right)).Expand();
@@ -152,7 +159,6 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int lo
   // combination, enter the magnitude bound as multiples of the unit roundoff.
   const double residue = (q2.transpose() * cr).cwiseAbs().sum();
   const double eta = residue / kUnit + 32.0;
-  std::vector<Equation> equations;
   for (int row = 0; row < 8 - rank; ++row) {
     MultiAffinePolynomial p, mag;
     for (int c = 0; c < 8; ++c) {
@@ -161,11 +167,87 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int lo
       mag += Scaled(l_mag.component(c), std::abs(w) + eta);
     }
     if (p.MaxAbsCoefficient() <= 1e-13 * mag.MaxAbsCoefficient()) continue;  // vanishes
-    equations.push_back({p, mag, 0, -1, false});
+    result.equations.push_back({p, mag, 0, -1, false});
   }
-  if (equations.empty()) return Status::Error("elimination: no equation is left");
-  result.reduced = EquationSystem(std::move(kept_variables), {left_closure}, std::move(equations));
+  if (result.equations.empty()) return Status::Error("elimination: no equation is left");
   return result;
+}
+
+// p with variable i renamed to index[i] (every variable of p must have one).
+MultiAffinePolynomial Renamed(const MultiAffinePolynomial& p, const std::vector<int>& index) {
+  MultiAffinePolynomial out;
+  for (const auto& term : p.terms()) {
+    MultiAffinePolynomial monomial(term.coefficient);
+    for (Monomial m = term.monomial; m != 0; m &= m - 1) {
+      monomial *= MultiAffinePolynomial::Variable(index[std::countr_zero(m)]);
+    }
+    out += monomial;
+  }
+  return out;
+}
+
+LoopClosure Renamed(const LoopClosure& loop, const std::vector<int>& index) {
+  std::vector<LoopFactor> factors = loop.factors();
+  for (LoopFactor& f : factors) {
+    if (f.kind != LoopFactor::Kind::kConstant) f.variable = index[f.variable];
+  }
+  return LoopClosure(std::move(factors));
+}
+
+}  // namespace
+
+StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
+                                              const std::vector<LoopElimination>& eliminations) {
+  if (eliminations.empty()) return Status::Error("elimination: nothing to eliminate");
+  const int loops = static_cast<int>(full.loops().size());
+  std::vector<std::optional<ReducedLoop>> reduced(static_cast<size_t>(loops));
+  Monomial eliminated = 0;
+  for (const LoopElimination& e : eliminations) {
+    if (e.loop < 0 || e.loop >= loops) return Status::Error("elimination: no such loop");
+    if (reduced[e.loop]) return Status::Error("elimination: a loop is named twice");
+    StatusOr<ReducedLoop> r = ReduceLoop(full, e.loop, e.variables, e.split);
+    if (!r.ok()) return r.status();
+    eliminated |= e.variables;
+    reduced[e.loop] = std::move(r).value();
+  }
+  // Reduced numbering: the kept variables in order.
+  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated};
+  std::vector<int> index(static_cast<size_t>(full.num_variables()), -1);
+  std::vector<Variable> kept_variables;
+  for (int i = 0; i < full.num_variables(); ++i) {
+    if (eliminated >> i & 1) continue;
+    index[i] = static_cast<int>(result.kept.size());
+    result.kept.push_back(i);
+    kept_variables.push_back(full.variables()[i]);
+  }
+  // Each eliminated loop becomes its left side and reduced equations; the other loops
+  // and their equations stay as they are.
+  std::vector<LoopClosure> closures;
+  std::vector<Equation> equations;
+  for (int l = 0; l < loops; ++l) {
+    const int at = static_cast<int>(closures.size());
+    if (reduced[l]) {
+      closures.push_back(Renamed(reduced[l]->left, index));
+      for (const Equation& e : reduced[l]->equations) {
+        equations.push_back({Renamed(e.polynomial, index), Renamed(e.magnitudes, index), at, -1,
+                             e.redundant});
+      }
+    } else {
+      closures.push_back(Renamed(full.loops()[l], index));
+      for (const Equation& e : full.equations()) {
+        if (e.loop != l) continue;
+        equations.push_back({Renamed(e.polynomial, index), Renamed(e.magnitudes, index), at,
+                             e.component, e.redundant});
+      }
+    }
+  }
+  result.reduced = EquationSystem(std::move(kept_variables), std::move(closures), std::move(equations));
+  return result;
+}
+
+StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int loop,
+                                              Monomial variables, EliminationSplit split) {
+  return EliminateVariables(full, std::vector<LoopElimination>{{loop, variables, split}});
 }
 
 }  // namespace constraint

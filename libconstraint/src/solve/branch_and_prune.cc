@@ -29,31 +29,22 @@ namespace {
 constexpr std::int64_t kMaxRootBoxes = std::int64_t{1} << 22;
 constexpr std::int64_t kProgressInterval = 4096;
 
-// The equations of one chart combination, derived once per combination.
-struct ChartSystem {
-  std::vector<MultiAffinePolynomial> equations;
-  std::vector<MultiAffinePolynomial> magnitudes;
-  std::vector<MultiAffinePolynomial> primary;
-};
-
-class ChartCache {
+// The primary equations in one chart combination, for Newton on solution boxes; built
+// the first time a worker needs them, since most combinations never hold one.
+class PrimaryChartCache {
  public:
-  explicit ChartCache(const EquationSystem& system) : system_(system) {}
-  const ChartSystem& Get(Monomial far_charts) {
+  explicit PrimaryChartCache(const EquationSystem& system) : system_(system) {}
+  const std::vector<MultiAffinePolynomial>& Get(Monomial far_charts) {
     auto it = cache_.find(far_charts);
     if (it != cache_.end()) return it->second;
-    ChartSystem s;
-    for (int j = 0; j < system_.num_equations(); ++j) {
-      s.equations.push_back(system_.ChartPolynomial(j, far_charts));
-      s.magnitudes.push_back(system_.ChartMagnitudes(j, far_charts));
-    }
-    for (int j : system_.primary_equations()) s.primary.push_back(s.equations[j]);
-    return cache_.emplace(far_charts, std::move(s)).first->second;
+    std::vector<MultiAffinePolynomial> primary;
+    for (int j : system_.primary_equations()) primary.push_back(system_.ChartPolynomial(j, far_charts));
+    return cache_.emplace(far_charts, std::move(primary)).first->second;
   }
 
  private:
   const EquationSystem& system_;
-  std::map<Monomial, ChartSystem> cache_;
+  std::map<Monomial, std::vector<MultiAffinePolynomial>> cache_;
 };
 
 // A stack of fixed-size blocks of doubles in one arena that only grows: after the
@@ -195,13 +186,12 @@ namespace {
 // What every worker shares: read-only once the search starts.
 struct SearchContext {
   SearchContext(const EquationSystem& s, const CornerTableLayout& l, const Pruner& p,
-                const SolverOptions& o, const std::map<Monomial, ChartSystem>& c)
-      : system(s), layout(l), pruner(p), options(o), charts(c) {}
+                const SolverOptions& o)
+      : system(s), layout(l), pruner(p), options(o) {}
   const EquationSystem& system;
   const CornerTableLayout& layout;
   const Pruner& pruner;
   const SolverOptions& options;
-  const std::map<Monomial, ChartSystem>& charts;  // one entry per chart combination of the roots
   std::atomic<std::int64_t> processed{0};  // counted only under a box limit
   std::atomic<bool> stopped{false};  // the box limit was reached
   std::atomic<double> resolved{0.0};
@@ -210,9 +200,12 @@ struct SearchContext {
 
 // One worker's state: its own stack, counts and solution boxes (merged at the end).
 struct Worker {
-  explicit Worker(int block, int n) : stack(block), before_lo(n), before_hi(n) {}
+  Worker(const EquationSystem& system, int block)
+      : stack(block), before_lo(system.num_variables()), before_hi(system.num_variables()),
+        primary(system) {}
   BlockStack stack;
   std::vector<double> before_lo, before_hi;
+  PrimaryChartCache primary;
   SolverSummary stats;
   std::vector<SolutionBox> solutions;
   std::int64_t unreported_boxes = 0;
@@ -259,6 +252,7 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
   }
   if (empty || box.MaxWidth() < ctx.options.sigma) resolved += box.share();
   w.unreported_resolved += resolved;
+  w.stats.resolved_share += resolved;
   if (empty) {
     ++w.stats.empty_boxes;
     w.stack.Pop();
@@ -274,7 +268,7 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     // the box, since a root found far away says nothing about this box.
     NewtonOptions newton_options;
     newton_options.max_distance = 8 * solution.box.MaxWidth() + 1e-9;
-    const std::vector<MultiAffinePolynomial>& primary = ctx.charts.at(solution.box.far_charts).primary;
+    const std::vector<MultiAffinePolynomial>& primary = w.primary.Get(solution.box.far_charts);
     const std::vector<double> centre = solution.box.Center();
     NewtonResult newton = NewtonSolve(primary, centre, newton_options);
     solution.verified = solution.miranda || (newton.converged && solution.box.Contains(newton.x));
@@ -383,6 +377,7 @@ void Accumulate(const SolverSummary& from, SolverSummary* to) {
   to->empty_boxes += from.empty_boxes;
   to->solution_boxes += from.solution_boxes;
   to->verified_boxes += from.verified_boxes;
+  to->resolved_share += from.resolved_share;
 }
 
 }  // namespace
@@ -412,30 +407,24 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
       if (!(root.lo[i] <= root.hi[i])) throw std::invalid_argument("SolveFrom: a root box has lo > hi");
     }
   }
-  // The equations of every chart combination, derived before the search so that the
-  // workers only read them.
-  ChartCache cache(system);
-  std::map<Monomial, ChartSystem> charts;
   std::vector<std::vector<double>> blocks;
   for (const Box& root : roots) {
-    const ChartSystem& chart = cache.Get(root.far_charts);
-    charts.emplace(root.far_charts, chart);
     std::vector<double> storage(block);
     BoxView view(layout, storage.data());
     view.set_far_charts(root.far_charts);
     view.share() = 1.0 / static_cast<double>(roots.size());
     std::copy(root.lo.begin(), root.lo.end(), view.lo());
     std::copy(root.hi.begin(), root.hi.end(), view.hi());
-    InitializeTables(system, chart.equations, chart.magnitudes, view);
+    InitializeTables(system, view);
     blocks.push_back(std::move(storage));
   }
   stats.initial_boxes = static_cast<std::int64_t>(roots.size());
 
-  SearchContext ctx(system, layout, *pruner, options, charts);
+  SearchContext ctx(system, layout, *pruner, options);
   bool parallel = options.threads > 1;
 #if CONSTRAINT_HAVE_TBB
   if (parallel) {
-    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(block, n); });
+    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, block); });
     RunParallel(ctx, blocks, workers);
     for (Worker& w : workers) {
       Accumulate(w.stats, &stats);
@@ -449,7 +438,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   }
 #endif
   if (!parallel) {
-    Worker w(block, n);
+    Worker w(system, block);
     RunSequential(ctx, blocks, w);
     Accumulate(w.stats, &stats);
     result.solution_boxes = std::move(w.solutions);

@@ -87,67 +87,115 @@ void ComputeAllFaceBounds(const double* values, int n, FaceBounds* out, double* 
   kernels::AllFaceBounds(values, n, out, scratch);
 }
 
+namespace {
+
+// The coefficients of p over the table's variables, densely: entry Σ 2^a (a ∈ m) holds
+// the coefficient of monomial m. `local` maps system variables to table axes.
+void Densify(const MultiAffinePolynomial& p, const std::vector<int>& local, int j, CornerTable t,
+             double* dense) {
+  std::fill(dense, dense + t.size(), 0.0);
+  for (const auto& term : p.terms()) {
+    int index = 0;
+    for (Monomial m = term.monomial; m != 0; m &= m - 1) {
+      const int a = local[std::countr_zero(m)];
+      if (a < 0) {
+        throw std::logic_error("InitializeTables: equation " + std::to_string(j) +
+                               " uses a variable outside its corner table");
+      }
+      index |= 1 << a;
+    }
+    dense[index] += term.coefficient;
+  }
+}
+
+// Turns dense coefficients into corner values over the box, with their error bound:
+// one pass per axis maps (f₀, f₁) to (f₀ + l f₁, f₀ + u f₁), in O(n_j 2^n_j).
+void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, double* bound) {
+  const int nj = static_cast<int>(t.variables.size());
+  for (int a = 0; a < nj; ++a) {
+    const double l = box.lo()[t.variables[a]], u = box.hi()[t.variables[a]];
+    const double al = std::abs(l), au = std::abs(u);
+    const int stride = 1 << a;
+    for (int base = 0; base < t.size(); base += 2 * stride) {
+      for (int i = base; i < base + stride; ++i) {
+        const double f0 = t.values[i], f1 = t.values[i + stride];
+        t.values[i] = f0 + l * f1;
+        t.values[i + stride] = f0 + u * f1;
+        const double g0 = bound[i], g1 = bound[i + stride];
+        bound[i] = g0 + al * g1;
+        bound[i + stride] = g0 + au * g1;
+      }
+    }
+    t.lo[a] = l;
+    t.hi[a] = u;
+  }
+  // Error bound γ_K Σ|a_m||x^m|: 17 roundings per loop factor in the expansion (sums
+  // of ≤ 16 products), two per axis in the transform above, and a margin for the
+  // rounding of the bound itself.
+  const Equation& eq = system.equations()[j];
+  const int factors = static_cast<int>(system.loops()[eq.loop].factors().size());
+  const double k = 17.0 * factors + 4.0 * nj + 4;
+  const double gamma = 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff);
+  double max_error = 0.0, max_value = 0.0;
+  for (int c = 0; c < t.size(); ++c) {
+    max_error = std::max(max_error, gamma * bound[c]);
+    max_value = std::max(max_value, std::abs(t.values[c]));
+  }
+  *t.updates = 0;
+  *t.initial_error = max_error;
+  *t.scale = max_value + max_error;
+}
+
+// The far chart of the axes in `mask`, on dense coefficients: f₀ + f₁ t becomes
+// f₁ − f₀ t (MultiAffinePolynomial::FlipChart); on magnitudes, |f₁| + |f₀| t.
+void FlipDense(double* dense, int size, int stride, bool magnitudes) {
+  for (int base = 0; base < size; base += 2 * stride) {
+    for (int i = base; i < base + stride; ++i) {
+      const double f0 = dense[i], f1 = dense[i + stride];
+      dense[i] = magnitudes ? std::abs(f1) : f1;
+      dense[i + stride] = magnitudes ? std::abs(f0) : -f0;
+    }
+  }
+}
+
+}  // namespace
+
 void InitializeTables(const EquationSystem& system, std::span<const MultiAffinePolynomial> chart,
                       std::span<const MultiAffinePolynomial> chart_magnitudes, BoxView box) {
   std::vector<int> local(system.num_variables(), -1);
   std::vector<double> bound;
   for (int j = 0; j < box.num_equations(); ++j) {
     CornerTable t = box.table(j);
-    const int nj = static_cast<int>(t.variables.size());
     std::fill(local.begin(), local.end(), -1);
-    for (int a = 0; a < nj; ++a) local[t.variables[a]] = a;
-    // Dense coefficients over the equation's own variables, then one pass per axis
-    // turns (f₀, f₁) into (f₀ + l f₁, f₀ + u f₁): the corner values, in O(n_j 2^n_j).
-    auto densify = [&](const MultiAffinePolynomial& p, double* dense) {
-      std::fill(dense, dense + t.size(), 0.0);
-      for (const auto& term : p.terms()) {
-        int index = 0;
-        for (Monomial m = term.monomial; m != 0; m &= m - 1) {
-          const int a = local[std::countr_zero(m)];
-          if (a < 0) {
-            throw std::logic_error("InitializeTables: equation " + std::to_string(j) +
-                                   " uses a variable outside its corner table");
-          }
-          index |= 1 << a;
-        }
-        dense[index] += term.coefficient;
-      }
-    };
+    for (size_t a = 0; a < t.variables.size(); ++a) local[t.variables[a]] = static_cast<int>(a);
     bound.resize(t.size());
-    densify(chart[j], t.values);
-    densify(chart_magnitudes[j], bound.data());
-    for (int a = 0; a < nj; ++a) {
-      const double l = box.lo()[t.variables[a]], u = box.hi()[t.variables[a]];
-      const double al = std::abs(l), au = std::abs(u);
-      const int stride = 1 << a;
-      for (int base = 0; base < t.size(); base += 2 * stride) {
-        for (int i = base; i < base + stride; ++i) {
-          const double f0 = t.values[i], f1 = t.values[i + stride];
-          t.values[i] = f0 + l * f1;
-          t.values[i + stride] = f0 + u * f1;
-          const double g0 = bound[i], g1 = bound[i + stride];
-          bound[i] = g0 + al * g1;
-          bound[i + stride] = g0 + au * g1;
-        }
-      }
-      t.lo[a] = l;
-      t.hi[a] = u;
-    }
-    // Error bound γ_K Σ|a_m||x^m|: 17 roundings per loop factor in the expansion (sums
-    // of ≤ 16 products), two per axis in the transform above, and a margin for the
-    // rounding of the bound itself.
+    Densify(chart[j], local, j, t, t.values);
+    Densify(chart_magnitudes[j], local, j, t, bound.data());
+    FillTable(system, j, box, t, bound.data());
+  }
+}
+
+void InitializeTables(const EquationSystem& system, BoxView box) {
+  std::vector<int> local(system.num_variables(), -1);
+  std::vector<double> bound;
+  const Monomial far = box.far_charts() & system.angle_variables();
+  for (int j = 0; j < box.num_equations(); ++j) {
+    CornerTable t = box.table(j);
+    std::fill(local.begin(), local.end(), -1);
+    for (size_t a = 0; a < t.variables.size(); ++a) local[t.variables[a]] = static_cast<int>(a);
+    bound.resize(t.size());
     const Equation& eq = system.equations()[j];
-    const int factors = static_cast<int>(system.loops()[eq.loop].factors().size());
-    const double k = 17.0 * factors + 4.0 * nj + 4;
-    const double gamma = 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff);
-    double max_error = 0.0, max_value = 0.0;
-    for (int c = 0; c < t.size(); ++c) {
-      max_error = std::max(max_error, gamma * bound[c]);
-      max_value = std::max(max_value, std::abs(t.values[c]));
+    Densify(eq.polynomial, local, j, t, t.values);
+    Densify(eq.magnitudes, local, j, t, bound.data());
+    // As EquationSystem::ChartPolynomial: only the charts of variables that occur flip.
+    for (Monomial m = far & eq.polynomial.variables(); m != 0; m &= m - 1) {
+      FlipDense(t.values, t.size(), 1 << local[std::countr_zero(m)], false);
     }
-    *t.updates = 0;
-    *t.initial_error = max_error;
-    *t.scale = max_value + max_error;
+    for (Monomial m = far & eq.magnitudes.variables(); m != 0; m &= m - 1) {
+      FlipDense(bound.data(), t.size(), 1 << local[std::countr_zero(m)], true);
+    }
+    for (int c = 0; c < t.size(); ++c) bound[c] = std::abs(bound[c]);
+    FillTable(system, j, box, t, bound.data());
   }
 }
 

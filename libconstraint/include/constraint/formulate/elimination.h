@@ -3,6 +3,8 @@
 
 #include <vector>
 
+#include "constraint/algebra/multi_affine_polynomial.h"
+
 #include "constraint/solve/equation_system.h"
 #include "constraint/status.h"
 
@@ -15,6 +17,25 @@ struct EliminatedSystem {
   EquationSystem reduced;
   std::vector<int> kept;  ///< Reduced variable i is full variable kept[i].
   Monomial eliminated = 0;  ///< The eliminated variables, as full-system indices.
+};
+
+/// Where the loop is split (Eq. 6.6): the right side runs from the first to the last
+/// eliminated joint, and may also take the constant factor after it (as the thesis
+/// does), the one before it, or both. The conditions are equivalent; their linear
+/// combinations, and so how well the trapezoid method prunes with them, are not
+/// (6r-16 with θ6, θ1 eliminated: 266 boxes with the trailing constant, 1526 without).
+enum class EliminationSplit {
+  kEliminatedOnly,
+  kWithTrailingConstant,
+  kWithLeadingConstant,
+  kWithBothConstants,
+};
+
+/// What to eliminate from one loop.
+struct LoopElimination {
+  int loop = 0;
+  Monomial variables = 0;  ///< Full-system variables, consecutive around the loop.
+  EliminationSplit split = EliminationSplit::kWithTrailingConstant;
 };
 
 /// Eliminates `variables` (a mask of full-system variables, consecutive around loop
@@ -31,8 +52,15 @@ struct EliminatedSystem {
 /// §6.2.1); the caller chooses (or a planner does).
 /// Errors: variables not consecutive or not all in the loop, another loop sharing them,
 /// an eliminated length, or a right side whose monomials span all eight components.
-StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int loop,
-                                              Monomial variables);
+StatusOr<EliminatedSystem> EliminateVariables(
+    const EquationSystem& full, int loop, Monomial variables,
+    EliminationSplit split = EliminationSplit::kWithTrailingConstant);
+
+/// Eliminations from several loops at once (one per loop): each named loop is replaced
+/// by its reduced equations, the other loops keep theirs. This is how a parallel robot's
+/// legs lose their spherical joints (thesis §6.2.2, the 3-RPS).
+StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
+                                              const std::vector<LoopElimination>& eliminations);
 
 }  // namespace constraint
 

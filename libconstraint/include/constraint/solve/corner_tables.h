@@ -117,6 +117,9 @@ void ComputeAllFaceBounds(const double* values, int n, FaceBounds* out, double* 
 /// @pre every chart magnitude polynomial has non-negative coefficients.
 void InitializeTables(const EquationSystem& system, std::span<const MultiAffinePolynomial> chart,
                       std::span<const MultiAffinePolynomial> chart_magnitudes, BoxView box);
+/// The same from the system's near-chart equations, put in the box's charts on the
+/// dense coefficients (no polynomial is built): what the search uses for root boxes.
+void InitializeTables(const EquationSystem& system, BoxView box);
 
 }  // namespace constraint
 

@@ -26,6 +26,9 @@ struct SolverSummary {
   std::int64_t solution_boxes = 0;   ///< Boxes smaller than σ.
   std::int64_t verified_boxes = 0;   ///< Solution boxes passing Miranda's test or Newton's.
   std::int64_t initial_boxes = 0;    ///< Chart combinations times range pieces.
+  /// Share of the root boxes' volume (in chart coordinates) removed as empty or reduced
+  /// to solution boxes: 1 when complete; under a box limit, how far the search got.
+  double resolved_share = 0.0;
   double time_s = 0.0;
 
   bool complete() const { return termination == Termination::kComplete; }
