@@ -116,6 +116,25 @@ MultiAffinePolynomial MultiAffinePolynomial::Abs() const {
 }
 
 
+MultiAffinePolynomial MultiAffinePolynomial::RenameVariables(std::span<const int> index) const {
+  std::vector<Term> renamed;
+  renamed.reserve(terms_.size());
+  for (const Term& t : terms_) {
+    Monomial m = 0;
+    for (Monomial rest = t.monomial; rest != 0; rest &= rest - 1) {
+      const int from = std::countr_zero(rest);
+      const int to = from < static_cast<int>(index.size()) ? index[from] : -1;
+      if (to < 0 || to >= kMaxVariables) {
+        throw std::invalid_argument("RenameVariables: variable " + std::to_string(from) +
+                                    " has no new index");
+      }
+      m |= Monomial{1} << to;
+    }
+    renamed.push_back({m, t.coefficient});
+  }
+  return MultiAffinePolynomial(std::move(renamed));
+}
+
 std::string MultiAffinePolynomial::ToString(const std::vector<std::string>& names) const {
   if (terms_.empty()) return "0";
   std::ostringstream out;

@@ -1,5 +1,6 @@
 #include "constraint/analyze/certification.h"
 
+#include <bit>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -33,8 +34,13 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   const Eigen::MatrixXd precondition = lu.inverse();
   if (!precondition.allFinite()) return certificate;
 
-  std::vector<Interval> point(n);
   std::vector<Interval> f(n);
+  std::vector<std::vector<int>> loop_variables(system.loops().size());
+  for (size_t l = 0; l < system.loops().size(); ++l) {
+    for (Monomial m = system.loops()[l].variables(); m != 0; m &= m - 1) {
+      loop_variables[l].push_back(std::countr_zero(m));
+    }
+  }
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
   std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
   for (double radius = 1e-12; radius <= 1e-4; radius *= 10) {
@@ -50,17 +56,29 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     std::fill(hi_face_min.begin(), hi_face_min.end(), INFINITY);
     std::fill(lo_face_max.begin(), lo_face_max.end(), -INFINITY);
     std::fill(hi_face_max.begin(), hi_face_max.end(), -INFINITY);
+    // A loop's product depends only on its own variables' corner bits: evaluate it on
+    // those 2^n_l corners once, instead of on all 2^n corners of the box.
+    std::vector<std::vector<DualQuaternion<Interval>>> loop_corners(system.loops().size());
+    for (int r = 0; r < n; ++r) {
+      const int l = system.equations()[primary[r]].loop;
+      if (!loop_corners[l].empty()) continue;
+      const std::vector<int>& vars = loop_variables[l];
+      std::vector<Interval> at(static_cast<size_t>(n), Interval(0.0));
+      for (int i = 0; i < n; ++i) at[i] = Interval(box.lo[i]);
+      for (int local = 0; local < (1 << vars.size()); ++local) {
+        for (size_t a = 0; a < vars.size(); ++a) {
+          at[vars[a]] = Interval((local >> a) & 1 ? box.hi[vars[a]] : box.lo[vars[a]]);
+        }
+        loop_corners[l].push_back(system.loops()[l].Evaluate<Interval>(at, far_charts));
+      }
+    }
     for (int c = 0; c < (1 << n); ++c) {
-      for (int i = 0; i < n; ++i) point[i] = Interval((c >> i) & 1 ? box.hi[i] : box.lo[i]);
-      int last_loop = -1;
-      DualQuaternion<Interval> product;
       for (int r = 0; r < n; ++r) {
         const Equation& eq = system.equations()[primary[r]];
-        if (eq.loop != last_loop) {
-          product = system.loops()[eq.loop].Evaluate<Interval>(point, far_charts);
-          last_loop = eq.loop;
-        }
-        f[r] = product.component(eq.component);
+        const std::vector<int>& vars = loop_variables[eq.loop];
+        int local = 0;
+        for (size_t a = 0; a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
+        f[r] = loop_corners[eq.loop][static_cast<size_t>(local)].component(eq.component);
       }
       for (int i = 0; i < n; ++i) {
         Interval sum(0.0);

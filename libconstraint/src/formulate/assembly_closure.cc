@@ -142,7 +142,8 @@ EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,
     const JointVariableSetting s = assembly.joints()[info.joint].setting(info.index);
     const JointVariableSpec& spec = JointVariables(assembly.joints()[info.joint].type)[info.index];
     unknowns.push_back({info.name, spec.kind,
-                        s.range.value_or(Range{-std::numbers::pi, std::numbers::pi})});
+                        s.range.value_or(DefaultJointRange(assembly.joints()[info.joint].type,
+                                                           info.index))});
   }
   // The loops in LoopSet order (independent, then redundant), so that system loop l is
   // loop l of the LoopSet; then the cyclic permutations of each.

@@ -173,19 +173,6 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
   return result;
 }
 
-// p with variable i renamed to index[i] (every variable of p must have one).
-MultiAffinePolynomial Renamed(const MultiAffinePolynomial& p, const std::vector<int>& index) {
-  MultiAffinePolynomial out;
-  for (const auto& term : p.terms()) {
-    MultiAffinePolynomial monomial(term.coefficient);
-    for (Monomial m = term.monomial; m != 0; m &= m - 1) {
-      monomial *= MultiAffinePolynomial::Variable(index[std::countr_zero(m)]);
-    }
-    out += monomial;
-  }
-  return out;
-}
-
 LoopClosure Renamed(const LoopClosure& loop, const std::vector<int>& index) {
   std::vector<LoopFactor> factors = loop.factors();
   for (LoopFactor& f : factors) {
@@ -211,7 +198,7 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
     reduced[e.loop] = std::move(r).value();
   }
   // Reduced numbering: the kept variables in order.
-  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated};
+  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated, eliminations};
   std::vector<int> index(static_cast<size_t>(full.num_variables()), -1);
   std::vector<Variable> kept_variables;
   for (int i = 0; i < full.num_variables(); ++i) {
@@ -229,14 +216,14 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
     if (reduced[l]) {
       closures.push_back(Renamed(reduced[l]->left, index));
       for (const Equation& e : reduced[l]->equations) {
-        equations.push_back({Renamed(e.polynomial, index), Renamed(e.magnitudes, index), at, -1,
+        equations.push_back({e.polynomial.RenameVariables(index), e.magnitudes.RenameVariables(index), at, -1,
                              e.redundant});
       }
     } else {
       closures.push_back(Renamed(full.loops()[l], index));
       for (const Equation& e : full.equations()) {
         if (e.loop != l) continue;
-        equations.push_back({Renamed(e.polynomial, index), Renamed(e.magnitudes, index), at,
+        equations.push_back({e.polynomial.RenameVariables(index), e.magnitudes.RenameVariables(index), at,
                              e.component, e.redundant});
       }
     }

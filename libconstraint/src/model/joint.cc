@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -57,6 +58,13 @@ std::span<const JointVariableSpec> JointVariables(JointType type) {
     case JointType::kFixed: break;
   }
   return {};
+}
+
+Range DefaultJointRange(JointType type, size_t index) {
+  if (type == JointType::kSpherical && index == 1) {
+    return {-std::numbers::pi / 2, std::numbers::pi / 2};
+  }
+  return {-std::numbers::pi, std::numbers::pi};
 }
 
 std::string_view JointTypeName(JointType type) {

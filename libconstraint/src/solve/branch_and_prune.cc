@@ -262,6 +262,11 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     ++w.stats.solution_boxes;
     SolutionBox solution;
     solution.box = ToBox(box);
+    if (!ctx.options.verify_solution_boxes) {
+      w.stack.Pop();
+      w.solutions.push_back(std::move(solution));
+      return true;
+    }
     solution.miranda = MirandaHolds(ctx.system, box);
     w.stack.Pop();
     // Newton from the centre (Alg. 3.2, line 13); followed only while it stays near
@@ -311,34 +316,59 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
   return true;
 }
 
-void RunSequential(SearchContext& ctx, std::vector<std::vector<double>>& roots, Worker& w) {
-  const int block = ctx.layout.block_size();
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
-    std::memcpy(w.stack.Push(), it->data(), block * sizeof(double));
-  }
-  while (!w.stack.empty()) {
-    if (!ProcessTop(ctx, w)) return;
+// Writes the block of a root box (bounds, share, corner tables) into `block`. Done as
+// each root is reached, so that only the boxes being searched occupy memory.
+void InitializeRoot(const SearchContext& ctx, const Box& root, double share, double* block) {
+  BoxView view(ctx.layout, block);
+  view.set_far_charts(root.far_charts);
+  view.share() = share;
+  std::copy(root.lo.begin(), root.lo.end(), view.lo());
+  std::copy(root.hi.begin(), root.hi.end(), view.hi());
+  InitializeTables(ctx.system, view);
+}
+
+void RunSequential(SearchContext& ctx, const std::vector<Box>& roots, Worker& w) {
+  const double share = 1.0 / static_cast<double>(roots.size());
+  for (const Box& root : roots) {
+    InitializeRoot(ctx, root, share, w.stack.Push());
+    while (!w.stack.empty()) {
+      if (!ProcessTop(ctx, w)) return;
+    }
   }
 }
 
 #if CONSTRAINT_HAVE_TBB
+// A unit of parallel work: a root box, or the block of a box handed over by a worker.
+struct WorkItem {
+  const Box* root = nullptr;
+  std::vector<double> block;
+};
+
 // Work stealing on oneTBB: each task runs a depth-first search on its worker's own
 // stack and hands the upper half of a bisection to the scheduler only while fewer
 // boxes wait than there are threads, so boxes stay local (no lock, no allocation)
 // except when another thread would otherwise idle.
-void RunParallel(SearchContext& ctx, std::vector<std::vector<double>>& roots,
+void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
                  tbb::enumerable_thread_specific<Worker>& workers) {
   const int block = ctx.layout.block_size();
   const int threads = ctx.options.threads;
+  const double share = 1.0 / static_cast<double>(roots.size());
+  std::vector<WorkItem> items(roots.size());
+  for (size_t i = 0; i < roots.size(); ++i) items[i].root = &roots[i];
   std::atomic<int> waiting{static_cast<int>(roots.size())};
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for_each(roots.begin(), roots.end(), [&](std::vector<double>& root,
-                                                           tbb::feeder<std::vector<double>>& feeder) {
+    tbb::parallel_for_each(items.begin(), items.end(), [&](WorkItem& item,
+                                                           tbb::feeder<WorkItem>& feeder) {
       waiting.fetch_sub(1, std::memory_order_relaxed);
       Worker& w = workers.local();
       const size_t base = w.stack.size();
-      std::memcpy(w.stack.Push(), root.data(), block * sizeof(double));
+      double* top = w.stack.Push();
+      if (item.root) {
+        InitializeRoot(ctx, *item.root, share, top);
+      } else {
+        std::memcpy(top, item.block.data(), block * sizeof(double));
+      }
       while (w.stack.size() > base) {
         if (ctx.stopped.load(std::memory_order_relaxed) || !ProcessTop(ctx, w)) {
           while (w.stack.size() > base) w.stack.Pop();
@@ -349,7 +379,8 @@ void RunParallel(SearchContext& ctx, std::vector<std::vector<double>>& roots,
         if (w.stack.size() >= base + 2 && waiting.load(std::memory_order_relaxed) < 2 * threads) {
           double* lower = w.stack.Top();
           double* upper = lower - block;
-          std::vector<double> handed(upper, upper + block);
+          WorkItem handed;
+          handed.block.assign(upper, upper + block);
           std::memcpy(upper, lower, block * sizeof(double));
           w.stack.Pop();
           waiting.fetch_add(1, std::memory_order_relaxed);
@@ -407,17 +438,6 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
       if (!(root.lo[i] <= root.hi[i])) throw std::invalid_argument("SolveFrom: a root box has lo > hi");
     }
   }
-  std::vector<std::vector<double>> blocks;
-  for (const Box& root : roots) {
-    std::vector<double> storage(block);
-    BoxView view(layout, storage.data());
-    view.set_far_charts(root.far_charts);
-    view.share() = 1.0 / static_cast<double>(roots.size());
-    std::copy(root.lo.begin(), root.lo.end(), view.lo());
-    std::copy(root.hi.begin(), root.hi.end(), view.hi());
-    InitializeTables(system, view);
-    blocks.push_back(std::move(storage));
-  }
   stats.initial_boxes = static_cast<std::int64_t>(roots.size());
 
   SearchContext ctx(system, layout, *pruner, options);
@@ -425,7 +445,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
 #if CONSTRAINT_HAVE_TBB
   if (parallel) {
     tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, block); });
-    RunParallel(ctx, blocks, workers);
+    RunParallel(ctx, roots, workers);
     for (Worker& w : workers) {
       Accumulate(w.stats, &stats);
       for (SolutionBox& b : w.solutions) result.solution_boxes.push_back(std::move(b));
@@ -439,7 +459,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
 #endif
   if (!parallel) {
     Worker w(system, block);
-    RunSequential(ctx, blocks, w);
+    RunSequential(ctx, roots, w);
     Accumulate(w.stats, &stats);
     result.solution_boxes = std::move(w.solutions);
   }

@@ -49,6 +49,9 @@ class MultiAffinePolynomial {
   MultiAffinePolynomial FlipChart(int index) const;
   /// The polynomial with every coefficient replaced by its magnitude.
   MultiAffinePolynomial Abs() const;
+  /// The same polynomial with variable i renamed index[i] (distinct indices 0..63).
+  /// @throws std::invalid_argument if a variable of the polynomial has no valid index.
+  MultiAffinePolynomial RenameVariables(std::span<const int> index) const;
 
   std::string ToString(const std::vector<std::string>& names = {}) const;
 

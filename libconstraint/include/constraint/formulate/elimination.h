@@ -10,15 +10,6 @@
 
 namespace constraint {
 
-/// A system with some variables eliminated (thesis §6.1), and the way back.
-struct EliminatedSystem {
-  /// Necessary conditions in the kept variables only: every solution of the full
-  /// system projects to a solution of these (their solution set may be larger).
-  EquationSystem reduced;
-  std::vector<int> kept;  ///< Reduced variable i is full variable kept[i].
-  Monomial eliminated = 0;  ///< The eliminated variables, as full-system indices.
-};
-
 /// Where the loop is split (Eq. 6.6): the right side runs from the first to the last
 /// eliminated joint, and may also take the constant factor after it (as the thesis
 /// does), the one before it, or both. The conditions are equivalent; their linear
@@ -36,6 +27,17 @@ struct LoopElimination {
   int loop = 0;
   Monomial variables = 0;  ///< Full-system variables, consecutive around the loop.
   EliminationSplit split = EliminationSplit::kWithTrailingConstant;
+};
+
+/// A system with some variables eliminated (thesis §6.1), and the way back.
+struct EliminatedSystem {
+  /// Necessary conditions in the kept variables only: every solution of the full
+  /// system projects to a solution of these (their solution set may be larger).
+  EquationSystem reduced;
+  std::vector<int> kept;  ///< Reduced variable i is full variable kept[i].
+  Monomial eliminated = 0;  ///< The eliminated variables, as full-system indices.
+  /// The eliminated variables of each loop, as given (their loops share none).
+  std::vector<LoopElimination> eliminations;
 };
 
 /// Eliminates `variables` (a mask of full-system variables, consecutive around loop

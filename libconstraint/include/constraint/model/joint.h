@@ -33,6 +33,12 @@ struct JointVariableSpec {
 /// (Rz(θ₁)·Ry(θ₂)·Rx(θ₃) for a spherical joint); empty for a fixed joint.
 std::span<const JointVariableSpec> JointVariables(JointType type);
 
+/// The range of variable `index` of a joint when none is given: a full turn for an
+/// angle, except the middle angle of a spherical joint, [−π/2, π/2], so that each
+/// orientation is one solution ((θ₁ + π, π − θ₂, θ₃ + π) is the same rotation as
+/// (θ₁, θ₂, θ₃)). Lengths have no default (the caller must give one).
+Range DefaultJointRange(JointType type, size_t index);
+
 std::string_view JointTypeName(JointType type);  ///< "revolute", "prismatic"…
 std::optional<JointType> ParseJointType(std::string_view name);
 

@@ -16,8 +16,11 @@ struct SolverOptions {
   double sigma = 1e-4;
   /// Box reduction repeats while the volume shrinks to at most ρ times its value.
   double rho = 0.5;
-  /// Worker threads; only 1 is implemented so far.
+  /// Worker threads (oneTBB); 1 runs on the calling thread.
   int threads = 1;
+  /// Miranda's test and Newton from the centre on every solution box (Alg. 3.2, line
+  /// 13). Off only for intermediate searches whose boxes are checked later.
+  bool verify_solution_boxes = true;
   /// On a motion set, Newton from a solution box's centre usually lands on the set
   /// beside the box. When set, a second Newton run starts from that point moved along
   /// the set towards the centre: about twice as many boxes of a curve are verified
