@@ -12,6 +12,7 @@
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/host/placement.h"
 #include "constraint/solve/branch_and_prune.h"
+#include "constraint/solve/elimination_planner.h"
 #include "constraint/solve/two_phase_search.h"
 
 namespace constraint {
@@ -67,9 +68,33 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
     report.variables = system.VariableNames();
     for (const Variable& v : system.variables()) report.variable_kinds.push_back(v.kind);
     SearchResult search;
-    if (mechanism.eliminate.empty()) {
+    // The planner races trapezoid searches; with another pruner (LP), or when told,
+    // the closure equations are searched as they are.
+    const bool trapezoid = !strategy.pruner || strategy.pruner->name() == "trapezoid";
+    if (mechanism.eliminate.empty() && (mechanism.strategy == "plain" || !trapezoid)) {
       search = Solve(system, options, strategy.pruner);
+    } else if (mechanism.eliminate.empty()) {
+      EliminationPlan plan = PlanElimination(system, options, strategy.pruner);
+      report.strategy = "auto";
+      report.strategy_reason = plan.reason;
+      report.planner_boxes = plan.probe_boxes;
+      report.planner_time_s = plan.probe_time_s;
+      report.planner_rejected = plan.rejected;
+      if (plan.chosen.eliminations.empty()) {
+        search = std::move(plan.search);
+      } else {
+        StatusOr<EliminatedSystem> reduced = EliminateVariables(system, plan.chosen.eliminations);
+        if (!reduced.ok()) return Status::Error(mechanism.path + ": planner: " + reduced.status().message());
+        for (int i = 0; i < system.num_variables(); ++i) {
+          if (reduced->eliminated >> i & 1) report.eliminated.push_back(system.variables()[i].name);
+        }
+        TwoPhaseResult phases =
+            CompleteTwoPhase(system, *reduced, std::move(plan.search), options, strategy.pruner);
+        report.reduced_summary = phases.reduced.summary;
+        search = std::move(phases.full);
+      }
     } else {
+      report.strategy = "eliminate";
       Monomial mask = 0;
       for (const std::string& name : mechanism.eliminate) {
         int found = -1;

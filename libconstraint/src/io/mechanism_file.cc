@@ -414,7 +414,14 @@ MechanismFile Parse(const json& root, const std::string& path) {
     const std::string ow = path + ": options";
     if (!o.is_object()) Fail(ow, "expected an object");
     CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "redundant_loops",
-                      "cyclic_permutations", "eliminate", "max_boxes"});
+                      "cyclic_permutations", "eliminate", "strategy", "max_boxes"});
+    if (o.contains("strategy")) {
+      const json& st = o["strategy"];
+      if (!st.is_string() || (st.get<std::string>() != "auto" && st.get<std::string>() != "plain")) {
+        Fail(ow + ".strategy", "expected \"auto\" or \"plain\"");
+      }
+      file.strategy = st.get<std::string>();
+    }
     if (o.contains("eliminate")) {
       const json& e = o["eliminate"];
       if (!e.is_array()) Fail(ow + ".eliminate", "expected an array of variable names");

@@ -58,8 +58,15 @@ void Accumulate(const SolverSummary& from, SolverSummary* to) {
 
 TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
                              const SolverOptions& options, const Pruner* pruner) {
+  return CompleteTwoPhase(full, eliminated, Solve(eliminated.reduced, options, pruner), options,
+                          pruner);
+}
+
+TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
+                                SearchResult reduced, const SolverOptions& options,
+                                const Pruner* pruner) {
   TwoPhaseResult result;
-  result.reduced = Solve(eliminated.reduced, options, pruner);
+  result.reduced = std::move(reduced);
   const auto start = std::chrono::steady_clock::now();
 
   // Each phase-1 box as a full box: the kept variables from it, the eliminated ones at 0

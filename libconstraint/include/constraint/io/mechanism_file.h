@@ -31,9 +31,12 @@ struct MechanismFile {
   /// The placement the source shows (a CAD file's part poses, one per body), if any: the
   /// configurations are then listed nearest to it first (PlacementDistance).
   std::vector<Eigen::Matrix4d> placement;
-  /// Variables to eliminate (thesis §6.1) before a two-phase search, by name; they must
-  /// be consecutive around one loop. Empty: the plain search.
+  /// Variables to eliminate (thesis §6.1) before a two-phase search, by name; those of
+  /// each loop must be consecutive around it, and no other loop may share them.
   std::vector<std::string> eliminate;
+  /// Without `eliminate`: "auto" lets the planner choose what to eliminate (or
+  /// nothing), "plain" searches the closure equations as they are.
+  std::string strategy = "auto";
   std::vector<std::string> warnings;
 
   bool is_assembly() const { return assembly.has_value(); }

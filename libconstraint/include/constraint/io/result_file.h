@@ -30,6 +30,13 @@ struct SolveReport {
   /// `summary` is then phase 2 (the full system on phase 1's boxes).
   std::vector<std::string> eliminated;
   SolverSummary reduced_summary;
+  /// How the formulation was chosen: "plain", "eliminate" (given by the user) or
+  /// "auto" (the planner, PlanElimination), with the planner's reason and race.
+  std::string strategy = "plain";
+  std::string strategy_reason;
+  std::int64_t planner_boxes = 0;  ///< Boxes the planner's race processed, winner included.
+  double planner_time_s = 0.0;
+  std::vector<std::string> planner_rejected;
   SolutionSet solutions;
   std::vector<SingularPoint> singular_points;  ///< Of a motion set (dimension ≥ 1).
   std::optional<AssemblyReport> assembly;     ///< For the assembly form.

@@ -20,6 +20,11 @@ struct TwoPhaseResult {
 TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
                              const SolverOptions& options, const Pruner* pruner = nullptr);
 
+/// Phase 2 alone, from a phase-1 result already at hand (the planner's race).
+TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
+                                SearchResult reduced, const SolverOptions& options,
+                                const Pruner* pruner = nullptr);
+
 }  // namespace constraint
 
 #endif  // CONSTRAINT_SOLVE_TWO_PHASE_SEARCH_H_

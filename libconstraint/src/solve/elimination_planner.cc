@@ -1,0 +1,261 @@
+#include "constraint/solve/elimination_planner.h"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+namespace constraint {
+namespace {
+
+constexpr std::int64_t kMinimumRootBudget = 1024;
+
+struct Line {
+  double p[3];  // a point
+  double d[3];  // a unit direction
+};
+
+// The z axis of the frame reached through `constant` (a rigid transform r + ε ½ p r,
+// r not necessarily unit), in the frame before it.
+Line AxisAfter(const DualQuaternion<double>& constant) {
+  const Quaternion<double>& r = constant.real;
+  const double norm2 = r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z;
+  const Quaternion<double> t = constant.dual * r.Conjugate();  // = ½ p |r|²
+  Line line;
+  line.p[0] = 2 * t.x / norm2;
+  line.p[1] = 2 * t.y / norm2;
+  line.p[2] = 2 * t.z / norm2;
+  const Quaternion<double> ez{0, 0, 0, 1};
+  const Quaternion<double> d = r * ez * r.Conjugate();
+  line.d[0] = d.x / norm2;
+  line.d[1] = d.y / norm2;
+  line.d[2] = d.z / norm2;
+  return line;
+}
+
+// Whether the local z axis and `other` intersect or are parallel.
+bool MeetsZAxis(const Line& other, double length_scale) {
+  const double cross[3] = {-other.d[1], other.d[0], 0.0};  // e_z × d
+  const double s = std::hypot(cross[0], cross[1]);
+  if (s < 1e-9) return true;  // parallel
+  const double distance = std::abs(other.p[0] * cross[0] + other.p[1] * cross[1]) / s;
+  return distance < 1e-9 * length_scale;
+}
+
+std::vector<LoopElimination> LoopOptions(const EquationSystem& full, int l,
+                                         std::vector<std::string>* rejected) {
+  const std::vector<LoopFactor>& factors = full.loops()[l].factors();
+  Monomial shared = 0;
+  for (size_t o = 0; o < full.loops().size(); ++o) {
+    if (static_cast<int>(o) != l) shared |= full.loops()[o].variables();
+  }
+  std::vector<int> positions;  // factor positions of the loop's variables
+  double scale = 1.0;
+  for (size_t i = 0; i < factors.size(); ++i) {
+    if (factors[i].kind != LoopFactor::Kind::kConstant) positions.push_back(static_cast<int>(i));
+    else scale = std::max(scale, std::abs(AxisAfter(factors[i].constant).p[0]) +
+                                     std::abs(AxisAfter(factors[i].constant).p[1]) +
+                                     std::abs(AxisAfter(factors[i].constant).p[2]));
+  }
+  const int m = static_cast<int>(positions.size());
+  const int n = static_cast<int>(factors.size());
+  const std::vector<std::string> names = full.VariableNames();
+  std::vector<LoopElimination> options;
+  for (int length = 3; length >= 2; --length) {
+    if (m <= length) continue;
+    for (int s = 0; s < m; ++s) {
+      Monomial mask = 0;
+      bool ok = true;
+      std::string label;
+      for (int k = 0; k < length; ++k) {
+        const LoopFactor& f = factors[static_cast<size_t>(positions[(s + k) % m])];
+        ok = ok && f.kind == LoopFactor::Kind::kRotationZ && !(shared >> f.variable & 1);
+        mask |= Monomial{1} << f.variable;
+        label += (k ? ", " : "") + names[f.variable];
+      }
+      if (!ok) continue;
+      if (length == 2) {
+        // The constants between the two joints place the second axis in the first's frame.
+        DualQuaternion<double> between{{1, 0, 0, 0}, {0, 0, 0, 0}};
+        for (int i = positions[s] + 1; i != positions[(s + 1) % m]; i = (i + 1) % n) {
+          between = between * factors[static_cast<size_t>(i)].constant;
+        }
+        if (MeetsZAxis(AxisAfter(between), scale)) {
+          rejected->push_back(label + ": the axes intersect or are parallel, so eliminating "
+                                      "them leaves a larger solution set (thesis §6.2.1)");
+          continue;
+        }
+      }
+      options.push_back({l, mask, EliminationSplit::kWithTrailingConstant});
+    }
+  }
+  return options;
+}
+
+std::string Describe(const EquationSystem& full, const EliminationCandidate& c) {
+  if (c.eliminations.empty()) return "plain system";
+  const std::vector<std::string> names = full.VariableNames();
+  std::string out = "eliminate ";
+  for (size_t g = 0; g < c.eliminations.size(); ++g) {
+    if (g) out += "; ";
+    bool first = true;
+    for (int i = 0; i < full.num_variables(); ++i) {
+      if (!(c.eliminations[g].variables >> i & 1)) continue;
+      out += (first ? "" : ", ") + names[i];
+      first = false;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& full,
+                                                        std::vector<std::string>* rejected) {
+  std::vector<std::string> ignored;
+  if (!rejected) rejected = &ignored;
+  // Per loop, its options of the most variables (a triple beats a pair: fewer
+  // variables in phase 1, and the loops' phase-2 searches are independent anyway).
+  std::vector<std::vector<LoopElimination>> per_loop;
+  for (size_t l = 0; l < full.loops().size(); ++l) {
+    if (full.loops()[l].variables() == 0) continue;
+    bool has_equation = false;
+    for (const Equation& e : full.equations()) has_equation = has_equation || e.loop == static_cast<int>(l);
+    if (!has_equation) continue;  // an implied loop (redundant, cyclic permutation)
+    std::vector<LoopElimination> options;
+    for (const LoopElimination& o : LoopOptions(full, static_cast<int>(l), rejected)) {
+      StatusOr<EliminatedSystem> reduced = EliminateVariables(full, {o});
+      if (!reduced.ok()) continue;  // e.g. three axes that do not meet
+      options.push_back(o);
+    }
+    int most = 0;
+    for (const LoopElimination& o : options) most = std::max(most, std::popcount(o.variables));
+    std::erase_if(options, [&](const LoopElimination& o) { return std::popcount(o.variables) < most; });
+    if (!options.empty()) per_loop.push_back(std::move(options));
+  }
+  // Every loop that can lose variables does (one option each); capped, since the
+  // combinations multiply.
+  std::vector<EliminationCandidate> candidates;
+  if (per_loop.empty()) return candidates;
+  std::vector<size_t> pick(per_loop.size(), 0);
+  constexpr size_t kMaxCandidates = 16;
+  while (candidates.size() < kMaxCandidates) {
+    EliminationCandidate c;
+    for (size_t g = 0; g < per_loop.size(); ++g) c.eliminations.push_back(per_loop[g][pick[g]]);
+    if (EliminateVariables(full, c.eliminations).ok()) {
+      c.description = Describe(full, c);
+      candidates.push_back(std::move(c));
+    }
+    size_t g = 0;
+    while (g < per_loop.size() && ++pick[g] == per_loop[g].size()) pick[g++] = 0;
+    if (g == per_loop.size()) break;
+  }
+  return candidates;
+}
+
+EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions& options,
+                                const Pruner* pruner) {
+  const auto start = std::chrono::steady_clock::now();
+  EliminationPlan plan;
+  std::vector<EliminationCandidate> candidates = EliminationCandidates(full, &plan.rejected);
+  EliminationCandidate plain;
+  plain.description = "plain system";
+  candidates.insert(candidates.begin(), plain);
+
+  // A fair race at the granularity of root boxes: the candidate with the fewest boxes
+  // so far takes its next root, so the first to finish has (about) the fewest boxes of
+  // all. A root that alone exceeds four times the leader's count (at least 1024)
+  // drops its candidate: the plain 3-RPS, say, whose roots each need ~10⁵ boxes.
+  struct Runner {
+    std::optional<EliminatedSystem> reduced;
+    std::vector<Box> roots;
+    size_t next = 0;
+    SearchResult result;
+    bool alive = true;
+  };
+  std::vector<Runner> runners(candidates.size());
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    Runner& r = runners[c];
+    if (!candidates[c].eliminations.empty()) {
+      StatusOr<EliminatedSystem> reduced = EliminateVariables(full, candidates[c].eliminations);
+      if (!reduced.ok()) {
+        r.alive = false;
+        continue;
+      }
+      r.reduced = std::move(reduced).value();
+    }
+    r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
+    r.result.summary.termination = Termination::kComplete;
+  }
+  int winner = -1;
+  while (winner < 0) {
+    int c = -1;
+    for (size_t i = 0; i < runners.size(); ++i) {
+      if (!runners[i].alive) continue;
+      if (c < 0 || runners[i].result.summary.processed_boxes < runners[c].result.summary.processed_boxes) {
+        c = static_cast<int>(i);
+      }
+    }
+    if (c < 0) break;  // every candidate dropped
+    Runner& r = runners[c];
+    if (r.next == r.roots.size()) {
+      winner = c;
+      break;
+    }
+    std::int64_t leader = -1;
+    for (size_t i = 0; i < runners.size(); ++i) {
+      if (static_cast<int>(i) != c && runners[i].alive) {
+        const std::int64_t p = runners[i].result.summary.processed_boxes;
+        leader = leader < 0 ? p : std::min(leader, p);
+      }
+    }
+    SolverOptions root_options = options;
+    root_options.progress = nullptr;
+    if (leader >= 0) root_options.max_boxes = std::max(kMinimumRootBudget, 4 * leader);
+    if (options.max_boxes > 0) {
+      const std::int64_t left = options.max_boxes - r.result.summary.processed_boxes;
+      root_options.max_boxes = root_options.max_boxes > 0 ? std::min(root_options.max_boxes, left) : left;
+    }
+    SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, {r.roots[r.next]},
+                                 root_options, pruner);
+    ++r.next;
+    SolverSummary& s = r.result.summary;
+    s.processed_boxes += one.summary.processed_boxes;
+    s.box_reductions += one.summary.box_reductions;
+    s.bisections += one.summary.bisections;
+    s.empty_boxes += one.summary.empty_boxes;
+    s.solution_boxes += one.summary.solution_boxes;
+    s.verified_boxes += one.summary.verified_boxes;
+    s.initial_boxes += one.summary.initial_boxes;
+    s.time_s += one.summary.time_s;
+    for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
+    if (!one.summary.complete()) {
+      r.alive = false;  // over its budget (or the caller's box limit)
+      if (candidates.size() == 1 || (options.max_boxes > 0 && s.processed_boxes >= options.max_boxes)) {
+        s.termination = one.summary.termination;
+        winner = c;  // nothing better: return what the limit allowed
+      }
+    }
+  }
+  for (const Runner& r : runners) plan.probe_boxes += r.result.summary.processed_boxes;
+  if (winner < 0) winner = 0;
+  plan.chosen = candidates[static_cast<size_t>(winner)];
+  plan.search = std::move(runners[static_cast<size_t>(winner)].result);
+  plan.search.summary.resolved_share = plan.search.summary.complete() ? 1.0 : 0.0;
+  if (candidates.size() == 1) {
+    plan.reason = "plain system: no loop has consecutive axes to eliminate";
+  } else {
+    plan.reason = fmt::format("{}: finished first of {} formulations raced ({} boxes; {} in the "
+                              "race)",
+                              plan.chosen.description, candidates.size(),
+                              plan.search.summary.processed_boxes, plan.probe_boxes);
+  }
+  plan.probe_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return plan;
+}
+
+}  // namespace constraint
