@@ -10,7 +10,7 @@
 // number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
 // column takes 4–65 s per case); with --cyclic, the cyclic permutations of §5.2 (of the
 // variables, and of all factors). The assemblies of data/assemblies are solved too (the
-// 3-RPS platform only when named: it needs the elimination of chapter 6); with
+// 3-RPS platform without its plain variants, which take hours); with
 // --elimination, the thesis's hand-chosen eliminations in two phases (Tables 6.1–6.2;
 // the row adds both phases' boxes).
 //
@@ -48,6 +48,7 @@ struct Variant {
   const Pruner* filter = nullptr;
   CyclicPermutations cyclic = CyclicPermutations::kNone;
   bool eliminate = false;  // the hand-chosen elimination of kElimination, if the case has one
+  std::string strategy = "plain";  // "auto": the planner's choice (the library's default)
 };
 
 // The thesis's hand-chosen eliminations (Tables 6.1, 6.2), until a planner chooses.
@@ -55,8 +56,17 @@ const std::map<std::string, std::vector<std::string>> kElimination = {
     {"6r-16-solutions", {"theta1", "theta6"}},
     {"6r-bad-eg0", {"theta4", "theta5", "theta6"}}};
 
-// Cases too slow for a default run (hours without elimination); run when named.
-bool SlowUnlessNamed(const std::string& name) { return name == "3-rps"; }
+// Cases whose plain search takes hours (thesis Table 6.8: 5 h): only the planner's and
+// the hand-chosen eliminations run.
+bool PlainTooSlow(const std::string& name) { return name == "3-rps"; }
+
+// The thesis's entry for a data file (the 3-RPS file is named for the robot).
+const nlohmann::json* ThesisEntry(const nlohmann::json& thesis, const std::string& name) {
+  for (const std::string& key : {name, name + "-parallel"}) {
+    if (thesis.contains(key)) return &thesis[key];
+  }
+  return nullptr;
+}
 
 std::string Cell(const nlohmann::json& stats, const char* key) {
   if (!stats.contains(key)) return "–";
@@ -115,6 +125,11 @@ int main(int argc, char** argv) {
   }
   std::vector<Variant> variants = {{"trapezoid, basic", false},
                                    {"trapezoid, + ε eq.", true}};
+  {
+    Variant planner{"default: planner", true};
+    planner.strategy = "auto";
+    variants.push_back(planner);
+  }
   if (threads > 1) variants.push_back({fmt::format("trapezoid, + ε eq., {} threads", threads), true, threads});
   if (lp && with_hybrid) variants.push_back({"hybrid: trapezoid + LP filter", true, 1, nullptr, lp.get()});
   if (lp && with_lp) variants.push_back({"LP", true, 1, lp.get()});
@@ -145,7 +160,7 @@ int main(int argc, char** argv) {
     const bool named = std::any_of(filters.begin(), filters.end(), [&](const std::string& f) {
       return name.find(f) != std::string::npos;
     });
-    if ((!filters.empty() && !named) || (SlowUnlessNamed(name) && !named)) continue;
+    if (!filters.empty() && !named) continue;
     StatusOr<MechanismFile> file = ReadMechanismFile(path.string());
     if (!file.ok()) {
       fmt::print(stderr, "{}\n", file.status().message());
@@ -153,7 +168,9 @@ int main(int argc, char** argv) {
     }
     for (const Variant& v : variants) {
       if (v.eliminate && !kElimination.count(name)) continue;
+      if (PlainTooSlow(name) && v.strategy == "plain" && !v.eliminate) continue;
       MechanismFile m = file.value();
+      m.strategy = v.strategy;
       if (v.eliminate) m.eliminate = kElimination.at(name);
       m.formulation.redundant_equation = v.redundant;
       m.formulation.cyclic_permutations = v.cyclic;
@@ -175,7 +192,7 @@ int main(int argc, char** argv) {
         }
         double search = report->summary.time_s;
         if (v.filter) search += report->filter_summary.time_s;
-        if (v.eliminate) search += report->reduced_summary.time_s;  // both phases
+        if (!report->eliminated.empty()) search += report->reduced_summary.time_s;  // both phases
         best_search = std::min(best_search, search);
         best_total = std::min(best_total, total);
         last = std::move(report).value();
@@ -193,7 +210,7 @@ int main(int argc, char** argv) {
         s.solution_boxes = f.solution_boxes;
         s.verified_boxes = f.verified_boxes;
       }
-      if (v.eliminate) {  // both phases, as the thesis's Tables 6.1–6.2 add them
+      if (!last->eliminated.empty()) {  // both phases, as the thesis's Tables 6.1–6.2 add them
         const SolverSummary& p = last->reduced_summary;
         s.processed_boxes += p.processed_boxes;
         s.box_reductions += p.box_reductions;
@@ -206,16 +223,27 @@ int main(int argc, char** argv) {
                                   : fmt::format("{} ({})", set.solutions.size(), set.certified());
       if (!last->summary.complete()) solutions += ", incomplete";
       const double main_time = last->summary.time_s;
+      std::string label = v.label;
+      if (v.strategy == "auto") {
+        label += last->eliminated.empty()
+                     ? " (plain"
+                     : fmt::format(" (eliminates {}; phase 1 {} + phase 2 {} boxes",
+                                   fmt::join(last->eliminated, ", "),
+                                   last->reduced_summary.processed_boxes,
+                                   last->summary.processed_boxes);
+        label += fmt::format("; race {} boxes, {:.2f} ms)", last->planner_boxes,
+                             1000 * last->planner_time_s);
+      }
       fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.3g} | {:.0f} |\n",
-                 name, v.label, s.processed_boxes, s.box_reductions, s.bisections, s.empty_boxes,
+                 name, label, s.processed_boxes, s.box_reductions, s.bisections, s.empty_boxes,
                  s.solution_boxes, s.verified_boxes, solutions, 1000 * best_search,
                  1000 * best_total,
                  last->summary.processed_boxes / main_time / v.threads,
                  1e9 * main_time * v.threads / std::max<std::int64_t>(1, last->summary.box_reductions));
       std::fflush(stdout);  // rows appear as they are measured
     }
-    if (thesis.contains(name)) {
-      const auto& t = thesis[name];
+    if (const nlohmann::json* entry = ThesisEntry(thesis, name)) {
+      const auto& t = *entry;
       for (const auto& [key, label] : {std::pair{"trapezoid", "thesis: trapezoid, basic"},
                                        std::pair{"trapezoid_redundant_equation", "thesis: + ε eq."},
                                        std::pair{"trapezoid_cyclic_variables", "thesis: cyclic perm. (variables)"},
@@ -228,6 +256,16 @@ int main(int argc, char** argv) {
                    Cell(st, "processed"), Cell(st, "reductions"), Cell(st, "bisected"),
                    Cell(st, "empty"), Cell(st, "solution_boxes"), Cell(st, "verified"),
                    Cell(st, "time_s"));
+      }
+      for (const char* key : {"trapezoid_elimination_wrist_two_phase", "trapezoid_elimination_two_phase"}) {
+        if (!t.contains(key)) continue;
+        const auto& p1 = t[key]["phase1"];
+        const auto& p2 = t[key]["phase2"];
+        fmt::print("| {} | thesis: elimination, two phases ({} + {} boxes) | {} | | | | {} | {} | | {:g} + {:g} (8 threads) | | | |\n",
+                   name, Cell(p1, "processed"), Cell(p2, "processed"),
+                   p1["processed"].get<std::int64_t>() + p2["processed"].get<std::int64_t>(),
+                   Cell(p2, "solution_boxes"), Cell(p2, "verified"),
+                   1000 * p1["time_s"].get<double>(), 1000 * p2["time_s"].get<double>());
       }
       if (t.contains("hybrid_time_s")) {
         fmt::print("| {} | thesis: hybrid | | | | | | | | {:g} (8 threads) | | | |\n", name,

@@ -43,6 +43,7 @@ struct SolveArgs {
   std::optional<bool> redundant;
   bool redundant_loops = false;
   std::string cyclic;
+  std::string strategy;
   std::vector<std::string> eliminate;
   bool quiet = false;
   bool verify_along = false;
@@ -214,6 +215,11 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
                  set.unresolved_clusters);
     }
   }
+  if (r.strategy == "auto") {
+    fmt::print("\nStrategy (planner): {}; the race took {:.6f} s\n", r.strategy_reason,
+               r.planner_time_s);
+    for (const std::string& why : r.planner_rejected) fmt::print("  not eliminated: {}\n", why);
+  }
   if (!r.eliminated.empty()) {
     fmt::print("\nPhase 1: the reduced system, {} eliminated\n{}", fmt::join(r.eliminated, ", "),
                r.reduced_summary.FullReport());
@@ -278,6 +284,7 @@ int RunSolve(const SolveArgs& args) {
   }
   if (args.redundant_loops) m.assembly_formulation.redundant_loops = true;
   if (!args.eliminate.empty()) m.eliminate = args.eliminate;
+  if (!args.strategy.empty()) m.strategy = args.strategy;
   if (!args.cyclic.empty()) {
     const std::optional<CyclicPermutations> mode = ParseCyclicPermutations(args.cyclic);
     if (!mode) {
@@ -389,6 +396,10 @@ int main(int argc, char** argv) {
                     "Eliminate these variables (consecutive around one loop, e.g. "
                     "theta1,theta6), then search in two phases (thesis 6.1)")
       ->delimiter(',');
+  solve->add_option("--strategy", args.strategy,
+                    "auto (default): the planner chooses what to eliminate, racing the "
+                    "candidates against the plain system; plain: no elimination")
+      ->check(CLI::IsMember({"auto", "plain"}));
   solve->add_flag("--redundant-loops", args.redundant_loops,
                   "Assemblies: add the compositions of overlapping loops as redundant loops "
                   "(thesis 5.3)");

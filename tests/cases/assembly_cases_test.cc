@@ -645,5 +645,33 @@ TEST(AssemblyCasesTest, ThreeRpsEquationsVanishExactlyAtItsAssemblyModes) {
   }
 }
 
+// Thesis Table 6.8: the default strategy (the planner eliminates both chords' spherical
+// joints) finds the 8 assembly modes, certified, in about a second; each is one of the
+// modes found above by Newton on the platform pose, and closes the file's joints.
+TEST(AssemblyCasesTest, ThreeRpsDefaultStrategyFindsTheEightModesCertified) {
+  const MechanismFile m = LoadAssembly("3-rps");
+  const FileAssembly file = ReadFileAssembly("3-rps");
+  StatusOr<SolveReport> report = SolveMechanism(m, m.solver);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  const SolveReport& r = *report;
+  EXPECT_EQ(r.strategy, "auto");
+  EXPECT_EQ(r.eliminated.size(), 6u) << r.strategy_reason;  // two spherical joints
+  EXPECT_TRUE(r.summary.complete());
+  const std::vector<PlatformPose> poses = RpsModes();
+  ASSERT_EQ(poses.size(), 8u);
+  ASSERT_EQ(r.solutions.solutions.size(), 8u);
+  ASSERT_TRUE(r.assembly.has_value());
+  std::vector<int> matched(poses.size(), 0);
+  for (size_t s = 0; s < r.solutions.solutions.size(); ++s) {
+    EXPECT_TRUE(r.solutions.solutions[s].certified) << "mode " << s + 1;
+    const Values q = NamedValues(*r.assembly, r.assembly->configurations[s].joint_values);
+    EXPECT_LT(CheckJoints(file, q).closure, 1e-9) << "mode " << s + 1;
+    for (size_t k = 0; k < poses.size(); ++k) {
+      matched[k] += MaxAngleDifference(RpsJointValues(poses[k]), q) < 1e-8;
+    }
+  }
+  for (size_t k = 0; k < poses.size(); ++k) EXPECT_EQ(matched[k], 1) << "Newton mode " << k;
+}
+
 }  // namespace
 }  // namespace constraint

@@ -149,6 +149,13 @@ std::string ResultJson(const SolveReport& report) {
   root["pruner"] = report.pruner;
   root["stats"] = StatsJson(report.summary);
   root["stats"]["total_time_s"] = report.total_time_s;
+  root["strategy"] = {{"name", report.strategy}};
+  if (report.strategy == "auto") {
+    root["strategy"]["reason"] = report.strategy_reason;
+    root["strategy"]["planner_boxes"] = report.planner_boxes;
+    root["strategy"]["planner_time_s"] = report.planner_time_s;
+    root["strategy"]["rejected"] = report.planner_rejected;
+  }
   if (!report.eliminated.empty()) {
     root["elimination"] = {{"variables", report.eliminated},
                            {"phase1_stats", StatsJson(report.reduced_summary)}};

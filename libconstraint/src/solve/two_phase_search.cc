@@ -1,5 +1,6 @@
 #include "constraint/solve/two_phase_search.h"
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 
@@ -92,6 +93,27 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   // loop's variables once per box of the other's.
   SolverSummary& stats = result.full.summary;
   stats.termination = Termination::kComplete;
+  // One eliminating loop that carries every equation (a single-loop mechanism): its
+  // search is the full system's already.
+  if (eliminated.eliminations.size() == 1 &&
+      std::all_of(full.equations().begin(), full.equations().end(), [&](const Equation& e) {
+        return e.loop == eliminated.eliminations[0].loop;
+      })) {
+    std::vector<int> dropped;
+    std::vector<std::vector<Piece>> pieces;
+    for (int i = 0; i < full.num_variables(); ++i) {
+      if (!(eliminated.eliminated >> i & 1)) continue;
+      dropped.push_back(i);
+      pieces.push_back(DomainPieces(full.variables()[i]));
+    }
+    std::vector<Box> roots;
+    for (const Box& base : bases) AppendCombinations(base, dropped, pieces, &roots);
+    result.full = SolveFrom(full, roots, options, pruner);
+    if (!result.reduced.summary.complete()) {
+      result.full.summary.termination = result.reduced.summary.termination;
+    }
+    return result;
+  }
   std::vector<std::vector<std::vector<Box>>> found(bases.size());  // [base][loop] boxes
   for (const LoopElimination& group : eliminated.eliminations) {
     std::vector<Equation> equations;

@@ -1,0 +1,121 @@
+// The elimination planner (thesis chapter 6 chosen automatically): what it rejects, what
+// it picks on the thesis's 6R loops, and that its answer is the plain search's.
+#include "constraint/solve/elimination_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/solve_mechanism.h"
+#include "test_support.h"
+
+namespace constraint {
+namespace {
+
+using testing::LoadMechanism;
+
+bool Mentions(const std::vector<std::string>& lines, const std::string& what) {
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& l) { return l.rfind(what, 0) == 0; });
+}
+
+// In 6r-16, a3 = a5 = 0 (thesis Table 4.4): axes 3, 4 and axes 5, 6 intersect, and their
+// elimination leaves a one-dimensional set (§6.2.1). No other pair meets (axes 6 and 1
+// are related through the target pose, not link 6 alone).
+TEST(EliminationPlannerTest, RejectsExactlyThePairsWhoseAxesMeet) {
+  const MechanismFile m = LoadMechanism("6r-16-solutions");
+  std::vector<std::string> expected;
+  const int n = static_cast<int>(m.chain.links.size());
+  for (int i = 0; i + 1 < n; ++i) {
+    const DhLink& link = m.chain.links[i];
+    const bool parallel = std::abs(std::sin(link.alpha)) < 1e-12;
+    if (link.a == 0 || parallel) {
+      expected.push_back("theta" + std::to_string(i + 1) + ", theta" + std::to_string(i + 2));
+    }
+  }
+  ASSERT_EQ(expected.size(), 2u);  // the table's two zero link lengths
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  std::vector<std::string> rejected;
+  const std::vector<EliminationCandidate> candidates = EliminationCandidates(system, &rejected);
+  EXPECT_EQ(rejected.size(), expected.size());
+  for (const std::string& pair : expected) EXPECT_TRUE(Mentions(rejected, pair)) << pair;
+  EXPECT_EQ(candidates.size(), 4u);  // the other four consecutive pairs
+}
+
+struct Answer {
+  SolveReport report;
+  std::vector<std::vector<double>> certified;
+};
+
+Answer SolveWith(const std::string& name, const std::string& strategy) {
+  MechanismFile m = LoadMechanism(name);
+  m.strategy = strategy;
+  StatusOr<SolveReport> r = SolveMechanism(m, m.solver);
+  EXPECT_TRUE(r.ok()) << r.status().message();
+  Answer a{r.ok() ? *r : SolveReport{}, {}};
+  for (const Solution& s : a.report.solutions.solutions) {
+    if (s.certified) a.certified.push_back(s.values);
+  }
+  return a;
+}
+
+double AngleDistance(const std::vector<double>& x, const std::vector<double>& y) {
+  double d = 0;
+  for (size_t i = 0; i < x.size(); ++i) d = std::max(d, std::abs(std::remainder(x[i] - y[i], 2 * M_PI)));
+  return d;
+}
+
+// The planner's strategy never loses a solution the plain search certifies, nor adds one.
+void ExpectSameCertifiedSolutions(const Answer& plain, const Answer& planned) {
+  ASSERT_EQ(plain.certified.size(), planned.certified.size());
+  for (const std::vector<double>& x : plain.certified) {
+    int found = 0;
+    for (const std::vector<double>& y : planned.certified) found += AngleDistance(x, y) < 1e-7;
+    EXPECT_EQ(found, 1);
+  }
+}
+
+TEST(EliminationPlannerTest, SolvesThe16Solution6RLoopInAFewHundredBoxes) {
+  const Answer plain = SolveWith("6r-16-solutions", "plain");
+  const Answer planned = SolveWith("6r-16-solutions", "auto");
+  EXPECT_EQ(planned.report.strategy, "auto");
+  EXPECT_EQ(planned.report.eliminated.size(), 2u) << planned.report.strategy_reason;
+  EXPECT_EQ(plain.certified.size(), 16u);  // thesis Fig. 4.2
+  ExpectSameCertifiedSolutions(plain, planned);
+  // Thesis Table 6.1: 338 boxes with t1, t6 eliminated; we measure 266 + 88.
+  const std::int64_t boxes =
+      planned.report.reduced_summary.processed_boxes + planned.report.summary.processed_boxes;
+  EXPECT_LT(boxes, 600);
+  EXPECT_LT(boxes, plain.report.summary.processed_boxes / 20);
+}
+
+TEST(EliminationPlannerTest, EliminatesTheSphericalWristOfBadEg0) {
+  const Answer plain = SolveWith("6r-bad-eg0", "plain");
+  const Answer planned = SolveWith("6r-bad-eg0", "auto");
+  EXPECT_EQ(plain.certified.size(), 8u);  // thesis Table 4.7
+  ExpectSameCertifiedSolutions(plain, planned);
+  // Axes 4-6 meet in a point: the three are eliminated together (thesis Eq. 6.14).
+  EXPECT_EQ(planned.report.eliminated,
+            (std::vector<std::string>{"theta4", "theta5", "theta6"}));
+}
+
+TEST(EliminationPlannerTest, KeepsThePlainSystemWhenItIsFastest) {
+  // The spherical wrist alone: three unknowns, nothing left to eliminate into.
+  const Answer planned = SolveWith("spherical-wrist", "auto");
+  EXPECT_TRUE(planned.report.eliminated.empty());
+  EXPECT_EQ(planned.certified.size(), 2u);
+}
+
+TEST(EliminationPlannerTest, AgreesWithThePlainSearchOnTheRobots) {
+  for (const std::string name : {"puma560-ik", "ur5-ik", "stanford-arm-ik"}) {
+    SCOPED_TRACE(name);
+    ExpectSameCertifiedSolutions(SolveWith(name, "plain"), SolveWith(name, "auto"));
+  }
+}
+
+}  // namespace
+}  // namespace constraint
