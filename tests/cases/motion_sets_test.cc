@@ -1,8 +1,12 @@
 // Positive-dimensional solution sets of the thesis (§4.3–4.4): components, dimension,
 // singular points.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/angle_chart.h"
@@ -75,6 +79,84 @@ TEST(MotionSetsTest, ExactGoldbergIsACurveCoveringItsMotion) {
     for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
     EXPECT_TRUE(covered) << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << " " << q[4];
   }
+}
+
+// Points of the motion with each joint driven in turn: MotionPoints on every cyclic shift
+// of the loop (T_k … T_n T_1 … T_{k-1} = I closes iff T_1 … T_n = I), mapped back to
+// the file's variable order. The double-Hooke linkage's θ1 reaches only two arcs of
+// half-width atan(1/2), which hold two of MotionPoints' six θ1 inputs.
+std::vector<std::vector<double>> MotionPointsDrivingEachJoint(const DhChain& chain) {
+  const size_t n = chain.links.size();
+  for (const DhLink& l : chain.links) EXPECT_EQ(l.joint, DhJoint::kRevolute);
+  std::vector<std::vector<double>> points;
+  for (size_t k = 0; k < n; ++k) {
+    DhChain shifted = chain;
+    std::rotate(shifted.links.begin(), shifted.links.begin() + k, shifted.links.end());
+    for (const std::vector<double>& q : testing::MotionPoints(shifted)) {
+      std::vector<double> p(n);
+      for (size_t i = 0; i < n; ++i) p[(i + k) % n] = q[i];
+      EXPECT_LT(ClosureResidual(chain, p), 1e-9);
+      points.push_back(p);
+    }
+  }
+  return points;
+}
+
+// An overconstrained 6R of §4.3 built from its defining conditions (the printed tables
+// round them, and the rounded loops do not move): a complete search, a curve whose
+// `curves` closed branches (traced by pseudo-arclength continuation on the 4×4 closure,
+// outside the library) are the largest components, a share of verified boxes, and
+// every independently computed point of the motion inside a returned box.
+void ExpectMotionCurvesCovered(const std::string& name, int curves, double verified_share) {
+  const MechanismFile m = testing::LoadMechanism(name);
+  const SolveReport r = SolveCase(name);
+  EXPECT_TRUE(r.summary.complete());
+  ASSERT_EQ(r.solutions.dimension, 1);
+  std::vector<Component> components = r.solutions.components;
+  std::sort(components.begin(), components.end(),
+            [](const Component& a, const Component& b) { return a.boxes > b.boxes; });
+  ASSERT_GE(components.size(), static_cast<size_t>(curves));
+  const double total = r.solutions.boxes.size();
+  int main_boxes = 0, main_verified = 0;
+  for (int c = 0; c < curves; ++c) {
+    EXPECT_EQ(components[c].dimension, 1) << "component " << c;
+    EXPECT_GT(components[c].boxes, 0.3 * total / curves) << "component " << c;
+    main_boxes += components[c].boxes;
+    main_verified += components[c].verified;
+  }
+  EXPECT_GE(main_boxes, 0.9 * total);
+  if (components.size() > static_cast<size_t>(curves)) {
+    EXPECT_LT(components[curves].boxes, 0.01 * total);  // the rest is clustering debris
+  }
+  EXPECT_GT(r.summary.verified_boxes, verified_share * r.summary.solution_boxes);
+  EXPECT_GT(main_verified, verified_share * main_boxes);
+
+  const std::vector<std::vector<double>> points = MotionPointsDrivingEachJoint(m.chain);
+  ASSERT_GE(points.size(), 100u);
+  for (const auto& q : points) {
+    bool covered = false;
+    for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
+    EXPECT_TRUE(covered) << fmt::format("{}", fmt::join(q, ", "));
+  }
+}
+
+// Table 4.19 with a6 = √3 a2 (Eq. 4.61; printed 5.1962): two closed branches, θ1 through
+// the full turn on each.
+TEST(MotionSetsTest, ExactSchatzIsACurveCoveringItsMotion) {
+  ExpectMotionCurvesCovered("schatz-6r-exact", 2, 0.1);  // measured: 22% verified
+}
+
+// Table 4.15 with a1 = |PR| = √5 (printed 2.2361): links 1 and 4 joined by two spherical
+// joints, at P (axes 2, 3, 4) and R (axes 5, 6, 1), turn about PR; each spherical joint's
+// two Euler decompositions give 2 × 2 closed branches.
+TEST(MotionSetsTest, ExactDoubleHookeIsACurveCoveringItsMotion) {
+  ExpectMotionCurvesCovered("double-hooke-6r-exact", 4, 0.4);  // measured: 66% verified
+}
+
+// Table 4.23 with the angles 40°, 50°, 70°, 40°, 110°, 80° and a3, a5, a6 from Eq. 4.80
+// exactly: two closed branches, θ1 through the full turn on each.
+TEST(MotionSetsTest, ExactDietmaierIsACurveCoveringItsMotion) {
+  ExpectMotionCurvesCovered("dietmaier-6r-exact", 2, 0.02);  // measured: 4% verified
 }
 
 // Table 4.26 lists ten nodes. Two of them, as printed (d = ±2, θ1 = θ2 = π, θ3 = 0), do
