@@ -167,13 +167,17 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
 
   // A fair race at the granularity of root boxes: the candidate with the fewest boxes
   // so far takes its next root, so the first to finish has (about) the fewest boxes of
-  // all. A root that alone exceeds four times the leader's count (at least 1024)
-  // drops its candidate: the plain 3-RPS, say, whose roots each need ~10⁵ boxes.
+  // all. A root may take at most four times the leader's count (at least 1024); one
+  // that needs more (the plain 3-RPS's need ~10⁵ each) is retried later with twice the
+  // budget, its spent boxes counted, so no candidate is ever dropped for good.
   struct Runner {
     std::optional<EliminatedSystem> reduced;
     std::vector<Box> roots;
     size_t next = 0;
     SearchResult result;
+    std::int64_t cost = 0;      // boxes processed, wasted ones included, plus phase 2's estimate
+    std::int64_t budget = 0;    // per root; 0 until a root has overflowed
+    bool phase2_counted = false;
     bool alive = true;
   };
   std::vector<Runner> runners(candidates.size());
@@ -195,32 +199,58 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     int c = -1;
     for (size_t i = 0; i < runners.size(); ++i) {
       if (!runners[i].alive) continue;
-      if (c < 0 || runners[i].result.summary.processed_boxes < runners[c].result.summary.processed_boxes) {
+      if (c < 0 || runners[i].cost < runners[c].cost) {
         c = static_cast<int>(i);
       }
     }
     if (c < 0) break;  // every candidate dropped
     Runner& r = runners[c];
     if (r.next == r.roots.size()) {
+      // Phase 1 done: phase 2 starts one root per phase-1 box and chart piece of the
+      // eliminated variables. Counted before the win, so that a reduced system whose
+      // many solution boxes make phase 2 dear does not beat the plain one.
+      if (r.reduced && !r.phase2_counted) {
+        std::int64_t pieces = 1;
+        for (int i = 0; i < full.num_variables(); ++i) {
+          if (r.reduced->eliminated >> i & 1) {
+            pieces *= static_cast<std::int64_t>(RootBoxes(EquationSystem(
+                {full.variables()[i]}, {}, {})).size());
+          }
+        }
+        r.cost += pieces * static_cast<std::int64_t>(r.result.solution_boxes.size());
+        r.phase2_counted = true;
+        continue;
+      }
       winner = c;
       break;
     }
     std::int64_t leader = -1;
     for (size_t i = 0; i < runners.size(); ++i) {
       if (static_cast<int>(i) != c && runners[i].alive) {
-        const std::int64_t p = runners[i].result.summary.processed_boxes;
-        leader = leader < 0 ? p : std::min(leader, p);
+        leader = leader < 0 ? runners[i].cost : std::min(leader, runners[i].cost);
       }
     }
     SolverOptions root_options = options;
     root_options.progress = nullptr;
-    if (leader >= 0) root_options.max_boxes = std::max(kMinimumRootBudget, 4 * leader);
+    if (leader >= 0) {
+      root_options.max_boxes = std::max({kMinimumRootBudget, 4 * leader, r.budget});
+    }
     if (options.max_boxes > 0) {
       const std::int64_t left = options.max_boxes - r.result.summary.processed_boxes;
       root_options.max_boxes = root_options.max_boxes > 0 ? std::min(root_options.max_boxes, left) : left;
     }
+    const bool caller_limit =
+        options.max_boxes > 0 && root_options.max_boxes == options.max_boxes - r.result.summary.processed_boxes;
     SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, {r.roots[r.next]},
                                  root_options, pruner);
+    plan.probe_boxes += one.summary.processed_boxes;
+    r.cost += one.summary.processed_boxes;
+    if (!one.summary.complete() && !caller_limit) {
+      // Over the race's budget: the boxes count as spent, and the root is searched
+      // again from scratch with twice the budget when this candidate is behind again.
+      r.budget = 2 * root_options.max_boxes;
+      continue;
+    }
     ++r.next;
     SolverSummary& s = r.result.summary;
     s.processed_boxes += one.summary.processed_boxes;
@@ -232,15 +262,11 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     s.initial_boxes += one.summary.initial_boxes;
     s.time_s += one.summary.time_s;
     for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
-    if (!one.summary.complete()) {
-      r.alive = false;  // over its budget (or the caller's box limit)
-      if (candidates.size() == 1 || (options.max_boxes > 0 && s.processed_boxes >= options.max_boxes)) {
-        s.termination = one.summary.termination;
-        winner = c;  // nothing better: return what the limit allowed
-      }
+    if (!one.summary.complete()) {  // the caller's box limit: return what it allowed
+      s.termination = one.summary.termination;
+      winner = c;
     }
   }
-  for (const Runner& r : runners) plan.probe_boxes += r.result.summary.processed_boxes;
   if (winner < 0) winner = 0;
   plan.chosen = candidates[static_cast<size_t>(winner)];
   plan.search = std::move(runners[static_cast<size_t>(winner)].result);
