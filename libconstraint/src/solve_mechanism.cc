@@ -83,8 +83,7 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
       if (plan.chosen.eliminations.empty()) {
         search = std::move(plan.search);
       } else {
-        StatusOr<EliminatedSystem> reduced = EliminateVariables(system, plan.chosen.eliminations);
-        if (!reduced.ok()) return Status::Error(mechanism.path + ": planner: " + reduced.status().message());
+        const std::optional<EliminatedSystem>& reduced = plan.chosen.reduced;
         for (int i = 0; i < system.num_variables(); ++i) {
           if (reduced->eliminated >> i & 1) report.eliminated.push_back(system.variables()[i].name);
         }

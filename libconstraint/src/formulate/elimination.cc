@@ -7,6 +7,7 @@
 #include <optional>
 
 #include <Eigen/QR>
+#include <Eigen/Dense>
 #include <fmt/format.h>
 
 namespace constraint {
@@ -45,6 +46,7 @@ namespace {
 struct ReducedLoop {
   LoopClosure left;
   std::vector<Equation> equations;
+  std::optional<PairRecovery> recovery;
 };
 
 StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial variables,
@@ -130,7 +132,7 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
     }
   }
 
-  ReducedLoop result{LoopClosure(left), {}};
+  ReducedLoop result{LoopClosure(left), {}, std::nullopt};
   const DualQuaternion<MultiAffinePolynomial> l = result.left.Expand();
   const DualQuaternion<MultiAffinePolynomial> l_mag = result.left.ExpandMagnitudes();
 
@@ -150,6 +152,24 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
   qr.setThreshold(1e-12);
   const int rank = static_cast<int>(qr.rank());
   if (rank >= 8) return Status::Error("elimination: the right side spans every component");
+  if (std::popcount(right_vars) == 2 && next == 4 && rank == 4) {
+    // Eq. 6.20 with C_r⁺ for R⁻¹Q₁ᵀ; the columns are the monomials 1, t_a, t_b, t_a t_b.
+    const Eigen::MatrixXd pinv = cr.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::MatrixXd defect = pinv * cr - Eigen::MatrixXd::Identity(4, 4);
+    const double rounding = 1e-13 * (pinv.cwiseAbs() * cr.cwiseAbs()).rowwise().sum().maxCoeff();
+    const double error = defect.cwiseAbs().rowwise().sum().maxCoeff() + rounding;
+    if (pinv.allFinite() && error < 0.25) {
+      PairRecovery recovery;
+      recovery.left = result.left;
+      recovery.a = std::countr_zero(right_vars);
+      recovery.b = 63 - std::countl_zero(right_vars);
+      for (int i = 0; i < 4; ++i) {
+        for (int c = 0; c < 8; ++c) recovery.pseudo_inverse[static_cast<size_t>(8 * i + c)] = pinv(i, c);
+      }
+      recovery.inverse_error = error;
+      result.recovery = std::move(recovery);
+    }
+  }
   const Eigen::MatrixXd q = qr.householderQ();
   const Eigen::MatrixXd q2 = q.rightCols(8 - rank);
   // At a solution, Q₂ᵀ L = c′ Q₂ᵀ C_r t_r, which vanishes only in exact arithmetic. Its
@@ -198,7 +218,8 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
     reduced[e.loop] = std::move(r).value();
   }
   // Reduced numbering: the kept variables in order.
-  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated, eliminations};
+  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated, eliminations, {}};
+  for (const LoopElimination& e : eliminations) result.recoveries.push_back(reduced[e.loop]->recovery);
   std::vector<int> index(static_cast<size_t>(full.num_variables()), -1);
   std::vector<Variable> kept_variables;
   for (int i = 0; i < full.num_variables(); ++i) {

@@ -11,7 +11,7 @@
 namespace constraint {
 namespace {
 
-constexpr std::int64_t kMinimumRootBudget = 1024;
+constexpr std::int64_t kMinimumRootBudget = 128;
 
 struct Line {
   double p[3];  // a point
@@ -120,21 +120,29 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
   // Per loop, its options of the most variables (a triple beats a pair: fewer
   // variables in phase 1, and the loops' phase-2 searches are independent anyway).
   std::vector<std::vector<LoopElimination>> per_loop;
+  std::vector<EliminatedSystem> single;  // the options' own reduced systems, in order
   for (size_t l = 0; l < full.loops().size(); ++l) {
     if (full.loops()[l].variables() == 0) continue;
     bool has_equation = false;
     for (const Equation& e : full.equations()) has_equation = has_equation || e.loop == static_cast<int>(l);
     if (!has_equation) continue;  // an implied loop (redundant, cyclic permutation)
     std::vector<LoopElimination> options;
+    std::vector<EliminatedSystem> alone;  // each option's reduced system on its own
     for (const LoopElimination& o : LoopOptions(full, static_cast<int>(l), rejected)) {
       StatusOr<EliminatedSystem> reduced = EliminateVariables(full, {o});
       if (!reduced.ok()) continue;  // e.g. three axes that do not meet
       options.push_back(o);
+      alone.push_back(std::move(reduced).value());
     }
     int most = 0;
     for (const LoopElimination& o : options) most = std::max(most, std::popcount(o.variables));
-    std::erase_if(options, [&](const LoopElimination& o) { return std::popcount(o.variables) < most; });
-    if (!options.empty()) per_loop.push_back(std::move(options));
+    std::vector<LoopElimination> kept;
+    for (size_t k = 0; k < options.size(); ++k) {
+      if (std::popcount(options[k].variables) < most) continue;
+      kept.push_back(options[k]);
+      single.push_back(std::move(alone[k]));
+    }
+    if (!kept.empty()) per_loop.push_back(std::move(kept));
   }
   // Every loop that can lose variables does (one option each); capped, since the
   // combinations multiply.
@@ -145,7 +153,12 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
   while (candidates.size() < kMaxCandidates) {
     EliminationCandidate c;
     for (size_t g = 0; g < per_loop.size(); ++g) c.eliminations.push_back(per_loop[g][pick[g]]);
-    if (EliminateVariables(full, c.eliminations).ok()) {
+    if (per_loop.size() == 1) {
+      c.reduced = std::move(single[pick[0]]);  // one loop: its option's system as it is
+    } else if (StatusOr<EliminatedSystem> reduced = EliminateVariables(full, c.eliminations); reduced.ok()) {
+      c.reduced = std::move(reduced).value();
+    }
+    if (c.reduced) {
       c.description = Describe(full, c);
       candidates.push_back(std::move(c));
     }
@@ -183,14 +196,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   std::vector<Runner> runners(candidates.size());
   for (size_t c = 0; c < candidates.size(); ++c) {
     Runner& r = runners[c];
-    if (!candidates[c].eliminations.empty()) {
-      StatusOr<EliminatedSystem> reduced = EliminateVariables(full, candidates[c].eliminations);
-      if (!reduced.ok()) {
-        r.alive = false;
-        continue;
-      }
-      r.reduced = std::move(reduced).value();
-    }
+    r.reduced = candidates[c].reduced;
     r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
     r.result.summary.termination = Termination::kComplete;
   }
@@ -233,7 +239,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     SolverOptions root_options = options;
     root_options.progress = nullptr;
     if (leader >= 0) {
-      root_options.max_boxes = std::max({kMinimumRootBudget, 4 * leader, r.budget});
+      root_options.max_boxes = std::max({kMinimumRootBudget, 2 * leader, r.budget});
     }
     if (options.max_boxes > 0) {
       const std::int64_t left = options.max_boxes - r.result.summary.processed_boxes;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <optional>
 
+#include "constraint/algebra/interval.h"
 #include "constraint/formulate/angle_chart.h"
 
 namespace constraint {
@@ -43,6 +45,82 @@ void AppendCombinations(const Box& base, const std::vector<int>& dropped,
     size_t d = 0;
     while (d < dropped.size() && ++pick[d] == pieces[d].size()) pick[d++] = 0;
     if (d == dropped.size()) break;
+  }
+}
+
+// An interval that holds every value of both (std::nullopt: unbounded).
+std::optional<Interval> Meet(std::optional<Interval> x, std::optional<Interval> y) {
+  if (!x) return y;
+  if (!y) return x;
+  return Interval(std::max(x->lo(), y->lo()), std::min(x->hi(), y->hi()));
+}
+
+std::optional<Interval> Ratio(Interval num, Interval den, bool negate) {
+  if (!den.IsPositive() && !den.IsNegative()) return std::nullopt;
+  return negate ? -(num / den) : num / den;
+}
+
+// Eq. 6.20 over a phase-1 box: v = C_r⁺ L(box) (widened by the pseudo-inverse's
+// defect) holds c′(1, t_a, t_b, t_a t_b) in the near charts, so t_a = v₁/v₀ = v₃/v₂ and,
+// in the far chart (t′ = −1/t), t′_a = −v₀/v₁ = −v₂/v₃; likewise for t_b. Each chart
+// piece is narrowed to what the ratios allow, and a piece they exclude is dropped.
+void AppendRecoveredRoots(const Box& base, const PairRecovery& r, const std::vector<Piece>& pa,
+                          const std::vector<Piece>& pb, std::vector<Box>* out) {
+  std::vector<Interval> x(base.lo.size(), Interval(0.0));
+  for (size_t i = 0; i < x.size(); ++i) x[i] = Interval(base.lo[i], base.hi[i]);
+  const DualQuaternion<Interval> l = r.left.Evaluate<Interval>(x, base.far_charts);
+  Interval v[4];
+  double largest = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    Interval sum(0.0);
+    for (int c = 0; c < 8; ++c) sum += Interval(r.pseudo_inverse[static_cast<size_t>(8 * i + c)]) * l.component(c);
+    v[i] = sum;
+    largest = std::max(largest, sum.mag());
+  }
+  // |v_true − C_r⁺L| ≤ e |v_true| and |v_true| ≤ |C_r⁺L| / (1 − e).
+  const double slack = r.inverse_error * largest / (1 - r.inverse_error) * (1 + 1e-12) + 1e-300;
+  for (Interval& vi : v) vi += Interval(-slack, slack);
+  const std::optional<Interval> a_near = Meet(Ratio(v[1], v[0], false), Ratio(v[3], v[2], false));
+  const std::optional<Interval> a_far = Meet(Ratio(v[0], v[1], true), Ratio(v[2], v[3], true));
+  const std::optional<Interval> b_near = Meet(Ratio(v[2], v[0], false), Ratio(v[3], v[1], false));
+  const std::optional<Interval> b_far = Meet(Ratio(v[0], v[2], true), Ratio(v[1], v[3], true));
+  auto narrowed = [](const Piece& p, const std::optional<Interval>& t) -> std::optional<Piece> {
+    if (!t) return p;
+    const double lo = std::max(p.lo, t->lo()), hi = std::min(p.hi, t->hi());
+    if (!(lo <= hi)) return std::nullopt;
+    return Piece{lo, hi, p.far};
+  };
+  for (const Piece& qa : pa) {
+    const std::optional<Piece> na = narrowed(qa, qa.far ? a_far : a_near);
+    if (!na) continue;
+    for (const Piece& qb : pb) {
+      const std::optional<Piece> nb = narrowed(qb, qb.far ? b_far : b_near);
+      if (!nb) continue;
+      Box box = base;
+      box.lo[r.a] = na->lo, box.hi[r.a] = na->hi;
+      box.lo[r.b] = nb->lo, box.hi[r.b] = nb->hi;
+      if (na->far) box.far_charts |= Monomial{1} << r.a;
+      if (nb->far) box.far_charts |= Monomial{1} << r.b;
+      out->push_back(std::move(box));
+    }
+  }
+}
+
+// The phase-2 roots of one elimination on top of `base`: by Eq. 6.20 when it applies,
+// else every chart combination of the eliminated variables.
+void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial variables,
+                         const std::optional<PairRecovery>& recovery, std::vector<Box>* out) {
+  std::vector<int> dropped;
+  std::vector<std::vector<Piece>> pieces;
+  for (int i = 0; i < full.num_variables(); ++i) {
+    if (!(variables >> i & 1)) continue;
+    dropped.push_back(i);
+    pieces.push_back(DomainPieces(full.variables()[i]));
+  }
+  if (recovery) {
+    AppendRecoveredRoots(base, *recovery, pieces[0], pieces[1], out);
+  } else {
+    AppendCombinations(base, dropped, pieces, out);
   }
 }
 
@@ -99,15 +177,10 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       std::all_of(full.equations().begin(), full.equations().end(), [&](const Equation& e) {
         return e.loop == eliminated.eliminations[0].loop;
       })) {
-    std::vector<int> dropped;
-    std::vector<std::vector<Piece>> pieces;
-    for (int i = 0; i < full.num_variables(); ++i) {
-      if (!(eliminated.eliminated >> i & 1)) continue;
-      dropped.push_back(i);
-      pieces.push_back(DomainPieces(full.variables()[i]));
-    }
     std::vector<Box> roots;
-    for (const Box& base : bases) AppendCombinations(base, dropped, pieces, &roots);
+    for (const Box& base : bases) {
+      AppendPhaseTwoRoots(full, base, eliminated.eliminated, eliminated.recoveries[0], &roots);
+    }
     result.full = SolveFrom(full, roots, options, pruner);
     if (!result.reduced.summary.complete()) {
       result.full.summary.termination = result.reduced.summary.termination;
@@ -115,24 +188,18 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     return result;
   }
   std::vector<std::vector<std::vector<Box>>> found(bases.size());  // [base][loop] boxes
-  for (const LoopElimination& group : eliminated.eliminations) {
+  for (size_t g = 0; g < eliminated.eliminations.size(); ++g) {
+    const LoopElimination& group = eliminated.eliminations[g];
     std::vector<Equation> equations;
     for (const Equation& e : full.equations()) {
       if (e.loop == group.loop) equations.push_back(e);
     }
     const EquationSystem loop_system(full.variables(), full.loops(), std::move(equations));
-    std::vector<int> dropped;
-    std::vector<std::vector<Piece>> pieces;
-    for (int i = 0; i < full.num_variables(); ++i) {
-      if (!(group.variables >> i & 1)) continue;
-      dropped.push_back(i);
-      pieces.push_back(DomainPieces(full.variables()[i]));
-    }
     std::vector<Box> roots;
     std::vector<size_t> owner;
     for (size_t b = 0; b < bases.size(); ++b) {
       const size_t before = roots.size();
-      AppendCombinations(bases[b], dropped, pieces, &roots);
+      AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g], &roots);
       owner.insert(owner.end(), roots.size() - before, b);
     }
     // One search per loop over all bases' roots; each solution box is traced back to its

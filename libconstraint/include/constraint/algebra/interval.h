@@ -43,6 +43,11 @@ class Interval {
     const double p1 = a.lo_ * b.lo_, p2 = a.lo_ * b.hi_, p3 = a.hi_ * b.lo_, p4 = a.hi_ * b.hi_;
     return {Down(std::min({p1, p2, p3, p4})), Up(std::max({p1, p2, p3, p4}))};
   }
+  /// @pre b excludes 0 (the caller checks b.IsPositive() || b.IsNegative()).
+  friend Interval operator/(Interval a, Interval b) {
+    const double q1 = a.lo_ / b.lo_, q2 = a.lo_ / b.hi_, q3 = a.hi_ / b.lo_, q4 = a.hi_ / b.hi_;
+    return {Down(std::min({q1, q2, q3, q4})), Up(std::max({q1, q2, q3, q4}))};
+  }
   Interval& operator+=(Interval b) { return *this = *this + b; }
   Interval& operator-=(Interval b) { return *this = *this - b; }
   Interval& operator*=(Interval b) { return *this = *this * b; }

@@ -1,6 +1,8 @@
 #ifndef CONSTRAINT_FORMULATE_ELIMINATION_H_
 #define CONSTRAINT_FORMULATE_ELIMINATION_H_
 
+#include <array>
+#include <optional>
 #include <vector>
 
 #include "constraint/algebra/multi_affine_polynomial.h"
@@ -29,6 +31,18 @@ struct LoopElimination {
   EliminationSplit split = EliminationSplit::kWithTrailingConstant;
 };
 
+/// Eq. 6.20 for a loop that loses two angles a < b with R of full rank: the monomials of
+/// the right side follow from the left side, v = c′(1, t_a, t_b, t_a t_b) = C_r⁺ L.
+/// Evaluated in interval arithmetic over a phase-1 box, v bounds t_a and t_b (their
+/// ratios), so phase 2 starts from narrow boxes instead of whole charts.
+struct PairRecovery {
+  LoopClosure left;  ///< The left side, in full-system variables.
+  int a = -1, b = -1;  ///< The eliminated angles (full-system indices), a < b.
+  std::array<double, 32> pseudo_inverse{};  ///< C_r⁺, 4 × 8, row-major.
+  /// Bound on ‖C_r⁺ C_r − I‖∞ (with its own rounding): v = C_r⁺L ± this · |v|.
+  double inverse_error = 0.0;
+};
+
 /// A system with some variables eliminated (thesis §6.1), and the way back.
 struct EliminatedSystem {
   /// Necessary conditions in the kept variables only: every solution of the full
@@ -38,6 +52,8 @@ struct EliminatedSystem {
   Monomial eliminated = 0;  ///< The eliminated variables, as full-system indices.
   /// The eliminated variables of each loop, as given (their loops share none).
   std::vector<LoopElimination> eliminations;
+  /// Per elimination, Eq. 6.20's recovery when it applies (two angles, R full rank).
+  std::vector<std::optional<PairRecovery>> recoveries;
 };
 
 /// Eliminates `variables` (a mask of full-system variables, consecutive around loop

@@ -2,6 +2,7 @@
 #define CONSTRAINT_SOLVE_ELIMINATION_PLANNER_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,8 @@ namespace constraint {
 /// eliminations, one per loop (thesis chapter 6).
 struct EliminationCandidate {
   std::vector<LoopElimination> eliminations;
-  std::string description;  ///< "plain" or e.g. "theta6, theta1 (trailing constant)".
+  std::string description;  ///< "plain system" or e.g. "eliminate theta1, theta6".
+  std::optional<EliminatedSystem> reduced;  ///< The reduced system, when eliminating.
 };
 
 /// The eliminations a planner may consider, from the loops' structure: runs of two
