@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
         }
         double search = report->summary.time_s;
         if (v.filter) search += report->filter_summary.time_s;
-        if (!report->eliminated.empty()) search += report->reduced_summary.time_s;  // both phases
+        if (report->two_phase()) search += report->reduced_summary.time_s;  // both phases
         best_search = std::min(best_search, search);
         best_total = std::min(best_total, total);
         last = std::move(report).value();
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
         s.solution_boxes = f.solution_boxes;
         s.verified_boxes = f.verified_boxes;
       }
-      if (!last->eliminated.empty()) {  // both phases, as the thesis's Tables 6.1–6.2 add them
+      if (last->two_phase()) {  // both phases, as the thesis's Tables 6.1–6.2 add them
         const SolverSummary& p = last->reduced_summary;
         s.processed_boxes += p.processed_boxes;
         s.box_reductions += p.box_reductions;
@@ -225,10 +225,12 @@ int main(int argc, char** argv) {
       const double main_time = last->summary.time_s;
       std::string label = v.label;
       if (v.strategy == "auto") {
-        label += last->eliminated.empty()
+        label += !last->two_phase()
                      ? " (plain"
-                     : fmt::format(" (eliminates {}; phase 1 {} + phase 2 {} boxes",
-                                   fmt::join(last->eliminated, ", "),
+                     : fmt::format(" ({}; phase 1 {} + phase 2 {} boxes",
+                                   last->eliminated.empty()
+                                       ? std::string("pairs from cyclic permutations")
+                                       : fmt::format("eliminates {}", fmt::join(last->eliminated, ", ")),
                                    last->reduced_summary.processed_boxes,
                                    last->summary.processed_boxes);
         label += fmt::format("; race {} boxes, {:.2f} ms)", last->planner_boxes,

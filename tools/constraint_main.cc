@@ -220,8 +220,10 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
                r.planner_time_s);
     for (const std::string& why : r.planner_rejected) fmt::print("  not eliminated: {}\n", why);
   }
-  if (!r.eliminated.empty()) {
-    fmt::print("\nPhase 1: the reduced system, {} eliminated\n{}", fmt::join(r.eliminated, ", "),
+  if (r.two_phase()) {
+    fmt::print("\nPhase 1: the reduced system, {}\n{}",
+               r.eliminated.empty() ? std::string("pairs eliminated from cyclic permutations")
+                                    : fmt::format("{} eliminated", fmt::join(r.eliminated, ", ")),
                r.reduced_summary.FullReport());
     fmt::print("\nPhase 2: the full system on phase 1's solution boxes");
   }

@@ -80,7 +80,7 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
       report.planner_boxes = plan.probe_boxes;
       report.planner_time_s = plan.probe_time_s;
       report.planner_rejected = plan.rejected;
-      if (plan.chosen.eliminations.empty()) {
+      if (!plan.chosen.reduced) {
         search = std::move(plan.search);
       } else {
         const std::optional<EliminatedSystem>& reduced = plan.chosen.reduced;

@@ -43,7 +43,15 @@ TEST(EliminationPlannerTest, RejectsExactlyThePairsWhoseAxesMeet) {
   const std::vector<EliminationCandidate> candidates = EliminationCandidates(system, &rejected);
   EXPECT_EQ(rejected.size(), expected.size());
   for (const std::string& pair : expected) EXPECT_TRUE(Mentions(rejected, pair)) << pair;
-  EXPECT_EQ(candidates.size(), 4u);  // the other four consecutive pairs
+  // The other four consecutive pairs, one at a time and (§6.2.1) all four at once.
+  int single = 0, together = 0;
+  for (const EliminationCandidate& c : candidates) {
+    ASSERT_TRUE(c.reduced.has_value());
+    single += c.eliminations.size() == 1;
+    together += c.eliminations.empty() && c.reduced->eliminated == 0;
+  }
+  EXPECT_EQ(single, 4);
+  EXPECT_EQ(together, 1);
 }
 
 struct Answer {

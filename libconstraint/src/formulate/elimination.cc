@@ -253,6 +253,37 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
   return result;
 }
 
+StatusOr<EliminatedSystem> EliminatePairsRedundantly(const EquationSystem& full,
+                                                     const std::vector<LoopElimination>& pairs) {
+  if (pairs.empty()) return Status::Error("elimination: no pair given");
+  const int loop = pairs.front().loop;
+  std::vector<LoopClosure> closures = full.loops();
+  std::vector<Equation> equations;
+  for (const Equation& e : full.equations()) {
+    if (e.loop != loop) equations.push_back(e);
+  }
+  Monomial covered = 0;
+  for (const LoopElimination& p : pairs) {
+    if (p.loop != loop) return Status::Error("elimination: the pairs are not all in one loop");
+    StatusOr<ReducedLoop> r = ReduceLoop(full, p.loop, p.variables, p.split);
+    if (!r.ok()) return r.status();
+    const int at = static_cast<int>(closures.size());
+    closures.push_back(r->left);
+    for (Equation& e : r->equations) {
+      e.loop = at;
+      covered |= e.polynomial.variables();
+      equations.push_back(std::move(e));
+    }
+  }
+  if ((full.loops()[loop].variables() & ~covered) != 0) {
+    return Status::Error("elimination: a variable of the loop is in no reduced equation");
+  }
+  EliminatedSystem result{EquationSystem(full.variables(), std::move(closures), std::move(equations)),
+                          {}, 0, {}, {}};
+  for (int i = 0; i < full.num_variables(); ++i) result.kept.push_back(i);
+  return result;
+}
+
 StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full, int loop,
                                               Monomial variables, EliminationSplit split) {
   return EliminateVariables(full, std::vector<LoopElimination>{{loop, variables, split}});

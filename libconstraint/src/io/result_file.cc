@@ -106,7 +106,7 @@ std::string ResultJson(const SolveReport& report) {
   root["dimension"] = report.solutions.dimension;
   root["complete"] =
       report.summary.complete() && (report.filter.empty() || report.filter_summary.complete()) &&
-      (report.eliminated.empty() || report.reduced_summary.complete());
+      (!report.two_phase() || report.reduced_summary.complete());
   root["settings"] = {{"sigma", report.sigma}, {"rho", report.rho}};
   json solutions = json::array();
   for (const Solution& s : report.solutions.solutions) {
@@ -156,7 +156,7 @@ std::string ResultJson(const SolveReport& report) {
     root["strategy"]["planner_time_s"] = report.planner_time_s;
     root["strategy"]["rejected"] = report.planner_rejected;
   }
-  if (!report.eliminated.empty()) {
+  if (report.two_phase()) {
     root["elimination"] = {{"variables", report.eliminated},
                            {"phase1_stats", StatsJson(report.reduced_summary)}};
   }

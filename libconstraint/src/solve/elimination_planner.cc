@@ -8,10 +8,14 @@
 
 #include <fmt/format.h>
 
+#include "constraint/formulate/angle_chart.h"
+
 namespace constraint {
 namespace {
 
 constexpr std::int64_t kMinimumRootBudget = 128;
+constexpr std::int64_t kDecisionBoxes = 20000;
+constexpr double kPhaseTwoBoxesPerRoot = 3.0;
 
 struct Line {
   double p[3];  // a point
@@ -144,9 +148,21 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
     }
     if (!kept.empty()) per_loop.push_back(std::move(kept));
   }
+  std::vector<EliminationCandidate> candidates;
+  // §6.2.1: a loop's pairs all at once, as redundant reduced equations (no phase 2
+  // search; every variable stays), for a single loop whose options are pairs.
+  if (per_loop.size() == 1 && per_loop[0].size() >= 2 && std::popcount(per_loop[0][0].variables) == 2) {
+    StatusOr<EliminatedSystem> reduced = EliminatePairsRedundantly(full, per_loop[0]);
+    if (reduced.ok()) {
+      EliminationCandidate c;
+      c.reduced = std::move(reduced).value();
+      c.description = fmt::format("the {} pairs at once, from cyclic permutations (§6.2.1)",
+                                  per_loop[0].size());
+      candidates.push_back(std::move(c));
+    }
+  }
   // Every loop that can lose variables does (one option each); capped, since the
   // combinations multiply.
-  std::vector<EliminationCandidate> candidates;
   if (per_loop.empty()) return candidates;
   std::vector<size_t> pick(per_loop.size(), 0);
   constexpr size_t kMaxCandidates = 16;
@@ -177,6 +193,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   EliminationCandidate plain;
   plain.description = "plain system";
   candidates.insert(candidates.begin(), plain);
+  // Without eliminated variables phase 2 starts one root per phase-1 box.
 
   // A fair race at the granularity of root boxes: the candidate with the fewest boxes
   // so far takes its next root, so the first to finish has (about) the fewest boxes of
@@ -191,6 +208,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     std::int64_t cost = 0;      // boxes processed, wasted ones included, plus phase 2's estimate
     std::int64_t budget = 0;    // per root; 0 until a root has overflowed
     bool phase2_counted = false;
+    std::int64_t phase2_pieces = 0;  // chart combinations of the eliminated variables
     bool alive = true;
   };
   std::vector<Runner> runners(candidates.size());
@@ -198,9 +216,18 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     Runner& r = runners[c];
     r.reduced = candidates[c].reduced;
     r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
+    if (r.reduced) {
+      r.phase2_pieces = 1;  // 1 for redundant pairs: phase 2 checks the same boxes
+      for (int i = 0; i < full.num_variables(); ++i) {
+        if (r.reduced->eliminated >> i & 1) {
+          r.phase2_pieces *= static_cast<std::int64_t>(ChartPieces(full.variables()[i].range).size());
+        }
+      }
+    }
     r.result.summary.termination = Termination::kComplete;
   }
   int winner = -1;
+  bool decided_early = false;
   while (winner < 0) {
     int c = -1;
     for (size_t i = 0; i < runners.size(); ++i) {
@@ -210,20 +237,47 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       }
     }
     if (c < 0) break;  // every candidate dropped
+    // A long race is decided early: once every candidate has spent kDecisionBoxes, the
+    // one whose count projects (by the share of its roots done) to the fewest boxes
+    // goes on alone, so racing costs about kDecisionBoxes per candidate, not a multiple
+    // of the winner's search (the C5R loop: 0.9M boxes).
+    if (runners[c].cost >= kDecisionBoxes) {
+      int best = -1;
+      double best_projection = 0.0;
+      int alive = 0;
+      for (size_t i = 0; i < runners.size(); ++i) {
+        const Runner& q = runners[i];
+        if (!q.alive) continue;
+        ++alive;
+        if (q.cost < kDecisionBoxes) {  // not every candidate has had its share yet
+          best = -1;
+          break;
+        }
+        // Phase 2 of an elimination: a few boxes per root (3 on the thesis's cases),
+        // one root per phase-1 box and chart piece of the eliminated variables.
+        // A candidate that has finished no root yet cannot be projected: not chosen.
+        if (q.next == 0) continue;
+        const double done = static_cast<double>(q.next);
+        const double phase2 = kPhaseTwoBoxesPerRoot * static_cast<double>(q.phase2_pieces) *
+                              static_cast<double>(q.result.solution_boxes.size());
+        const double projection =
+            (static_cast<double>(q.cost) + phase2) * static_cast<double>(q.roots.size()) / done;
+        if (best < 0 || projection < best_projection) best = static_cast<int>(i), best_projection = projection;
+      }
+      if (alive > 1 && best >= 0) {
+        for (size_t i = 0; i < runners.size(); ++i) runners[i].alive = static_cast<int>(i) == best;
+        decided_early = true;
+        continue;
+      }
+    }
     Runner& r = runners[c];
     if (r.next == r.roots.size()) {
       // Phase 1 done: phase 2 starts one root per phase-1 box and chart piece of the
       // eliminated variables. Counted before the win, so that a reduced system whose
       // many solution boxes make phase 2 dear does not beat the plain one.
       if (r.reduced && !r.phase2_counted) {
-        std::int64_t pieces = 1;
-        for (int i = 0; i < full.num_variables(); ++i) {
-          if (r.reduced->eliminated >> i & 1) {
-            pieces *= static_cast<std::int64_t>(RootBoxes(EquationSystem(
-                {full.variables()[i]}, {}, {})).size());
-          }
-        }
-        r.cost += pieces * static_cast<std::int64_t>(r.result.solution_boxes.size());
+        r.cost += static_cast<std::int64_t>(kPhaseTwoBoxesPerRoot * static_cast<double>(r.phase2_pieces) *
+                                            static_cast<double>(r.result.solution_boxes.size()));
         r.phase2_counted = true;
         continue;
       }
@@ -280,10 +334,11 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   if (candidates.size() == 1) {
     plan.reason = "plain system: no loop has consecutive axes to eliminate";
   } else {
-    plan.reason = fmt::format("{}: finished first of {} formulations raced ({} boxes; {} in the "
-                              "race)",
-                              plan.chosen.description, candidates.size(),
-                              plan.search.summary.processed_boxes, plan.probe_boxes);
+    plan.reason = fmt::format("{}: {} of {} formulations raced ({} boxes; {} in the race)",
+                              plan.chosen.description,
+                              decided_early ? "projected to need the fewest boxes" : "finished first",
+                              candidates.size(), plan.search.summary.processed_boxes,
+                              plan.probe_boxes);
   }
   plan.probe_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -80,6 +80,15 @@ StatusOr<EliminatedSystem> EliminateVariables(
 StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
                                               const std::vector<LoopElimination>& eliminations);
 
+/// Thesis §6.2.1: different pairs eliminated from different cyclic permutations of one
+/// loop, all at once. The loop's equations are replaced by the reduced equations of
+/// every pair in `pairs` (each in the loop's other variables); no variable is dropped,
+/// so `kept` is every variable and phase 2 is the full system on the same boxes. The
+/// pairs' solution sets meet in the true one even where one pair alone would leave a
+/// larger set. Errors: as EliminateVariables, or a loop variable no equation keeps.
+StatusOr<EliminatedSystem> EliminatePairsRedundantly(const EquationSystem& full,
+                                                     const std::vector<LoopElimination>& pairs);
+
 }  // namespace constraint
 
 #endif  // CONSTRAINT_FORMULATE_ELIMINATION_H_

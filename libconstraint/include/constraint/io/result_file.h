@@ -30,6 +30,10 @@ struct SolveReport {
   /// `summary` is then phase 2 (the full system on phase 1's boxes).
   std::vector<std::string> eliminated;
   SolverSummary reduced_summary;
+  /// Whether the search ran in two phases (reduced_summary is phase 1). Also true when
+  /// nothing was eliminated overall: pairs eliminated from cyclic permutations as
+  /// redundant equations, then the full system on their boxes.
+  bool two_phase() const { return reduced_summary.termination != Termination::kNotRun; }
   /// How the formulation was chosen: "plain", "eliminate" (given by the user) or
   /// "auto" (the planner, PlanElimination), with the planner's reason and race.
   std::string strategy = "plain";
