@@ -14,7 +14,7 @@ namespace constraint {
 namespace {
 
 constexpr std::int64_t kMinimumRootBudget = 128;
-constexpr std::int64_t kDecisionBoxes = 20000;
+constexpr std::int64_t kDecisionBoxes = 5000;
 constexpr double kPhaseTwoBoxesPerRoot = 3.0;
 
 struct Line {
