@@ -60,9 +60,10 @@ std::vector<LoopElimination> LoopOptions(const EquationSystem& full, int l,
   double scale = 1.0;
   for (size_t i = 0; i < factors.size(); ++i) {
     if (factors[i].kind != LoopFactor::Kind::kConstant) positions.push_back(static_cast<int>(i));
-    else scale = std::max(scale, std::abs(AxisAfter(factors[i].constant).p[0]) +
-                                     std::abs(AxisAfter(factors[i].constant).p[1]) +
-                                     std::abs(AxisAfter(factors[i].constant).p[2]));
+    else {  // the loop's length scale, for the intersection test
+      const Line offset = AxisAfter(factors[i].constant);
+      scale = std::max(scale, std::abs(offset.p[0]) + std::abs(offset.p[1]) + std::abs(offset.p[2]));
+    }
   }
   const int m = static_cast<int>(positions.size());
   const int n = static_cast<int>(factors.size());

@@ -196,11 +196,8 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     }
     const EquationSystem loop_system(full.variables(), full.loops(), std::move(equations));
     std::vector<Box> roots;
-    std::vector<size_t> owner;
-    for (size_t b = 0; b < bases.size(); ++b) {
-      const size_t before = roots.size();
-      AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g], &roots);
-      owner.insert(owner.end(), roots.size() - before, b);
+    for (const Box& base : bases) {
+      AppendPhaseTwoRoots(full, base, group.variables, eliminated.recoveries[g], &roots);
     }
     // One search per loop over all bases' roots; each solution box is traced back to its
     // base by the kept variables, which the search never widens.
