@@ -26,12 +26,7 @@ struct TestBox {
     BoxView box = view();
     std::copy(lo.begin(), lo.end(), box.lo());
     std::copy(hi.begin(), hi.end(), box.hi());
-    std::vector<MultiAffinePolynomial> eqs, mags;
-    for (const Equation& e : system.equations()) {
-      eqs.push_back(e.polynomial);
-      mags.push_back(e.magnitudes);
-    }
-    InitializeTables(system, eqs, mags, box);
+    InitializeTables(system, box);
   }
   BoxView view() { return BoxView(layout, block.data()); }
   CornerTableLayout layout;

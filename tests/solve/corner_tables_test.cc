@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include "constraint/formulate/dh_closure.h"
 #include "solve/random_systems.h"
+#include "test_support.h"
 
 namespace constraint {
 namespace {
@@ -18,16 +20,13 @@ TEST(CornerTablesTest, AxisUpdatesMatchDirectEvaluation) {
   const CornerTableLayout layout(system);
   std::vector<double> block(layout.block_size());
   BoxView box(layout, block.data());
-  std::vector<MultiAffinePolynomial> eqs, mags;
-  for (const Equation& e : system.equations()) {
-    eqs.push_back(e.polynomial);
-    mags.push_back(e.magnitudes);
-  }
+  std::vector<MultiAffinePolynomial> eqs;
+  for (const Equation& e : system.equations()) eqs.push_back(e.polynomial);
   for (int i = 0; i < n; ++i) {
     box.lo()[i] = -1;
     box.hi()[i] = 1;
   }
-  InitializeTables(system, eqs, mags, box);
+  InitializeTables(system, box);
   for (int step = 0; step < 40; ++step) {
     // Shrink a random side to a random sub-interval, then compare every corner.
     const int i = static_cast<int>(u(rng) * n) % n;
@@ -45,6 +44,42 @@ TEST(CornerTablesTest, AxisUpdatesMatchDirectEvaluation) {
         EXPECT_NEAR(t.values[c], exact, 1e-13) << "step " << step;
         // The tracked error bound covers the observed error.
         EXPECT_LE(std::abs(t.values[c] - exact), box.ErrorBound(j) + 1e-15);
+      }
+    }
+  }
+}
+
+// Root tables in far charts come from flipping dense coefficients; the reference is
+// EquationSystem::ChartPolynomial (MultiAffinePolynomial::FlipChart) evaluated at every
+// corner, within the table's own error bound.
+TEST(CornerTablesTest, FarChartTablesMatchTheChartPolynomials) {
+  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  const int n = system.num_variables();
+  const CornerTableLayout layout(system);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> block(layout.block_size());
+    BoxView box(layout, block.data());
+    const Monomial far = static_cast<Monomial>(rng()) & ((Monomial{1} << n) - 1);
+    box.set_far_charts(far);
+    for (int i = 0; i < n; ++i) {
+      const double a = u(rng), b = u(rng);
+      box.lo()[i] = std::min(a, b);
+      box.hi()[i] = std::max(a, b);
+    }
+    InitializeTables(system, box);
+    for (int j = 0; j < box.num_equations(); ++j) {
+      const MultiAffinePolynomial chart = system.ChartPolynomial(j, far);
+      const CornerTable t = box.table(j);
+      for (int c = 0; c < t.size(); ++c) {
+        std::vector<double> x(box.lo(), box.lo() + n);
+        for (size_t k = 0; k < t.variables.size(); ++k) {
+          if (c >> k & 1) x[t.variables[k]] = box.hi()[t.variables[k]];
+        }
+        EXPECT_NEAR(t.values[c], chart.Evaluate(x), box.ErrorBound(j) + 1e-15)
+            << "trial " << trial << ", equation " << j << ", corner " << c;
       }
     }
   }

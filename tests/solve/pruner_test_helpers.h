@@ -28,12 +28,7 @@ inline void ExpectPrunerKeepsPlantedRoots(const Pruner& pruner, std::mt19937& rn
     box.lo()[i] = i % 3 == 0 ? root[i] : root[i] - 0.2 * w(rng);
     box.hi()[i] = root[i] + 0.2 * w(rng);
   }
-  std::vector<MultiAffinePolynomial> eqs, mags;
-  for (const Equation& e : system.equations()) {
-    eqs.push_back(e.polynomial);
-    mags.push_back(e.magnitudes);
-  }
-  InitializeTables(system, eqs, mags, box);
+  InitializeTables(system, box);
   for (int pass = 0; pass < 20; ++pass) {
     ASSERT_EQ(pruner.Prune(box), PruneOutcome::kReduced) << pruner.name() << " emptied a box with a root";
     for (int i = 0; i < n; ++i) {

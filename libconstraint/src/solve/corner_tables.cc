@@ -160,21 +160,6 @@ void FlipDense(double* dense, int size, int stride, bool magnitudes) {
 
 }  // namespace
 
-void InitializeTables(const EquationSystem& system, std::span<const MultiAffinePolynomial> chart,
-                      std::span<const MultiAffinePolynomial> chart_magnitudes, BoxView box) {
-  std::vector<int> local(system.num_variables(), -1);
-  std::vector<double> bound;
-  for (int j = 0; j < box.num_equations(); ++j) {
-    CornerTable t = box.table(j);
-    std::fill(local.begin(), local.end(), -1);
-    for (size_t a = 0; a < t.variables.size(); ++a) local[t.variables[a]] = static_cast<int>(a);
-    bound.resize(t.size());
-    Densify(chart[j], local, j, t, t.values);
-    Densify(chart_magnitudes[j], local, j, t, bound.data());
-    FillTable(system, j, box, t, bound.data());
-  }
-}
-
 void InitializeTables(const EquationSystem& system, BoxView box) {
   std::vector<int> local(system.num_variables(), -1);
   std::vector<double> bound;

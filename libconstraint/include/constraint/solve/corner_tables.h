@@ -111,14 +111,11 @@ FaceBounds ComputeFaceBounds(const double* values, int n, int k);
 /// `scratch` must hold 2^n doubles.
 void ComputeAllFaceBounds(const double* values, int n, FaceBounds* out, double* scratch);
 
-/// Fills the tables of a root box from the equations in its charts. Values are
-/// computed in floating point and given a rigorous error bound from the magnitude
-/// polynomials (error ≤ γ_K Σ|a_m||x^m|, K from the number of loop factors).
-/// @pre every chart magnitude polynomial has non-negative coefficients.
-void InitializeTables(const EquationSystem& system, std::span<const MultiAffinePolynomial> chart,
-                      std::span<const MultiAffinePolynomial> chart_magnitudes, BoxView box);
-/// The same from the system's near-chart equations, put in the box's charts on the
-/// dense coefficients (no polynomial is built): what the search uses for root boxes.
+/// Fills the tables of a root box from the system's near-chart equations, put in the
+/// box's charts on the dense coefficients (as EquationSystem::ChartPolynomial, with no
+/// polynomial built). Values are computed in floating point and given a rigorous error
+/// bound from the magnitude polynomials (error ≤ γ_K Σ|a_m||x^m|, K from the number of
+/// loop factors).
 void InitializeTables(const EquationSystem& system, BoxView box);
 
 }  // namespace constraint
