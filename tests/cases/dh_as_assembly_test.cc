@@ -96,9 +96,7 @@ TEST_P(MotionCaseTest, AssemblyFormGivesTheSameMotionSet) {
   const std::vector<std::vector<double>> points = testing::MotionPoints(m.chain);
   ASSERT_FALSE(points.empty());
   for (const auto& p : points) {
-    bool covered = false;
-    for (const JointBox& b : r.assembly.solutions.boxes) covered = covered || testing::InJointBox(b, p, 1e-9);
-    EXPECT_TRUE(covered) << fmt::format("{}", fmt::join(p, ", "));
+    EXPECT_TRUE(testing::InSomeBox(r.assembly.solutions.boxes, p, 1e-9)) << fmt::format("{}", fmt::join(p, ", "));
   }
   std::printf("  %s: DH %lld boxes / %zu components, assembly %lld boxes / %zu components\n",
               GetParam().name, static_cast<long long>(r.dh.summary.processed_boxes),

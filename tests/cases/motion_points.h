@@ -1,6 +1,7 @@
 #ifndef CONSTRAINT_TESTS_CASES_MOTION_POINTS_H_
 #define CONSTRAINT_TESTS_CASES_MOTION_POINTS_H_
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -56,6 +57,13 @@ inline bool InJointBox(const JointBox& b, const std::vector<double>& q, double s
     if (offset > b.hi[i] - b.lo[i] + 2 * slack) return false;
   }
   return true;
+}
+
+/// Whether some box holds q (within `slack`, angles modulo 2π).
+inline bool InSomeBox(const std::vector<JointBox>& boxes, const std::vector<double>& q,
+                      double slack) {
+  return std::any_of(boxes.begin(), boxes.end(),
+                     [&](const JointBox& b) { return InJointBox(b, q, slack); });
 }
 
 }  // namespace constraint::testing

@@ -44,25 +44,18 @@ TEST(MotionSetsTest, ExactBennettIsOneCurve) {
   }
 }
 
-// Issue 4's goal: by default (the planner takes the loop's pairs eliminated from its
-// cyclic permutations, then the full system), the exact Bennett linkage is one
-// component of dimension 1 with most boxes verified (Newton from the centre converges
-// inside, thesis §3.3.2), and it still covers every independently computed point.
+// By default (the planner takes the loop's pairs eliminated from its cyclic
+// permutations, then the full system), the exact Bennett linkage is one component of
+// dimension 1 with most boxes verified: Newton from the centre converges inside (thesis
+// §3.3.2). ThesisCasesTest.ExactBennettBoxesCoverItsMotion checks the same solve covers
+// every independently computed point of the motion.
 TEST(MotionSetsTest, ExactBennettByDefaultIsOneMostlyVerifiedComponent) {
-  const MechanismFile m = testing::LoadMechanism("bennett-4r-exact");
   const SolveReport r = SolveCase("bennett-4r-exact");
   EXPECT_TRUE(r.summary.complete());
   ASSERT_EQ(r.solutions.dimension, 1);
   ASSERT_EQ(r.solutions.components.size(), 1u) << r.strategy_reason;
   EXPECT_EQ(r.solutions.components[0].dimension, 1);
   EXPECT_GT(r.solutions.components[0].verified, r.solutions.components[0].boxes / 2);
-  const std::vector<std::vector<double>> points = testing::MotionPoints(m.chain);
-  ASSERT_GE(points.size(), 6u);
-  for (const auto& q : points) {
-    bool covered = false;
-    for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
-    EXPECT_TRUE(covered) << q[0] << " " << q[1] << " " << q[2] << " " << q[3];
-  }
 }
 
 TEST(MotionSetsTest, VerifyingAlongTheSetVerifiesMoreBoxesOfACurve) {
@@ -96,9 +89,7 @@ TEST(MotionSetsTest, ExactGoldbergIsACurveCoveringItsMotion) {
   const std::vector<std::vector<double>> points = testing::MotionPoints(m.chain);
   ASSERT_GE(points.size(), 6u);
   for (const auto& q : points) {
-    bool covered = false;
-    for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
-    EXPECT_TRUE(covered) << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << " " << q[4];
+    EXPECT_TRUE(testing::InSomeBox(r.solutions.boxes, q, 1e-9)) << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << " " << q[4];
   }
 }
 
@@ -155,9 +146,7 @@ void ExpectMotionCurvesCovered(const std::string& name, int curves, double verif
   const std::vector<std::vector<double>> points = MotionPointsDrivingEachJoint(m.chain);
   ASSERT_GE(points.size(), 100u);
   for (const auto& q : points) {
-    bool covered = false;
-    for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
-    EXPECT_TRUE(covered) << fmt::format("{}", fmt::join(q, ", "));
+    EXPECT_TRUE(testing::InSomeBox(r.solutions.boxes, q, 1e-9)) << fmt::format("{}", fmt::join(q, ", "));
   }
 }
 

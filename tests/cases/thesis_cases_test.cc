@@ -113,9 +113,7 @@ TEST(ThesisCasesTest, ExactBennettBoxesCoverItsMotion) {
   const std::vector<std::vector<double>> points = testing::MotionPoints(m.chain);
   ASSERT_GE(points.size(), 6u);
   for (const auto& q : points) {
-    bool covered = false;
-    for (const JointBox& b : r.solutions.boxes) covered = covered || testing::InJointBox(b, q, 1e-9);
-    EXPECT_TRUE(covered) << q[0] << " " << q[1] << " " << q[2] << " " << q[3];
+    EXPECT_TRUE(testing::InSomeBox(r.solutions.boxes, q, 1e-9)) << q[0] << " " << q[1] << " " << q[2] << " " << q[3];
   }
   int verified = 0;
   for (const JointBox& b : r.solutions.boxes) verified += b.verified;

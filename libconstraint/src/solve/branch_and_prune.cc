@@ -401,15 +401,6 @@ void SortSolutionBoxes(std::vector<SolutionBox>* boxes) {
   });
 }
 
-void Accumulate(const SolverSummary& from, SolverSummary* to) {
-  to->processed_boxes += from.processed_boxes;
-  to->box_reductions += from.box_reductions;
-  to->bisections += from.bisections;
-  to->empty_boxes += from.empty_boxes;
-  to->solution_boxes += from.solution_boxes;
-  to->verified_boxes += from.verified_boxes;
-  to->resolved_share += from.resolved_share;
-}
 
 }  // namespace
 
@@ -447,7 +438,8 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, block); });
     RunParallel(ctx, roots, workers);
     for (Worker& w : workers) {
-      Accumulate(w.stats, &stats);
+      stats.AddCounts(w.stats);
+      stats.resolved_share += w.stats.resolved_share;
       for (SolutionBox& b : w.solutions) result.solution_boxes.push_back(std::move(b));
     }
   }
@@ -460,7 +452,8 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   if (!parallel) {
     Worker w(system, block);
     RunSequential(ctx, roots, w);
-    Accumulate(w.stats, &stats);
+    stats.AddCounts(w.stats);
+    stats.resolved_share += w.stats.resolved_share;
     result.solution_boxes = std::move(w.solutions);
   }
   SortSolutionBoxes(&result.solution_boxes);

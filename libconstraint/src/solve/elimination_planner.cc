@@ -210,6 +210,12 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     std::int64_t budget = 0;    // per root; 0 until a root has overflowed
     bool phase2_counted = false;
     std::int64_t phase2_pieces = 0;  // chart combinations of the eliminated variables
+    // Phase 2 of an elimination: a few boxes per root (3 on the thesis's cases), one
+    // root per phase-1 box and chart piece of the eliminated variables.
+    double PhaseTwoEstimate() const {
+      return kPhaseTwoBoxesPerRoot * static_cast<double>(phase2_pieces) *
+             static_cast<double>(result.solution_boxes.size());
+    }
     bool alive = true;
   };
   std::vector<Runner> runners(candidates.size());
@@ -254,15 +260,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
           best = -1;
           break;
         }
-        // Phase 2 of an elimination: a few boxes per root (3 on the thesis's cases),
-        // one root per phase-1 box and chart piece of the eliminated variables.
         // A candidate that has finished no root yet cannot be projected: not chosen.
         if (q.next == 0) continue;
-        const double done = static_cast<double>(q.next);
-        const double phase2 = kPhaseTwoBoxesPerRoot * static_cast<double>(q.phase2_pieces) *
-                              static_cast<double>(q.result.solution_boxes.size());
-        const double projection =
-            (static_cast<double>(q.cost) + phase2) * static_cast<double>(q.roots.size()) / done;
+        const double projection = (static_cast<double>(q.cost) + q.PhaseTwoEstimate()) *
+                                  static_cast<double>(q.roots.size()) / static_cast<double>(q.next);
         if (best < 0 || projection < best_projection) best = static_cast<int>(i), best_projection = projection;
       }
       if (alive > 1 && best >= 0) {
@@ -277,8 +278,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       // eliminated variables. Counted before the win, so that a reduced system whose
       // many solution boxes make phase 2 dear does not beat the plain one.
       if (r.reduced && !r.phase2_counted) {
-        r.cost += static_cast<std::int64_t>(kPhaseTwoBoxesPerRoot * static_cast<double>(r.phase2_pieces) *
-                                            static_cast<double>(r.result.solution_boxes.size()));
+        r.cost += static_cast<std::int64_t>(r.PhaseTwoEstimate());
         r.phase2_counted = true;
         continue;
       }
@@ -314,13 +314,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
     ++r.next;
     SolverSummary& s = r.result.summary;
-    s.processed_boxes += one.summary.processed_boxes;
-    s.box_reductions += one.summary.box_reductions;
-    s.bisections += one.summary.bisections;
-    s.empty_boxes += one.summary.empty_boxes;
-    s.solution_boxes += one.summary.solution_boxes;
-    s.verified_boxes += one.summary.verified_boxes;
-    s.initial_boxes += one.summary.initial_boxes;
+    s.AddCounts(one.summary);
     s.time_s += one.summary.time_s;
     for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
     if (!one.summary.complete()) {  // the caller's box limit: return what it allowed

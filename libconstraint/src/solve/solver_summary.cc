@@ -17,6 +17,16 @@ const char* TerminationName(Termination t) {
 
 }  // namespace
 
+void SolverSummary::AddCounts(const SolverSummary& other) {
+  processed_boxes += other.processed_boxes;
+  box_reductions += other.box_reductions;
+  bisections += other.bisections;
+  empty_boxes += other.empty_boxes;
+  solution_boxes += other.solution_boxes;
+  verified_boxes += other.verified_boxes;
+  initial_boxes += other.initial_boxes;
+}
+
 std::string SolverSummary::BriefReport() const {
   std::string s = fmt::format("{}: {} processed boxes, {} solution boxes ({} verified), {:.4f} s",
                               TerminationName(termination), processed_boxes, solution_boxes,

@@ -124,14 +124,6 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
   }
 }
 
-void Accumulate(const SolverSummary& from, SolverSummary* to) {
-  to->processed_boxes += from.processed_boxes;
-  to->box_reductions += from.box_reductions;
-  to->bisections += from.bisections;
-  to->empty_boxes += from.empty_boxes;
-  to->initial_boxes += from.initial_boxes;
-  if (!from.complete()) to->termination = from.termination;
-}
 
 }  // namespace
 
@@ -204,7 +196,8 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     SolverOptions loop_options = options;
     loop_options.verify_solution_boxes = false;  // the full system verifies below
     SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
-    Accumulate(loop_search.summary, &stats);
+    stats.AddCounts(loop_search.summary);
+    if (!loop_search.summary.complete()) stats.termination = loop_search.summary.termination;
     for (size_t b = 0; b < bases.size(); ++b) found[b].emplace_back();
     for (SolutionBox& s : loop_search.solution_boxes) {
       for (size_t b = 0; b < bases.size(); ++b) {
@@ -244,7 +237,8 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     for (Box& c : partial) combined.push_back(std::move(c));
   }
   SearchResult last = SolveFrom(full, combined, options, pruner);
-  Accumulate(last.summary, &stats);
+  stats.AddCounts(last.summary);
+  if (!last.summary.complete()) stats.termination = last.summary.termination;
   stats.solution_boxes = last.summary.solution_boxes;
   stats.verified_boxes = last.summary.verified_boxes;
   stats.resolved_share = 1.0;

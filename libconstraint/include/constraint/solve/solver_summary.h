@@ -32,6 +32,9 @@ struct SolverSummary {
   double time_s = 0.0;
 
   bool complete() const { return termination == Termination::kComplete; }
+  /// Adds the box counts of another search (processed … initial boxes; not the time,
+  /// share or termination), as for searches that together make one.
+  void AddCounts(const SolverSummary& other);
   /// One line: termination, boxes, solution boxes, time.
   std::string BriefReport() const;
   /// The statistics table, one quantity per line, in the thesis's order.
