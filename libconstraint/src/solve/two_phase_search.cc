@@ -187,30 +187,19 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       if (e.loop == group.loop) equations.push_back(e);
     }
     const EquationSystem loop_system(full.variables(), full.loops(), std::move(equations));
-    std::vector<Box> roots;
-    for (const Box& base : bases) {
-      AppendPhaseTwoRoots(full, base, group.variables, eliminated.recoveries[g], &roots);
-    }
-    // One search per loop over all bases' roots; each solution box is traced back to its
-    // base by the kept variables, which the search never widens.
+    // One search per phase-1 box, so that each loop box is known to belong to it (a
+    // box on a face two phase-1 boxes share would otherwise fit either).
     SolverOptions loop_options = options;
     loop_options.verify_solution_boxes = false;  // the full system verifies below
-    SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
-    stats.AddCounts(loop_search.summary);
-    if (!loop_search.summary.complete()) stats.termination = loop_search.summary.termination;
-    for (size_t b = 0; b < bases.size(); ++b) found[b].emplace_back();
-    for (SolutionBox& s : loop_search.solution_boxes) {
-      for (size_t b = 0; b < bases.size(); ++b) {
-        bool inside = true;
-        for (int k : eliminated.kept) {
-          inside = inside && s.box.lo[k] >= bases[b].lo[k] && s.box.hi[k] <= bases[b].hi[k] &&
-                   ((s.box.far_charts ^ bases[b].far_charts) >> k & 1) == 0;
-        }
-        if (inside) {
-          found[b].back().push_back(s.box);
-          break;
-        }
-      }
+    for (size_t b = 0; b < bases.size(); ++b) {
+      std::vector<Box> roots;
+      AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g], &roots);
+      found[b].emplace_back();
+      if (roots.empty()) continue;
+      SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
+      stats.AddCounts(loop_search.summary);
+      if (!loop_search.summary.complete()) stats.termination = loop_search.summary.termination;
+      for (SolutionBox& s : loop_search.solution_boxes) found[b].back().push_back(std::move(s.box));
     }
   }
   // The combinations of the loops' boxes, on the full system.
