@@ -1,14 +1,16 @@
 // Reproduces the thesis's tables: solves each mechanism of data/mechanisms and prints
 // our statistics beside the published ones, as markdown.
 //
-//   thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--cyclic] [--max-boxes N] [NAME...]
+//   thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--lp-threads N] [--lp-only]
+//                 [--cyclic] [--elimination] [--max-boxes N] [NAME...]
 //
 // Variants per case: the trapezoid method with the basic six equations per loop and
 // with the redundant ε equation (§5.1, our default), and the default on --threads
 // workers (2 unless given); with --hybrid, the trapezoid method followed by the LP
 // pruner on its solution boxes (§4.2.2; slow on motion sets, whose solution boxes
 // number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
-// column takes 4–65 s per case); with --cyclic, the cyclic permutations of §5.2 (of the
+// column takes 4–65 s per case, C5R 1237 s), on --lp-threads workers (1 unless given),
+// and with --lp-only without the trapezoid variants; with --cyclic, the cyclic permutations of §5.2 (of the
 // variables, and of all factors). The assemblies of data/assemblies are solved too (the
 // 3-RPS platform without its plain variants, which take hours); with
 // --elimination, the thesis's hand-chosen eliminations in two phases (Tables 6.1–6.2;
@@ -82,6 +84,8 @@ int main(int argc, char** argv) {
   int threads = 2;
   bool with_lp = false;
   bool with_hybrid = false;
+  bool lp_only = false;
+  int lp_threads = 1;
   bool with_cyclic = false;
   bool with_elimination = false;
   std::int64_t max_boxes = 0;
@@ -96,6 +100,10 @@ int main(int argc, char** argv) {
       max_boxes = std::atoll(argv[++i]);
     } else if (a == "--lp") {
       with_lp = true;
+    } else if (a == "--lp-threads" && i + 1 < argc) {
+      lp_threads = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--lp-only") {
+      lp_only = true;
     } else if (a == "--hybrid") {
       with_hybrid = true;
     } else if (a == "--cyclic") {
@@ -103,8 +111,9 @@ int main(int argc, char** argv) {
     } else if (a == "--elimination") {
       with_elimination = true;
     } else if (a == "--help" || a == "-h") {
-      fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] [--cyclic] "
-                 "[--elimination] [--max-boxes N] [NAME-SUBSTRING...]\n");
+      fmt::print("usage: thesis_tables [--repeat N] [--threads N] [--hybrid] [--lp] "
+                 "[--lp-threads N] [--lp-only] [--cyclic] [--elimination] [--max-boxes N] "
+                 "[NAME-SUBSTRING...]\n");
       return 0;
     } else {
       filters.push_back(a);
@@ -131,8 +140,13 @@ int main(int argc, char** argv) {
     variants.push_back(planner);
   }
   if (threads > 1) variants.push_back({fmt::format("trapezoid, + ε eq., {} threads", threads), true, threads});
-  if (lp && with_hybrid) variants.push_back({"hybrid: trapezoid + LP filter", true, 1, nullptr, lp.get()});
-  if (lp && with_lp) variants.push_back({"LP", true, 1, lp.get()});
+  if (lp_only) variants.clear();
+  const std::string on_lp_threads = lp_threads > 1 ? fmt::format(", {} threads", lp_threads) : "";
+  if (lp && with_hybrid) {
+    variants.push_back({"hybrid: trapezoid + LP filter" + on_lp_threads, true, lp_threads, nullptr,
+                        lp.get()});
+  }
+  if (lp && with_lp) variants.push_back({"LP" + on_lp_threads, true, lp_threads, lp.get()});
   if (with_cyclic) {
     variants.push_back({"+ cyclic perm. (variables)", true, 1, nullptr, nullptr,
                         CyclicPermutations::kVariables});
@@ -270,8 +284,8 @@ int main(int argc, char** argv) {
                    1000 * p1["time_s"].get<double>(), 1000 * p2["time_s"].get<double>());
       }
       if (t.contains("hybrid_time_s")) {
-        fmt::print("| {} | thesis: hybrid | | | | | | | | {:g} (8 threads) | | | |\n", name,
-                   1000 * t["hybrid_time_s"].get<double>());
+        fmt::print("| {} | thesis: hybrid | | | | | {} | | | {:g} (8 threads) | | | |\n", name,
+                   Cell(t, "hybrid_solution_boxes"), 1000 * t["hybrid_time_s"].get<double>());
       }
     }
   }

@@ -181,6 +181,9 @@ PruneOutcome LpPruner::DoPrune(BoxView box) const {
 
   ClpSimplex model;
   model.setLogLevel(0);
+  // The data are already O(1): 0/±1 entries and band rows scaled by a power of two.
+  // Clp's automatic scaling would only cost time (it took a third of each prune).
+  model.scaling(0);
   const std::vector<double> column_lo(lp.num_columns, 0.0), column_hi(lp.num_columns, 1.0);
   std::vector<double> objective(lp.num_columns, 0.0);
   model.loadProblem(lp.num_columns, lp.num_rows, lp.start.data(), lp.index.data(),
