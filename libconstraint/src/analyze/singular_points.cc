@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "constraint/algebra/dense_multi_affine.h"
 #include "constraint/formulate/angle_chart.h"
 
 namespace constraint {
@@ -16,11 +17,7 @@ constexpr double kNeighbourhood = 0.15;   // radians (or length units) between c
 constexpr double kExactRatio = 1e-8;      // σ_r / σ_1 of an exact rank drop
 constexpr double kExactResidual = 1e-10;  // max |f| at an accepted point
 
-struct ChartEquations {
-  std::vector<MultiAffinePolynomial> primary;
-};
-
-void Evaluate(const std::vector<MultiAffinePolynomial>& eqs, const Eigen::VectorXd& x,
+void Evaluate(const std::vector<DenseMultiAffine>& eqs, const Eigen::VectorXd& x,
               Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
   const int n = static_cast<int>(x.size());
   std::vector<double> gradient(n);
@@ -44,7 +41,7 @@ double Ratio(const Eigen::MatrixXd& jacobian, int r, int* rank) {
 }
 
 // Gauss–Newton on H(x, V) = [F(x); vec(J(x) V); upper(VᵀV − I)], numerical derivatives.
-bool Refine(const std::vector<MultiAffinePolynomial>& eqs, int k, Eigen::VectorXd* x) {
+bool Refine(const std::vector<DenseMultiAffine>& eqs, int k, Eigen::VectorXd* x) {
   const int n = static_cast<int>(x->size());
   Eigen::VectorXd f;
   Eigen::MatrixXd jacobian;
@@ -109,12 +106,12 @@ std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
   const int n = system.num_variables();
   const int r = n - dimension;  // the generic rank; σ_r vanishes at a singular point
   if (dimension < 1 || r < 1 || search.solution_boxes.empty()) return points;
-  std::map<Monomial, std::vector<MultiAffinePolynomial>> charts;
-  auto equations = [&](Monomial far) -> const std::vector<MultiAffinePolynomial>& {
+  std::map<Monomial, std::vector<DenseMultiAffine>> charts;
+  auto equations = [&](Monomial far) -> const std::vector<DenseMultiAffine>& {
     auto it = charts.find(far);
     if (it != charts.end()) return it->second;
-    std::vector<MultiAffinePolynomial> eqs;
-    for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, far));
+    std::vector<DenseMultiAffine> eqs;
+    for (int j : system.primary_equations()) eqs.emplace_back(system.ChartPolynomial(j, far));
     return charts.emplace(far, std::move(eqs)).first->second;
   };
 
@@ -148,7 +145,7 @@ std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
 
   for (const Candidate* c : chosen) {
     const Box& box = search.solution_boxes[c->box].box;
-    const std::vector<MultiAffinePolynomial>& eqs = equations(box.far_charts);
+    const std::vector<DenseMultiAffine>& eqs = equations(box.far_charts);
     const std::vector<double> centre = box.Center();
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(centre.data(), n);
     if (!Refine(eqs, dimension + 1, &x)) continue;

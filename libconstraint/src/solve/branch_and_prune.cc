@@ -34,17 +34,19 @@ constexpr std::int64_t kProgressInterval = 4096;
 class PrimaryChartCache {
  public:
   explicit PrimaryChartCache(const EquationSystem& system) : system_(system) {}
-  const std::vector<MultiAffinePolynomial>& Get(Monomial far_charts) {
+  const std::vector<DenseMultiAffine>& Get(Monomial far_charts) {
     auto it = cache_.find(far_charts);
     if (it != cache_.end()) return it->second;
-    std::vector<MultiAffinePolynomial> primary;
-    for (int j : system_.primary_equations()) primary.push_back(system_.ChartPolynomial(j, far_charts));
+    std::vector<DenseMultiAffine> primary;
+    for (int j : system_.primary_equations()) {
+      primary.emplace_back(system_.ChartPolynomial(j, far_charts));
+    }
     return cache_.emplace(far_charts, std::move(primary)).first->second;
   }
 
  private:
   const EquationSystem& system_;
-  std::map<Monomial, std::vector<MultiAffinePolynomial>> cache_;
+  std::map<Monomial, std::vector<DenseMultiAffine>> cache_;
 };
 
 // A stack of fixed-size blocks of doubles in one arena that only grows: after the
@@ -273,7 +275,7 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     // the box, since a root found far away says nothing about this box.
     NewtonOptions newton_options;
     newton_options.max_distance = 8 * solution.box.MaxWidth() + 1e-9;
-    const std::vector<MultiAffinePolynomial>& primary = w.primary.Get(solution.box.far_charts);
+    const std::vector<DenseMultiAffine>& primary = w.primary.Get(solution.box.far_charts);
     const std::vector<double> centre = solution.box.Center();
     NewtonResult newton = NewtonSolve(primary, centre, newton_options);
     solution.verified = solution.miranda || (newton.converged && solution.box.Contains(newton.x));

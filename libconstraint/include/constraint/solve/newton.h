@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "constraint/algebra/dense_multi_affine.h"
 #include "constraint/algebra/multi_affine_polynomial.h"
 
 namespace constraint {
@@ -30,13 +31,16 @@ struct NewtonResult {
 /// Newton's method on f(x) = 0 from x0, with minimum-norm least-squares steps, so it
 /// also converges onto a positive-dimensional solution set or for m ≠ n. Derivatives
 /// are exact (each f is affine in each variable; Eq. 3.27).
+NewtonResult NewtonSolve(std::span<const DenseMultiAffine> equations, std::vector<double> x0,
+                         const NewtonOptions& options = {});
+/// The same on polynomials kept as terms (converted to dense once per call).
 NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::vector<double> x0,
                          const NewtonOptions& options = {});
 
 /// From a point x of a positive-dimensional solution set, the point x + P (target − x)
 /// with P the projection onto the null space of the Jacobian at x (singular values
 /// below 1e-8 relative): a first-order step along the set towards `target`.
-std::vector<double> StepAlongSolutionSet(std::span<const MultiAffinePolynomial> equations,
+std::vector<double> StepAlongSolutionSet(std::span<const DenseMultiAffine> equations,
                                          std::span<const double> x, std::span<const double> target);
 
 }  // namespace constraint
