@@ -73,6 +73,10 @@ using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSmall, 1>;
 
 NewtonResult NewtonSolve(std::span<const DenseMultiAffine> equations, std::vector<double> x0,
                          const NewtonOptions& options) {
+  if (equations.size() == 6 && x0.size() == 6) {  // one 6R loop: fixed size, unrolled
+    return Newton<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 1>>(equations,
+                                                                          std::move(x0), options);
+  }
   if (equations.size() <= kSmall && x0.size() <= kSmall) {
     return Newton<SmallMatrix, SmallVector>(equations, std::move(x0), options);
   }
