@@ -1,5 +1,9 @@
 #include "constraint/analyze/box_clusters.h"
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
 #include <gtest/gtest.h>
 
 namespace constraint {
@@ -56,6 +60,57 @@ TEST(BoxClustersTest, ChartEdgesMeetAcrossCharts) {
   EXPECT_EQ(clusters[0], (std::vector<int>{0, 1}));
   EXPECT_EQ(clusters[1], (std::vector<int>{2, 3}));
   EXPECT_EQ(clusters[2], (std::vector<int>{4}));
+}
+
+TEST(BoxClustersTest, SharedIntervalsGiveTheBruteForceClusters) {
+  // Boxes of a motion set often share one interval on an axis (a joint pinned along a
+  // branch); the clustering reorders the axes for CGAL because of them. The clusters
+  // must be those of comparing every pair.
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> cell(0, 9);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 3 + trial % 4;
+    const int pinned = trial % n;  // this axis is one interval for most boxes
+    std::vector<Box> boxes;
+    for (int b = 0; b < 300; ++b) {
+      std::vector<double> lo(n), hi(n);
+      for (int i = 0; i < n; ++i) {
+        lo[i] = cell(rng);
+        hi[i] = lo[i] + 1.0;
+      }
+      if (b % 4 != 0) {
+        lo[pinned] = 3.0;
+        hi[pinned] = 3.0 + 1e-12;
+      }
+      boxes.push_back(MakeBox(lo, hi));
+    }
+    std::vector<int> parent(boxes.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a];
+      return a;
+    };
+    for (size_t a = 0; a < boxes.size(); ++a) {
+      for (size_t b = a + 1; b < boxes.size(); ++b) {
+        bool touch = true;
+        for (int i = 0; i < n; ++i) {
+          touch = touch && boxes[a].lo[i] <= boxes[b].hi[i] && boxes[b].lo[i] <= boxes[a].hi[i];
+        }
+        if (touch) parent[find(static_cast<int>(a))] = find(static_cast<int>(b));
+      }
+    }
+    std::vector<std::vector<int>> expected;
+    for (size_t root = 0; root < boxes.size(); ++root) {
+      std::vector<int> members;
+      for (size_t b = 0; b < boxes.size(); ++b) {
+        if (find(static_cast<int>(b)) == static_cast<int>(root)) members.push_back(static_cast<int>(b));
+      }
+      if (!members.empty()) expected.push_back(members);
+    }
+    std::sort(expected.begin(), expected.end());
+    ASSERT_GT(expected.size(), 10u) << "trial " << trial;  // a real partition to reproduce
+    EXPECT_EQ(TouchingClusters(boxes, 0.0), expected) << "trial " << trial;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "constraint/analyze/box_clusters.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <map>
 #include <numbers>
@@ -35,17 +36,43 @@ std::vector<std::vector<int>> Groups(UnionFind* components, int count) {
   return clusters;
 }
 
+// The axes in the order CGAL should see them. Its segment tree splits on the last
+// dimension first and ends in a scan sorted along dimension 0, which compares every
+// pair of boxes that overlap there. Boxes of a motion set often share one interval
+// on an axis (a joint pinned at 0 or π along a branch, 16k boxes of the C5R on one
+// interval): as dimension 0 that made the scan quadratic. So the axis with the most
+// distinct lower bounds goes to dimension 0, the next to the top, and so on down.
+template <int D>
+std::array<int, D> AxisOrder(const std::vector<Box>& boxes, const std::vector<int>& group) {
+  std::array<int, D> distinct{};
+  std::vector<double> values(group.size());
+  for (int i = 0; i < D; ++i) {
+    for (size_t g = 0; g < group.size(); ++g) values[g] = boxes[group[g]].lo[i];
+    std::sort(values.begin(), values.end());
+    distinct[i] = static_cast<int>(std::unique(values.begin(), values.end()) - values.begin());
+  }
+  std::array<int, D> by_spread;
+  std::iota(by_spread.begin(), by_spread.end(), 0);
+  std::stable_sort(by_spread.begin(), by_spread.end(),
+                   [&](int a, int b) { return distinct[a] > distinct[b]; });
+  std::array<int, D> order;  // order[dimension] = axis
+  order[0] = by_spread[0];
+  for (int r = 1; r < D; ++r) order[D - r] = by_spread[r];
+  return order;
+}
+
 template <int D>
 void JoinTouching(const std::vector<Box>& boxes, const std::vector<int>& group, double tolerance,
                   UnionFind* components) {
   using CgalBox = CGAL::Box_intersection_d::Box_with_info_d<double, D, int>;
+  const std::array<int, D> order = AxisOrder<D>(boxes, group);
   std::vector<CgalBox> cgal;
   cgal.reserve(group.size());
   double lo[D], hi[D];
   for (int index : group) {
-    for (int i = 0; i < D; ++i) {
-      lo[i] = boxes[index].lo[i] - tolerance;
-      hi[i] = boxes[index].hi[i] + tolerance;
+    for (int d = 0; d < D; ++d) {
+      lo[d] = boxes[index].lo[order[d]] - tolerance;
+      hi[d] = boxes[index].hi[order[d]] + tolerance;
     }
     cgal.emplace_back(lo, hi, index);
   }

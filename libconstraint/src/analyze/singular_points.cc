@@ -1,6 +1,7 @@
 #include "constraint/analyze/singular_points.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -17,27 +18,51 @@ constexpr double kNeighbourhood = 0.15;   // radians (or length units) between c
 constexpr double kExactRatio = 1e-8;      // σ_r / σ_1 of an exact rank drop
 constexpr double kExactResidual = 1e-10;  // max |f| at an accepted point
 
-void Evaluate(const std::vector<DenseMultiAffine>& eqs, const Eigen::VectorXd& x,
-              Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
+template <typename Vector, typename Matrix>
+void Evaluate(const std::vector<DenseMultiAffine>& eqs, const Vector& x, Vector* f,
+              Matrix* jacobian) {
   const int n = static_cast<int>(x.size());
-  std::vector<double> gradient(n);
+  std::array<double, kMaxVariables> gradient;
   f->resize(eqs.size());
   jacobian->resize(eqs.size(), n);
   for (size_t j = 0; j < eqs.size(); ++j) {
-    (*f)(j) = eqs[j].EvaluateWithGradient(std::span<const double>(x.data(), n), gradient);
+    (*f)(j) = eqs[j].EvaluateWithGradient(std::span<const double>(x.data(), n),
+                                          std::span<double>(gradient.data(), n));
     for (int i = 0; i < n; ++i) (*jacobian)(j, i) = gradient[i];
   }
 }
 
-double Ratio(const Eigen::MatrixXd& jacobian, int r, int* rank) {
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
-  const auto& s = svd.singularValues();
+// σ_r / σ_1 of the Jacobian; `svd` is the caller's, so one allocation serves every box.
+template <typename Matrix>
+double Ratio(const Matrix& jacobian, int r, int* rank, Eigen::JacobiSVD<Matrix>* svd) {
+  svd->compute(jacobian);
+  const auto& s = svd->singularValues();
   if (rank) {
     *rank = 0;
     for (int i = 0; i < s.size(); ++i) *rank += s(i) > 1e-8 * s(0);
   }
   if (s.size() < r || s(0) == 0.0) return 0.0;
   return s(r - 1) / s(0);
+}
+
+// σ_r / σ_1 at the centre of every solution box, with its index. Matrix and Vector are
+// Eigen types, of fixed capacity for small systems (this runs once per solution box).
+template <typename Matrix, typename Vector, typename Equations>
+std::vector<std::pair<double, int>> CentreRatios(const SearchResult& search, int r,
+                                                 Equations&& equations) {
+  std::vector<std::pair<double, int>> ratios;
+  ratios.reserve(search.solution_boxes.size());
+  Vector f;
+  Matrix jacobian;
+  Eigen::JacobiSVD<Matrix> svd;
+  for (size_t b = 0; b < search.solution_boxes.size(); ++b) {
+    const Box& box = search.solution_boxes[b].box;
+    const std::vector<double> centre = box.Center();
+    Evaluate(equations(box.far_charts),
+             Vector(Eigen::Map<const Eigen::VectorXd>(centre.data(), box.size())), &f, &jacobian);
+    ratios.emplace_back(Ratio(jacobian, r, nullptr, &svd), static_cast<int>(b));
+  }
+  return ratios;
 }
 
 // Gauss–Newton on H(x, V) = [F(x); vec(J(x) V); upper(VᵀV − I)], numerical derivatives.
@@ -116,42 +141,43 @@ std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
   };
 
   // Candidates: box centres by increasing σ_r/σ_1, one per neighbourhood.
+  constexpr int kSmall = 8;
+  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
+  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSmall, 1>;
+  const int m = static_cast<int>(system.primary_equations().size());
+  std::vector<std::pair<double, int>> all =
+      n <= kSmall && m <= kSmall
+          ? CentreRatios<SmallMatrix, SmallVector>(search, r, equations)
+          : CentreRatios<Eigen::MatrixXd, Eigen::VectorXd>(search, r, equations);
+  std::sort(all.begin(), all.end());
+  const double typical = all[all.size() / 2].first;
   struct Candidate {
-    double ratio;
     int box;
     std::vector<double> values;
   };
-  std::vector<Candidate> all;
-  Eigen::VectorXd f;
-  Eigen::MatrixXd jacobian;
-  for (size_t b = 0; b < search.solution_boxes.size(); ++b) {
+  std::vector<Candidate> chosen;
+  for (const auto& [ratio, b] : all) {
+    if (ratio > 0.25 * typical || static_cast<int>(chosen.size()) >= kMaxCandidates) break;
     const Box& box = search.solution_boxes[b].box;
-    const std::vector<double> centre = box.Center();
-    Evaluate(equations(box.far_charts), Eigen::Map<const Eigen::VectorXd>(centre.data(), n), &f,
-             &jacobian);
-    all.push_back({Ratio(jacobian, r, nullptr), static_cast<int>(b),
-                   JointValues(system, box.far_charts, centre)});
-  }
-  std::sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) { return a.ratio < b.ratio; });
-  const double typical = all[all.size() / 2].ratio;
-  std::vector<const Candidate*> chosen;
-  for (const Candidate& c : all) {
-    if (c.ratio > 0.25 * typical || static_cast<int>(chosen.size()) >= kMaxCandidates) break;
-    const bool near = std::any_of(chosen.begin(), chosen.end(), [&](const Candidate* o) {
-      return JointDistance(system, o->values, c.values) < kNeighbourhood;
+    std::vector<double> values = JointValues(system, box.far_charts, box.Center());
+    const bool near = std::any_of(chosen.begin(), chosen.end(), [&](const Candidate& o) {
+      return JointDistance(system, o.values, values) < kNeighbourhood;
     });
-    if (!near) chosen.push_back(&c);
+    if (!near) chosen.push_back({b, std::move(values)});
   }
 
-  for (const Candidate* c : chosen) {
-    const Box& box = search.solution_boxes[c->box].box;
+  Eigen::VectorXd f;
+  Eigen::MatrixXd jacobian;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd;
+  for (const Candidate& c : chosen) {
+    const Box& box = search.solution_boxes[c.box].box;
     const std::vector<DenseMultiAffine>& eqs = equations(box.far_charts);
     const std::vector<double> centre = box.Center();
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(centre.data(), n);
     if (!Refine(eqs, dimension + 1, &x)) continue;
     Evaluate(eqs, x, &f, &jacobian);
     SingularPoint p;
-    p.singular_value_ratio = Ratio(jacobian, r, &p.rank);
+    p.singular_value_ratio = Ratio(jacobian, r, &p.rank, &svd);
     p.residual = f.cwiseAbs().maxCoeff();
     if (p.singular_value_ratio > kExactRatio || p.residual > kExactResidual) continue;
     p.values = JointValues(system, box.far_charts, std::span<const double>(x.data(), n));
