@@ -119,6 +119,48 @@ TEST(DhClosureTest, IntervalEvaluationEnclosesDoubleEvaluation) {
   }
 }
 
+TEST(DhClosureTest, CornerProductsAreTheProductsAtTheCorners) {
+  // Against the 4×4 product at each corner, so the corner numbering is checked too.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const std::string joints : {"RRRRRR", "RPCR", "CCRP"}) {
+    const DhChain chain = RandomChain(rng, joints);
+    const LoopClosure loop = DhLoopClosure(chain);
+    const std::vector<Variable> vars = DhVariables(chain);
+    const int n = static_cast<int>(vars.size());
+    for (Monomial far : {Monomial{0}, Monomial{0b101}}) {
+      std::vector<double> lo(n), hi(n);
+      for (int i = 0; i < n; ++i) {
+        lo[i] = u(rng);
+        hi[i] = lo[i] + 0.5 * (1 + u(rng));
+      }
+      const std::vector<DualQuaternion<double>> corners = loop.EvaluateCorners<double>(lo, hi, far);
+      const std::vector<Interval> lo_i(lo.begin(), lo.end()), hi_i(hi.begin(), hi.end());
+      const std::vector<DualQuaternion<Interval>> enclosed =
+          loop.EvaluateCorners<Interval>(lo_i, hi_i, far);
+      ASSERT_EQ(corners.size(), size_t{1} << n);
+      ASSERT_EQ(enclosed.size(), corners.size());
+      for (int c = 0; c < (1 << n); ++c) {
+        std::vector<double> x(n), q(n);
+        for (int i = 0; i < n; ++i) {
+          x[i] = (c >> i & 1) ? hi[i] : lo[i];
+          q[i] = vars[i].kind == VariableKind::kAngle
+                     ? 2 * std::atan(x[i]) + ((far >> i & 1) ? std::numbers::pi : 0.0)
+                     : x[i];
+        }
+        EXPECT_LT((TransformFromDualQuaternion(corners[c]) - ForwardKinematics(chain, q))
+                      .cwiseAbs()
+                      .maxCoeff(),
+                  1e-10)
+            << joints << " corner " << c;
+        for (int k = 0; k < 8; ++k) {
+          EXPECT_TRUE(enclosed[c].component(k).Contains(corners[c].component(k)));
+        }
+      }
+    }
+  }
+}
+
 TEST(DhClosureTest, LengthVariablesNeedARange) {
   DhChain chain;
   DhLink slider;

@@ -62,15 +62,8 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     for (int r = 0; r < n; ++r) {
       const int l = system.equations()[primary[r]].loop;
       if (!loop_corners[l].empty()) continue;
-      const std::vector<int>& vars = loop_variables[l];
-      std::vector<Interval> at(static_cast<size_t>(n), Interval(0.0));
-      for (int i = 0; i < n; ++i) at[i] = Interval(box.lo[i]);
-      for (int local = 0; local < (1 << vars.size()); ++local) {
-        for (size_t a = 0; a < vars.size(); ++a) {
-          at[vars[a]] = Interval((local >> a) & 1 ? box.hi[vars[a]] : box.lo[vars[a]]);
-        }
-        loop_corners[l].push_back(system.loops()[l].Evaluate<Interval>(at, far_charts));
-      }
+      std::vector<Interval> lo(box.lo.begin(), box.lo.end()), hi(box.hi.begin(), box.hi.end());
+      loop_corners[l] = system.loops()[l].EvaluateCorners<Interval>(lo, hi, far_charts);
     }
     for (int c = 0; c < (1 << n); ++c) {
       for (int r = 0; r < n; ++r) {

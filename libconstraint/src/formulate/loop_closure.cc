@@ -1,5 +1,6 @@
 #include "constraint/formulate/loop_closure.h"
 
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -74,34 +75,82 @@ LoopClosure::LoopClosure(std::vector<LoopFactor> factors) : factors_(std::move(f
   }
 }
 
+namespace {
+
+// Factor f with its variable (if any) at the value v.
+template <typename T>
+DualQuaternion<T> FactorAt(const LoopFactor& f, const T& v, Monomial far_charts) {
+  DualQuaternion<T> g{{T(1.0), T(0.0), T(0.0), T(0.0)}, {T(0.0), T(0.0), T(0.0), T(0.0)}};
+  switch (f.kind) {
+    case LoopFactor::Kind::kConstant:
+      g = Cast<T>(f.constant);
+      break;
+    case LoopFactor::Kind::kRotationZ:
+      if (far_charts & (Monomial{1} << f.variable)) {
+        g.real = {T(0.0) - v, T(0.0), T(0.0), T(1.0)};  // (1 + t k) k = k − t
+      } else {
+        g.real = {T(1.0), T(0.0), T(0.0), v};
+      }
+      break;
+    case LoopFactor::Kind::kTranslationZ:
+      g.dual.z = T(0.5) * v;
+      break;
+  }
+  return g;
+}
+
+}  // namespace
+
 template <typename T>
 DualQuaternion<T> LoopClosure::Evaluate(std::span<const T> x, Monomial far_charts) const {
   DualQuaternion<T> product{{T(1.0), T(0.0), T(0.0), T(0.0)}, {}};
   for (const LoopFactor& f : factors_) {
-    DualQuaternion<T> g{{T(1.0), T(0.0), T(0.0), T(0.0)}, {T(0.0), T(0.0), T(0.0), T(0.0)}};
-    switch (f.kind) {
-      case LoopFactor::Kind::kConstant:
-        g = Cast<T>(f.constant);
-        break;
-      case LoopFactor::Kind::kRotationZ:
-        if (far_charts & (Monomial{1} << f.variable)) {
-          g.real = {T(0.0) - x[f.variable], T(0.0), T(0.0), T(1.0)};  // (1 + t k) k = k − t
-        } else {
-          g.real = {T(1.0), T(0.0), T(0.0), x[f.variable]};
-        }
-        break;
-      case LoopFactor::Kind::kTranslationZ:
-        g.dual.z = T(0.5) * x[f.variable];
-        break;
-    }
-    product = product * g;
+    product = product * FactorAt(f, f.variable >= 0 ? x[f.variable] : T(0.0), far_charts);
   }
   return product;
+}
+
+template <typename T>
+std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> lo,
+                                                            std::span<const T> hi,
+                                                            Monomial far_charts) const {
+  // Breadth first over the factors: `partial` holds the product so far for every
+  // choice of the variables met so far; a variable doubles it, a constant does not.
+  struct Partial {
+    DualQuaternion<T> product;
+    int corner;
+  };
+  std::vector<Partial> partial = {{{{T(1.0), T(0.0), T(0.0), T(0.0)}, {}}, 0}};
+  std::vector<Partial> next;
+  for (const LoopFactor& f : factors_) {
+    if (f.kind == LoopFactor::Kind::kConstant) {
+      const DualQuaternion<T> g = Cast<T>(f.constant);
+      for (Partial& p : partial) p.product = p.product * g;
+      continue;
+    }
+    // The corner bit of a variable is its rank among the loop's variables.
+    const int bit = std::popcount(variables_ & ((Monomial{1} << f.variable) - 1));
+    const DualQuaternion<T> at_lo = FactorAt(f, lo[f.variable], far_charts);
+    const DualQuaternion<T> at_hi = FactorAt(f, hi[f.variable], far_charts);
+    next.clear();
+    for (const Partial& p : partial) {
+      next.push_back({p.product * at_lo, p.corner});
+      next.push_back({p.product * at_hi, p.corner | 1 << bit});
+    }
+    partial.swap(next);
+  }
+  std::vector<DualQuaternion<T>> corners(partial.size());
+  for (const Partial& p : partial) corners[p.corner] = p.product;
+  return corners;
 }
 
 template DualQuaternion<double> LoopClosure::Evaluate(std::span<const double>, Monomial) const;
 template DualQuaternion<Interval> LoopClosure::Evaluate(std::span<const Interval>,
                                                         Monomial) const;
+template std::vector<DualQuaternion<double>> LoopClosure::EvaluateCorners(
+    std::span<const double>, std::span<const double>, Monomial) const;
+template std::vector<DualQuaternion<Interval>> LoopClosure::EvaluateCorners(
+    std::span<const Interval>, std::span<const Interval>, Monomial) const;
 
 DualQuaternion<MultiAffinePolynomial> LoopClosure::Expand() const {
   return ExpandFactors(factors_, false);

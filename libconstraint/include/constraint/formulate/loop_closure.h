@@ -42,6 +42,14 @@ class LoopClosure {
   template <typename T>
   DualQuaternion<T> Evaluate(std::span<const T> x, Monomial far_charts) const;
 
+  /// The product at every corner of the box [lo, hi] (indexed as x in Evaluate): entry
+  /// c is the corner whose a-th loop variable, in increasing index order, is at hi iff
+  /// bit a of c is set. Corners share the products of their common prefix, so this
+  /// costs about two products per corner instead of one per factor per corner.
+  template <typename T>
+  std::vector<DualQuaternion<T>> EvaluateCorners(std::span<const T> lo, std::span<const T> hi,
+                                                 Monomial far_charts) const;
+
   /// The product with the variables kept symbolic (near charts).
   DualQuaternion<MultiAffinePolynomial> Expand() const;
   /// The same product with every constant replaced by its absolute value, i.e. a
@@ -67,6 +75,8 @@ DualQuaternion<double> ConstantTranslation(double x, double y, double z);
 
 extern template DualQuaternion<double> LoopClosure::Evaluate(std::span<const double>,
                                                              Monomial) const;
+extern template std::vector<DualQuaternion<double>> LoopClosure::EvaluateCorners(
+    std::span<const double>, std::span<const double>, Monomial) const;
 
 }  // namespace constraint
 
