@@ -18,7 +18,7 @@ namespace constraint {
 /// evaluated term by term. Copyable value type.
 class DenseMultiAffine {
  public:
-  static constexpr int kMaxDenseVariables = 12;
+  static constexpr int kMaxDenseVariables = 10;  // 2 × 8 KiB of stack per evaluation
 
   DenseMultiAffine() = default;
   explicit DenseMultiAffine(const MultiAffinePolynomial& p);
