@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -13,6 +14,7 @@
 #if CONSTRAINT_HAVE_TBB
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for_each.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 #endif
 
@@ -394,13 +396,21 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
 }
 #endif
 
-// Sorts solution boxes so that the output does not depend on scheduling.
-void SortSolutionBoxes(std::vector<SolutionBox>* boxes) {
-  std::sort(boxes->begin(), boxes->end(), [](const SolutionBox& a, const SolutionBox& b) {
+// Sorts solution boxes so that the output does not depend on scheduling (the order is
+// total: no two boxes of a search are equal), on the search's threads.
+void SortSolutionBoxes(std::vector<SolutionBox>* boxes, int threads) {
+  const auto before = [](const SolutionBox& a, const SolutionBox& b) {
     if (a.box.far_charts != b.box.far_charts) return a.box.far_charts < b.box.far_charts;
     if (a.box.lo != b.box.lo) return a.box.lo < b.box.lo;
     return a.box.hi < b.box.hi;
-  });
+  };
+#if CONSTRAINT_HAVE_TBB
+  if (threads > 1) {
+    tbb::task_arena(threads).execute([&] { tbb::parallel_sort(boxes->begin(), boxes->end(), before); });
+    return;
+  }
+#endif
+  std::sort(boxes->begin(), boxes->end(), before);
 }
 
 
@@ -439,10 +449,21 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   if (parallel) {
     tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, block); });
     RunParallel(ctx, roots, workers);
+    // The largest worker's boxes are adopted whole and the others appended: moving
+    // boxes into a new vector took 0.07 s for the 238k of the C5R.
+    Worker* largest = nullptr;
+    size_t total = 0;
+    for (Worker& w : workers) {
+      total += w.solutions.size();
+      if (!largest || w.solutions.size() > largest->solutions.size()) largest = &w;
+    }
+    if (largest) result.solution_boxes = std::move(largest->solutions);
+    result.solution_boxes.reserve(total);
     for (Worker& w : workers) {
       stats.AddCounts(w.stats);
       stats.resolved_share += w.stats.resolved_share;
-      for (SolutionBox& b : w.solutions) result.solution_boxes.push_back(std::move(b));
+      if (&w == largest) continue;
+      std::move(w.solutions.begin(), w.solutions.end(), std::back_inserter(result.solution_boxes));
     }
   }
 #else
@@ -458,7 +479,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     stats.resolved_share += w.stats.resolved_share;
     result.solution_boxes = std::move(w.solutions);
   }
-  SortSolutionBoxes(&result.solution_boxes);
+  SortSolutionBoxes(&result.solution_boxes, parallel ? options.threads : 1);
   stats.termination = ctx.stopped.load() ? Termination::kBoxLimit : Termination::kComplete;
   if (options.progress && stats.complete()) options.progress(1.0);
   stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
