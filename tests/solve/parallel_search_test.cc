@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/dh_closure.h"
@@ -46,6 +48,47 @@ TEST(ParallelSearchTest, BoxLimitStopsEveryThread) {
   const SearchResult r = Solve(system, options);
   EXPECT_EQ(r.summary.termination, Termination::kBoxLimit);
   EXPECT_LE(r.summary.processed_boxes, 500);
+}
+
+// A search stopped by its box limit hands back the boxes it had not finished; searching
+// them continues it. Every root of the uninterrupted search (its verified points) must
+// lie in a solution box of the pieces, on one thread and on two.
+TEST(ParallelSearchTest, ResumingFromTheUnfinishedBoxesFindsEveryRoot) {
+  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  const SearchResult whole = Solve(system, m.solver);
+  ASSERT_TRUE(whole.summary.complete());
+  for (const int threads : {1, 2}) {
+    SolverOptions options = m.solver;
+    options.threads = threads;
+    options.max_boxes = 2000;
+    std::vector<Box> pending = RootBoxes(system);
+    std::vector<SolutionBox> found;
+    std::int64_t processed = 0;
+    int pieces = 0;
+    while (!pending.empty()) {
+      ASSERT_LT(++pieces, 100) << "threads " << threads;
+      const SearchResult part = SolveFrom(system, pending, options);
+      processed += part.summary.processed_boxes;
+      EXPECT_EQ(part.summary.complete(), part.unfinished.empty());
+      for (const SolutionBox& b : part.solution_boxes) found.push_back(b);
+      pending = part.unfinished;
+    }
+    EXPECT_GT(pieces, 5) << "the limit must have stopped the search several times";
+    // Fresh corner tables at the resumed boxes may prune a little differently.
+    EXPECT_NEAR(static_cast<double>(processed), static_cast<double>(whole.summary.processed_boxes),
+                0.1 * static_cast<double>(whole.summary.processed_boxes));
+    int roots = 0;
+    for (const SolutionBox& w : whole.solution_boxes) {
+      if (!w.verified) continue;
+      ++roots;
+      const bool covered = std::any_of(found.begin(), found.end(), [&](const SolutionBox& b) {
+        return b.box.far_charts == w.box.far_charts && b.box.Contains(w.refined_point, 1e-12);
+      });
+      EXPECT_TRUE(covered) << "threads " << threads;
+    }
+    EXPECT_EQ(roots, 16);
+  }
 }
 
 }  // namespace

@@ -212,6 +212,7 @@ struct Worker {
   PrimaryChartCache primary;
   SolverSummary stats;
   std::vector<SolutionBox> solutions;
+  std::vector<Box> unfinished;  // left on the stack when the box limit stopped the search
   std::int64_t unreported_boxes = 0;
   double unreported_resolved = 0.0;  // share of the volume resolved since the last report
 };
@@ -331,12 +332,25 @@ void InitializeRoot(const SearchContext& ctx, const Box& root, double share, dou
   InitializeTables(ctx.system, view);
 }
 
+// Moves the boxes of w's stack above `base` into w.unfinished (the search stopped).
+void KeepUnfinished(const SearchContext& ctx, size_t base, Worker& w) {
+  while (w.stack.size() > base) {
+    w.unfinished.push_back(ToBox(BoxView(ctx.layout, w.stack.Top())));
+    w.stack.Pop();
+  }
+}
+
 void RunSequential(SearchContext& ctx, const std::vector<Box>& roots, Worker& w) {
   const double share = 1.0 / static_cast<double>(roots.size());
-  for (const Box& root : roots) {
-    InitializeRoot(ctx, root, share, w.stack.Push());
+  for (size_t r = 0; r < roots.size(); ++r) {
+    InitializeRoot(ctx, roots[r], share, w.stack.Push());
     while (!w.stack.empty()) {
-      if (!ProcessTop(ctx, w)) return;
+      if (!ProcessTop(ctx, w)) {
+        KeepUnfinished(ctx, 0, w);
+        w.unfinished.insert(w.unfinished.end(), roots.begin() + static_cast<std::ptrdiff_t>(r) + 1,
+                            roots.end());
+        return;
+      }
     }
   }
 }
@@ -375,7 +389,7 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
       }
       while (w.stack.size() > base) {
         if (ctx.stopped.load(std::memory_order_relaxed) || !ProcessTop(ctx, w)) {
-          while (w.stack.size() > base) w.stack.Pop();
+          KeepUnfinished(ctx, base, w);
           return;
         }
         // After a bisection the two halves are on top: give the upper one away if
@@ -396,14 +410,17 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
 }
 #endif
 
-// Sorts solution boxes so that the output does not depend on scheduling (the order is
-// total: no two boxes of a search are equal), on the search's threads.
+// The order of the output boxes: total, since no two boxes of a search are equal.
+bool BoxBefore(const Box& a, const Box& b) {
+  if (a.far_charts != b.far_charts) return a.far_charts < b.far_charts;
+  if (a.lo != b.lo) return a.lo < b.lo;
+  return a.hi < b.hi;
+}
+
+// Sorts solution boxes so that the output does not depend on scheduling, on the
+// search's threads.
 void SortSolutionBoxes(std::vector<SolutionBox>* boxes, int threads) {
-  const auto before = [](const SolutionBox& a, const SolutionBox& b) {
-    if (a.box.far_charts != b.box.far_charts) return a.box.far_charts < b.box.far_charts;
-    if (a.box.lo != b.box.lo) return a.box.lo < b.box.lo;
-    return a.box.hi < b.box.hi;
-  };
+  const auto before = [](const SolutionBox& a, const SolutionBox& b) { return BoxBefore(a.box, b.box); };
 #if CONSTRAINT_HAVE_TBB
   if (threads > 1) {
     tbb::task_arena(threads).execute([&] { tbb::parallel_sort(boxes->begin(), boxes->end(), before); });
@@ -462,9 +479,11 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     for (Worker& w : workers) {
       stats.AddCounts(w.stats);
       stats.resolved_share += w.stats.resolved_share;
+      std::move(w.unfinished.begin(), w.unfinished.end(), std::back_inserter(result.unfinished));
       if (&w == largest) continue;
       std::move(w.solutions.begin(), w.solutions.end(), std::back_inserter(result.solution_boxes));
     }
+    std::sort(result.unfinished.begin(), result.unfinished.end(), BoxBefore);
   }
 #else
   if (parallel) {
@@ -478,6 +497,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     stats.AddCounts(w.stats);
     stats.resolved_share += w.stats.resolved_share;
     result.solution_boxes = std::move(w.solutions);
+    result.unfinished = std::move(w.unfinished);
   }
   SortSolutionBoxes(&result.solution_boxes, parallel ? options.threads : 1);
   stats.termination = ctx.stopped.load() ? Termination::kBoxLimit : Termination::kComplete;

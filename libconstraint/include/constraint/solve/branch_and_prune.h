@@ -17,6 +17,10 @@ namespace constraint {
 struct SearchResult {
   SolverSummary summary;
   std::vector<SolutionBox> solution_boxes;
+  /// When the box limit stopped the search: the boxes it had not finished (bounds and
+  /// charts). SolveFrom on them continues the search; its solution boxes and these
+  /// then cover every root. Empty when the search is complete.
+  std::vector<Box> unfinished;
 };
 
 /// The root boxes of the search: every combination of the chart pieces of the angle
