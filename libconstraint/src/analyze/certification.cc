@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "constraint/algebra/interval.h"
+#include "constraint/algebra/system_jacobian.h"
 
 namespace constraint {
 
@@ -21,14 +22,12 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     if (system.equations()[j].component < 0) return certificate;
   }
 
-  std::vector<MultiAffinePolynomial> chart;
-  for (int j : primary) chart.push_back(system.ChartPolynomial(j, far_charts));
-  Eigen::MatrixXd jacobian(n, n);
-  std::vector<double> gradient(n);
-  for (int r = 0; r < n; ++r) {
-    chart[r].EvaluateWithGradient(x, gradient);
-    for (int i = 0; i < n; ++i) jacobian(r, i) = gradient[i];
-  }
+  std::vector<DenseMultiAffine> chart;
+  for (int j : primary) chart.emplace_back(system.ChartPolynomial(j, far_charts));
+  Eigen::VectorXd values;
+  Eigen::MatrixXd jacobian;
+  EvaluateWithJacobian(chart, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(x.data(), n)),
+                       &values, &jacobian);
   Eigen::FullPivLU<Eigen::MatrixXd> lu(jacobian);
   if (!lu.isInvertible() || lu.rcond() < 1e-15) return certificate;
   const Eigen::MatrixXd precondition = lu.inverse();

@@ -1,13 +1,13 @@
 #include "constraint/analyze/singular_points.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 
 #include <Eigen/Dense>
 
 #include "constraint/algebra/dense_multi_affine.h"
+#include "constraint/algebra/system_jacobian.h"
 #include "constraint/formulate/angle_chart.h"
 
 namespace constraint {
@@ -18,25 +18,10 @@ constexpr double kNeighbourhood = 0.15;   // radians (or length units) between c
 constexpr double kExactRatio = 1e-8;      // σ_r / σ_1 of an exact rank drop
 constexpr double kExactResidual = 1e-10;  // max |f| at an accepted point
 
-template <typename Vector, typename Matrix>
-void Evaluate(const std::vector<DenseMultiAffine>& eqs, const Vector& x, Vector* f,
-              Matrix* jacobian) {
-  const int n = static_cast<int>(x.size());
-  std::array<double, kMaxVariables> gradient;
-  f->resize(eqs.size());
-  jacobian->resize(eqs.size(), n);
-  for (size_t j = 0; j < eqs.size(); ++j) {
-    (*f)(j) = eqs[j].EvaluateWithGradient(std::span<const double>(x.data(), n),
-                                          std::span<double>(gradient.data(), n));
-    for (int i = 0; i < n; ++i) (*jacobian)(j, i) = gradient[i];
-  }
-}
-
-// σ_r / σ_1 of the Jacobian; `svd` is the caller's, so one allocation serves every box.
-template <typename Matrix>
-double Ratio(const Matrix& jacobian, int r, int* rank, Eigen::JacobiSVD<Matrix>* svd) {
-  svd->compute(jacobian);
-  const auto& s = svd->singularValues();
+// σ_r / σ_1 of the Jacobian, and its numerical rank.
+double Ratio(const Eigen::MatrixXd& jacobian, int r, int* rank) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
+  const auto& s = svd.singularValues();
   if (rank) {
     *rank = 0;
     for (int i = 0; i < s.size(); ++i) *rank += s(i) > 1e-8 * s(0);
@@ -49,7 +34,7 @@ double Ratio(const Matrix& jacobian, int r, int* rank, Eigen::JacobiSVD<Matrix>*
 // It runs once per solution box, so the singular values come from the eigenvalues of
 // the Gram matrix J Jᵀ (a fifth of the cost of an SVD here); they lose accuracy only
 // below about 1e-8 σ_1, where every box is a candidate anyway. Matrix and Vector are
-// Eigen types, of fixed capacity for small systems.
+// Eigen types (WithSystemTypes).
 template <typename Matrix, typename Vector, typename Equations>
 std::vector<std::pair<double, int>> CentreRatios(const SearchResult& search, int r,
                                                  Equations&& equations) {
@@ -63,8 +48,9 @@ std::vector<std::pair<double, int>> CentreRatios(const SearchResult& search, int
   for (size_t b = 0; b < search.solution_boxes.size(); ++b) {
     const Box& box = search.solution_boxes[b].box;
     const std::vector<double> centre = box.Center();
-    Evaluate(equations(box.far_charts),
-             Vector(Eigen::Map<const Eigen::VectorXd>(centre.data(), box.size())), &f, &jacobian);
+    EvaluateWithJacobian<Vector>(equations(box.far_charts),
+                                 Eigen::Map<const Eigen::VectorXd>(centre.data(), box.size()), &f,
+                                 &jacobian);
     // The rows' Gram matrix has the squared singular values of J (plus zeros if m > n).
     const Gram gram = jacobian * jacobian.transpose();
     eigen.compute(gram, Eigen::EigenvaluesOnly);
@@ -85,7 +71,7 @@ bool Refine(const std::vector<DenseMultiAffine>& eqs, int k, Eigen::VectorXd* x)
   const int n = static_cast<int>(x->size());
   Eigen::VectorXd f;
   Eigen::MatrixXd jacobian;
-  Evaluate(eqs, *x, &f, &jacobian);
+  EvaluateWithJacobian(eqs, *x, &f, &jacobian);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeFullV);
   Eigen::MatrixXd v = svd.matrixV().rightCols(k);
   const int m = static_cast<int>(eqs.size());
@@ -94,7 +80,7 @@ bool Refine(const std::vector<DenseMultiAffine>& eqs, int k, Eigen::VectorXd* x)
     const Eigen::Map<const Eigen::MatrixXd> vz(z.data() + n, n, k);
     Eigen::VectorXd fz;
     Eigen::MatrixXd jz;
-    Evaluate(eqs, xz, &fz, &jz);
+    EvaluateWithJacobian(eqs, xz, &fz, &jz);
     Eigen::VectorXd h(m + m * k + k * (k + 1) / 2);
     h.head(m) = fz;
     const Eigen::MatrixXd jv = jz * vz;
@@ -156,18 +142,11 @@ std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
   };
 
   // Candidates: box centres by increasing σ_r/σ_1, one per neighbourhood.
-  constexpr int kSmall = 8;
-  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
-  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSmall, 1>;
   const int m = static_cast<int>(system.primary_equations().size());
-  std::vector<std::pair<double, int>> all;
-  if (m == 6 && n == 6) {  // one 6R loop: fixed size, unrolled
-    all = CentreRatios<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 1>>(search, r, equations);
-  } else if (n <= kSmall && m <= kSmall) {
-    all = CentreRatios<SmallMatrix, SmallVector>(search, r, equations);
-  } else {
-    all = CentreRatios<Eigen::MatrixXd, Eigen::VectorXd>(search, r, equations);
-  }
+  std::vector<std::pair<double, int>> all =
+      WithSystemTypes(m, n, [&]<typename Matrix, typename Vector>() {
+        return CentreRatios<Matrix, Vector>(search, r, equations);
+      });
   std::sort(all.begin(), all.end());
   const double typical = all[all.size() / 2].first;
   struct Candidate {
@@ -187,16 +166,15 @@ std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
 
   Eigen::VectorXd f;
   Eigen::MatrixXd jacobian;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd;
   for (const Candidate& c : chosen) {
     const Box& box = search.solution_boxes[c.box].box;
     const std::vector<DenseMultiAffine>& eqs = equations(box.far_charts);
     const std::vector<double> centre = box.Center();
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(centre.data(), n);
     if (!Refine(eqs, dimension + 1, &x)) continue;
-    Evaluate(eqs, x, &f, &jacobian);
+    EvaluateWithJacobian(eqs, x, &f, &jacobian);
     SingularPoint p;
-    p.singular_value_ratio = Ratio(jacobian, r, &p.rank, &svd);
+    p.singular_value_ratio = Ratio(jacobian, r, &p.rank);
     p.residual = f.cwiseAbs().maxCoeff();
     if (p.singular_value_ratio > kExactRatio || p.residual > kExactResidual) continue;
     p.values = JointValues(system, box.far_charts, std::span<const double>(x.data(), n));

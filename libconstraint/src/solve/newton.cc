@@ -1,29 +1,18 @@
 #include "constraint/solve/newton.h"
 
-#include <array>
 #include <cmath>
 
 #include <Eigen/Dense>
 
+#include "constraint/algebra/system_jacobian.h"
+
 namespace constraint {
 namespace {
 
-template <typename Equation, typename Matrix, typename Vector>
-void EvaluateSystem(std::span<const Equation> equations, const Vector& x, Vector* f,
-                    Matrix* jacobian) {
-  const int n = static_cast<int>(x.size());
-  std::array<double, kMaxVariables> gradient;
-  for (size_t j = 0; j < equations.size(); ++j) {
-    (*f)(j) = equations[j].EvaluateWithGradient(std::span<const double>(x.data(), n),
-                                                std::span<double>(gradient.data(), n));
-    for (int i = 0; i < n; ++i) (*jacobian)(j, i) = gradient[i];
-  }
-}
-
 // Matrix and Vector are Eigen types, fixed-capacity for small systems so that no
-// iteration allocates.
-template <typename Matrix, typename Vector, typename Equation>
-NewtonResult Newton(std::span<const Equation> equations, std::vector<double> x0,
+// iteration allocates (WithSystemTypes).
+template <typename Matrix, typename Vector>
+NewtonResult Newton(std::span<const DenseMultiAffine> equations, std::vector<double> x0,
                     const NewtonOptions& options) {
   const int n = static_cast<int>(x0.size());
   const int m = static_cast<int>(equations.size());
@@ -36,7 +25,7 @@ NewtonResult Newton(std::span<const Equation> equations, std::vector<double> x0,
   cod.setThreshold(1e-8);
   Vector step(n);
   for (int it = 0; it < options.max_iterations; ++it) {
-    EvaluateSystem(equations, x, &f, &jacobian);
+    EvaluateWithJacobian(equations, x, &f, &jacobian);
     cod.compute(jacobian);
     f = -f;
     step = cod.solve(f);
@@ -65,22 +54,14 @@ NewtonResult Newton(std::span<const Equation> equations, std::vector<double> x0,
   return result;
 }
 
-constexpr int kSmall = 8;  // systems up to kSmall × kSmall run on the stack
-using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
-using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSmall, 1>;
-
 }  // namespace
 
 NewtonResult NewtonSolve(std::span<const DenseMultiAffine> equations, std::vector<double> x0,
                          const NewtonOptions& options) {
-  if (equations.size() == 6 && x0.size() == 6) {  // one 6R loop: fixed size, unrolled
-    return Newton<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 1>>(equations,
-                                                                          std::move(x0), options);
-  }
-  if (equations.size() <= kSmall && x0.size() <= kSmall) {
-    return Newton<SmallMatrix, SmallVector>(equations, std::move(x0), options);
-  }
-  return Newton<Eigen::MatrixXd, Eigen::VectorXd>(equations, std::move(x0), options);
+  return WithSystemTypes(static_cast<int>(equations.size()), static_cast<int>(x0.size()),
+                         [&]<typename Matrix, typename Vector>() {
+                           return Newton<Matrix, Vector>(equations, std::move(x0), options);
+                         });
 }
 
 NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::vector<double> x0,
@@ -93,9 +74,9 @@ std::vector<double> StepAlongSolutionSet(std::span<const DenseMultiAffine> equat
                                          std::span<const double> x, std::span<const double> target) {
   const int n = static_cast<int>(x.size());
   const Eigen::VectorXd point = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
-  Eigen::VectorXd f(equations.size());
-  Eigen::MatrixXd jacobian(equations.size(), n);
-  EvaluateSystem<DenseMultiAffine>(equations, point, &f, &jacobian);
+  Eigen::VectorXd f;
+  Eigen::MatrixXd jacobian;
+  EvaluateWithJacobian(equations, point, &f, &jacobian);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
   int rank = 0;
@@ -105,6 +86,5 @@ std::vector<double> StepAlongSolutionSet(std::span<const DenseMultiAffine> equat
   const Eigen::VectorXd moved = point + null * (null.transpose() * towards);
   return std::vector<double>(moved.data(), moved.data() + n);
 }
-
 
 }  // namespace constraint
