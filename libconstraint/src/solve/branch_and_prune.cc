@@ -380,6 +380,11 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
                                                            tbb::feeder<WorkItem>& feeder) {
       waiting.fetch_sub(1, std::memory_order_relaxed);
       Worker& w = workers.local();
+      if (ctx.stopped.load(std::memory_order_relaxed)) {  // unfinished, as it came
+        w.unfinished.push_back(item.root ? *item.root
+                                         : ToBox(BoxView(ctx.layout, item.block.data())));
+        return;
+      }
       const size_t base = w.stack.size();
       double* top = w.stack.Push();
       if (item.root) {
