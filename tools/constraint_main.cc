@@ -127,6 +127,71 @@ void PrintConfigurations(const SolveReport& r) {
              "the world frame, quaternion (w, x, y, z); residual: 4x4 closure error)\n");
 }
 
+// The motion set's dimension, its largest components and its singular points.
+void PrintMotionSet(const SolveReport& r) {
+  const SolutionSet& set = r.solutions;
+  int verified = 0;
+  for (const JointBox& b : set.boxes) verified += b.verified;
+  fmt::print("\nThe solution set is a motion set of dimension {} (estimated): {} boxes in {} "
+             "components, {} verified (see --json for the boxes).\n",
+             set.dimension, set.boxes.size(), set.components.size(), verified);
+  std::vector<size_t> order(set.components.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return set.components[a].boxes > set.components[b].boxes;
+  });
+  const size_t shown = std::min<size_t>(order.size(), 8);
+  for (size_t k = 0; k < shown; ++k) {
+    const Component& c = set.components[order[k]];
+    fmt::print("  component {:>4}: dimension {:>2}, {:>7} boxes, {:5.1f}% verified, {} certified\n",
+               order[k], c.dimension, c.boxes, 100.0 * c.verified / c.boxes, c.certified);
+  }
+  if (shown < order.size()) fmt::print("  ... and {} smaller components\n", order.size() - shown);
+  if (!r.singular_points.empty()) {
+    fmt::print("\n{} singular point{} (the Jacobian's rank drops: nodes or transitions):\n",
+               r.singular_points.size(), r.singular_points.size() == 1 ? "" : "s");
+    for (size_t k = 0; k < r.singular_points.size(); ++k) {
+      const SingularPoint& p = r.singular_points[k];
+      std::string line = fmt::format("{:>4}  rank {}", k + 1, p.rank);
+      for (size_t i = 0; i < p.values.size(); ++i) {
+        line += "  " + JointValue(r.variables[i], p.values[i], IsAngle(r, i));
+      }
+      fmt::print("{}\n", line);
+    }
+  }
+}
+
+// The isolated solutions: configurations with poses for an assembly, else a table.
+void PrintSolutions(const SolveReport& r) {
+  const SolutionSet& set = r.solutions;
+  if (r.assembly) {
+    PrintConfigurations(r);
+    return;
+  }
+  std::string header = fmt::format("{:>4}  {:<9}", "#", "status");
+  for (const auto& v : r.variables) header += fmt::format(" {:>10}", v);
+  header += "   residual";
+  fmt::print("{}\n", header);
+  int index = 1;
+  for (const Solution& s : set.solutions) {
+    std::string rad = fmt::format("{:>4}  {:<9}", index++, s.certified ? "certified" : "unproven");
+    std::string deg = fmt::format("{:>4}  {:<9}", "", "  [deg]");
+    for (size_t i = 0; i < s.values.size(); ++i) {
+      rad += fmt::format(" {:10.6f}", s.values[i]);
+      deg += IsAngle(r, i) ? " " + Degrees(s.values[i]) : fmt::format(" {:>10}", "");
+    }
+    rad += fmt::format("   {:.1e}", s.residual);
+    fmt::print("{}\n{}\n", rad, deg);
+  }
+  fmt::print("(values in radians and length units; [deg] rows give the angles in degrees; "
+             "residual: 4x4 closure error)\n");
+  if (set.unresolved_clusters > 0) {
+    fmt::print("{} cluster(s) of solution boxes did not refine to a solution (no root found "
+               "there by Newton; see --json for the boxes).\n",
+               set.unresolved_clusters);
+  }
+}
+
 void PrintReport(const SolveReport& r, const MechanismFile& m) {
   const SolutionSet& set = r.solutions;
   fmt::print("Mechanism: {}{}\n", m.path, r.name.empty() ? "" : " (" + r.name + ")");
@@ -149,34 +214,11 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
   if (set.dimension < 0) {
     fmt::print("\nNo solution exists{}.\n", r.summary.complete() ? " (the whole domain was searched)" : " in the searched part");
   } else if (set.dimension > 0) {
-    int verified = 0;
-    for (const JointBox& b : set.boxes) verified += b.verified;
-    fmt::print("\nThe solution set is a motion set of dimension {} (estimated): {} boxes in {} "
-               "components, {} verified (see --json for the boxes).\n",
-               set.dimension, set.boxes.size(), set.components.size(), verified);
-    std::vector<size_t> order(set.components.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      return set.components[a].boxes > set.components[b].boxes;
-    });
-    const size_t shown = std::min<size_t>(order.size(), 8);
-    for (size_t k = 0; k < shown; ++k) {
-      const Component& c = set.components[order[k]];
-      fmt::print("  component {:>4}: dimension {:>2}, {:>7} boxes, {:5.1f}% verified, {} certified\n",
-                 order[k], c.dimension, c.boxes, 100.0 * c.verified / c.boxes, c.certified);
-    }
-    if (shown < order.size()) fmt::print("  ... and {} smaller components\n", order.size() - shown);
-    if (!r.singular_points.empty()) {
-      fmt::print("\n{} singular point{} (the Jacobian's rank drops: nodes or transitions):\n",
-                 r.singular_points.size(), r.singular_points.size() == 1 ? "" : "s");
-      for (size_t k = 0; k < r.singular_points.size(); ++k) {
-        const SingularPoint& p = r.singular_points[k];
-        std::string line = fmt::format("{:>4}  rank {}", k + 1, p.rank);
-        for (size_t i = 0; i < p.values.size(); ++i) {
-          line += "  " + JointValue(r.variables[i], p.values[i], IsAngle(r, i));
-        }
-        fmt::print("{}\n", line);
-      }
+    PrintMotionSet(r);
+    if (!set.solutions.empty()) {
+      fmt::print("\nBeside the motion set, {} isolated solution{} ({} certified):\n",
+                 set.solutions.size(), set.solutions.size() == 1 ? "" : "s", set.certified());
+      PrintSolutions(r);
     }
   } else if (set.solutions.empty()) {
     fmt::print("\nNo solution was found in the {} solution boxes: Newton's method converged to "
@@ -185,35 +227,11 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
                "excluded at this sigma; a table rounded to few digits often leaves such "
                "near-solutions).\n",
                set.boxes.size(), set.components.size());
-  } else if (r.assembly) {
-    fmt::print("\n{} configuration{} ({} certified):\n", set.solutions.size(),
-               set.solutions.size() == 1 ? "" : "s", set.certified());
-    PrintConfigurations(r);
   } else {
-    fmt::print("\n{} solution{} ({} certified):\n", set.solutions.size(),
-               set.solutions.size() == 1 ? "" : "s", set.certified());
-    std::string header = fmt::format("{:>4}  {:<9}", "#", "status");
-    for (const auto& v : r.variables) header += fmt::format(" {:>10}", v);
-    header += "   residual";
-    fmt::print("{}\n", header);
-    int index = 1;
-    for (const Solution& s : set.solutions) {
-      std::string rad = fmt::format("{:>4}  {:<9}", index++, s.certified ? "certified" : "unproven");
-      std::string deg = fmt::format("{:>4}  {:<9}", "", "  [deg]");
-      for (size_t i = 0; i < s.values.size(); ++i) {
-        rad += fmt::format(" {:10.6f}", s.values[i]);
-        deg += IsAngle(r, i) ? " " + Degrees(s.values[i]) : fmt::format(" {:>10}", "");
-      }
-      rad += fmt::format("   {:.1e}", s.residual);
-      fmt::print("{}\n{}\n", rad, deg);
-    }
-    fmt::print("(values in radians and length units; [deg] rows give the angles in degrees; "
-               "residual: 4x4 closure error)\n");
-    if (set.unresolved_clusters > 0) {
-      fmt::print("{} cluster(s) of solution boxes did not refine to a solution (no root found "
-                 "there by Newton; see --json for the boxes).\n",
-                 set.unresolved_clusters);
-    }
+    fmt::print("\n{} {}{} ({} certified):\n", set.solutions.size(),
+               r.assembly ? "configuration" : "solution", set.solutions.size() == 1 ? "" : "s",
+               set.certified());
+    PrintSolutions(r);
   }
   if (r.strategy == "auto") {
     fmt::print("\nStrategy (planner): {}; the race took {:.6f} s\n", r.strategy_reason,

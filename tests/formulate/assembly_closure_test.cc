@@ -231,7 +231,7 @@ SystemPoint PointOf(const EquationSystem& system, const std::map<std::string, do
     }
     p.unknowns.push_back(it->second);
     if (v.kind == VariableKind::kLength) {
-      p.x.push_back(it->second);
+      p.x.push_back(it->second / v.scale);  // lengths are searched in the system's unit
       continue;
     }
     const double theta = std::remainder(it->second, 2 * kPi);
@@ -325,7 +325,8 @@ void ExpectClosesAtKnownConfiguration(const AssemblyFormulation& f, const KnownA
     double residual = 0;
     for (size_t l = 0; l < f.loops().loops.size(); ++l) {
       const Mat4 expected = known.LoopMatrix(f.loops().loops[l], q);
-      const Mat4 product = NormalizedTransform(system.loops()[l].Evaluate<double>(p.x, p.far));
+      Mat4 product = NormalizedTransform(system.loops()[l].Evaluate<double>(p.x, p.far));
+      product.topRightCorner<3, 1>() *= system.length_unit();  // back to the file's units
       EXPECT_LT(MaxAbsDifference(product, expected), 1e-9) << "loop " << l;
       if (static_cast<int>(l) < f.loops().independent) {
         residual = std::max(residual, MaxAbsDifference(expected, Mat4::Identity()));

@@ -38,12 +38,17 @@ std::vector<double> RandomValues(std::mt19937& rng, const DhChain& chain) {
   return q;
 }
 
-// Chart coordinates of joint values, all angles in the chart `far` says.
-std::vector<double> ChartPoint(const DhChain& chain, const std::vector<double>& q, Monomial far) {
+// Search coordinates of joint values, all angles in the chart `far` says and lengths
+// in units of `length` (the system's Variable::scale).
+std::vector<double> ChartPoint(const DhChain& chain, const std::vector<double>& q, Monomial far,
+                               double length = 1.0) {
   std::vector<double> x = q;
   const std::vector<Variable> vars = DhVariables(chain);
   for (size_t i = 0; i < q.size(); ++i) {
-    if (vars[i].kind != VariableKind::kAngle) continue;
+    if (vars[i].kind != VariableKind::kAngle) {
+      x[i] = q[i] / length;
+      continue;
+    }
     const double shift = (far >> i & 1) ? std::numbers::pi : 0.0;
     x[i] = std::tan(WrapAngle(q[i] - shift) / 2);
   }
@@ -77,8 +82,9 @@ TEST(DhClosureTest, EquationsVanishExactlyWhenTheChainReachesItsTarget) {
     const EquationSystem system = BuildDhSystem(chain, {.redundant_equation = true});
     EXPECT_EQ(system.num_equations(), 7);
     EXPECT_EQ(system.primary_equations().size(), 6u);
+    ASSERT_EQ(system.variables()[3].kind, VariableKind::kLength);  // d3
     for (Monomial far : {Monomial{0}, Monomial{0b110011}}) {
-      const std::vector<double> x = ChartPoint(chain, q, far);
+      const std::vector<double> x = ChartPoint(chain, q, far, system.variables()[3].scale);
       std::vector<double> off = x;
       off[0] += 0.05;
       std::vector<double> abs_x(x.size()), abs_off(x.size());
@@ -117,6 +123,53 @@ TEST(DhClosureTest, IntervalEvaluationEnclosesDoubleEvaluation) {
       EXPECT_LT(gi.component(c).radius(), 1e-12);
     }
   }
+}
+
+// The interval product must hold the exact product of the chain as its numbers are
+// given (cos and sin of the stored angles), not only the product of the rounded
+// constants: computed here in long double, with the test's own factors.
+TEST(DhClosureTest, IntervalEvaluationEnclosesTheExactConstants) {
+  using Q = Quaternion<long double>;
+  using DQ = DualQuaternion<long double>;
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const DhChain chain = RandomChain(rng, trial % 2 ? "RPRCRR" : "PPRRPR");
+    const LoopClosure loop = DhLoopClosure(chain);
+    std::vector<double> x;
+    for (const DhLink& l : chain.links) {
+      if (l.theta_varies()) x.push_back(u(rng));
+      if (l.d_varies()) x.push_back(u(rng));
+    }
+    DQ exact{Q{1, 0, 0, 0}, Q{0, 0, 0, 0}};
+    size_t next = 0;
+    for (const DhLink& l : chain.links) {
+      if (l.theta_varies()) {
+        exact = exact * DQ{Q{1, 0, 0, x[next++]}, Q{}};
+      } else {
+        const long double h = static_cast<long double>(l.theta) / 2;
+        exact = exact * DQ{Q{std::cos(h), 0, 0, std::sin(h)}, Q{}};
+      }
+      const long double d = l.d_varies() ? x[next++] : l.d;
+      exact = exact * DQ{Q{1, 0, 0, 0}, Q{0, 0, 0, d / 2}};
+      const long double h = static_cast<long double>(l.alpha) / 2;
+      exact = exact * DQ{Q{std::cos(h), std::sin(h), 0, 0}, Q{}};
+      exact = exact * DQ{Q{1, 0, 0, 0}, Q{0, static_cast<long double>(l.a) / 2, 0, 0}};
+    }
+    std::vector<Interval> xi(x.begin(), x.end());
+    const DualQuaternion<Interval> gi = loop.Evaluate<Interval>(xi, 0);
+    for (int c = 0; c < 8; ++c) {
+      const long double e = exact.component(c);
+      // The long double product's own error is ~1e-19: allow it, nothing more.
+      const long double slack = 1e-17L * (1 + std::abs(e));
+      EXPECT_LE(static_cast<long double>(gi.component(c).lo()), e + slack) << trial << " " << c;
+      EXPECT_GE(static_cast<long double>(gi.component(c).hi()), e - slack) << trial << " " << c;
+      EXPECT_LT(gi.component(c).radius(), 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 320);
 }
 
 TEST(DhClosureTest, CornerProductsAreTheProductsAtTheCorners) {

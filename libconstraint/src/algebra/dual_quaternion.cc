@@ -1,6 +1,10 @@
 #include "constraint/algebra/dual_quaternion.h"
 
+#include <cmath>
+
 #include <Eigen/Geometry>
+
+#include "constraint/algebra/interval.h"
 
 namespace constraint {
 
@@ -11,6 +15,24 @@ DualQuaternion<double> DualQuaternionFromTransform(const Eigen::Matrix4d& transf
   const Quaternion<double> p{0.0, 0.5 * transform(0, 3), 0.5 * transform(1, 3),
                              0.5 * transform(2, 3)};
   return {r, p * r};
+}
+
+DualQuaternion<double> DualQuaternionFromTransform(const Eigen::Matrix4d& transform,
+                                                   DualQuaternion<double>* radius) {
+  DualQuaternion<double> g = DualQuaternionFromTransform(transform);
+  const Quaternion<Interval> p{Interval(0.0), Interval(0.5 * transform(0, 3)),
+                               Interval(0.5 * transform(1, 3)), Interval(0.5 * transform(2, 3))};
+  const Quaternion<Interval> r{Interval(g.real.w), Interval(g.real.x), Interval(g.real.y),
+                               Interval(g.real.z)};
+  const DualQuaternion<Interval> enclosure{r, p * r};
+  *radius = {};
+  for (int c = 4; c < 8; ++c) {  // the computed dual part lies in the enclosure
+    const Interval& v = enclosure.component(c);
+    const double mid = g.component(c);
+    const double r_c = std::max(v.hi() - mid, mid - v.lo());
+    radius->component(c) = r_c > 0 ? std::nextafter(r_c, INFINITY) : 0.0;
+  }
+  return g;
 }
 
 Eigen::Matrix4d TransformFromDualQuaternion(const DualQuaternion<double>& g) {

@@ -19,9 +19,12 @@ AngleChart ChartOf(Monomial far_charts, int i) {
 bool SameSolution(const EquationSystem& system, const std::vector<double>& a,
                   const std::vector<double>& b, double tolerance) {
   for (int i = 0; i < system.num_variables(); ++i) {
-    double d = a[i] - b[i];
-    if (system.variables()[i].kind == VariableKind::kAngle) d = WrapAngle(d);
-    if (std::abs(d) > tolerance * (1 + std::abs(a[i]))) return false;
+    const Variable& v = system.variables()[i];
+    if (v.kind == VariableKind::kAngle) {
+      if (std::abs(WrapAngle(a[i] - b[i])) > tolerance * (1 + std::abs(a[i]))) return false;
+    } else if (std::abs(a[i] - b[i]) > tolerance * (v.scale + std::abs(a[i]))) {
+      return false;
+    }
   }
   return true;
 }
@@ -29,15 +32,16 @@ bool SameSolution(const EquationSystem& system, const std::vector<double>& a,
 bool InRanges(const EquationSystem& system, const std::vector<double>& values) {
   for (int i = 0; i < system.num_variables(); ++i) {
     const Variable& v = system.variables()[i];
-    const double slack = 1e-9 * (1 + std::abs(values[i]));
     if (v.kind == VariableKind::kAngle) {
+      const double slack = 1e-9 * (1 + std::abs(values[i]));
       if (v.range.width() >= 2 * std::numbers::pi) continue;
       // Distance past lo, modulo one turn, must be within the width.
       double past = std::fmod(values[i] - v.range.lo, 2 * std::numbers::pi);
       if (past < 0) past += 2 * std::numbers::pi;
       if (past > v.range.width() + slack && 2 * std::numbers::pi - past > slack) return false;
-    } else if (values[i] < v.range.lo - slack || values[i] > v.range.hi + slack) {
-      return false;
+    } else {
+      const double slack = 1e-9 * (v.scale + std::abs(values[i]));
+      if (values[i] < v.range.lo - slack || values[i] > v.range.hi + slack) return false;
     }
   }
   return true;
@@ -54,17 +58,43 @@ std::vector<double> JointValues(const EquationSystem& system, Monomial far_chart
                                 std::span<const double> x) {
   std::vector<double> values(x.begin(), x.end());
   for (int i = 0; i < system.num_variables(); ++i) {
-    if (system.variables()[i].kind == VariableKind::kAngle) {
-      values[i] = AngleFromChart(ChartOf(far_charts, i), x[i]);
-    }
+    const Variable& v = system.variables()[i];
+    values[i] = v.kind == VariableKind::kAngle ? AngleFromChart(ChartOf(far_charts, i), x[i])
+                                               : v.scale * x[i];
   }
   return values;
+}
+
+std::vector<double> SearchCoordinates(const EquationSystem& system,
+                                      std::span<const double> values, Monomial* far_charts) {
+  std::vector<double> x(values.begin(), values.end());
+  *far_charts = 0;
+  for (int i = 0; i < system.num_variables(); ++i) {
+    const Variable& v = system.variables()[i];
+    if (v.kind != VariableKind::kAngle) {
+      x[i] = values[i] / v.scale;
+      continue;
+    }
+    const double q = WrapAngle(values[i]);
+    if (std::abs(q) <= std::numbers::pi / 2) {
+      x[i] = std::tan(q / 2);
+    } else {
+      *far_charts |= Monomial{1} << i;
+      x[i] = std::tan(WrapAngle(q - std::numbers::pi) / 2);
+    }
+  }
+  return x;
 }
 
 JointBox ToJointBox(const EquationSystem& system, const Box& box) {
   JointBox out{box.lo, box.hi, false, false};
   for (int i = 0; i < system.num_variables(); ++i) {
-    if (system.variables()[i].kind != VariableKind::kAngle) continue;
+    const Variable& v = system.variables()[i];
+    if (v.kind != VariableKind::kAngle) {
+      out.lo[i] = v.scale * box.lo[i];
+      out.hi[i] = v.scale * box.hi[i];
+      continue;
+    }
     double lo = UnwrappedAngleFromChart(ChartOf(box.far_charts, i), box.lo[i]);
     double hi = UnwrappedAngleFromChart(ChartOf(box.far_charts, i), box.hi[i]);
     if (lo > std::numbers::pi) {  // wholly past π: shift into (-π, π]
@@ -146,14 +176,18 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     double residual;
     int boxes;
   };
+  // Isolated solutions are listed whatever the rest of the set is: each cluster is
+  // judged by its own dimension, so neither a curve beside them nor one singular root
+  // hides the regular roots.
   std::vector<Refined> distinct;
-  for (const std::vector<int>& cluster : clusters) {
+  for (size_t k = 0; k < clusters.size(); ++k) {
+    const std::vector<int>& cluster = clusters[k];
     bool found = false;
     for (int index : cluster) {
       const SolutionBox& b = search.solution_boxes[index];
       if (!b.refined) continue;
       found = true;
-      if (set.dimension > 0) continue;  // a motion set: its points are not solutions
+      if (set.components[k].dimension > 0) continue;  // a motion: its points are not solutions
       Refined r{b.refined_point, b.box.far_charts,
                 JointValues(system, b.box.far_charts, b.refined_point), b.refined_residual, 1};
       if (!InRanges(system, r.values)) continue;
@@ -168,8 +202,6 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     }
     set.unresolved_clusters += !found;
   }
-  if (set.dimension > 0) return set;  // a motion set: the boxes are the answer
-
   for (size_t s = 0; s < distinct.size(); ++s) {
     const Refined& r = distinct[s];
     Solution solution;

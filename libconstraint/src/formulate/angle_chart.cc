@@ -45,15 +45,25 @@ std::vector<ChartPiece> ChartPieces(const Range& range) {
     pieces.push_back({AngleChart::kFar, -1.0, 1.0});
     return pieces;
   }
-  // A slack of a few ulps keeps angles on the edge of the range inside the cover.
+  // A slack of a few ulps keeps angles on the edge of the range inside the cover; it
+  // also covers the rounding of the reduction below, whose error grows with |lo|.
   const double slack = 8 * std::numeric_limits<double>::epsilon() * (1 + std::abs(range.lo) +
                                                                     std::abs(range.hi));
+  if (!(slack < 0.5)) {  // the range's ends are too large to place within a turn
+    pieces.push_back({AngleChart::kNear, -1.0, 1.0});
+    pieces.push_back({AngleChart::kFar, -1.0, 1.0});
+    return pieces;
+  }
+  // The range modulo one turn: lo in about [-π, π], hi < lo + 2π.
+  const double turns = std::round(range.lo / (2 * kPi));
+  const double lo_reduced = range.lo - 2 * kPi * turns;
+  const double hi_reduced = range.hi - 2 * kPi * turns;
   for (AngleChart chart : {AngleChart::kNear, AngleChart::kFar}) {
     const double shift = chart == AngleChart::kFar ? kPi : 0.0;
     std::vector<std::pair<double, double>> spans;  // φ spans within [-π/2, π/2]
-    for (int k = -3; k <= 3; ++k) {
-      const double lo = std::max(-kHalfPi, range.lo - slack + 2 * kPi * k - shift);
-      const double hi = std::min(kHalfPi, range.hi + slack + 2 * kPi * k - shift);
+    for (int k = -2; k <= 2; ++k) {
+      const double lo = std::max(-kHalfPi, lo_reduced - slack + 2 * kPi * k - shift);
+      const double hi = std::min(kHalfPi, hi_reduced + slack + 2 * kPi * k - shift);
       if (lo > hi) continue;
       if (!degenerate && hi - lo <= 2 * slack) continue;  // only touches the chart edge
       spans.emplace_back(lo, hi);

@@ -35,12 +35,9 @@ const DualQuaternion<double> kFlipZ = Rotation(0, 1, 0, 0);  // Rx(π): z → �
 // Appends factors, multiplying consecutive constants together.
 class FactorList {
  public:
-  void Constant(const DualQuaternion<double>& g) {
-    if (!factors_.empty() && factors_.back().kind == LoopFactor::Kind::kConstant) {
-      factors_.back().constant = factors_.back().constant * g;
-    } else {
-      factors_.push_back({LoopFactor::Kind::kConstant, g, -1});
-    }
+  // `radius` bounds the rounding of `g` (AppendConstant).
+  void Constant(const DualQuaternion<double>& g, const DualQuaternion<double>& radius = {}) {
+    AppendConstant(&factors_, g, radius);
   }
   void Motion(LoopFactor::Kind kind, int variable) { factors_.push_back({kind, {}, variable}); }
   std::vector<LoopFactor> Take() { return std::move(factors_); }
@@ -100,9 +97,12 @@ void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& 
                 int first, const JointStep& step, FactorList* out) {
   const Joint& joint = assembly.joints()[step.joint];
   const auto specs = JointVariables(joint.type);
-  const DualQuaternion<double> fa = DualQuaternionFromTransform(joint.frame_a.Transform());
-  const DualQuaternion<double> fb = DualQuaternionFromTransform(joint.frame_b.Transform());
-  out->Constant(step.forward ? fa : fb);
+  // A frame's rotation is the one its computed quaternion defines; the translation's
+  // product with it carries a radius.
+  DualQuaternion<double> ra, rb;
+  const DualQuaternion<double> fa = DualQuaternionFromTransform(joint.frame_a.Transform(), &ra);
+  const DualQuaternion<double> fb = DualQuaternionFromTransform(joint.frame_b.Transform(), &rb);
+  out->Constant(step.forward ? fa : fb, step.forward ? ra : rb);
   for (size_t n = 0; n < specs.size(); ++n) {
     const size_t v = step.forward ? n : specs.size() - 1 - n;
     const JointVariableInfo& info = variables[first + v];
@@ -118,18 +118,17 @@ void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& 
     } else {
       // Driven (a loop joint cannot be free): the elementary motion as a constant.
       const double q = step.forward ? info.value : -info.value;
-      Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+      out->Constant(ZTo(spec.axis));
       if (spec.kind == VariableKind::kAngle) {
-        const double h = q / 2;
-        out->Constant(ZTo(spec.axis) * Rotation(std::cos(h), 0, 0, std::sin(h)) *
-                      ZTo(spec.axis).Conjugate());
+        const DualQuaternion<double> rz = ConstantRotationZ(q);
+        out->Constant(rz, RoundingRadius(rz, 2));
       } else {
-        m(2, 3) = q;
-        out->Constant(ZTo(spec.axis) * DualQuaternionFromTransform(m) * ZTo(spec.axis).Conjugate());
+        out->Constant(ConstantTranslation(0, 0, q));  // q/2: exact
       }
+      out->Constant(ZTo(spec.axis).Conjugate());
     }
   }
-  out->Constant((step.forward ? fb : fa).Conjugate());
+  out->Constant((step.forward ? fb : fa).Conjugate(), step.forward ? rb : ra);
 }
 
 EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,

@@ -37,9 +37,8 @@ std::vector<LoopClosure> CyclicPermutationsOf(const LoopClosure& loop, CyclicPer
     // Merge the two constants that now meet (the old last and first factors).
     std::vector<LoopFactor> merged;
     for (const LoopFactor& f : rotated) {
-      if (!merged.empty() && f.kind == LoopFactor::Kind::kConstant &&
-          merged.back().kind == LoopFactor::Kind::kConstant) {
-        merged.back().constant = merged.back().constant * f.constant;
+      if (f.kind == LoopFactor::Kind::kConstant) {
+        AppendConstant(&merged, f.constant, f.radius);
       } else {
         merged.push_back(f);
       }

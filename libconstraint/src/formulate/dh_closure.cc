@@ -6,30 +6,32 @@
 namespace constraint {
 
 LoopClosure DhLoopClosure(const DhChain& chain) {
+  // Consecutive constants are multiplied together (AppendConstant), so the loop has few
+  // factors; each carries the bound on its rounding, so that certification proves a
+  // root of the chain exactly as its numbers are given.
   std::vector<LoopFactor> factors;
-  // Consecutive constants are multiplied together, so the loop has few factors.
-  auto push_constant = [&](const DualQuaternion<double>& g) {
-    if (!factors.empty() && factors.back().kind == LoopFactor::Kind::kConstant) {
-      factors.back().constant = factors.back().constant * g;
-    } else {
-      factors.push_back({LoopFactor::Kind::kConstant, g, -1});
-    }
-  };
   int next = 0;
   for (const DhLink& link : chain.links) {
     if (link.theta_varies()) {
       factors.push_back({LoopFactor::Kind::kRotationZ, {}, next++});
     } else {
-      push_constant(ConstantRotationZ(link.theta));
+      const DualQuaternion<double> rz = ConstantRotationZ(link.theta);
+      AppendConstant(&factors, rz, RoundingRadius(rz, 2));
     }
     if (link.d_varies()) {
       factors.push_back({LoopFactor::Kind::kTranslationZ, {}, next++});
     } else if (link.d != 0.0) {
-      push_constant(ConstantTranslation(0, 0, link.d));
+      AppendConstant(&factors, ConstantTranslation(0, 0, link.d));  // d/2: exact
     }
-    push_constant(ConstantRotationX(link.alpha) * ConstantTranslation(link.a, 0, 0));
+    const DualQuaternion<double> rx = ConstantRotationX(link.alpha);
+    AppendConstant(&factors, rx, RoundingRadius(rx, 2));
+    if (link.a != 0.0) AppendConstant(&factors, ConstantTranslation(link.a, 0, 0));
   }
-  if (chain.target) push_constant(DualQuaternionFromTransform(*chain.target).Conjugate());
+  if (chain.target) {
+    DualQuaternion<double> radius;
+    const DualQuaternion<double> target = DualQuaternionFromTransform(*chain.target, &radius);
+    AppendConstant(&factors, target.Conjugate(), radius);  // conjugation is exact
+  }
   return LoopClosure(std::move(factors));
 }
 

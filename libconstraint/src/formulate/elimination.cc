@@ -23,7 +23,7 @@ std::vector<LoopFactor> Conjugated(const std::vector<LoopFactor>& factors) {
   std::vector<LoopFactor> out;
   for (auto it = factors.rbegin(); it != factors.rend(); ++it) {
     if (it->kind == LoopFactor::Kind::kConstant) {
-      out.push_back({LoopFactor::Kind::kConstant, it->constant.Conjugate(), -1});
+      out.push_back({LoopFactor::Kind::kConstant, it->constant.Conjugate(), -1, it->radius});
     } else {
       out.push_back({LoopFactor::Kind::kConstant, flip, -1});
       out.push_back(*it);
@@ -136,17 +136,41 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
   const DualQuaternion<MultiAffinePolynomial> l = result.left.Expand();
   const DualQuaternion<MultiAffinePolynomial> l_mag = result.left.ExpandMagnitudes();
 
-  // C_r: the eight components of R̄ over the monomials of the right-hand variables.
+  // The right side's constants are known within their radii, so the exact C_r lies
+  // within δC_r of the computed one (the growth of its magnitudes when each constant is
+  // widened by its radius), which adds Σ|Q₂ᵀ|·δC_r to the residue.
+  std::vector<LoopFactor> bare = Conjugated(right), widened = bare;
+  for (size_t i = 0; i < bare.size(); ++i) {
+    if (bare[i].kind != LoopFactor::Kind::kConstant) continue;
+    for (int c = 0; c < 8; ++c) {
+      widened[i].constant.component(c) = std::abs(bare[i].constant.component(c)) + bare[i].radius.component(c);
+    }
+    bare[i].radius = widened[i].radius = {};
+  }
+  const LoopClosure bare_loop(bare), widened_loop(widened);
+  const DualQuaternion<MultiAffinePolynomial> r_lo = bare_loop.ExpandMagnitudes();
+  const DualQuaternion<MultiAffinePolynomial> r_hi = widened_loop.ExpandMagnitudes();
+  // C_r: the eight components of R̄ over the monomials of the right-hand variables
+  // (with those the radii reach).
   const DualQuaternion<MultiAffinePolynomial> r = LoopClosure(Conjugated(right)).Expand();
   std::map<Monomial, int> columns;
   for (int c = 0; c < 8; ++c) {
     for (const auto& term : r.component(c).terms()) columns.emplace(term.monomial, 0);
+    for (const auto& term : r_hi.component(c).terms()) columns.emplace(term.monomial, 0);
   }
   int next = 0;
   for (auto& [m, col] : columns) col = next++;
   Eigen::MatrixXd cr = Eigen::MatrixXd::Zero(8, next);
   for (int c = 0; c < 8; ++c) {
     for (const auto& term : r.component(c).terms()) cr(c, columns[term.monomial]) = term.coefficient;
+  }
+  Eigen::MatrixXd cr_delta = Eigen::MatrixXd::Zero(8, next);
+  const double gamma = widened_loop.ExpansionRounding();
+  for (int c = 0; c < 8; ++c) {
+    for (const auto& term : r_hi.component(c).terms()) {
+      const double grown = term.coefficient - r_lo.component(c).Coefficient(term.monomial);
+      cr_delta(c, columns[term.monomial]) = std::max(0.0, grown) + 2 * gamma * term.coefficient;
+    }
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(cr);
   qr.setThreshold(1e-12);
@@ -157,7 +181,9 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
     const Eigen::MatrixXd pinv = cr.completeOrthogonalDecomposition().pseudoInverse();
     const Eigen::MatrixXd defect = pinv * cr - Eigen::MatrixXd::Identity(4, 4);
     const double rounding = 1e-13 * (pinv.cwiseAbs() * cr.cwiseAbs()).rowwise().sum().maxCoeff();
-    const double error = defect.cwiseAbs().rowwise().sum().maxCoeff() + rounding;
+    // The radii of the right side's constants (δC_r) add |C_r⁺|·δC_r.
+    const double error = defect.cwiseAbs().rowwise().sum().maxCoeff() + rounding +
+                         (pinv.cwiseAbs() * cr_delta).rowwise().sum().maxCoeff();
     if (pinv.allFinite() && error < 0.25) {
       PairRecovery recovery;
       recovery.left = result.left;
@@ -177,7 +203,8 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
   // is at most 1 in a chart (|t| ≤ 1) and |c′| = |L₀|/|R₀| ≤ |L₀| for unit constants (the
   // rotation parts' norms; |1 + t k| ≥ 1). That residue, and the roundings of the
   // combination, enter the magnitude bound as multiples of the unit roundoff.
-  const double residue = (q2.transpose() * cr).cwiseAbs().sum();
+  const double residue = (q2.transpose() * cr).cwiseAbs().sum() +
+                         (q2.transpose().cwiseAbs() * cr_delta).sum();
   const double eta = residue / kUnit + 32.0;
   for (int row = 0; row < 8 - rank; ++row) {
     MultiAffinePolynomial p, mag;
@@ -186,7 +213,8 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
       if (w != 0.0) p += Scaled(l.component(c), w);
       mag += Scaled(l_mag.component(c), std::abs(w) + eta);
     }
-    if (p.MaxAbsCoefficient() <= 1e-13 * mag.MaxAbsCoefficient()) continue;  // vanishes
+    // A combination that is zero within its own rounding bound vanishes identically.
+    if (VanishesWithinRounding(p, mag, result.left.ExpansionRounding())) continue;
     result.equations.push_back({p, mag, 0, -1, false});
   }
   if (result.equations.empty()) return Status::Error("elimination: no equation is left");
@@ -249,7 +277,8 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
       }
     }
   }
-  result.reduced = EquationSystem(std::move(kept_variables), std::move(closures), std::move(equations));
+  result.reduced = EquationSystem(std::move(kept_variables), std::move(closures), std::move(equations),
+                                  full.length_unit());
   return result;
 }
 
@@ -278,7 +307,8 @@ StatusOr<EliminatedSystem> EliminatePairsRedundantly(const EquationSystem& full,
   if ((full.loops()[loop].variables() & ~covered) != 0) {
     return Status::Error("elimination: a variable of the loop is in no reduced equation");
   }
-  EliminatedSystem result{EquationSystem(full.variables(), std::move(closures), std::move(equations)),
+  EliminatedSystem result{EquationSystem(full.variables(), std::move(closures), std::move(equations),
+                                         full.length_unit()),
                           {}, 0, {}, {}};
   for (int i = 0; i < full.num_variables(); ++i) result.kept.push_back(i);
   return result;

@@ -2,7 +2,9 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "constraint/algebra/interval.h"
 
@@ -22,6 +24,26 @@ DualQuaternion<double> Abs(const DualQuaternion<double>& g) {
 
 using P = MultiAffinePolynomial;
 
+constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
+
+// The constant of factor f as T: for Interval, every value within its radius.
+template <typename T>
+DualQuaternion<T> ConstantAs(const LoopFactor& f) {
+  if constexpr (std::is_same_v<T, Interval>) {
+    auto enclose = [](double c, double r) {
+      return r == 0 ? Interval(c) : Interval(c) + Interval(-r, r);  // outward rounded
+    };
+    const DualQuaternion<double>& c = f.constant;
+    const DualQuaternion<double>& r = f.radius;
+    return {{enclose(c.real.w, r.real.w), enclose(c.real.x, r.real.x), enclose(c.real.y, r.real.y),
+             enclose(c.real.z, r.real.z)},
+            {enclose(c.dual.w, r.dual.w), enclose(c.dual.x, r.dual.x), enclose(c.dual.y, r.dual.y),
+             enclose(c.dual.z, r.dual.z)}};
+  } else {
+    return Cast<T>(f.constant);
+  }
+}
+
 // Hamilton's product with every sign made +: on non-negative operands, a bound on the
 // sum of magnitudes of the products that form each component of a * b.
 Quaternion<P> MagnitudeProduct(const Quaternion<P>& a, const Quaternion<P>& b) {
@@ -36,13 +58,25 @@ DualQuaternion<P> MagnitudeProduct(const DualQuaternion<P>& a, const DualQuatern
           MagnitudeProduct(a.real, b.dual) + MagnitudeProduct(a.dual, b.real)};
 }
 
-DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool magnitudes) {
+// `gamma` is LoopClosure::ExpansionRounding, by which a constant's radius is divided
+// in the magnitudes.
+DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool magnitudes,
+                                double gamma) {
   DualQuaternion<P> product{{P(1.0), P(), P(), P()}, {}};
   for (const LoopFactor& f : factors) {
     DualQuaternion<P> g;
     switch (f.kind) {
       case LoopFactor::Kind::kConstant:
-        g = Cast<P>(magnitudes ? Abs(f.constant) : f.constant);
+        if (magnitudes) {
+          DualQuaternion<double> m = Abs(f.constant);
+          for (int c = 0; c < 8; ++c) {
+            const double r = f.radius.component(c);
+            if (r > 0) m.component(c) += r / gamma * (1 + 4 * kUnitRoundoff);
+          }
+          g = Cast<P>(m);
+        } else {
+          g = Cast<P>(f.constant);
+        }
         break;
       case LoopFactor::Kind::kRotationZ:
         g.real = {P(1.0), P(), P(), P::Variable(f.variable)};
@@ -83,7 +117,7 @@ DualQuaternion<T> FactorAt(const LoopFactor& f, const T& v, Monomial far_charts)
   DualQuaternion<T> g{{T(1.0), T(0.0), T(0.0), T(0.0)}, {T(0.0), T(0.0), T(0.0), T(0.0)}};
   switch (f.kind) {
     case LoopFactor::Kind::kConstant:
-      g = Cast<T>(f.constant);
+      g = ConstantAs<T>(f);
       break;
     case LoopFactor::Kind::kRotationZ:
       if (far_charts & (Monomial{1} << f.variable)) {
@@ -124,7 +158,7 @@ std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> l
   std::vector<Partial> next;
   for (const LoopFactor& f : factors_) {
     if (f.kind == LoopFactor::Kind::kConstant) {
-      const DualQuaternion<T> g = Cast<T>(f.constant);
+      const DualQuaternion<T> g = ConstantAs<T>(f);
       for (Partial& p : partial) p.product = p.product * g;
       continue;
     }
@@ -153,11 +187,16 @@ template std::vector<DualQuaternion<Interval>> LoopClosure::EvaluateCorners(
     std::span<const Interval>, std::span<const Interval>, Monomial) const;
 
 DualQuaternion<MultiAffinePolynomial> LoopClosure::Expand() const {
-  return ExpandFactors(factors_, false);
+  return ExpandFactors(factors_, false, 1.0);
+}
+
+double LoopClosure::ExpansionRounding() const {
+  const double k = 17.0 * static_cast<double>(factors_.size()) + 4;
+  return 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff);
 }
 
 DualQuaternion<MultiAffinePolynomial> LoopClosure::ExpandMagnitudes() const {
-  return ExpandFactors(factors_, true);
+  return ExpandFactors(factors_, true, ExpansionRounding());
 }
 
 DualQuaternion<double> ConstantRotationZ(double theta) {
@@ -170,6 +209,47 @@ DualQuaternion<double> ConstantRotationX(double alpha) {
 
 DualQuaternion<double> ConstantTranslation(double x, double y, double z) {
   return {{1, 0, 0, 0}, {0, x / 2, y / 2, z / 2}};
+}
+
+}  // namespace constraint
+
+namespace constraint {
+
+bool VanishesWithinRounding(const MultiAffinePolynomial& p, const MultiAffinePolynomial& magnitudes,
+                            double gamma) {
+  for (const auto& term : p.terms()) {
+    if (std::abs(term.coefficient) > gamma * std::abs(magnitudes.Coefficient(term.monomial))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+DualQuaternion<double> RoundingRadius(const DualQuaternion<double>& g, double ulps) {
+  DualQuaternion<double> r;
+  for (int c = 0; c < 8; ++c) {
+    const double v = std::abs(g.component(c));
+    r.component(c) = v == 0 ? 0.0 : ulps * (std::nextafter(v, INFINITY) - v);
+  }
+  return r;
+}
+
+void AppendConstant(std::vector<LoopFactor>* factors, const DualQuaternion<double>& g,
+                    const DualQuaternion<double>& radius) {
+  if (factors->empty() || factors->back().kind != LoopFactor::Kind::kConstant) {
+    factors->push_back({LoopFactor::Kind::kConstant, g, -1, radius});
+    return;
+  }
+  LoopFactor& last = factors->back();
+  LoopFactor next{LoopFactor::Kind::kConstant, g, -1, radius};
+  const DualQuaternion<Interval> product = ConstantAs<Interval>(last) * ConstantAs<Interval>(next);
+  for (int c = 0; c < 8; ++c) {
+    const Interval& v = product.component(c);
+    const double mid = v.lo() + (v.hi() - v.lo()) / 2;
+    last.constant.component(c) = mid;
+    const double r = std::max(v.hi() - mid, mid - v.lo());
+    last.radius.component(c) = r == 0 ? 0.0 : std::nextafter(r, INFINITY);
+  }
 }
 
 }  // namespace constraint

@@ -38,17 +38,7 @@ double JointDistance(const AssemblyFormulation& f, const std::vector<double>& a,
 std::optional<std::vector<double>> NewtonFrom(const EquationSystem& system,
                                               std::span<const double> start) {
   Monomial far = 0;
-  std::vector<double> x(start.begin(), start.end());
-  for (int i = 0; i < system.num_variables(); ++i) {
-    if (system.variables()[i].kind != VariableKind::kAngle) continue;
-    const double q = WrapAngle(start[i]);
-    if (std::abs(q) <= kPi / 2) {
-      x[i] = std::tan(q / 2);
-    } else {
-      far |= Monomial{1} << i;
-      x[i] = std::tan(WrapAngle(q - kPi) / 2);
-    }
-  }
+  const std::vector<double> x = SearchCoordinates(system, start, &far);
   std::vector<MultiAffinePolynomial> equations;
   for (int e : system.primary_equations()) equations.push_back(system.ChartPolynomial(e, far));
   const NewtonResult newton = NewtonSolve(equations, x, {.max_iterations = 50});

@@ -143,7 +143,7 @@ std::vector<Box> RootBoxes(const EquationSystem& system) {
     if (v.kind == VariableKind::kAngle) {
       pieces[i] = ChartPieces(v.range);
     } else {
-      pieces[i] = {{AngleChart::kNear, v.range.lo, v.range.hi}};
+      pieces[i] = {{AngleChart::kNear, v.range.lo / v.scale, v.range.hi / v.scale}};
     }
     if (pieces[i].empty()) return {};
     count *= static_cast<std::int64_t>(pieces[i].size());

@@ -19,9 +19,10 @@ CornerTableLayout::CornerTableLayout(const EquationSystem& system) : n_(system.n
   int offset = 2 + 2 * n_;
   for (int j = 0; j < system.num_equations(); ++j) {
     // An angle of the loop that f does not involve (f₁ ≡ 0) appears in the far chart
-    // (f₁ − f₀ t'), so the table spans those angles too.
+    // (f₁ − f₀ t'), so the table spans those angles too; so does a variable whose
+    // coefficients cancelled in f but not in its magnitude bound.
     const Equation& eq = system.equations()[j];
-    const Monomial used = eq.polynomial.variables() |
+    const Monomial used = eq.polynomial.variables() | eq.magnitudes.variables() |
                           (system.loops()[eq.loop].variables() & system.angle_variables());
     std::vector<int> vars;
     for (Monomial m = used; m != 0; m &= m - 1) vars.push_back(std::countr_zero(m));
@@ -172,11 +173,11 @@ void InitializeTables(const EquationSystem& system, BoxView box) {
     const Equation& eq = system.equations()[j];
     Densify(eq.polynomial, local, j, t, t.values);
     Densify(eq.magnitudes, local, j, t, bound.data());
-    // As EquationSystem::ChartPolynomial: only the charts of variables that occur flip.
-    for (Monomial m = far & eq.polynomial.variables(); m != 0; m &= m - 1) {
+    // As EquationSystem::ChartPolynomial: every far-chart angle of the loop flips, also
+    // one the polynomial does not contain (f₀ becomes −t'·f₀, which vanishes at θ = π).
+    const Monomial flip = far & system.loops()[eq.loop].variables();
+    for (Monomial m = flip; m != 0; m &= m - 1) {
       FlipDense(t.values, t.size(), 1 << local[std::countr_zero(m)], false);
-    }
-    for (Monomial m = far & eq.magnitudes.variables(); m != 0; m &= m - 1) {
       FlipDense(bound.data(), t.size(), 1 << local[std::countr_zero(m)], true);
     }
     for (int c = 0; c < t.size(); ++c) bound[c] = std::abs(bound[c]);

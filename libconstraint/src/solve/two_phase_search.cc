@@ -24,7 +24,7 @@ std::vector<Piece> DomainPieces(const Variable& v) {
       pieces.push_back({c.t_lo, c.t_hi, c.chart == AngleChart::kFar});
     }
   } else {
-    pieces.push_back({v.range.lo, v.range.hi, false});
+    pieces.push_back({v.range.lo / v.scale, v.range.hi / v.scale, false});
   }
   return pieces;
 }
@@ -186,7 +186,8 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     for (const Equation& e : full.equations()) {
       if (e.loop == group.loop) equations.push_back(e);
     }
-    const EquationSystem loop_system(full.variables(), full.loops(), std::move(equations));
+    const EquationSystem loop_system(full.variables(), full.loops(), std::move(equations),
+                                     full.length_unit());
     // One search per phase-1 box, so that each loop box is known to belong to it (a
     // box on a face two phase-1 boxes share would otherwise fit either).
     SolverOptions loop_options = options;

@@ -32,11 +32,21 @@ struct DualQuaternion {
       default: return q.z;
     }
   }
+  T& component(int index) {
+    return const_cast<T&>(static_cast<const DualQuaternion&>(*this).component(index));
+  }
 };
 
 /// The dual quaternion r + ε ½ p r of a 4×4 homogeneous transform, with r unit and
 /// w ≥ 0. @pre the rotation block is orthonormal with determinant +1.
 DualQuaternion<double> DualQuaternionFromTransform(const Eigen::Matrix4d& transform);
+
+/// The same, with `radius` set to a bound on the rounding of each component: zero for
+/// the real part r, which is taken to define the rotation (no double matrix is exactly
+/// orthonormal; r's rotation is within rounding of the given block), and the rounding
+/// of ½ p r for the dual part, so that the translation is the given one exactly.
+DualQuaternion<double> DualQuaternionFromTransform(const Eigen::Matrix4d& transform,
+                                                   DualQuaternion<double>* radius);
 
 /// The 4×4 transform of a (possibly non-unit) dual quaternion on the Study quadric.
 Eigen::Matrix4d TransformFromDualQuaternion(const DualQuaternion<double>& g);

@@ -29,11 +29,17 @@ class Interval {
   bool Contains(double x) const { return lo_ <= x && x <= hi_; }
   bool IsPositive() const { return lo_ > 0.0; }
   bool IsNegative() const { return hi_ < 0.0; }
+  bool IsExactZero() const { return lo_ == 0.0 && hi_ == 0.0; }
 
+  // Adding an exact zero is exact (so structural zeros stay zero through sums).
   friend Interval operator+(Interval a, Interval b) {
+    if (a.IsExactZero()) return b;
+    if (b.IsExactZero()) return a;
     return {Down(a.lo_ + b.lo_), Up(a.hi_ + b.hi_)};
   }
   friend Interval operator-(Interval a, Interval b) {
+    if (b.IsExactZero()) return a;
+    if (a.IsExactZero()) return -b;
     return {Down(a.lo_ - b.hi_), Up(a.hi_ - b.lo_)};
   }
   friend Interval operator-(Interval a) { return {-a.hi_, -a.lo_}; }

@@ -48,7 +48,9 @@ struct SolutionSet {
   /// Estimated dimension: n − rank of the Jacobian at the refined points (median over
   /// all of them); -1 if the set is empty.
   int dimension = -1;
-  std::vector<Solution> solutions;  ///< Isolated solutions (dimension 0), sorted.
+  /// Isolated solutions, sorted: the refined points of every component of dimension 0,
+  /// also beside a motion set (each component is judged by its own dimension).
+  std::vector<Solution> solutions;
   std::vector<JointBox> boxes;      ///< Every solution box, in joint space.
   std::vector<Component> components;
   int clusters = 0;                 ///< components.size().
@@ -66,9 +68,15 @@ struct AnalysisOptions {
   double duplicate_tolerance = 1e-7;
 };
 
-/// Joint values of chart coordinates x.
+/// Joint values (radians in (−π, π], file length units) of search coordinates x: an
+/// angle's chart coordinate, a length's coordinate in units of Variable::scale.
 std::vector<double> JointValues(const EquationSystem& system, Monomial far_charts,
                                 std::span<const double> x);
+/// The inverse of JointValues: the search coordinates of joint values, each angle in
+/// the chart that holds it within [-1, 1] (the far chart's bit set in `far_charts`).
+std::vector<double> SearchCoordinates(const EquationSystem& system,
+                                      std::span<const double> values, Monomial* far_charts);
+/// A box of search coordinates in joint space (angles unwrapped within the box).
 JointBox ToJointBox(const EquationSystem& system, const Box& box);
 
 /// Clusters the solution boxes, refines each cluster by Newton, merges the same

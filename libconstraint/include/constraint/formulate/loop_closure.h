@@ -20,7 +20,22 @@ struct LoopFactor {
   Kind kind = Kind::kConstant;
   DualQuaternion<double> constant{};
   int variable = -1;
+  /// For a constant: a bound on |constant − exact| per component, where the exact
+  /// constant is the one the mechanism's numbers define (cos and sin of a stored
+  /// angle, products of such constants); zero when `constant` is exact. Interval
+  /// evaluation (certification) and the magnitude bounds (pruning) enclose it.
+  DualQuaternion<double> radius{};
 };
+
+/// A bound on the rounding of a constant computed within `ulps` units in the last
+/// place per component (e.g. 2 for cos and sin, which glibc rounds within 1 ulp).
+DualQuaternion<double> RoundingRadius(const DualQuaternion<double>& g, double ulps);
+
+/// The constant `g` (within `radius` of the exact one) as a factor: multiplied into the
+/// last factor when that is a constant (in interval arithmetic, so that the product's
+/// radius encloses the exact product), appended otherwise.
+void AppendConstant(std::vector<LoopFactor>* factors, const DualQuaternion<double>& g,
+                    const DualQuaternion<double>& radius = {});
 
 /// A closed kinematic loop as a product of dual-quaternion factors (Eq. 2.11) that
 /// equals a real scalar exactly when the loop closes: its components i, j, k, εi, εj,
@@ -38,7 +53,8 @@ class LoopClosure {
 
   /// The product at the point x (x[i] is variable i, in chart coordinates), with the
   /// angle variables in `far_charts` in the far chart. T is double or Interval; with
-  /// Interval, the result encloses the exact product of the factors as given.
+  /// Interval, the result encloses the exact product, each constant taken within its
+  /// radius.
   template <typename T>
   DualQuaternion<T> Evaluate(std::span<const T> x, Monomial far_charts) const;
 
@@ -54,13 +70,25 @@ class LoopClosure {
   DualQuaternion<MultiAffinePolynomial> Expand() const;
   /// The same product with every constant replaced by its absolute value, i.e. a
   /// coefficient-wise bound on the magnitudes summed in Expand(): the basis of the
-  /// rounding-error bounds of EquationSystem.
+  /// rounding-error bounds of EquationSystem. Each constant's component is raised by
+  /// its radius / ExpansionRounding(), so that ExpansionRounding() times these
+  /// magnitudes also bounds the error the constants' radii cause.
   DualQuaternion<MultiAffinePolynomial> ExpandMagnitudes() const;
+  /// γ of Expand(): every computed coefficient lies within γ times its magnitude
+  /// coefficient (ExpandMagnitudes) of the exact one, with 17 roundings per factor
+  /// (sums of ≤ 16 products) and the constants' radii.
+  double ExpansionRounding() const;
 
  private:
   std::vector<LoopFactor> factors_;
   Monomial variables_ = 0;
 };
+
+/// True if every coefficient of `p` lies within `gamma` times the same coefficient of
+/// `magnitudes` (e.g. LoopClosure::ExpansionRounding and ExpandMagnitudes), so that the
+/// exact polynomial may be zero.
+bool VanishesWithinRounding(const MultiAffinePolynomial& p, const MultiAffinePolynomial& magnitudes,
+                            double gamma);
 
 /// Components that form the closure equations of a loop, in DualQuaternion order.
 inline constexpr int kPrimaryComponents[6] = {1, 2, 3, 5, 6, 7};

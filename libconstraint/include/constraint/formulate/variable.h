@@ -14,6 +14,10 @@ struct Variable {
   std::string name;
   VariableKind kind = VariableKind::kAngle;
   Range range;
+  /// For a length: the unit of its search coordinate, joint value = scale × coordinate
+  /// (the system's LengthUnit, a power of two so that the conversion is exact;
+  /// see BuildClosureSystem). Angles are searched in their charts instead.
+  double scale = 1.0;
 };
 
 }  // namespace constraint

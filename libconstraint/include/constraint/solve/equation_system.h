@@ -31,14 +31,18 @@ struct Equation {
 /// evaluate, component by component, to the equations' polynomials.
 class EquationSystem {
  public:
+  /// `length_unit`: the unit of the loops' translations and of the length variables'
+  /// search coordinates (BuildClosureSystem's LengthUnit; 1 means the file's units).
   /// @throws std::invalid_argument if an equation uses an unknown variable or loop.
   EquationSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
-                 std::vector<Equation> equations);
+                 std::vector<Equation> equations, double length_unit = 1.0);
 
   const std::vector<Variable>& variables() const { return variables_; }
   const std::vector<LoopClosure>& loops() const { return loops_; }
   const std::vector<Equation>& equations() const { return equations_; }
   int num_variables() const { return static_cast<int>(variables_.size()); }
+  /// The loops' translations are the mechanism's divided by this (a power of two).
+  double length_unit() const { return length_unit_; }
   int num_equations() const { return static_cast<int>(equations_.size()); }
   /// Indices of the non-redundant equations, the ones certification uses.
   const std::vector<int>& primary_equations() const { return primary_; }
@@ -46,7 +50,9 @@ class EquationSystem {
   Monomial angle_variables() const { return angles_; }
   std::vector<std::string> VariableNames() const;
 
-  /// The polynomial of equation `index` with the angles in `far_charts` in the far chart.
+  /// The polynomial of equation `index` with the angles in `far_charts` in the far chart:
+  /// every far-chart angle of the equation's loop flips (f₀ + f₁t becomes f₁ − f₀t'),
+  /// also one that the near-chart polynomial does not contain.
   MultiAffinePolynomial ChartPolynomial(int index, Monomial far_charts) const;
   /// Its magnitude bound in the same charts.
   MultiAffinePolynomial ChartMagnitudes(int index, Monomial far_charts) const;
@@ -57,12 +63,20 @@ class EquationSystem {
   std::vector<Equation> equations_;
   std::vector<int> primary_;
   Monomial angles_ = 0;
+  double length_unit_ = 1.0;
 };
 
-/// Builds the closure equations of `loops`: components i, j, k, εi, εj, εk of each
+/// The length unit of a system of `loops`: the power of two nearest the longest
+/// translation among their constant factors (1 if there is none).
+double LengthUnit(const std::vector<LoopClosure>& loops);
+
+/// Builds the closure equations of `loops`, with lengths in units of their
+/// LengthUnit (the constants' translations divided by it, and the length
+/// variables' Variable::scale set to it, both exactly): components i, j, k, εi, εj, εk of each
 /// product, plus ε (marked redundant) when `with_redundant_equation` (thesis §5.1).
 /// Components that vanish identically (e.g. the dual part of a spherical chain) are
-/// left out, since they constrain nothing. The loops from index `independent_loops`
+/// left out, since they constrain nothing: only those zero within their own rounding
+/// bound (VanishesWithinRounding), never one that is small beside the others. The loops from index `independent_loops`
 /// on are implied by the others (redundant loops, cyclic permutations; thesis ch. 5):
 /// all their equations are marked redundant. Negative means all loops are independent.
 EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
