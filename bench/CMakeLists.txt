@@ -2,3 +2,9 @@ add_executable(thesis_tables thesis_tables.cc)
 target_link_libraries(thesis_tables PRIVATE constraint::constraint constraint::lp fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(thesis_tables PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(thesis_tables PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Planted-root property check at scale (the generators are shared with the tests).
+add_executable(planted_roots planted_roots.cc)
+target_link_libraries(planted_roots PRIVATE constraint::constraint fmt::fmt nlohmann_json::nlohmann_json)
+target_include_directories(planted_roots PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(planted_roots PRIVATE ${CONSTRAINT_WARNING_FLAGS})
