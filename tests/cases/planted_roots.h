@@ -40,7 +40,7 @@ inline constexpr double kSpuriousResidual = 1e-8;
 /// a solution box that contains it is enough.
 inline constexpr double kSingularRatio = 1e-7;
 /// Default cap on the boxes of one case's search (the planner's race included).
-inline constexpr std::int64_t kDefaultMaxBoxes = 400000;
+inline constexpr std::int64_t kDefaultMaxBoxes = 200000;
 
 /// What a case must achieve to pass.
 enum class Expect {
@@ -67,6 +67,9 @@ struct PlantedCase {
   DhChain chain;
   std::vector<double> root;
   Expect expect = Expect::kCertified;
+  /// The search's resolution: the library's default, or the thesis's 1e-2 where the
+  /// solution set is (or nearly is) a curve, which σ = 1e-4 would cover with 10⁵ boxes.
+  double sigma = 1e-4;
   std::string note;  ///< Why the expectation is weaker than kCertified, if it is.
 };
 
@@ -257,6 +260,7 @@ inline std::string MechanismJson(const PlantedCase& c, std::int64_t max_boxes) {
   for (int i = 0; i < 4; ++i) target.push_back({t(i, 0), t(i, 1), t(i, 2), t(i, 3)});
   file["dh_chain"]["target"] = target;
   file["options"]["max_boxes"] = max_boxes;
+  file["options"]["sigma"] = c.sigma;
   return file.dump();
 }
 
@@ -350,6 +354,7 @@ inline CaseResult CheckPlantedCase(const PlantedCase& c, std::int64_t max_boxes 
   mechanism.chain = c.chain;
   SolverOptions options = mechanism.solver;
   options.max_boxes = max_boxes;
+  options.sigma = c.sigma;
   const auto start = std::chrono::steady_clock::now();
   const StatusOr<SolveReport> report = SolveMechanism(mechanism, options);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -435,23 +440,29 @@ inline PlantedCase General6R(std::uint64_t seed) {
 
 /// Twists in {0, ±π/2}, each d and a zero half of the time (never two coincident
 /// axes, never four parallel ones in a row); half of the joints planted at 0, ±π/2 or π.
+/// Such special geometry is often mobile (a positive-dimensional solution set through
+/// every root); a draw whose closure Jacobian at the root is rank-deficient is redrawn.
 inline PlantedCase Twists6R(std::uint64_t seed) {
   Random r(seed);
-  PlantedCase c;
   const std::vector<double> twists = {0.0, kPi / 2, -kPi / 2};
   const std::vector<double> special = {0.0, kPi / 2, -kPi / 2, kPi};
-  int parallel_run = 0;
-  for (int i = 0; i < 6; ++i) {
-    double alpha = r.Pick(twists);
-    if (alpha == 0 && parallel_run >= 2) alpha = r.Chance(0.5) ? kPi / 2 : -kPi / 2;
-    parallel_run = alpha == 0 ? parallel_run + 1 : 0;
-    const double d = r.Chance(0.5) ? 0.0 : r.Uniform(-1, 1);
-    double a = r.Chance(0.5) ? 0.0 : r.Uniform(-1, 1);
-    if (alpha == 0 && a == 0) a = r.Uniform(0.2, 1) * (r.Chance(0.5) ? 1 : -1);
-    c.chain.links.push_back(DhLink::Revolute(d, alpha, a));
-    c.root.push_back(r.Chance(0.5) ? r.Pick(special) : RandomAngle(r));
+  PlantedCase c;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    c = PlantedCase{};
+    int parallel_run = 0;
+    for (int i = 0; i < 6; ++i) {
+      double alpha = r.Pick(twists);
+      if (alpha == 0 && parallel_run >= 2) alpha = r.Chance(0.5) ? kPi / 2 : -kPi / 2;
+      parallel_run = alpha == 0 ? parallel_run + 1 : 0;
+      const double d = r.Chance(0.5) ? 0.0 : r.Uniform(-1, 1);
+      double a = r.Chance(0.5) ? 0.0 : r.Uniform(-1, 1);
+      if (alpha == 0 && a == 0) a = r.Uniform(0.2, 1) * (r.Chance(0.5) ? 1 : -1);
+      c.chain.links.push_back(DhLink::Revolute(d, alpha, a));
+      c.root.push_back(r.Chance(0.5) ? r.Pick(special) : RandomAngle(r));
+    }
+    SetTarget(&c);
+    if (JacobianRatio(c.chain, c.root) > 1e-6) break;
   }
-  SetTarget(&c);
   return c;
 }
 
@@ -582,6 +593,7 @@ inline PlantedCase NearSingular(std::uint64_t seed) {
     c.chain.links.push_back(DhLink::Revolute(r.Uniform(-1, 1), RandomAngle(r), r.Uniform(-1, 1)));
     for (int i = 0; i < 6; ++i) c.root.push_back(i == 4 ? eps : RandomAngle(r));
     c.note = fmt::format("spherical wrist at theta5 = {:g}", eps);
+    if (std::abs(eps) < 1e-4) c.sigma = 1e-2;  // θ4 + θ6 alone is (nearly) fixed: a curve
   } else {
     for (int i = 0; i < 3; ++i) {
       c.chain.links.push_back(DhLink::Revolute(0.0, 0.0, r.Uniform(0.3, 1) * (r.Chance(0.5) ? 1 : -1)));
@@ -623,6 +635,9 @@ inline PlantedCase SmallChain(std::uint64_t seed) {
                                    : RandomAngle(r));
   }
   if (kind == 0 || kind == 3) c.expect = Expect::kListed;
+  // The wrist at θ2 = 0 or π has axes 1 and 3 in line: θ1 + θ3 (or θ1 − θ3) alone is
+  // fixed, a curve of solutions.
+  if (kind == 2 && std::abs(std::sin(c.root[1])) < 1e-12) c.sigma = 1e-2;
   SetTarget(&c);
   return c;
 }

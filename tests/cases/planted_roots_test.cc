@@ -1,0 +1,69 @@
+// Planted-root property test: chains posed at known joint values (tests/cases/planted_roots.h,
+// whose 4×4 DH products are independent of the library's forward kinematics) must have
+// their planted root among the solutions, certified where a proof is possible, or, for a
+// singular root, inside a solution box; no certified solution may fail to close the loop.
+// bench/planted_roots runs the same generators on thousands of cases.
+//
+// 306 cases in all. On the code of this commit two families fail, both known bugs under
+// repair; their checks are the same as every other family's, not weakened:
+//  - RangesShiftedByWholeTurns: 18 of 30 cases, every one whose ranges are shifted by
+//    2kπ with |k| ≥ 4 (range ends beyond about ±23.5 rad): the search domain comes out
+//    empty and the root is missed. The 12 cases with |k| ≤ 3 pass.
+//  - LengthsScaledByPowersOfTen: 5 of 26 cases, lengths scaled by 1e4 or 1e5: the search
+//    stops at the box limit. (In the bench, 1e-5 and 1e-6 also report a motion set.)
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cases/planted_roots.h"
+
+namespace constraint::planted {
+namespace {
+
+constexpr std::uint64_t kSeed = 20240601;
+
+// Runs `count` cases of the family and expects every one to pass; a failure prints the
+// case's mechanism file, to be pasted into a file and run with `constraint solve`.
+void CheckFamily(const std::string& name, int count) {
+  const Family* family = nullptr;
+  for (const Family& f : Families()) {
+    if (f.name == name) family = &f;
+  }
+  ASSERT_NE(family, nullptr) << name;
+  int failed = 0;
+  double seconds = 0;
+  for (int index = 0; index < count; ++index) {
+    const PlantedCase c = MakeCase(*family, kSeed, index);
+    const CaseResult r = CheckPlantedCase(c);
+    seconds += r.seconds;
+    failed += !r.passed;
+    EXPECT_TRUE(r.passed) << c.label << ": " << r.reason << (c.note.empty() ? "" : " (" + c.note + ")")
+                          << "\n" << MechanismJson(c, kDefaultMaxBoxes);
+  }
+  ::testing::Test::RecordProperty("cases", count);
+  ::testing::Test::RecordProperty("failed", failed);
+  ::testing::Test::RecordProperty("solve_s", std::to_string(seconds));
+}
+
+TEST(PlantedRootsTest, General6R) { CheckFamily("general-6r", 20); }
+
+TEST(PlantedRootsTest, TwistsOfZeroAndHalfPiWithZeroOffsets) { CheckFamily("twists-6r", 30); }
+
+TEST(PlantedRootsTest, RootsAtZeroHalfPiAndPi) { CheckFamily("special-angles", 20); }
+
+TEST(PlantedRootsTest, RootsOnRangeEnds) { CheckFamily("range-ends", 30); }
+
+// Fails now: 18 of 30 (|k| ≥ 4), a known bug under repair.
+TEST(PlantedRootsTest, RangesShiftedByWholeTurns) { CheckFamily("shifted-ranges", 30); }
+
+// Fails now: 5 of 26 (scale 1e4, 1e5: capped), a known bug under repair.
+TEST(PlantedRootsTest, LengthsScaledByPowersOfTen) { CheckFamily("scaled-lengths", 26); }
+
+TEST(PlantedRootsTest, PrismaticAndCylindricalJoints) { CheckFamily("prismatic-cylindrical", 30); }
+
+TEST(PlantedRootsTest, NearSingularRootsLieInABox) { CheckFamily("near-singular", 40); }
+
+TEST(PlantedRootsTest, SmallPlanarAndSpatialChains) { CheckFamily("small-chains", 80); }
+
+}  // namespace
+}  // namespace constraint::planted
