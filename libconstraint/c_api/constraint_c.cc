@@ -193,9 +193,11 @@ constraint_status constraint_set_range(constraint_assembly* assembly, const char
     const std::string name = variable == nullptr ? "" : variable;
     std::optional<VariableRef> ref = FindVariable(a, name);
     if (!ref) return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("no joint variable named '{}'", name));
-    if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
+    if (!(lo <= hi) || !std::isfinite(hi - lo)) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
-                  fmt::format("{}: range: expected finite lo <= hi, got [{}, {}]", name, lo, hi));
+                  fmt::format("{}: range: expected finite lo <= hi with a finite width hi - lo, "
+                              "got [{}, {}]",
+                              name, lo, hi));
     }
     ref->joint->variables[ref->index].range = constraint::Range{lo, hi};
     a.session.reset();

@@ -65,7 +65,7 @@ constraint_status constraint_add_joint(constraint_assembly* assembly, const char
                                        const char* type, const char* body_a,
                                        const constraint_frame* frame_a, const char* body_b,
                                        const constraint_frame* frame_b);
-/* Limits of a joint variable. */
+/* Limits of a joint variable: finite, lo <= hi, and hi - lo finite too. */
 constraint_status constraint_set_range(constraint_assembly* assembly, const char* variable,
                                        double lo, double hi);
 /* Drives a joint variable at a value (a motor angle, a leg length). */

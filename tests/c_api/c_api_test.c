@@ -107,6 +107,8 @@ static void reports_errors(void) {
   CHECK(strstr(constraint_last_error(a), "nobody") != NULL, constraint_last_error(a));
   CHECK(constraint_set_value(a, "k.theta", 1) == CONSTRAINT_NOT_FOUND, "unknown variable");
   CHECK(constraint_set_range(a, "j.theta", 2, 1) == CONSTRAINT_INVALID_ARGUMENT, "lo > hi");
+  CHECK(constraint_set_range(a, "j.theta", -1e308, 1e308) == CONSTRAINT_INVALID_ARGUMENT, "width overflows");
+  CHECK(strstr(constraint_last_error(a), "j.theta: range") != NULL, constraint_last_error(a));
   CHECK(constraint_load_file(a, "/nonexistent/file.json") == CONSTRAINT_INVALID_ARGUMENT, "missing file");
   CHECK(strstr(constraint_last_error(a), "/nonexistent/file.json") != NULL, constraint_last_error(a));
   CHECK(constraint_solve(NULL, &modes) == CONSTRAINT_INVALID_ARGUMENT, "null handle");

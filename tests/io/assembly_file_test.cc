@@ -162,6 +162,9 @@ TEST(AssemblyFileTest, RefusesBadRangesValuesAndTypes) {
   doc["joints"][4]["range"] = {-1.0, 1.0};
   ExpectRefused(doc, "joints[4] (ball).range");
   doc = GoodDocument();
+  doc["joints"][3]["range"] = {-1e308, 1e308};  // finite bounds, but not their width
+  ExpectRefused(doc, "joints[3] (S).range");
+  doc = GoodDocument();
   doc["joints"][4]["range"] = {{"phi", {-1.0, 1.0}}};
   ExpectRefused(doc, "joints[4] (ball).range.phi");
   doc = GoodDocument();

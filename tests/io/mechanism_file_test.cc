@@ -367,6 +367,22 @@ TEST(MechanismFileTest, RefusesBadRanges) {
   ExpectRefused(doc, "dh_chain.links[2].d_range");
 }
 
+TEST(MechanismFileTest, RefusesARangeWhoseWidthOverflows) {
+  // Each bound is finite, but hi - lo is not: the search's volume shares and bisection
+  // turned to inf and NaN, and the search never ended, even under a box limit.
+  json doc = GoodDocument();
+  doc["dh_chain"]["links"][1]["range"] = {-1e308, 1e308};
+  ExpectRefused(doc, "dh_chain.links[1].range");
+  EXPECT_THAT(ParseJson(doc).status().message(), HasSubstr("width"));
+  doc = GoodDocument();
+  doc["dh_chain"]["links"][2]["d_range"] = {-1.7e308, 1.7e308};
+  ExpectRefused(doc, "dh_chain.links[2].d_range");
+  // As wide as a double allows is still accepted.
+  doc = GoodDocument();
+  doc["dh_chain"]["links"][1]["range"] = {-8e307, 8e307};
+  EXPECT_TRUE(ParseJson(doc).ok());
+}
+
 TEST(MechanismFileTest, RefusesASlidingJointWithoutBounds) {
   json doc = GoodDocument();
   doc["dh_chain"]["links"][1].erase("range");

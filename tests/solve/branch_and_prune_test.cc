@@ -1,5 +1,8 @@
 #include "constraint/solve/branch_and_prune.h"
 
+#include <stdexcept>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "constraint/analyze/solution_set.h"
@@ -46,6 +49,26 @@ TEST(BranchAndPruneTest, RootBoxesCombineChartPiecesAndRanges) {
     EXPECT_EQ(b.hi[2], 2);
   }
   EXPECT_NE(roots[0].far_charts & 1, roots[1].far_charts & 1);
+}
+
+// Bounds that are finite but whose width is not: the search's volume ratio was inf/inf
+// = NaN, so the reduction loop never ended, whatever the box limit.
+TEST(BranchAndPruneTest, ARootWhoseWidthIsNotFiniteIsRefused) {
+  DhChain chain;  // reaches its target at d1 = 0.3, θ2 = 0
+  chain.links = {DhLink::Prismatic(0, 0, 1, {-1e308, 1e308}), DhLink::Revolute(0, 0, 1)};
+  Eigen::Matrix4d target = Eigen::Matrix4d::Identity();
+  target(0, 3) = 2;
+  target(2, 3) = 0.3;
+  chain.target = target;
+  const EquationSystem system = BuildDhSystem(chain);
+  SolverOptions options;
+  options.max_boxes = 1;
+  try {
+    Solve(system, options);
+    ADD_FAILURE() << "searched a root box of infinite width";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("d1"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -198,6 +198,20 @@ TEST(CliTest, RefusesOtherInvalidOptions) {
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --filter simplex"), "simplex");
 }
 
+TEST(CliTest, RefusesARangeTooWideForItsWidthToBeFinite) {
+  // [-1e308, 1e308] looped forever, even with --max-boxes 1.
+  testing::ScratchDir dir;
+  const std::string file = dir.Write("wide.json", R"({
+    "format": "constraint-mechanism/1",
+    "dh_chain": {
+      "links": [{"joint": "P", "alpha": 0, "a": 1, "range": [-1e308, 1e308]},
+                {"joint": "R", "d": 0, "alpha": 0, "a": 1}],
+      "target": [[1, 0, 0, 2], [0, 1, 0, 0], [0, 0, 1, 0.3], [0, 0, 0, 1]]
+    }})");
+  const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1", 60);
+  ExpectOneLineError(run, file + ": dh_chain.links[0].range");
+}
+
 TEST(CliTest, HybridFilterCollapsesTheClustersOfTheSixR) {
   // Thesis §4.2.2: the LP method on the trapezoid method's solution boxes only.
   const CliRun run = RunCli("solve " + Quote(SixR()) + " --filter lp");

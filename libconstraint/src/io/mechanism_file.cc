@@ -58,6 +58,11 @@ Range ReadRange(const json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 2) Fail(where, "expected [lo, hi]");
   const Range r{Number(j[0], where + "[0]"), Number(j[1], where + "[1]")};
   if (r.lo > r.hi) Fail(where, fmt::format("lo > hi ({} > {})", r.lo, r.hi));
+  // The search splits the domain by its widths and volumes, which would overflow.
+  if (!std::isfinite(r.hi - r.lo)) {
+    Fail(where, fmt::format("the width hi - lo of [{}, {}] overflows a double; give a "
+                            "narrower range", r.lo, r.hi));
+  }
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <iterator>
 #include <map>
@@ -17,6 +18,8 @@
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 #endif
+
+#include <fmt/format.h>
 
 #include "constraint/formulate/angle_chart.h"
 #include "constraint/solve/corner_tables.h"
@@ -253,7 +256,9 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     const double ratio = VolumeRatio(box.lo(), box.hi(), w.before_lo, w.before_hi);
     resolved += box.share() * (1.0 - ratio);
     box.share() *= ratio;
-    if (box.MaxWidth() < ctx.options.sigma || ratio > ctx.options.rho) break;
+    // Not `ratio > rho`: a NaN ratio (from a side too wide for its width to be finite)
+    // must end the loop too.
+    if (box.MaxWidth() < ctx.options.sigma || !(ratio <= ctx.options.rho)) break;
   }
   if (empty || box.MaxWidth() < ctx.options.sigma) resolved += box.share();
   w.unreported_resolved += resolved;
@@ -461,6 +466,12 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     }
     for (int i = 0; i < n; ++i) {
       if (!(root.lo[i] <= root.hi[i])) throw std::invalid_argument("SolveFrom: a root box has lo > hi");
+      // Its volume share and bisections would turn to inf and NaN and never end.
+      if (!std::isfinite(root.hi[i] - root.lo[i])) {
+        throw std::invalid_argument(fmt::format(
+            "{}: the range [{}, {}] is too wide: its width is not a finite number",
+            system.variables()[i].name, root.lo[i], root.hi[i]));
+      }
     }
   }
   stats.initial_boxes = static_cast<std::int64_t>(roots.size());

@@ -39,7 +39,8 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
 /// The same search started from `roots` (chart coordinates, with their charts)
 /// instead of RootBoxes: for example the solution boxes of a trapezoid search, to
 /// filter them with a stronger pruner (the thesis's hybrid strategy, §4.2.2).
-/// @throws std::invalid_argument if a root has the wrong size or lo > hi.
+/// @throws std::invalid_argument if a root has the wrong size, lo > hi, or a side whose
+/// width hi − lo is not finite.
 SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
                        const SolverOptions& options, const Pruner* pruner = nullptr);
 
