@@ -297,6 +297,12 @@ int RunSolve(const SolveArgs& args) {
     m.formulation.cyclic_permutations = *mode;
     m.assembly_formulation.cyclic_permutations = *mode;
   }
+  // Checked here too, so that the message names the option as typed.
+  if (args.threads < 1 || args.threads > SolverOptions::kMaxThreads) {
+    fmt::print(stderr, "constraint: --threads: expected a whole number in [1, {}], got {}\n",
+               SolverOptions::kMaxThreads, args.threads);
+    return 2;
+  }
   options.threads = args.threads;
   if (args.verify_along) options.verify_along_solution_set = true;
   std::string why;
@@ -383,8 +389,10 @@ int main(int argc, char** argv) {
                     "units (default: the file's, else 1e-4)");
   solve->add_option("--rho", args.rho, "Repeat box reduction while the volume shrinks below "
                                        "this ratio (default 0.5)");
-  // Range checks are SolverOptions::IsValid's, so that their messages name the bound.
-  solve->add_option("--threads", args.threads, "Worker threads, >= 1 (parallel branch and prune on oneTBB; default 1)");
+  // Range checks are SolverOptions::IsValid's, so that their messages name the bound
+  // (--threads is checked again where it is applied, to name the option).
+  solve->add_option("--threads", args.threads,
+                    "Worker threads, 1 to 1024 (parallel branch and prune on oneTBB; default 1)");
   solve->add_option("--max-boxes", args.max_boxes, "Stop after this many processed boxes (the "
                                                    "result is then marked incomplete; 0: no limit)");
   solve->add_flag_callback(

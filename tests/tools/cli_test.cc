@@ -192,10 +192,20 @@ TEST(CliTest, RefusesAnInvalidSigma) {
 TEST(CliTest, RefusesOtherInvalidOptions) {
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --rho 1"), "rho");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-boxes -5"), "max");
-  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "threads");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "--threads");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --no-such-option"), "no-such-option");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --pruner simplex"), "simplex");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --filter simplex"), "simplex");
+}
+
+TEST(CliTest, RefusesTooManyThreadsInsteadOfCrashing) {
+  // 65537 threads crashed in oneTBB.
+  for (const std::string threads : {"65537", "1025", "2147483647"}) {
+    SCOPED_TRACE(threads);
+    const CliRun run = RunCli("solve " + Quote(SixR()) + " --threads " + threads, 60);
+    ExpectOneLineError(run, "--threads");
+    EXPECT_THAT(run.err, HasSubstr("1024"));
+  }
 }
 
 TEST(CliTest, RefusesARangeTooWideForItsWidthToBeFinite) {

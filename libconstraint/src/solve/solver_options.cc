@@ -17,7 +17,9 @@ bool SolverOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(rho) && rho > 0.0 && rho < 1.0)) {
     return fail(fmt::format("rho must be in (0, 1), got {}", rho));
   }
-  if (threads < 1) return fail(fmt::format("threads must be >= 1, got {}", threads));
+  if (threads < 1 || threads > kMaxThreads) {
+    return fail(fmt::format("threads must be in [1, {}], got {}", kMaxThreads, threads));
+  }
   if (max_boxes < 0) return fail(fmt::format("max_boxes must be >= 0, got {}", max_boxes));
   return true;
 }

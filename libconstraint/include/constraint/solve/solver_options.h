@@ -16,8 +16,9 @@ struct SolverOptions {
   double sigma = 1e-4;
   /// Box reduction repeats while the volume shrinks to at most ρ times its value.
   double rho = 0.5;
-  /// Worker threads (oneTBB); 1 runs on the calling thread.
+  /// Worker threads (oneTBB); 1 runs on the calling thread. At most kMaxThreads.
   int threads = 1;
+  static constexpr int kMaxThreads = 1024;
   /// Miranda's test and Newton from the centre on every solution box (Alg. 3.2, line
   /// 13). Off only for intermediate searches whose boxes are checked later.
   bool verify_solution_boxes = true;
