@@ -4,12 +4,19 @@
 #include <chrono>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "constraint/analyze/assembly_report.h"
 #include "constraint/analyze/singular_points.h"
 #include "constraint/analyze/solution_set.h"
 #include "constraint/formulate/assembly_closure.h"
 #include "constraint/formulate/dh_closure.h"
+#include "constraint/graph/constraint_graph.h"
+#include "constraint/graph/loop_set.h"
 #include "constraint/host/placement.h"
 #include "constraint/solve/branch_and_prune.h"
 #include "constraint/solve/elimination_planner.h"
@@ -42,7 +49,44 @@ void OrderByPlacement(const Assembly& assembly, const std::vector<Eigen::Matrix4
   solutions = std::move(s2);
 }
 
+Status LoopTooLarge(const std::string& which, int unknowns, const std::string& advice) {
+  return Status::Error(fmt::format(
+      "{} has {} unknown joint variables; at most {} are supported (its closure equations "
+      "would have 2^{} terms){}",
+      which, unknowns, kMaxLoopVariables, unknowns, advice));
+}
+
 }  // namespace
+
+Status CheckLoopSizes(const DhChain& chain) {
+  int unknowns = 0;
+  for (const DhLink& link : chain.links) unknowns += link.theta_varies() + link.d_varies();
+  if (unknowns > kMaxLoopVariables) return LoopTooLarge("dh_chain: the loop", unknowns, "");
+  return Status::Ok();
+}
+
+Status CheckLoopSizes(const Assembly& assembly, const AssemblyFormulationOptions& options) {
+  const ConstraintGraph graph(assembly);
+  const LoopSet loops = FindLoops(assembly, graph, {.redundant_loops = options.redundant_loops});
+  for (size_t l = 0; l < loops.loops.size(); ++l) {
+    int unknowns = 0;
+    std::vector<std::string> names;
+    for (const JointStep& step : loops.loops[l].steps) {
+      const Joint& joint = assembly.joints()[static_cast<size_t>(step.joint)];
+      for (size_t v = 0; v < JointVariables(joint.type).size(); ++v) {
+        unknowns += !joint.setting(v).value.has_value();
+      }
+      names.push_back(joint.name);
+    }
+    if (unknowns > kMaxLoopVariables) {
+      return LoopTooLarge(fmt::format("loop {}{} ({})", l + 1,
+                                      loops.loops[l].redundant ? " (redundant)" : "",
+                                      fmt::join(names, ", ")),
+                          unknowns, ": drive some of its joints (a value), or split the loop");
+    }
+  }
+  return Status::Ok();
+}
 
 StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options,
                                      const SolveStrategy& strategy) {
@@ -54,6 +98,12 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
   report.sigma = options.sigma;
   report.rho = options.rho;
   try {
+    // Before anything is expanded: a large loop would take time and memory exponential
+    // in its size before the first box.
+    const Status sizes = mechanism.is_assembly()
+                             ? CheckLoopSizes(*mechanism.assembly, mechanism.assembly_formulation)
+                             : CheckLoopSizes(mechanism.chain);
+    if (!sizes.ok()) return Status::Error(mechanism.path + ": " + sizes.message());
     // The assembly form keeps its formulation to map solutions back to joints and poses.
     std::optional<AssemblyFormulation> formulation;
     if (mechanism.is_assembly()) {

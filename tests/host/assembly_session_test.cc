@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -301,6 +302,24 @@ TEST(AssemblySessionTest, PlacementRoundTripsThroughJointValues) {
     ASSERT_EQ(q.size(), m.joint_values.size());
     for (size_t i = 0; i < q.size(); ++i) EXPECT_NEAR(Wrapped(q[i] - m.joint_values[i]), 0.0, 1e-9);
   }
+}
+
+TEST(AssemblySessionTest, ALoopTooLargeIsRefusedBeforeItIsExpanded) {
+  // A ring of 40 revolute joints: its loop product would have 2^40 terms.
+  AssemblyBuilder b;
+  const int n = 40;
+  for (int i = 0; i < n; ++i) b.AddBody({"b" + std::to_string(i), i == 0});
+  for (int i = 0; i < n; ++i) {
+    b.AddJoint({"J" + std::to_string(i), JointType::kRevolute, "b" + std::to_string(i), At(1),
+                "b" + std::to_string((i + 1) % n), At(0), {}});
+  }
+  StatusOr<Assembly> ring = b.Build();
+  ASSERT_TRUE(ring.ok()) << ring.status().message();
+  StatusOr<AssemblySession> session = AssemblySession::Create(*ring, Options());
+  ASSERT_FALSE(session.ok());
+  EXPECT_NE(session.status().message().find("40 unknown joint variables; at most 14"), std::string::npos)
+      << session.status().message();
+  EXPECT_NE(session.status().message().find("J0"), std::string::npos) << session.status().message();
 }
 
 }  // namespace

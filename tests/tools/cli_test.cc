@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <gmock/gmock.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -220,6 +221,33 @@ TEST(CliTest, RefusesARangeTooWideForItsWidthToBeFinite) {
     }})");
   const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1", 60);
   ExpectOneLineError(run, file + ": dh_chain.links[0].range");
+}
+
+// A closed DH loop of `links` revolute joints with arbitrary (fixed) geometry.
+std::string LoopOf(int links) {
+  json chain = json::array();
+  for (int i = 0; i < links; ++i) {
+    chain.push_back({{"joint", "R"}, {"d", 0.1 * (i % 3)}, {"alpha", 0.3 + 0.1 * i}, {"a", 1 + 0.05 * i}});
+  }
+  return json{{"format", "constraint-mechanism/1"},
+              {"dh_chain", {{"links", chain}, {"target", "identity"}}}}
+      .dump();
+}
+
+TEST(CliTest, RefusesALoopTooLargeToFormulateBeforeExpandingIt) {
+  // 33 links grew past 3 GB in the expansion of the loop product (2^33 terms).
+  testing::ScratchDir dir;
+  for (const int links : {15, 33, 64}) {
+    SCOPED_TRACE(links);
+    const std::string file = dir.Write("loop.json", LoopOf(links));
+    const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1", 60);
+    ExpectOneLineError(run, fmt::format("{} unknown joint variables; at most 14 are supported", links));
+  }
+  // At the limit the set-up is quick; the box limit then ends the search.
+  const std::string file = dir.Write("loop.json", LoopOf(14));
+  const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1 --strategy plain", 60);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("stopped at the box limit"));
 }
 
 TEST(CliTest, HybridFilterCollapsesTheClustersOfTheSixR) {

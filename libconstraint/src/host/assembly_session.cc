@@ -179,6 +179,8 @@ StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOpti
   std::string why;
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
   if (!(options.max_drag_step > 0)) return Status::Error("options: max_drag_step must be > 0");
+  // Before the formulation expands the loops.
+  if (Status sizes = CheckLoopSizes(assembly, options.formulation); !sizes.ok()) return sizes;
   try {
     const AssemblyFormulation f(assembly, options.formulation);  // e.g. more than 64 unknowns
   } catch (const std::invalid_argument& e) {
