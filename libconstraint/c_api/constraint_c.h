@@ -96,7 +96,12 @@ constraint_status constraint_get_joint_value(const constraint_assembly* assembly
 constraint_status constraint_get_certified(const constraint_assembly* assembly, int mode,
                                            int* certified);
 
-/* Drives `variable` from its current value to `value` along the current branch. */
+/* Drives `variable` from its current value to `value` along the current branch, in
+ * steps of at most 0.05 (radians or length units), each a solve. An angle turns at most
+ * one full turn: a target more than 2*pi away is taken modulo 2*pi, the same way round,
+ * and *reached then differs from `value` by whole turns. A target that is not finite,
+ * or one that would take more than 10000 solves (a length about 500 units away or
+ * more), is CONSTRAINT_INVALID_ARGUMENT, and the assembly does not move. */
 constraint_status constraint_drag(constraint_assembly* assembly, const char* variable,
                                   double value, constraint_drag_outcome* outcome,
                                   double* reached);

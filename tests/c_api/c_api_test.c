@@ -93,6 +93,31 @@ static void drags_and_diagnoses(void) {
   constraint_assembly_destroy(a);
 }
 
+/* Drags far away end, and bounded: an angle modulo 2*pi, a length refused up front. */
+static void drags_to_far_targets(void) {
+  constraint_assembly* a = slider_crank();
+  constraint_drag_outcome outcome = CONSTRAINT_DRAG_INFEASIBLE;
+  double reached = 0, value = 0;
+  const double turn = 6.283185307179586;
+  int modes = 0;
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, "solve");
+  /* 1e300 is the angle fmod(1e300, 2 pi) (exact); the crank turns less than once. */
+  CHECK(constraint_drag(a, "A.theta", 1e300, &outcome, &reached) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(outcome == CONSTRAINT_DRAG_REACHED, constraint_last_message(a));
+  CHECK(fabs(remainder(reached - fmod(1e300, turn), turn)) < 1e-12, "reached 1e300 modulo 2 pi");
+  CHECK(fabs(reached - 0.4) < turn, "less than a turn");
+  CHECK(constraint_get_joint_value(a, -1, "A.theta", &value) == CONSTRAINT_OK && value == reached,
+        "the crank is where the drag says");
+  CHECK(constraint_drag(a, "A.theta", -1e300, &outcome, &reached) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(outcome == CONSTRAINT_DRAG_REACHED, constraint_last_message(a));
+  CHECK(fabs(remainder(reached - fmod(-1e300, turn), turn)) < 1e-12, "reached -1e300 modulo 2 pi");
+  CHECK(constraint_drag(a, "A.theta", INFINITY, &outcome, &reached) == CONSTRAINT_INVALID_ARGUMENT, "inf");
+  CHECK(constraint_drag(a, "A.theta", NAN, &outcome, &reached) == CONSTRAINT_INVALID_ARGUMENT, "nan");
+  CHECK(constraint_get_joint_value(a, -1, "A.theta", &value) == CONSTRAINT_OK && value == reached,
+        "not moved by a refused drag");
+  constraint_assembly_destroy(a);
+}
+
 static void reports_errors(void) {
   constraint_assembly* a = constraint_assembly_create();
   int modes = 0;
@@ -158,6 +183,7 @@ int main(int argc, char** argv) {
   solves_and_reads_placements();
   drags_and_diagnoses();
   reports_errors();
+  drags_to_far_targets();
   separate_handles_on_separate_threads();
   if (argc > 1) loads_a_file(argv[1]);
   if (failures == 0) printf("c_api_test: all checks passed\n");

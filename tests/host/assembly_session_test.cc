@@ -304,6 +304,61 @@ TEST(AssemblySessionTest, PlacementRoundTripsThroughJointValues) {
   }
 }
 
+// A block on two parallel slides: P2.d follows P1.d over a vast travel.
+Assembly DoubleSlide() {
+  Frame along_x;
+  along_x.z = {1, 0, 0};
+  along_x.x = {0, 1, 0};
+  AssemblyBuilder b;
+  b.AddBody({"ground", true}).AddBody({"block"});
+  b.AddJoint({"P1", JointType::kPrismatic, "ground", along_x, "block", along_x, {{.value = 0.0}}});
+  b.AddJoint({"P2", JointType::kPrismatic, "ground", along_x, "block", along_x,
+              {{.range = Range{-1e7, 1e7}}}});
+  StatusOr<Assembly> a = b.Build();
+  EXPECT_TRUE(a.ok()) << a.status().message();
+  return a.value();
+}
+
+TEST(AssemblySessionTest, ADragTooLongForItsStepBudgetIsRefusedUpFront) {
+  // 1e6 in steps of 0.05 were 2e7 solves (hours); now an error before the first one.
+  StatusOr<AssemblySession> session = AssemblySession::Create(DoubleSlide(), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_TRUE(session->current().has_value());
+  StatusOr<DragResult> far = session->Drag("P1.d", 1e6);
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.status().message().find("max_drag_solves"), std::string::npos) << far.status().message();
+  EXPECT_EQ(session->current()->joint_values[0], 0.0);  // not moved
+  // Within the budget the same drag works.
+  StatusOr<DragResult> near = session->Drag("P1.d", 0.5);
+  ASSERT_TRUE(near.ok()) << near.status().message();
+  EXPECT_EQ(near->outcome, DragOutcome::kReached) << near->message;
+  EXPECT_NEAR(session->current()->joint_values[1], 0.5, 1e-9);
+  SessionOptions options = Options();
+  options.max_drag_solves = 0;
+  EXPECT_FALSE(AssemblySession::Create(DoubleSlide(), options).ok());
+}
+
+TEST(AssemblySessionTest, AnAngleFarAwayIsDraggedToModuloATurn) {
+  // A Grashof crank turns fully; 1e300 rad (and 1e6 turns) used to be walked in steps of
+  // 0.05 for ever. It is the angle fmod(1e300, 2π), less than a turn away.
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  const double start = session->current()->joint_values[0];
+  for (const double target : {1e300, -1e300, start + 2e6 * kPi + 0.3}) {
+    SCOPED_TRACE(target);
+    const double before = session->current()->joint_values[0];
+    StatusOr<DragResult> drag = session->Drag("A.theta", target);
+    ASSERT_TRUE(drag.ok()) << drag.status().message();
+    EXPECT_EQ(drag->outcome, DragOutcome::kReached) << drag->message;
+    EXPECT_NEAR(Wrapped(drag->reached - std::fmod(target, 2 * kPi)), 0.0, 1e-8);
+    EXPECT_LT(std::abs(drag->reached - before), 2 * kPi);
+    EXPECT_EQ(target > before, drag->reached > before);  // the same way round
+    EXPECT_LE(drag->steps, 1000);  // a turn is 126 steps of 0.05
+  }
+}
+
 TEST(AssemblySessionTest, ALoopTooLargeIsRefusedBeforeItIsExpanded) {
   // A ring of 40 revolute joints: its loop product would have 2^40 terms.
   AssemblyBuilder b;

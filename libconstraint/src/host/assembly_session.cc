@@ -178,7 +178,14 @@ AssemblySession::AssemblySession(Assembly assembly, SessionOptions options)
 StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOptions options) {
   std::string why;
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
-  if (!(options.max_drag_step > 0)) return Status::Error("options: max_drag_step must be > 0");
+  if (!(options.max_drag_step > 0) || !std::isfinite(options.max_drag_step)) {
+    return Status::Error(fmt::format("options: max_drag_step must be a finite number > 0, got {}",
+                                     options.max_drag_step));
+  }
+  if (options.max_drag_solves < 1) {
+    return Status::Error(fmt::format("options: max_drag_solves must be >= 1, got {}",
+                                     options.max_drag_solves));
+  }
   // Before the formulation expands the loops.
   if (Status sizes = CheckLoopSizes(assembly, options.formulation); !sizes.ok()) return sizes;
   try {
@@ -328,6 +335,29 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
 
   DragResult result;
   double at = current_->joint_values[flat];
+  const JointVariableSpec& spec = JointVariables(assembly_.joints()[joint].type)[index];
+  if (spec.kind == VariableKind::kAngle && std::abs(value - at) > 2 * kPi) {
+    // The same angle less than a turn away, the same way round. fmod is exact, so a
+    // target of 1e300 keeps its angle; only the small differences round.
+    const double turn = 2 * kPi;
+    double d = std::fmod(std::fmod(value, turn) - std::fmod(at, turn), turn);
+    if (value > at && d < 0) d += turn;
+    if (value < at && d > 0) d -= turn;
+    value = at + d;
+  }
+  // Whole steps alone must fit in the budget, and each must move the value: a drag is
+  // bounded in solves and time.
+  const double full_steps = std::ceil(std::abs(value - at) / options_.max_drag_step);
+  if (full_steps + 1 > options_.max_drag_solves) {
+    return Status::Error(fmt::format(
+        "drag: {} from {:g} to {:g} would take more than max_drag_solves = {} steps of {:g}; "
+        "drag in shorter moves",
+        variable, at, value, options_.max_drag_solves, options_.max_drag_step));
+  }
+  if (value != at && (at + options_.max_drag_step == at || value - options_.max_drag_step == value)) {
+    return Status::Error(fmt::format("drag: {} = {:g}: a step of {:g} is below the precision of "
+                                     "the value", variable, at, options_.max_drag_step));
+  }
   // The requested value first: if nothing assembles there, say so with the proof and
   // leave the assembly where it is.
   StatusOr<Assembly> target = WithDriven(assembly_, joint, index, value);
@@ -359,6 +389,12 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
   std::optional<Assembly> last_assembly;
   std::string stop;
   while (value != at) {
+    if (result.steps >= options_.max_drag_solves) {
+      return Status::Error(fmt::format(
+          "drag: {} stopped after max_drag_solves = {} solves at {:g}, short of {:g} (the steps "
+          "were halved too often); the assembly was not moved",
+          variable, options_.max_drag_solves, at, value));
+    }
     const double next = std::abs(value - at) <= step ? value : at + std::copysign(step, value - at);
     StatusOr<Assembly> driven = WithDriven(assembly_, joint, index, next);
     std::vector<AssemblyMode> candidates;

@@ -24,6 +24,10 @@ struct SessionOptions {
   /// Largest change of a dragged variable between two solves (radians or length units);
   /// smaller steps follow a branch through closer configurations.
   double max_drag_step = 0.05;
+  /// Most solves one Drag may do. A drag that would need more steps of max_drag_step
+  /// is refused before it starts; one that halves its step so often that it runs out
+  /// on the way stops with an error and leaves the assembly where it was.
+  int max_drag_solves = 10000;
 };
 
 /// One configuration of the assembly as the host shows it.
@@ -92,6 +96,11 @@ class AssemblySession {
   /// nearest the previous one in joint space, so the assembly does not flip to another
   /// mode. A step whose nearest and second-nearest candidates are not clearly apart is
   /// halved. Needs a current configuration (Solve first).
+  ///
+  /// An angle turns at most one full turn: a target more than 2π away is taken modulo
+  /// 2π, in the direction of the drag (DragResult::reached then differs from `value`
+  /// by a multiple of 2π). @returns an error for a value that is not finite, or when
+  /// the drag would take more than SessionOptions::max_drag_solves solves.
   StatusOr<DragResult> Drag(std::string_view variable, double value);
 
   /// Degrees of freedom left, which joints carry them, redundant joints.
