@@ -2,6 +2,7 @@
 // exception crosses into the host, and records its message on the handle.
 #include "constraint_c.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -243,6 +244,12 @@ constraint_status constraint_set_placement(constraint_assembly* assembly, const 
     }
     if (!m.allFinite()) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT, fmt::format("body '{}': pose: not finite", body));
+    }
+    // Refused now: kept, it would make every later solve fail.
+    const bool known = std::any_of(a.bodies.begin(), a.bodies.end(),
+                                   [&](const constraint::Body& b) { return b.name == body; });
+    if (!known) {
+      return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("set_placement: no body named '{}'", body));
     }
     a.placement[body] = m;
     if (a.session) {

@@ -45,7 +45,9 @@ typedef struct constraint_frame {
 
 /* A new, empty assembly; NULL only when out of memory. */
 constraint_assembly* constraint_assembly_create(void);
-/* Frees the handle and everything it owns; NULL is allowed. */
+/* Frees the handle and everything it owns. Like free(): once per handle, after which
+ * the handle must not be used again (destroying it twice is undefined behaviour).
+ * NULL is allowed and does nothing. */
 void constraint_assembly_destroy(constraint_assembly* assembly);
 /* The message of the last call on this handle that failed, or "" after a success.
  * Valid until the next call on the handle. */
@@ -74,7 +76,8 @@ constraint_status constraint_set_value(constraint_assembly* assembly, const char
 /* The search resolution (default 1e-4; the modes are refined beyond it either way). */
 constraint_status constraint_set_sigma(constraint_assembly* assembly, double sigma);
 /* The host's current pose of a body (default: identity); the modes are ordered by their
- * distance to these poses at the next solve. */
+ * distance to these poses at the next solve. The body must have been added (or loaded):
+ * CONSTRAINT_NOT_FOUND otherwise, and nothing changes. */
 constraint_status constraint_set_placement(constraint_assembly* assembly, const char* body,
                                            const double pose[16]);
 

@@ -118,6 +118,20 @@ static void drags_to_far_targets(void) {
   constraint_assembly_destroy(a);
 }
 
+/* A placement for a body that does not exist is refused, and the handle still solves. */
+static void refuses_a_placement_of_an_unknown_body(void) {
+  constraint_assembly* a = slider_crank();
+  const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  int modes = 0;
+  CHECK(constraint_set_placement(a, "slidr", identity) == CONSTRAINT_NOT_FOUND, "unknown body");
+  CHECK(strstr(constraint_last_error(a), "slidr") != NULL, constraint_last_error(a));
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2, constraint_last_error(a));
+  CHECK(constraint_set_placement(a, "nobody", identity) == CONSTRAINT_NOT_FOUND, "unknown body after solve");
+  CHECK(constraint_set_placement(a, "slider", identity) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2, constraint_last_error(a));
+  constraint_assembly_destroy(a);
+}
+
 static void reports_errors(void) {
   constraint_assembly* a = constraint_assembly_create();
   int modes = 0;
@@ -184,6 +198,7 @@ int main(int argc, char** argv) {
   drags_and_diagnoses();
   reports_errors();
   drags_to_far_targets();
+  refuses_a_placement_of_an_unknown_body();
   separate_handles_on_separate_threads();
   if (argc > 1) loads_a_file(argv[1]);
   if (failures == 0) printf("c_api_test: all checks passed\n");
