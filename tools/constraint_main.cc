@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -40,6 +41,7 @@ struct SolveArgs {
   std::optional<double> rho;
   int threads = 1;
   std::optional<std::int64_t> max_boxes;
+  std::string max_memory;
   std::optional<bool> redundant;
   bool redundant_loops = false;
   std::string cyclic;
@@ -258,6 +260,28 @@ int PlotReport(const SolveReport& report, const std::string& out) {
   return 0;
 }
 
+// `--max-memory`: a whole number of bytes, or of KiB, MiB or GiB with the suffix K, M or
+// G; nullopt if it is not one (or would overflow).
+std::optional<std::int64_t> ParseByteCount(const std::string& text) {
+  size_t digits = 0;
+  while (digits < text.size() && text[digits] >= '0' && text[digits] <= '9') ++digits;
+  if (digits == 0 || digits > 18) return std::nullopt;
+  std::int64_t value = std::stoll(text.substr(0, digits));
+  const std::string suffix = text.substr(digits);
+  int shift = 0;
+  if (suffix == "K" || suffix == "k") {
+    shift = 10;
+  } else if (suffix == "M" || suffix == "m") {
+    shift = 20;
+  } else if (suffix == "G" || suffix == "g") {
+    shift = 30;
+  } else if (!suffix.empty()) {
+    return std::nullopt;
+  }
+  if (value > (std::numeric_limits<std::int64_t>::max() >> shift)) return std::nullopt;
+  return value << shift;
+}
+
 // A mechanism file, or an OndselSolver (FreeCAD Assembly) file by its .asmt extension.
 StatusOr<MechanismFile> ReadInput(const SolveArgs& args) {
   if (std::filesystem::path(args.file).extension() != ".asmt") return ReadMechanismFile(args.file);
@@ -304,6 +328,16 @@ int RunSolve(const SolveArgs& args) {
     return 2;
   }
   options.threads = args.threads;
+  if (!args.max_memory.empty()) {
+    const std::optional<std::int64_t> bytes = ParseByteCount(args.max_memory);
+    if (!bytes) {
+      fmt::print(stderr, "constraint: --max-memory: expected a whole number of bytes, optionally "
+                         "with K, M or G (0: no limit), got '{}'\n",
+                 args.max_memory);
+      return 2;
+    }
+    options.max_memory_bytes = *bytes;
+  }
   if (args.verify_along) options.verify_along_solution_set = true;
   std::string why;
   if (!options.IsValid(&why)) {
@@ -395,6 +429,9 @@ int main(int argc, char** argv) {
                     "Worker threads, 1 to 1024 (parallel branch and prune on oneTBB; default 1)");
   solve->add_option("--max-boxes", args.max_boxes, "Stop after this many processed boxes (the "
                                                    "result is then marked incomplete; 0: no limit)");
+  solve->add_option("--max-memory", args.max_memory,
+                    "Stop (incomplete) before the search's boxes take more than this many bytes; "
+                    "K, M or G for KiB, MiB or GiB (default: the file's, else 1G; 0: no limit)");
   solve->add_flag_callback(
       "--redundant", [&args] { args.redundant = true; },
       "Use the seventh, redundant epsilon closure equation per loop (thesis 5.1; the default "

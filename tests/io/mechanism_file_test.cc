@@ -155,6 +155,8 @@ TEST(MechanismFileTest, DefaultsWithoutOptionsAndIdentityTarget) {
   EXPECT_EQ(result->solver.sigma, defaults.sigma);
   EXPECT_EQ(result->solver.rho, defaults.rho);
   EXPECT_EQ(result->solver.max_boxes, defaults.max_boxes);
+  EXPECT_EQ(result->solver.max_memory_bytes, SolverOptions::kDefaultMaxMemoryBytes);
+  EXPECT_GT(result->solver.max_memory_bytes, 0);  // memory is bounded by default
   EXPECT_FALSE(result->chain.links[0].theta_range.has_value());
   EXPECT_TRUE(result->chain.TargetOrIdentity().isIdentity(0.0));
   EXPECT_TRUE(result->warnings.empty());
@@ -486,7 +488,14 @@ TEST(MechanismFileTest, RefusesInvalidOptions) {
     doc = GoodDocument();
     doc["options"]["max_boxes"] = boxes;
     ExpectRefused(doc, "options.max_boxes");
+    doc = GoodDocument();
+    doc["options"]["max_memory_bytes"] = boxes;
+    ExpectRefused(doc, "options.max_memory_bytes");
   }
+  doc = GoodDocument();
+  doc["options"]["max_memory_bytes"] = 1 << 20;
+  ASSERT_TRUE(ParseJson(doc).ok()) << ParseJson(doc).status().message();
+  EXPECT_EQ(ParseJson(doc)->solver.max_memory_bytes, 1 << 20);
 
   doc = GoodDocument();
   doc["options"]["redundant_equation"] = 1;

@@ -71,5 +71,30 @@ TEST(BranchAndPruneTest, ARootWhoseWidthIsNotFiniteIsRefused) {
   }
 }
 
+TEST(BranchAndPruneTest, OptionsBoundThreadsAndMemory) {
+  SolverOptions options;
+  std::string why;
+  EXPECT_TRUE(options.IsValid(&why)) << why;
+  EXPECT_GT(options.max_memory_bytes, 0);  // bounded by default
+  options.threads = SolverOptions::kMaxThreads;
+  EXPECT_TRUE(options.IsValid(&why)) << why;
+  options.threads = 65537;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("threads"), std::string::npos) << why;
+  EXPECT_NE(why.find("1024"), std::string::npos) << why;
+  options.threads = 1;
+  options.max_memory_bytes = -1;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("max_memory_bytes"), std::string::npos) << why;
+  // Solve reports invalid options instead of handing oneTBB 65537 threads.
+  options.max_memory_bytes = 0;
+  options.threads = 65537;
+  DhChain chain;
+  chain.links = {DhLink::Revolute(0, 0.5, 1), DhLink::Revolute(0, 0.5, 1)};
+  const SearchResult r = Solve(BuildDhSystem(chain), options);
+  EXPECT_EQ(r.summary.termination, Termination::kInvalidOptions);
+  EXPECT_NE(r.summary.message.find("threads"), std::string::npos) << r.summary.message;
+}
+
 }  // namespace
 }  // namespace constraint

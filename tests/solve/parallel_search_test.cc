@@ -1,9 +1,11 @@
 #include <algorithm>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/solve/branch_and_prune.h"
+#include "constraint/solve/corner_tables.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -48,6 +50,52 @@ TEST(ParallelSearchTest, BoxLimitStopsEveryThread) {
   const SearchResult r = Solve(system, options);
   EXPECT_EQ(r.summary.termination, Termination::kBoxLimit);
   EXPECT_LE(r.summary.processed_boxes, 500);
+}
+
+// The memory limit ends the search like the box limit, on every thread, with the
+// reason in the summary; the boxes it kept stay within it, and searching the
+// unfinished boxes goes on from there.
+TEST(ParallelSearchTest, MemoryLimitStopsTheSearchWithItsReason) {
+  const MechanismFile m = testing::LoadMechanism("bennett-4r-exact");  // a motion set
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  SolverOptions options = m.solver;
+  options.max_memory_bytes = 0;
+  const SearchResult whole = Solve(system, options);
+  ASSERT_TRUE(whole.summary.complete());
+  const std::int64_t all = SolutionBoxesBytes(whole.solution_boxes.size(), system.num_variables());
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    options.threads = threads;
+    // Room for the search lists (64 blocks each) and half the solution boxes.
+    const std::int64_t stacks =
+        threads * 64 * CornerTableLayout(system).block_size() * static_cast<std::int64_t>(sizeof(double));
+    options.max_memory_bytes = stacks + all / 2;
+    const SearchResult r = Solve(system, options);
+    EXPECT_EQ(r.summary.termination, Termination::kMemoryLimit);
+    EXPECT_FALSE(r.summary.complete());
+    EXPECT_NE(r.summary.message.find("max_memory_bytes"), std::string::npos) << r.summary.message;
+    EXPECT_NE(r.summary.FullReport().find("memory limit"), std::string::npos);
+    EXPECT_FALSE(r.unfinished.empty());
+    EXPECT_LT(r.solution_boxes.size(), whole.solution_boxes.size());
+    EXPECT_LE(SolutionBoxesBytes(r.solution_boxes.size(), system.num_variables()),
+              options.max_memory_bytes);
+    EXPECT_LT(r.summary.resolved_share, 1.0);
+    // The rest, without the limit, completes the search: together every box is found.
+    SolverOptions rest = options;
+    rest.max_memory_bytes = 0;
+    const SearchResult more = SolveFrom(system, r.unfinished, rest);
+    EXPECT_TRUE(more.summary.complete());
+    EXPECT_NEAR(static_cast<double>(r.solution_boxes.size() + more.solution_boxes.size()),
+                static_cast<double>(whole.solution_boxes.size()),
+                0.1 * static_cast<double>(whole.solution_boxes.size()));
+  }
+  // A limit below one box block stops before the first box.
+  options.threads = 1;
+  options.max_memory_bytes = 1;
+  const SearchResult none = Solve(system, options);
+  EXPECT_EQ(none.summary.termination, Termination::kMemoryLimit);
+  EXPECT_EQ(none.summary.processed_boxes, 0);
+  EXPECT_EQ(none.unfinished.size(), RootBoxes(system).size());
 }
 
 // A search stopped by its box limit hands back the boxes it had not finished; searching

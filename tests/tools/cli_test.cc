@@ -31,7 +31,7 @@ const std::string kData = CONSTRAINT_DATA_DIR;
 
 std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
 
-const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
+const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes", "--max-memory",
                                 "--redundant", "--no-redundant", "--verify-along", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet",
                                 "--cyclic", "--redundant-loops", "--eliminate", "--skip-unsupported", "--free-motions"};
 
@@ -194,6 +194,8 @@ TEST(CliTest, RefusesOtherInvalidOptions) {
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --rho 1"), "rho");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-boxes -5"), "max");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "--threads");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory 2X"), "--max-memory");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory -1"), "--max-memory");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --no-such-option"), "no-such-option");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --pruner simplex"), "simplex");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --filter simplex"), "simplex");
@@ -248,6 +250,29 @@ TEST(CliTest, RefusesALoopTooLargeToFormulateBeforeExpandingIt) {
   const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1 --strategy plain", 60);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("stopped at the box limit"));
+}
+
+TEST(CliTest, AMemoryLimitEndsTheSearchAsIncomplete) {
+  const std::string bennett = kData + "/mechanisms/bennett-4r-exact.json";
+  for (const std::string threads : {"1", "2"}) {
+    SCOPED_TRACE(threads);
+    const CliRun run = RunCli("solve " + Quote(bennett) + " --max-memory 200K --threads " + threads);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("WARNING: the search is incomplete"));
+    EXPECT_THAT(run.out, HasSubstr("stopped at the memory limit (incomplete)"));
+    EXPECT_THAT(run.out, HasSubstr("max_memory_bytes = 204800"));
+  }
+  // 0 lifts the limit; the file's own limit is read too.
+  const CliRun unlimited = RunCli("solve " + Quote(bennett) + " --max-memory 0");
+  EXPECT_EQ(unlimited.exit_code, 0) << unlimited.err;
+  EXPECT_THAT(unlimited.out, HasSubstr("Search:            complete"));
+  testing::ScratchDir dir;
+  json doc = json::parse(ReadText(bennett));
+  doc["options"]["max_memory_bytes"] = 204800;
+  const std::string file = dir.Write("bennett.json", doc.dump());
+  const CliRun from_file = RunCli("solve " + Quote(file));
+  EXPECT_EQ(from_file.exit_code, 0) << from_file.err;
+  EXPECT_THAT(from_file.out, HasSubstr("stopped at the memory limit (incomplete)"));
 }
 
 TEST(CliTest, HybridFilterCollapsesTheClustersOfTheSixR) {

@@ -419,7 +419,8 @@ MechanismFile Parse(const json& root, const std::string& path) {
     const std::string ow = path + ": options";
     if (!o.is_object()) Fail(ow, "expected an object");
     CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "redundant_loops",
-                      "cyclic_permutations", "eliminate", "strategy", "max_boxes"});
+                      "cyclic_permutations", "eliminate", "strategy", "max_boxes",
+                      "max_memory_bytes"});
     if (o.contains("strategy")) {
       const json& st = o["strategy"];
       if (!st.is_string() || (st.get<std::string>() != "auto" && st.get<std::string>() != "plain")) {
@@ -443,14 +444,16 @@ MechanismFile Parse(const json& root, const std::string& path) {
     if (!(file.solver.rho > 0 && file.solver.rho < 1)) {
       Fail(ow + ".rho", fmt::format("must be in (0, 1), got {}", file.solver.rho));
     }
-    if (o.contains("max_boxes")) {
-      const double b = Number(o["max_boxes"], ow + ".max_boxes");
-      // 2^62: far beyond any search, and exactly convertible to int64.
+    // 2^62: far beyond any search, and exactly convertible to int64.
+    auto count = [&](const char* key) {
+      const double b = Number(o[key], ow + "." + key);
       if (b < 0 || b != std::floor(b) || b > 4.611686018427387904e18) {
-        Fail(ow + ".max_boxes", "expected a whole number >= 0 (at most 2^62)");
+        Fail(ow + "." + key, "expected a whole number >= 0 (at most 2^62)");
       }
-      file.solver.max_boxes = static_cast<std::int64_t>(b);
-    }
+      return static_cast<std::int64_t>(b);
+    };
+    if (o.contains("max_boxes")) file.solver.max_boxes = count("max_boxes");
+    if (o.contains("max_memory_bytes")) file.solver.max_memory_bytes = count("max_memory_bytes");
     if (o.contains("redundant_equation")) {
       if (!o["redundant_equation"].is_boolean()) Fail(ow + ".redundant_equation", "expected true or false");
       file.formulation.redundant_equation = o["redundant_equation"].get<bool>();

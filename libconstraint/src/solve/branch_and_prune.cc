@@ -61,21 +61,33 @@ class BlockStack {
   explicit BlockStack(int block) : block_(block) {}
   bool empty() const { return top_ == 0; }
   double* Push() {
-    if (top_ + block_ > capacity_) {
-      const size_t capacity = std::max<size_t>(2 * capacity_, 64 * block_);
-      auto grown = std::make_unique_for_overwrite<double[]>(capacity);
-      if (top_) std::memcpy(grown.get(), data_.get(), top_ * sizeof(double));
-      data_ = std::move(grown);
-      capacity_ = capacity;
-    }
+    if (!has_room()) Grow();
     top_ += block_;
     return data_.get() + top_ - block_;
+  }
+  // Whether one more block fits without growing the arena.
+  bool has_room() const { return top_ + block_ <= capacity_; }
+  // Bytes of the arena now, and after the next growth.
+  std::int64_t bytes() const { return static_cast<std::int64_t>(capacity_ * sizeof(double)); }
+  std::int64_t grown_bytes() const { return static_cast<std::int64_t>(GrownCapacity() * sizeof(double)); }
+  void Grow() {
+    const size_t capacity = GrownCapacity();
+    auto grown = std::make_unique_for_overwrite<double[]>(capacity);
+    if (top_) std::memcpy(grown.get(), data_.get(), top_ * sizeof(double));
+    data_ = std::move(grown);
+    capacity_ = capacity;
   }
   double* Top() { return data_.get() + top_ - block_; }
   void Pop() { top_ -= block_; }
   size_t size() const { return top_ / block_; }
 
  private:
+  // Doubling, from 64 blocks or 1 MiB, whichever is less (but at least one block).
+  size_t GrownCapacity() const {
+    const size_t first = std::max(block_, std::min<size_t>(64 * block_, size_t{1} << 17));
+    return std::max(2 * capacity_, first);
+  }
+
   size_t block_;
   size_t top_ = 0;
   size_t capacity_ = 0;
@@ -200,10 +212,43 @@ struct SearchContext {
   const Pruner& pruner;
   const SolverOptions& options;
   std::atomic<std::int64_t> processed{0};  // counted only under a box limit
-  std::atomic<bool> stopped{false};  // the box limit was reached
+  std::atomic<bool> stopped{false};  // the box or the memory limit was reached
+  // Bytes of every worker's stack arena, of the blocks handed between workers and of
+  // the solution boxes: counted only under a memory limit.
+  std::atomic<std::int64_t> memory{0};
+  std::atomic<bool> out_of_memory{false};  // stopped by the memory limit
+  std::int64_t solution_bytes = 0;  // the estimate for one solution box
   std::atomic<double> resolved{0.0};
   std::mutex progress_mutex;
 };
+
+// Adds `bytes` to the search's memory if that keeps it within the limit (always when
+// there is none); otherwise leaves it and returns false.
+bool Fits(SearchContext& ctx, std::int64_t bytes) {
+  const std::int64_t limit = ctx.options.max_memory_bytes;
+  if (limit == 0) return true;
+  if (ctx.memory.fetch_add(bytes, std::memory_order_relaxed) + bytes > limit) {
+    ctx.memory.fetch_sub(bytes, std::memory_order_relaxed);
+    return false;
+  }
+  return true;
+}
+
+void StopOutOfMemory(SearchContext& ctx) {
+  ctx.out_of_memory.store(true, std::memory_order_relaxed);
+  ctx.stopped.store(true, std::memory_order_relaxed);
+}
+
+// Fits, or else the search stops.
+bool Reserve(SearchContext& ctx, std::int64_t bytes) {
+  if (Fits(ctx, bytes)) return true;
+  StopOutOfMemory(ctx);
+  return false;
+}
+
+void Release(SearchContext& ctx, std::int64_t bytes) {
+  if (ctx.options.max_memory_bytes > 0) ctx.memory.fetch_sub(bytes, std::memory_order_relaxed);
+}
 
 // One worker's state: its own stack, counts and solution boxes (merged at the end).
 struct Worker {
@@ -220,14 +265,35 @@ struct Worker {
   double unreported_resolved = 0.0;  // share of the volume resolved since the last report
 };
 
+// Makes room for one more block on w's stack within the memory limit; returns false
+// (the search stops) when growing the stack would pass it.
+bool MakeRoom(SearchContext& ctx, Worker& w) {
+  if (w.stack.has_room()) return true;
+  const std::int64_t before = w.stack.bytes();
+  if (!Reserve(ctx, w.stack.grown_bytes())) return false;
+  w.stack.Grow();
+  Release(ctx, before);
+  return true;
+}
+
 // Takes the box on top of the worker's stack through one step of Algorithm 3.1:
 // reduces it (Alg. 3.2) and pops it as empty or as a solution box, or replaces it by
-// its two halves (the lower on top). Returns false once the box limit is reached.
+// its two halves (the lower on top). Returns false once the box or the memory limit is
+// reached; the box is then still on the stack, unprocessed.
 bool ProcessTop(SearchContext& ctx, Worker& w) {
   const int n = ctx.system.num_variables();
   if (ctx.options.max_boxes > 0) {  // exact count, shared: only when there is a limit
     if (ctx.processed.fetch_add(1, std::memory_order_relaxed) + 1 > ctx.options.max_boxes) {
       ctx.stopped.store(true, std::memory_order_relaxed);
+      return false;
+    }
+  }
+  // Room for both halves of a bisection, and for a solution box, before any work: a
+  // box stopped here is returned as it is.
+  if (ctx.options.max_memory_bytes > 0) {
+    if (!MakeRoom(ctx, w)) return false;
+    if (ctx.memory.load(std::memory_order_relaxed) + ctx.solution_bytes > ctx.options.max_memory_bytes) {
+      StopOutOfMemory(ctx);
       return false;
     }
   }
@@ -270,6 +336,9 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
   }
   if (box.MaxWidth() < ctx.options.sigma) {
     ++w.stats.solution_boxes;
+    if (ctx.options.max_memory_bytes > 0) {
+      ctx.memory.fetch_add(ctx.solution_bytes, std::memory_order_relaxed);
+    }
     SolutionBox solution;
     solution.box = ToBox(box);
     if (!ctx.options.verify_solution_boxes) {
@@ -348,6 +417,10 @@ void KeepUnfinished(const SearchContext& ctx, size_t base, Worker& w) {
 void RunSequential(SearchContext& ctx, const std::vector<Box>& roots, Worker& w) {
   const double share = 1.0 / static_cast<double>(roots.size());
   for (size_t r = 0; r < roots.size(); ++r) {
+    if (!MakeRoom(ctx, w)) {
+      w.unfinished.insert(w.unfinished.end(), roots.begin() + static_cast<std::ptrdiff_t>(r), roots.end());
+      return;
+    }
     InitializeRoot(ctx, roots[r], share, w.stack.Push());
     while (!w.stack.empty()) {
       if (!ProcessTop(ctx, w)) {
@@ -379,15 +452,17 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
   std::vector<WorkItem> items(roots.size());
   for (size_t i = 0; i < roots.size(); ++i) items[i].root = &roots[i];
   std::atomic<int> waiting{static_cast<int>(roots.size())};
+  const std::int64_t handed_bytes = static_cast<std::int64_t>(sizeof(WorkItem) + block * sizeof(double));
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for_each(items.begin(), items.end(), [&](WorkItem& item,
                                                            tbb::feeder<WorkItem>& feeder) {
       waiting.fetch_sub(1, std::memory_order_relaxed);
       Worker& w = workers.local();
-      if (ctx.stopped.load(std::memory_order_relaxed)) {  // unfinished, as it came
+      if (ctx.stopped.load(std::memory_order_relaxed) || !MakeRoom(ctx, w)) {  // unfinished, as it came
         w.unfinished.push_back(item.root ? *item.root
                                          : ToBox(BoxView(ctx.layout, item.block.data())));
+        if (!item.root) Release(ctx, handed_bytes);
         return;
       }
       const size_t base = w.stack.size();
@@ -396,6 +471,7 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
         InitializeRoot(ctx, *item.root, share, top);
       } else {
         std::memcpy(top, item.block.data(), block * sizeof(double));
+        Release(ctx, handed_bytes);
       }
       while (w.stack.size() > base) {
         if (ctx.stopped.load(std::memory_order_relaxed) || !ProcessTop(ctx, w)) {
@@ -403,8 +479,9 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
           return;
         }
         // After a bisection the two halves are on top: give the upper one away if
-        // the scheduler is short of work.
-        if (w.stack.size() >= base + 2 && waiting.load(std::memory_order_relaxed) < 2 * threads) {
+        // the scheduler is short of work (and the copy fits in the memory limit).
+        if (w.stack.size() >= base + 2 && waiting.load(std::memory_order_relaxed) < 2 * threads &&
+            Fits(ctx, handed_bytes)) {
           double* lower = w.stack.Top();
           double* upper = lower - block;
           WorkItem handed;
@@ -443,6 +520,21 @@ void SortSolutionBoxes(std::vector<SolutionBox>* boxes, int threads) {
 
 }  // namespace
 
+std::string MemoryLimitMessage(std::int64_t limit) {
+  const double bytes = static_cast<double>(limit);
+  const std::string size = bytes >= 0x1p30   ? fmt::format("{:.3g} GiB", bytes / 0x1p30)
+                           : bytes >= 0x1p20 ? fmt::format("{:.3g} MiB", bytes / 0x1p20)
+                                             : fmt::format("{:.3g} KiB", bytes / 0x1p10);
+  return fmt::format("its boxes would have taken more than max_memory_bytes = {} ({})", limit, size);
+}
+
+// The struct (twice, for the slack of a growing vector) and its three vectors of n
+// doubles (bounds and refined point) with their heap headers.
+std::int64_t SolutionBoxesBytes(size_t count, int n) {
+  const size_t one = 2 * sizeof(SolutionBox) + 3 * (static_cast<size_t>(n) * sizeof(double) + 16);
+  return static_cast<std::int64_t>(count * one);
+}
+
 SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
                        const SolverOptions& options, const Pruner* pruner) {
   SearchResult result;
@@ -477,6 +569,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   stats.initial_boxes = static_cast<std::int64_t>(roots.size());
 
   SearchContext ctx(system, layout, *pruner, options);
+  ctx.solution_bytes = SolutionBoxesBytes(1, n);
   bool parallel = options.threads > 1;
 #if CONSTRAINT_HAVE_TBB
   if (parallel) {
@@ -516,7 +609,13 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     result.unfinished = std::move(w.unfinished);
   }
   SortSolutionBoxes(&result.solution_boxes, parallel ? options.threads : 1);
-  stats.termination = ctx.stopped.load() ? Termination::kBoxLimit : Termination::kComplete;
+  stats.termination = ctx.out_of_memory.load() ? Termination::kMemoryLimit
+                      : ctx.stopped.load()     ? Termination::kBoxLimit
+                                               : Termination::kComplete;
+  if (ctx.out_of_memory.load()) {
+    if (!stats.message.empty()) stats.message += "; ";
+    stats.message += MemoryLimitMessage(options.max_memory_bytes);
+  }
   if (options.progress && stats.complete()) options.progress(1.0);
   stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

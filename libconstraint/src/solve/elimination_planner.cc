@@ -302,11 +302,19 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
     const bool caller_limit =
         options.max_boxes > 0 && root_options.max_boxes == options.max_boxes - r.result.summary.processed_boxes;
+    // The memory limit covers the solution boxes the race keeps, too.
+    if (options.max_memory_bytes > 0) {
+      std::int64_t kept = 0;
+      for (const Runner& q : runners) {
+        kept += SolutionBoxesBytes(q.result.solution_boxes.size(), full.num_variables());
+      }
+      root_options.max_memory_bytes = std::max<std::int64_t>(1, options.max_memory_bytes - kept);
+    }
     SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, {r.roots[r.next]},
                                  root_options, pruner);
     plan.probe_boxes += one.summary.processed_boxes;
     r.cost += one.summary.processed_boxes;
-    if (!one.summary.complete() && !caller_limit) {
+    if (one.summary.termination == Termination::kBoxLimit && !caller_limit) {
       // Over the race's budget: the boxes count as spent, and the root is searched
       // again from scratch with twice the budget when this candidate is behind again.
       r.budget = 2 * root_options.max_boxes;
@@ -317,8 +325,12 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     s.AddCounts(one.summary);
     s.time_s += one.summary.time_s;
     for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
-    if (!one.summary.complete()) {  // the caller's box limit: return what it allowed
+    if (!one.summary.complete()) {  // the caller's box or memory limit: return what it allowed
       s.termination = one.summary.termination;
+      // A memory stop under the share of the limit the race left: report the limit.
+      s.message = one.summary.termination == Termination::kMemoryLimit
+                      ? MemoryLimitMessage(options.max_memory_bytes)
+                      : one.summary.message;
       winner = c;
     }
   }

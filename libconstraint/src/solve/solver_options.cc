@@ -21,6 +21,9 @@ bool SolverOptions::IsValid(std::string* why) const {
     return fail(fmt::format("threads must be in [1, {}], got {}", kMaxThreads, threads));
   }
   if (max_boxes < 0) return fail(fmt::format("max_boxes must be >= 0, got {}", max_boxes));
+  if (max_memory_bytes < 0) {
+    return fail(fmt::format("max_memory_bytes must be >= 0 (0: no limit), got {}", max_memory_bytes));
+  }
   return true;
 }
 

@@ -10,6 +10,7 @@ const char* TerminationName(Termination t) {
     case Termination::kNotRun: return "not run";
     case Termination::kComplete: return "complete";
     case Termination::kBoxLimit: return "stopped at the box limit (incomplete)";
+    case Termination::kMemoryLimit: return "stopped at the memory limit (incomplete)";
     case Termination::kInvalidOptions: return "invalid options";
   }
   return "?";

@@ -176,6 +176,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     result.full = SolveFrom(full, roots, options, pruner);
     if (!result.reduced.summary.complete()) {
       result.full.summary.termination = result.reduced.summary.termination;
+      result.full.summary.message = result.reduced.summary.message;
     }
     return result;
   }
@@ -198,7 +199,10 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       if (roots.empty()) continue;
       SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
       stats.AddCounts(loop_search.summary);
-      if (!loop_search.summary.complete()) stats.termination = loop_search.summary.termination;
+      if (!loop_search.summary.complete()) {
+        stats.termination = loop_search.summary.termination;
+        stats.message = loop_search.summary.message;
+      }
       for (SolutionBox& s : loop_search.solution_boxes) found[b].back().push_back(std::move(s.box));
     }
   }
@@ -227,12 +231,18 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   }
   SearchResult last = SolveFrom(full, combined, options, pruner);
   stats.AddCounts(last.summary);
-  if (!last.summary.complete()) stats.termination = last.summary.termination;
+  if (!last.summary.complete()) {
+    stats.termination = last.summary.termination;
+    stats.message = last.summary.message;
+  }
   stats.solution_boxes = last.summary.solution_boxes;
   stats.verified_boxes = last.summary.verified_boxes;
   stats.resolved_share = 1.0;
   result.full.solution_boxes = std::move(last.solution_boxes);
-  if (!result.reduced.summary.complete()) stats.termination = result.reduced.summary.termination;
+  if (!result.reduced.summary.complete()) {
+    stats.termination = result.reduced.summary.termination;
+    stats.message = result.reduced.summary.message;
+  }
   stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

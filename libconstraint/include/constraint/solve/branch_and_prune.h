@@ -1,6 +1,9 @@
 #ifndef CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_
 #define CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_
 
+#include <cstddef>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "constraint/solve/box.h"
@@ -17,9 +20,9 @@ namespace constraint {
 struct SearchResult {
   SolverSummary summary;
   std::vector<SolutionBox> solution_boxes;
-  /// When the box limit stopped the search: the boxes it had not finished (bounds and
-  /// charts). SolveFrom on them continues the search; its solution boxes and these
-  /// then cover every root. Empty when the search is complete.
+  /// When the box or the memory limit stopped the search: the boxes it had not
+  /// finished (bounds and charts). SolveFrom on them continues the search; its solution
+  /// boxes and these then cover every root. Empty when the search is complete.
   std::vector<Box> unfinished;
 };
 
@@ -43,6 +46,14 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
 /// width hi − lo is not finite.
 SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
                        const SolverOptions& options, const Pruner* pruner = nullptr);
+
+/// The bytes SolverOptions::max_memory_bytes counts for `count` solution boxes in n
+/// variables (an estimate that errs high), for callers that keep the boxes of several
+/// searches.
+std::int64_t SolutionBoxesBytes(size_t count, int n);
+
+/// The summary's message when a search stops at the memory limit `limit` (bytes).
+std::string MemoryLimitMessage(std::int64_t limit);
 
 }  // namespace constraint
 

@@ -29,6 +29,14 @@ struct SolverOptions {
   bool verify_along_solution_set = false;
   /// Stop (incomplete) after this many processed boxes; 0 means no limit.
   std::int64_t max_boxes = 0;
+  /// Stop (incomplete, Termination::kMemoryLimit) before the search's boxes would take
+  /// more than this many bytes: the search lists of all threads, the boxes handed
+  /// between them and the solution boxes found. Counted per search (one Solve or
+  /// SolveFrom call), not the system or the root boxes. 0 means no limit. The default
+  /// leaves room for the analysis of the boxes, which took about 1.7 times as much
+  /// again on a motion set stopped at the limit.
+  std::int64_t max_memory_bytes = kDefaultMaxMemoryBytes;
+  static constexpr std::int64_t kDefaultMaxMemoryBytes = std::int64_t{1} << 30;  // 1 GiB
   /// Called now and then with the share of the search volume already resolved
   /// (0..1). Runs on the solving thread; keep it cheap.
   std::function<void(double)> progress;
