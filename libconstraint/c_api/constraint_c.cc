@@ -2,6 +2,7 @@
 // exception crosses into the host, and records its message on the handle.
 #include "constraint_c.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -193,9 +194,11 @@ constraint_status constraint_set_range(constraint_assembly* assembly, const char
     const std::string name = variable == nullptr ? "" : variable;
     std::optional<VariableRef> ref = FindVariable(a, name);
     if (!ref) return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("no joint variable named '{}'", name));
-    if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
+    if (!(lo <= hi) || !std::isfinite(hi - lo)) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
-                  fmt::format("{}: range: expected finite lo <= hi, got [{}, {}]", name, lo, hi));
+                  fmt::format("{}: range: expected finite lo <= hi with a finite width hi - lo, "
+                              "got [{}, {}]",
+                              name, lo, hi));
     }
     ref->joint->variables[ref->index].range = constraint::Range{lo, hi};
     a.session.reset();
@@ -241,6 +244,12 @@ constraint_status constraint_set_placement(constraint_assembly* assembly, const 
     }
     if (!m.allFinite()) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT, fmt::format("body '{}': pose: not finite", body));
+    }
+    // Refused now: kept, it would make every later solve fail.
+    const bool known = std::any_of(a.bodies.begin(), a.bodies.end(),
+                                   [&](const constraint::Body& b) { return b.name == body; });
+    if (!known) {
+      return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("set_placement: no body named '{}'", body));
     }
     a.placement[body] = m;
     if (a.session) {

@@ -45,7 +45,9 @@ typedef struct constraint_frame {
 
 /* A new, empty assembly; NULL only when out of memory. */
 constraint_assembly* constraint_assembly_create(void);
-/* Frees the handle and everything it owns; NULL is allowed. */
+/* Frees the handle and everything it owns. Like free(): once per handle, after which
+ * the handle must not be used again (destroying it twice is undefined behaviour).
+ * NULL is allowed and does nothing. */
 void constraint_assembly_destroy(constraint_assembly* assembly);
 /* The message of the last call on this handle that failed, or "" after a success.
  * Valid until the next call on the handle. */
@@ -65,7 +67,7 @@ constraint_status constraint_add_joint(constraint_assembly* assembly, const char
                                        const char* type, const char* body_a,
                                        const constraint_frame* frame_a, const char* body_b,
                                        const constraint_frame* frame_b);
-/* Limits of a joint variable. */
+/* Limits of a joint variable: finite, lo <= hi, and hi - lo finite too. */
 constraint_status constraint_set_range(constraint_assembly* assembly, const char* variable,
                                        double lo, double hi);
 /* Drives a joint variable at a value (a motor angle, a leg length). */
@@ -74,7 +76,8 @@ constraint_status constraint_set_value(constraint_assembly* assembly, const char
 /* The search resolution (default 1e-4; the modes are refined beyond it either way). */
 constraint_status constraint_set_sigma(constraint_assembly* assembly, double sigma);
 /* The host's current pose of a body (default: identity); the modes are ordered by their
- * distance to these poses at the next solve. */
+ * distance to these poses at the next solve. The body must have been added (or loaded):
+ * CONSTRAINT_NOT_FOUND otherwise, and nothing changes. */
 constraint_status constraint_set_placement(constraint_assembly* assembly, const char* body,
                                            const double pose[16]);
 
@@ -96,7 +99,12 @@ constraint_status constraint_get_joint_value(const constraint_assembly* assembly
 constraint_status constraint_get_certified(const constraint_assembly* assembly, int mode,
                                            int* certified);
 
-/* Drives `variable` from its current value to `value` along the current branch. */
+/* Drives `variable` from its current value to `value` along the current branch, in
+ * steps of at most 0.05 (radians or length units), each a solve. An angle turns at most
+ * one full turn: a target more than 2*pi away is taken modulo 2*pi, the same way round,
+ * and *reached then differs from `value` by whole turns. A target that is not finite,
+ * or one that would take more than 10000 solves (a length about 500 units away or
+ * more), is CONSTRAINT_INVALID_ARGUMENT, and the assembly does not move. */
 constraint_status constraint_drag(constraint_assembly* assembly, const char* variable,
                                   double value, constraint_drag_outcome* outcome,
                                   double* reached);

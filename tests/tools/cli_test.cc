@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <gmock/gmock.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -30,7 +31,7 @@ const std::string kData = CONSTRAINT_DATA_DIR;
 
 std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
 
-const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes",
+const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes", "--max-memory",
                                 "--redundant", "--no-redundant", "--verify-along", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet",
                                 "--cyclic", "--redundant-loops", "--eliminate", "--skip-unsupported", "--free-motions"};
 
@@ -192,10 +193,86 @@ TEST(CliTest, RefusesAnInvalidSigma) {
 TEST(CliTest, RefusesOtherInvalidOptions) {
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --rho 1"), "rho");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-boxes -5"), "max");
-  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "threads");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "--threads");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory 2X"), "--max-memory");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory -1"), "--max-memory");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --no-such-option"), "no-such-option");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --pruner simplex"), "simplex");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --filter simplex"), "simplex");
+}
+
+TEST(CliTest, RefusesTooManyThreadsInsteadOfCrashing) {
+  // 65537 threads crashed in oneTBB.
+  for (const std::string threads : {"65537", "1025", "2147483647"}) {
+    SCOPED_TRACE(threads);
+    const CliRun run = RunCli("solve " + Quote(SixR()) + " --threads " + threads, 60);
+    ExpectOneLineError(run, "--threads");
+    EXPECT_THAT(run.err, HasSubstr("1024"));
+  }
+}
+
+TEST(CliTest, RefusesARangeTooWideForItsWidthToBeFinite) {
+  // [-1e308, 1e308] looped forever, even with --max-boxes 1.
+  testing::ScratchDir dir;
+  const std::string file = dir.Write("wide.json", R"({
+    "format": "constraint-mechanism/1",
+    "dh_chain": {
+      "links": [{"joint": "P", "alpha": 0, "a": 1, "range": [-1e308, 1e308]},
+                {"joint": "R", "d": 0, "alpha": 0, "a": 1}],
+      "target": [[1, 0, 0, 2], [0, 1, 0, 0], [0, 0, 1, 0.3], [0, 0, 0, 1]]
+    }})");
+  const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1", 60);
+  ExpectOneLineError(run, file + ": dh_chain.links[0].range");
+}
+
+// A closed DH loop of `links` revolute joints with arbitrary (fixed) geometry.
+std::string LoopOf(int links) {
+  json chain = json::array();
+  for (int i = 0; i < links; ++i) {
+    chain.push_back({{"joint", "R"}, {"d", 0.1 * (i % 3)}, {"alpha", 0.3 + 0.1 * i}, {"a", 1 + 0.05 * i}});
+  }
+  return json{{"format", "constraint-mechanism/1"},
+              {"dh_chain", {{"links", chain}, {"target", "identity"}}}}
+      .dump();
+}
+
+TEST(CliTest, RefusesALoopTooLargeToFormulateBeforeExpandingIt) {
+  // 33 links grew past 3 GB in the expansion of the loop product (2^33 terms).
+  testing::ScratchDir dir;
+  for (const int links : {15, 33, 64}) {
+    SCOPED_TRACE(links);
+    const std::string file = dir.Write("loop.json", LoopOf(links));
+    const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1", 60);
+    ExpectOneLineError(run, fmt::format("{} unknown joint variables; at most 14 are supported", links));
+  }
+  // At the limit the set-up is quick; the box limit then ends the search.
+  const std::string file = dir.Write("loop.json", LoopOf(14));
+  const CliRun run = RunCli("solve " + Quote(file) + " --max-boxes 1 --strategy plain", 60);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("stopped at the box limit"));
+}
+
+TEST(CliTest, AMemoryLimitEndsTheSearchAsIncomplete) {
+  const std::string bennett = kData + "/mechanisms/bennett-4r-exact.json";
+  for (const std::string threads : {"1", "2"}) {
+    SCOPED_TRACE(threads);
+    const CliRun run = RunCli("solve " + Quote(bennett) + " --max-memory 200K --threads " + threads);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("WARNING: the search is incomplete"));
+    EXPECT_THAT(run.out, HasSubstr("stopped at the memory limit (incomplete)"));
+    EXPECT_THAT(run.out, HasSubstr("max_memory_bytes = 204800"));
+  }
+  // 0 lifts the limit; the file's own limit is read too.
+  const CliRun unlimited = RunCli("solve " + Quote(bennett) + " --max-memory 0");
+  EXPECT_EQ(unlimited.exit_code, 0) << unlimited.err;
+  EXPECT_THAT(unlimited.out, HasSubstr("Search:            complete"));
+  testing::ScratchDir dir;
+  json doc = json::parse(ReadText(bennett));
+  doc["options"]["max_memory_bytes"] = 204800;
+  const std::string file = dir.Write("bennett.json", doc.dump());
+  const CliRun from_file = RunCli("solve " + Quote(file));
+  EXPECT_EQ(from_file.exit_code, 0) << from_file.err;
+  EXPECT_THAT(from_file.out, HasSubstr("stopped at the memory limit (incomplete)"));
 }
 
 TEST(CliTest, HybridFilterCollapsesTheClustersOfTheSixR) {
