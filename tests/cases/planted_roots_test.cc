@@ -4,13 +4,9 @@
 // singular root, inside a solution box; no certified solution may fail to close the loop.
 // bench/planted_roots runs the same generators on thousands of cases.
 //
-// 306 cases in all. On the code of this commit two families fail, both known bugs under
-// repair; their checks are the same as every other family's, not weakened:
-//  - RangesShiftedByWholeTurns: 18 of 30 cases, every one whose ranges are shifted by
-//    2kπ with |k| ≥ 4 (range ends beyond about ±23.5 rad): the search domain comes out
-//    empty and the root is missed. The 12 cases with |k| ≤ 3 pass.
-//  - LengthsScaledByPowersOfTen: 5 of 26 cases, lengths scaled by 1e4 or 1e5: the search
-//    stops at the box limit. (In the bench, 1e-5 and 1e-6 also report a motion set.)
+// 306 cases in all. Before the rigor fixes two families failed: shifted ranges with
+// |k| ≥ 4 (no search boxes past about ±23.5 rad) and lengths scaled by 1e4 or 1e5 (the
+// search ran into the box limit); both pass now, with the same checks.
 #include <string>
 
 #include <gtest/gtest.h>
@@ -53,10 +49,8 @@ TEST(PlantedRootsTest, RootsAtZeroHalfPiAndPi) { CheckFamily("special-angles", 2
 
 TEST(PlantedRootsTest, RootsOnRangeEnds) { CheckFamily("range-ends", 30); }
 
-// Fails now: 18 of 30 (|k| ≥ 4), a known bug under repair.
 TEST(PlantedRootsTest, RangesShiftedByWholeTurns) { CheckFamily("shifted-ranges", 30); }
 
-// Fails now: 5 of 26 (scale 1e4, 1e5: capped), a known bug under repair.
 TEST(PlantedRootsTest, LengthsScaledByPowersOfTen) { CheckFamily("scaled-lengths", 26); }
 
 TEST(PlantedRootsTest, PrismaticAndCylindricalJoints) { CheckFamily("prismatic-cylindrical", 30); }
