@@ -235,3 +235,16 @@ TEST(DhClosureTest, SphericalChainHasOnlyRotationalEquations) {
 
 }  // namespace
 }  // namespace constraint
+
+namespace constraint {
+namespace {
+
+// A chain too long to expand is refused before anything of size 2^n is built.
+TEST(DhClosureTest, ALoopTooLongIsRefusedBeforeItIsExpanded) {
+  std::mt19937 rng(41);
+  const DhChain chain = RandomChain(rng, std::string(33, 'R'));
+  EXPECT_THROW(BuildDhSystem(chain), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace constraint

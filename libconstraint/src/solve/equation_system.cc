@@ -85,6 +85,16 @@ double LengthUnit(const std::vector<LoopClosure>& loops) {
 
 EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
                                   bool with_redundant_equation, int independent_loops) {
+  // Before anything is expanded: a loop's equations have 2^n terms, and corner tables
+  // hold at most 2^20 values (the pipeline's own limit, kMaxLoopVariables, is lower).
+  for (size_t l = 0; l < loops.size(); ++l) {
+    const int n = std::popcount(loops[l].variables());
+    if (n > kMaxClosureVariables) {
+      throw std::invalid_argument("loop " + std::to_string(l + 1) + " has " + std::to_string(n) +
+                                  " variables; a closure system supports at most " +
+                                  std::to_string(kMaxClosureVariables) + " per loop");
+    }
+  }
   // Lengths in units of the characteristic length: a mechanism in micrometres or in
   // kilometres gives the same equations, ranks, planner choices and σ as in metres.
   // A power of two scales every translation and length variable exactly.

@@ -66,6 +66,9 @@ class EquationSystem {
   double length_unit_ = 1.0;
 };
 
+/// The most variables one loop of BuildClosureSystem may have (the corner tables' limit).
+inline constexpr int kMaxClosureVariables = 20;
+
 /// The length unit of a system of `loops`: the power of two nearest the longest
 /// translation among their constant factors (1 if there is none).
 double LengthUnit(const std::vector<LoopClosure>& loops);
@@ -76,7 +79,9 @@ double LengthUnit(const std::vector<LoopClosure>& loops);
 /// product, plus ε (marked redundant) when `with_redundant_equation` (thesis §5.1).
 /// Components that vanish identically (e.g. the dual part of a spherical chain) are
 /// left out, since they constrain nothing: only those zero within their own rounding
-/// bound (VanishesWithinRounding), never one that is small beside the others. The loops from index `independent_loops`
+/// bound (VanishesWithinRounding), never one that is small beside the others.
+/// @throws std::invalid_argument, before expanding anything, if a loop has more than
+/// kMaxClosureVariables variables. The loops from index `independent_loops`
 /// on are implied by the others (redundant loops, cyclic permutations; thesis ch. 5):
 /// all their equations are marked redundant. Negative means all loops are independent.
 EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
