@@ -1,4 +1,4 @@
-# Small programs, one use of the library each (DESIGN.md, "Layout").
+# Small programs, one use of the library each (README, "Layout").
 foreach(example inverse_kinematics solve_file slider_crank)
   add_executable(${example} ${example}.cc)
   target_link_libraries(${example} PRIVATE constraint::constraint fmt::fmt)

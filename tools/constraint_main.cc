@@ -506,7 +506,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    // `constraint --help` describes the subcommands' options too (DESIGN.md).
+    // `constraint --help` describes the subcommands' options too.
     if (!app.got_subcommand(solve) && !app.got_subcommand(plot)) {
       fmt::print("{}", app.help("", CLI::AppFormatMode::All));
       return 0;

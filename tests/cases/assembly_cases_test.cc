@@ -116,7 +116,7 @@ Matrix4d Rotation(const Vector3d& axis, double angle) {
   return m;
 }
 
-// M(q) of DESIGN.md: Rz(θ) revolute, Tz(d) prismatic, Rz(θ₁)·Ry(θ₂)·Rx(θ₃) spherical.
+// M(q) of the README ("Assembly form"): Rz(θ) revolute, Tz(d) prismatic, Rz(θ₁)·Ry(θ₂)·Rx(θ₃) spherical.
 Matrix4d Motion(const FileJoint& j, const Values& q) {
   if (j.type == "revolute") return Rotation(Vector3d::UnitZ(), q.at(j.name + ".theta"));
   if (j.type == "prismatic") {

@@ -35,7 +35,7 @@ constexpr JointType kAllTypes[] = {JointType::kRevolute,  JointType::kPrismatic,
                                    JointType::kUniversal, JointType::kPlanar,
                                    JointType::kFixed};
 
-// The DESIGN.md variable names, "<joint>.<suffix>".
+// The README's variable names, "<joint>.<suffix>".
 std::vector<std::string> Suffixes(JointType type) {
   switch (type) {
     case JointType::kRevolute: return {"theta"};
@@ -265,7 +265,7 @@ Mat4 NormalizedTransform(DualQuaternion<double> g) {
   return TransformFromDualQuaternion(g);
 }
 
-// The variables of every joint, expected in joint order with the DESIGN.md names.
+// The variables of every joint, expected in joint order with the README's names.
 void ExpectVariables(const AssemblyFormulation& f, const KnownAssembly& known) {
   std::vector<std::string> names;
   for (const Joint& j : known.joints()) {

@@ -1,7 +1,7 @@
 #ifndef CONSTRAINT_TESTS_MODEL_MOTION_MATRICES_H_
 #define CONSTRAINT_TESTS_MODEL_MOTION_MATRICES_H_
 
-// Plain 4×4 matrices of the DESIGN.md joint definitions, written out with cos and sin,
+// Plain 4×4 matrices of the joint definitions (README, "Assembly form"), written out with cos and sin,
 // for tests to compare the model and the formulation against. Nothing here calls the
 // code under test.
 
@@ -51,7 +51,7 @@ inline Mat4 RigidInverse(const Mat4& m) {
   return inv;
 }
 
-/// Number of variables of each joint type (DESIGN.md, "Mechanism file").
+/// Number of variables of each joint type (README, "Assembly form").
 inline int VariableCount(JointType type) {
   switch (type) {
     case JointType::kRevolute: return 1;

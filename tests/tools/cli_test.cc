@@ -1,5 +1,5 @@
 // Tests of the `constraint` program as a user runs it: exit status, what goes to stdout
-// and stderr, and the result file (DESIGN.md, "Command line" and "Result file").
+// and stderr, and the result file (README, "Command line" and "Result files").
 #include <filesystem>
 #include <string>
 #include <vector>

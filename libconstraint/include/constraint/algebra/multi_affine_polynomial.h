@@ -44,7 +44,7 @@ class MultiAffinePolynomial {
   double EvaluateWithGradient(std::span<const double> x, std::span<double> gradient) const;
   /// ∂/∂x_index: the coefficient polynomial of x_index (exact, since f is affine in it).
   MultiAffinePolynomial Derivative(int index) const;
-  /// The polynomial in the other chart of angle variable `index` (DESIGN.md, "Angle
+  /// The polynomial in the other chart of angle variable `index` (docs/ARCHITECTURE.md, "Variables and
   /// charts"): f₀ + f₁ t becomes f₁ − f₀ t. Exact: coefficients only move and flip sign.
   MultiAffinePolynomial FlipChart(int index) const;
   /// The polynomial with every coefficient replaced by its magnitude.

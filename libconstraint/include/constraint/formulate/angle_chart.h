@@ -8,7 +8,7 @@
 
 namespace constraint {
 
-/// The two charts of an angle (DESIGN.md, "Angle charts"). In the near chart
+/// The two charts of an angle (docs/ARCHITECTURE.md, "Variables and charts"). In the near chart
 /// θ = 2 atan(t); in the far chart θ = 2 atan(t') + π, which multiplies the joint's
 /// rotation r_z(t') by the constant k. With t, t' ∈ [-1, 1] the two cover the circle.
 enum class AngleChart { kNear = 0, kFar = 1 };

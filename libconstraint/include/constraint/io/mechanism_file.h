@@ -17,7 +17,7 @@ namespace constraint {
 
 inline constexpr const char* kMechanismFormat = "constraint-mechanism/1";
 
-/// A mechanism file (DESIGN.md, "Mechanism file") as read: a DH chain or an assembly,
+/// A mechanism file (README, "Mechanism files") as read: a DH chain or an assembly,
 /// the settings the file asks for, and warnings about what was repaired (a target
 /// rotation that was not orthonormal).
 struct MechanismFile {

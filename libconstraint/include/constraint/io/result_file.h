@@ -16,7 +16,7 @@ namespace constraint {
 
 inline constexpr const char* kResultFormat = "constraint-result/1";
 
-/// Everything a result file holds (DESIGN.md, "Result file").
+/// Everything a result file holds (README, "Result files").
 struct SolveReport {
   std::string mechanism_path;
   std::string name;

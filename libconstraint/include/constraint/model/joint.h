@@ -15,7 +15,7 @@
 
 namespace constraint {
 
-/// The lower pairs (DESIGN.md, "Mechanism file").
+/// The lower pairs (README, "Assembly form"; docs/ARCHITECTURE.md, "Where to add things").
 enum class JointType { kRevolute, kPrismatic, kCylindrical, kSpherical, kUniversal, kPlanar, kFixed };
 
 /// The axis an elementary motion acts about (rotation) or along (translation), in the

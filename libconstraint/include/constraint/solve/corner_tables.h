@@ -75,7 +75,7 @@ class BoxView {
     return {vars, p, p + nj, p + 2 * nj, p + 2 * nj + 1, p + 2 * nj + 2, p + 2 * nj + 3};
   }
   /// Brings table j to the box's current bounds by interpolating along each axis
-  /// that changed (DESIGN.md, "Corner tables"): O(2^n_j) per changed axis.
+  /// that changed (docs/ARCHITECTURE.md, "Corner tables"): O(2^n_j) per changed axis.
   void Refresh(int j);
   /// A bound on |computed − exact| for every corner value of table j.
   double ErrorBound(int j) const {

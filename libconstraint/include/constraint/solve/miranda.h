@@ -12,7 +12,7 @@ enum class FaceSigns : signed char {
   kDecreasing = -1, ///< f_j > 0 on x_k = lo and f_j < 0 on x_k = hi.
 };
 
-/// Miranda's condition (thesis §3.3.1, DESIGN.md): true if each of the n variables
+/// Miranda's condition (thesis §3.3.1): true if each of the n variables
 /// can be paired with a distinct one of the m equations whose signs are opposite and
 /// strict on its two faces. `signs` is m×n, row-major. The pairing is a maximum
 /// bipartite matching (Boost.Graph). With m = n and strict signs proven, the box
