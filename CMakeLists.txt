@@ -55,12 +55,60 @@ if(CONSTRAINT_WITH_TBB)
   endif()
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+if(BUILD_SHARED_LIBS)
+  # Installed programs and plugins find the installed libraries beside them.
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
+
 add_subdirectory(libconstraint)
 add_subdirectory(plugins)
 if(CONSTRAINT_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(tools)
 endif()
+
+# The package: constraint::constraint, constraint::c and the plugins that were built, for
+# find_package(constraint); constraint-c.pc for C hosts that use pkg-config. The config
+# finds only what the exported link interfaces name (see cmake/constraintConfig.cmake.in).
+get_target_property(CONSTRAINT_LIBRARY_TYPE constraint TYPE)
+set(CONSTRAINT_STATIC OFF)
+if(CONSTRAINT_LIBRARY_TYPE STREQUAL "STATIC_LIBRARY")
+  set(CONSTRAINT_STATIC ON)
+endif()
+get_target_property(CONSTRAINT_LP_LINKS constraint_lp LINK_LIBRARIES)
+set(CONSTRAINT_LP_HAVE_CLP OFF)
+if("PkgConfig::CLP" IN_LIST CONSTRAINT_LP_LINKS)
+  set(CONSTRAINT_LP_HAVE_CLP ON)
+endif()
+set(CONSTRAINT_PACKAGE_HAS_STEP OFF)
+if(TARGET constraint_step)
+  set(CONSTRAINT_PACKAGE_HAS_STEP ON)
+endif()
+install(EXPORT constraintTargets NAMESPACE constraint::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
+configure_package_config_file(cmake/constraintConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/constraintConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/constraintConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/constraintConfig.cmake
+  ${PROJECT_BINARY_DIR}/constraintConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
+set(CONSTRAINT_PC_LIBS "-lconstraint_c")
+if(CONSTRAINT_STATIC)
+  # A static C API carries the C++ library and its compiled dependencies.
+  string(APPEND CONSTRAINT_PC_LIBS " -lconstraint -lfmt")
+  if(CONSTRAINT_WITH_TBB)
+    string(APPEND CONSTRAINT_PC_LIBS " -ltbb")
+  endif()
+  string(APPEND CONSTRAINT_PC_LIBS " -lstdc++ -lm -lpthread")
+endif()
+# Relocatable: the prefix is found from the .pc file's own place.
+file(RELATIVE_PATH CONSTRAINT_PC_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+configure_file(cmake/constraint-c.pc.in ${PROJECT_BINARY_DIR}/constraint-c.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/constraint-c.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 if(CONSTRAINT_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

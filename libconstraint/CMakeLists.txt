@@ -4,28 +4,24 @@ add_library(constraint::constraint ALIAS constraint)
 target_include_directories(constraint PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(constraint PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::boost> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt> $<BUILD_INTERFACE:CGAL::CGAL>)
+# Boost, nlohmann_json and CGAL are used header-only, so they stay out of the exported link
+# interface. fmt is a compiled library: a static libconstraint names it (as LINK_ONLY) and
+# the package config then finds it.
+target_link_libraries(constraint PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Boost::boost> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> fmt::fmt $<BUILD_INTERFACE:CGAL::CGAL>)
 target_compile_options(constraint PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 if(CONSTRAINT_WITH_TBB)
   target_link_libraries(constraint PRIVATE TBB::tbb)
   target_compile_definitions(constraint PRIVATE CONSTRAINT_HAVE_TBB=1)
 endif()
-set_target_properties(constraint PROPERTIES CXX_VISIBILITY_PRESET default POSITION_INDEPENDENT_CODE ON)
+set_target_properties(constraint PROPERTIES CXX_VISIBILITY_PRESET default POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
 # Installable, so a CAD host can find_package(constraint) and link constraint::constraint.
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
+# Every public header is installed: the public ones include only each other, Eigen and
+# the standard library (solve/corner_tables.h is internal in spirit but solve/pruner.h
+# includes it, so it is installed too).
 install(TARGETS constraint EXPORT constraintTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/constraint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT constraintTargets NAMESPACE constraint:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
-configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/constraintConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/constraintConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/constraintConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
 add_subdirectory(c_api)

@@ -15,6 +15,8 @@ endif()
 target_include_directories(constraint_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(constraint_tests PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+set_source_files_properties(tools/cli_test.cc PROPERTIES
+                            COMPILE_DEFINITIONS CONSTRAINT_VERSION_STRING="${PROJECT_VERSION}")
 if(TARGET constraint_cli)
   target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_CLI="$<TARGET_FILE:constraint_cli>")
   add_dependencies(constraint_tests constraint_cli)
@@ -39,3 +41,12 @@ add_test(NAME CApi.FromAPlainCProgram
          COMMAND c_api_test ${PROJECT_SOURCE_DIR}/data/assemblies/four-bar.json)
 set_tests_properties(CApi.FromAPlainCProgram PROPERTIES TIMEOUT 120
                      ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+
+# The installed package from outside (tests/package): a C++ and a C consumer.
+add_test(NAME Package.ConsumersBuildAgainstTheInstalledPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -DCXX=${CMAKE_CXX_COMPILER}
+                 -DC=${CMAKE_C_COMPILER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                 -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DCONFIG=$<CONFIG>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.cmake)
+set_tests_properties(Package.ConsumersBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 300)

@@ -31,3 +31,5 @@ set_target_properties(constraint_cli PROPERTIES OUTPUT_NAME constraint)
 target_link_libraries(constraint_cli PRIVATE constraint::constraint constraint::lp constraint::asmt constraint_plot
                                              CLI11::CLI11 fmt::fmt)
 target_compile_options(constraint_cli PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+target_compile_definitions(constraint_cli PRIVATE CONSTRAINT_VERSION_STRING="${PROJECT_VERSION}")
+install(TARGETS constraint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -300,8 +302,13 @@ std::optional<std::int64_t> ParseByteCount(const std::string& text) {
   return value << shift;
 }
 
-// A mechanism file, or an OndselSolver (FreeCAD Assembly) file by its .asmt extension.
+// A mechanism file, or an OndselSolver (FreeCAD Assembly) file by its .asmt extension;
+// "-" reads a mechanism file from stdin.
 StatusOr<MechanismFile> ReadInput(const SolveArgs& args) {
+  if (args.file == "-") {
+    const std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+    return ParseMechanism(text, "<stdin>");
+  }
   if (std::filesystem::path(args.file).extension() != ".asmt") return ReadMechanismFile(args.file);
   AsmtReadOptions options;
   options.skip_unsupported_joints = args.skip_unsupported;
@@ -319,6 +326,21 @@ int RunSolve(const SolveArgs& args) {
   }
   MechanismFile m = std::move(mechanism).value();
   SolverOptions options = m.solver;
+  // The command line's values are checked here, so that a message names the option as
+  // typed (SolverOptions::IsValid names its fields).
+  if (args.sigma && !(std::isfinite(*args.sigma) && *args.sigma > 0.0)) {
+    fmt::print(stderr, "constraint: --sigma: expected a finite number > 0, got {}\n", *args.sigma);
+    return 2;
+  }
+  if (args.rho && !(std::isfinite(*args.rho) && *args.rho > 0.0 && *args.rho < 1.0)) {
+    fmt::print(stderr, "constraint: --rho: expected a number in (0, 1), got {}\n", *args.rho);
+    return 2;
+  }
+  if (args.max_boxes && *args.max_boxes < 0) {
+    fmt::print(stderr, "constraint: --max-boxes: expected a whole number >= 0 (0: no limit), got {}\n",
+               *args.max_boxes);
+    return 2;
+  }
   if (args.sigma) options.sigma = *args.sigma;
   if (args.rho) options.rho = *args.rho;
   if (args.max_boxes) options.max_boxes = *args.max_boxes;
@@ -362,7 +384,8 @@ int RunSolve(const SolveArgs& args) {
     fmt::print(stderr, "constraint: {}\n", why);
     return 2;
   }
-  if (!args.json_out.empty()) {
+  const bool json_to_stdout = args.json_out == "-";
+  if (!args.json_out.empty() && !json_to_stdout) {
     if (const std::string bad = CheckWritable(args.json_out, "result file"); !bad.empty()) {
       fmt::print(stderr, "constraint: {}\n", bad);
       return 2;
@@ -398,7 +421,9 @@ int RunSolve(const SolveArgs& args) {
     }
     filter = std::move(made).value();
   }
-  for (const std::string& w : m.warnings) fmt::print(stderr, "constraint: warning: {}\n", w);
+  if (!args.quiet) {
+    for (const std::string& w : m.warnings) fmt::print(stderr, "constraint: warning: {}\n", w);
+  }
   const bool tty = isatty(fileno(stderr)) && !args.quiet;
   if (tty) {
     options.progress = [](double share) {
@@ -413,8 +438,11 @@ int RunSolve(const SolveArgs& args) {
     fmt::print(stderr, "constraint: {}\n", report.status().message());
     return 2;
   }
-  if (!args.quiet) PrintReport(*report, m);
-  if (!args.json_out.empty()) {
+  // With --json -, stdout carries the result file alone: no summary.
+  if (!args.quiet && !json_to_stdout) PrintReport(*report, m);
+  if (json_to_stdout) {
+    fmt::print("{}\n", ResultJson(*report));
+  } else if (!args.json_out.empty()) {
     const Status written = WriteResultFile(*report, args.json_out);
     if (!written.ok()) {
       fmt::print(stderr, "constraint: {}\n", written.message());
@@ -430,11 +458,12 @@ int RunSolve(const SolveArgs& args) {
 int main(int argc, char** argv) {
   CLI::App app{"libconstraint: every configuration of a mechanism, certified (trapezoid method)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", CONSTRAINT_VERSION_STRING, "Print the version and exit");
   SolveArgs args;
   CLI::App* solve = app.add_subcommand("solve", "Solve a mechanism file and print the solutions");
   solve->add_option("file", args.file,
                     "Mechanism file (JSON, format constraint-mechanism/1), or an OndselSolver / "
-                    "FreeCAD Assembly file (.asmt)")
+                    "FreeCAD Assembly file (.asmt); - reads a mechanism file from stdin")
       ->required();
   solve->add_option("--sigma", args.sigma,
                     "Resolution: largest side of a solution box, in t = tan(theta/2) and length "
@@ -484,7 +513,8 @@ int main(int argc, char** argv) {
                   "screws...), each with a warning, instead of refusing the file");
   solve->add_flag("--free-motions", args.free_motions,
                   ".asmt: do not drive the joints the file's motions drive (at its start time)");
-  solve->add_option("--json", args.json_out, "Write the result file (JSON) here");
+  solve->add_option("--json", args.json_out,
+                    "Write the result file (JSON) here; - writes it to stdout instead of the summary");
   solve->add_option("--plot", args.plot_out,
                     "Also draw the result as `constraint plot` does (input: the first "
                     "variable, 1200x900) into this .png or .svg file");

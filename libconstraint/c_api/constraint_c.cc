@@ -123,6 +123,8 @@ constraint_assembly* constraint_assembly_create(void) {
 
 void constraint_assembly_destroy(constraint_assembly* assembly) { delete assembly; }
 
+const char* constraint_version(void) { return CONSTRAINT_VERSION_STRING; }
+
 const char* constraint_last_error(const constraint_assembly* assembly) {
   return assembly == nullptr ? "null handle" : assembly->error.c_str();
 }

@@ -20,6 +20,11 @@
 extern "C" {
 #endif
 
+/* The version of this header; constraint_version() gives the library's. */
+#define CONSTRAINT_VERSION_MAJOR 0
+#define CONSTRAINT_VERSION_MINOR 1
+#define CONSTRAINT_VERSION_PATCH 0
+
 typedef struct constraint_assembly constraint_assembly;
 
 typedef enum constraint_status {
@@ -42,6 +47,10 @@ typedef struct constraint_frame {
   double z[3];
   double x[3];
 } constraint_frame;
+
+/* The library's version, "major.minor.patch" (e.g. "0.1.0"); a static string. A host
+ * may compare it with the CONSTRAINT_VERSION_* macros of the header it was built with. */
+const char* constraint_version(void);
 
 /* A new, empty assembly; NULL only when out of memory. */
 constraint_assembly* constraint_assembly_create(void);

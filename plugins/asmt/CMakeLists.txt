@@ -6,4 +6,9 @@ target_include_directories(constraint_asmt PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(constraint_asmt PUBLIC constraint::constraint PRIVATE fmt::fmt)
 target_compile_options(constraint_asmt PRIVATE ${CONSTRAINT_WARNING_FLAGS})
-set_target_properties(constraint_asmt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(constraint_asmt PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME asmt
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+install(TARGETS constraint_asmt EXPORT constraintTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -26,4 +26,9 @@ target_include_directories(constraint_lp PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(constraint_lp PUBLIC constraint::constraint)
 target_compile_options(constraint_lp PRIVATE ${CONSTRAINT_WARNING_FLAGS})
-set_target_properties(constraint_lp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(constraint_lp PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME lp
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+install(TARGETS constraint_lp EXPORT constraintTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

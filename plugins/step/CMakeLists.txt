@@ -30,4 +30,9 @@ target_link_libraries(constraint_step
   PRIVATE TKGeomBase TKTopAlgo TKLCAF TKCAF TKXCAF TKXSBase TKSTEP TKXDESTEP
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt>)
 target_compile_options(constraint_step PRIVATE ${CONSTRAINT_WARNING_FLAGS})
-set_target_properties(constraint_step PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(constraint_step PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME step
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+install(TARGETS constraint_step EXPORT constraintTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

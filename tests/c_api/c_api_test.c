@@ -193,7 +193,17 @@ static void separate_handles_on_separate_threads(void) {
   }
 }
 
+/* The library's version string agrees with the header's macros. */
+static void reports_its_version(void) {
+  char expected[32];
+  snprintf(expected, sizeof expected, "%d.%d.%d", CONSTRAINT_VERSION_MAJOR,
+           CONSTRAINT_VERSION_MINOR, CONSTRAINT_VERSION_PATCH);
+  CHECK(constraint_version() != NULL && strcmp(constraint_version(), expected) == 0,
+        "constraint_version() matches CONSTRAINT_VERSION_MAJOR/MINOR/PATCH");
+}
+
 int main(int argc, char** argv) {
+  reports_its_version();
   solves_and_reads_placements();
   drags_and_diagnoses();
   reports_errors();

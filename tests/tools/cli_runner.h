@@ -46,16 +46,18 @@ struct CliRun {
   std::string err;
 };
 
-/// Runs the program with `args` (already shell-quoted), stdin closed, capturing both
-/// streams; with `timeout_s` > 0, killed after that many seconds (exit code 124 or 137),
-/// so that a test of something that used to hang fails instead of hanging.
-inline CliRun RunCli(const std::string& args, int timeout_s = 0) {
+/// Runs the program with `args` (already shell-quoted), stdin closed (or read from the
+/// file `stdin_path`), capturing both streams; with `timeout_s` > 0, killed after that
+/// many seconds (exit code 124 or 137), so that a test of something that used to hang
+/// fails instead of hanging.
+inline CliRun RunCli(const std::string& args, int timeout_s = 0,
+                     const std::string& stdin_path = "/dev/null") {
   ScratchDir dir;
   const std::string err_path = dir.Path("stderr.txt");
   const std::string timeout =
       timeout_s > 0 ? "timeout -k 5 " + std::to_string(timeout_s) + " " : std::string();
   const std::string command =
-      timeout + Quote(CONSTRAINT_CLI) + " " + args + " </dev/null 2>" + Quote(err_path);
+      timeout + Quote(CONSTRAINT_CLI) + " " + args + " <" + Quote(stdin_path) + " 2>" + Quote(err_path);
   CliRun run;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) {

@@ -19,6 +19,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 using nlohmann::json;
 using testing::CliRun;
 using testing::ExpectOneLineError;
@@ -134,6 +135,48 @@ TEST(CliTest, QuietPrintsNothingOnStdout) {
   EXPECT_THAT(run.out, IsEmpty());
 }
 
+TEST(CliTest, QuietSilencesWarnings) {
+  // The 6R's target is printed to four digits, so it is projected onto a rotation with
+  // a warning; -q leaves stderr empty.
+  const CliRun loud = RunCli("solve " + Quote(SixR()));
+  ASSERT_EQ(loud.exit_code, 0) << loud.err;
+  EXPECT_THAT(loud.err, HasSubstr("warning"));
+  const CliRun quiet = RunCli("solve " + Quote(SixR()) + " -q");
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_THAT(quiet.err, IsEmpty());
+}
+
+TEST(CliTest, PrintsItsVersion) {
+  const CliRun run = RunCli("--version");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out, std::string(CONSTRAINT_VERSION_STRING) + "\n");
+}
+
+TEST(CliTest, ReadsTheMechanismFromStdinForADash) {
+  const CliRun run = RunCli("solve -", 0, kData + "/mechanisms/spherical-wrist.json");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("2 solutions (2 certified)"));
+  // A bad text on stdin is refused like a bad file, naming stdin.
+  testing::ScratchDir dir;
+  ExpectOneLineError(RunCli("solve -", 0, dir.Write("bad.json", "{\"format\": ")), "<stdin>");
+}
+
+TEST(CliTest, WritesTheResultFileToStdoutForADash) {
+  testing::ScratchDir dir;
+  const std::string file = dir.Path("result.json");
+  const std::string wrist = Quote(kData + "/mechanisms/spherical-wrist.json");
+  const CliRun to_file = RunCli("solve " + wrist + " --json " + Quote(file));
+  ASSERT_EQ(to_file.exit_code, 0) << to_file.err;
+  const CliRun run = RunCli("solve " + wrist + " --json -");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // stdout is the result file alone (no summary), the same as the one written to a file.
+  const json result = json::parse(run.out);
+  EXPECT_EQ(result["solutions"].size(), 2u);
+  EXPECT_EQ(result["solutions"], json::parse(ReadText(file))["solutions"]);
+  EXPECT_THAT(run.out, Not(HasSubstr("certified)")));
+  EXPECT_FALSE(std::filesystem::exists("-"));
+}
+
 TEST(CliTest, ReportsThatNoSolutionExistsWithStatusZero) {
   // Two unit links cannot reach a point 10 away.
   testing::ScratchDir dir;
@@ -185,14 +228,15 @@ TEST(CliTest, RefusesANonexistentFile) {
 TEST(CliTest, RefusesAnInvalidSigma) {
   for (const std::string sigma : {"0", "-1", "nan"}) {
     SCOPED_TRACE(sigma);
-    ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --sigma " + sigma), "sigma");
+    ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --sigma " + sigma), "--sigma");
   }
-  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --sigma abc"), "sigma");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --sigma abc"), "--sigma");
 }
 
 TEST(CliTest, RefusesOtherInvalidOptions) {
-  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --rho 1"), "rho");
-  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-boxes -5"), "max");
+  // Each message names the option as typed, not the SolverOptions field behind it.
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --rho 1"), "--rho");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-boxes -5"), "--max-boxes");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "--threads");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory 2X"), "--max-memory");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory -1"), "--max-memory");
