@@ -259,7 +259,8 @@ void PrintReport(const SolveReport& r, const MechanismFile& m) {
 }
 
 // `solve --plot OUT`: the result as `constraint plot` would draw it, with its defaults.
-int PlotReport(const SolveReport& report, const std::string& out) {
+int PlotReport(const SolveReport& report, const SolveArgs& args) {
+  const std::string& out = args.plot_out;
   StatusOr<cli::PlotData> data = cli::ParsePlotData(
       ResultJson(report), report.name.empty() ? report.mechanism_path : report.name);
   if (!data.ok()) {
@@ -267,7 +268,7 @@ int PlotReport(const SolveReport& report, const std::string& out) {
     return 4;
   }
   if (data->boxes.empty() && data->solutions.empty()) {
-    fmt::print(stderr, "constraint: warning: {}: not written: no solution to plot\n", out);
+    if (!args.quiet) fmt::print(stderr, "constraint: warning: {}: not written: no solution to plot\n", out);
     return 0;
   }
   cli::JointPlotOptions options;
@@ -449,7 +450,7 @@ int RunSolve(const SolveArgs& args) {
       return 3;
     }
   }
-  if (!args.plot_out.empty()) return PlotReport(*report, args.plot_out);
+  if (!args.plot_out.empty()) return PlotReport(*report, args);
   return 0;
 }
 

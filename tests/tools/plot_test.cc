@@ -115,6 +115,27 @@ TEST_F(PlotTest, SolveWritesThePlotToo) {
   EXPECT_EQ(PngSize(ReadText(out)), std::make_pair(int64_t{1200}, int64_t{900}));
 }
 
+TEST_F(PlotTest, NoSolutionToPlotWarnsUnlessQuiet) {
+  // Two unit links cannot reach a point 10 away: nothing to draw, and a warning.
+  ScratchDir work;
+  const std::string file = work.Write("unreachable.json", R"({
+    "format": "constraint-mechanism/1",
+    "dh_chain": {
+      "links": [{"joint": "R", "d": 0, "alpha": 0, "a": 1},
+                {"joint": "R", "d": 0, "alpha": 0, "a": 1}],
+      "target": [[1, 0, 0, 10], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+    }})");
+  const std::string out = work.Path("none.png");
+  const CliRun loud = RunCli("solve " + Quote(file) + " --sigma 1e-3 --plot " + Quote(out));
+  if (Unavailable(loud)) GTEST_SKIP() << loud.err;
+  ASSERT_EQ(loud.exit_code, 0) << loud.err;
+  EXPECT_THAT(loud.err, HasSubstr("no solution to plot"));
+  const CliRun quiet = RunCli("solve " + Quote(file) + " --sigma 1e-3 -q --plot " + Quote(out));
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_THAT(quiet.err, ::testing::IsEmpty());
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST_F(PlotTest, PlotsAHandWrittenResultWithoutComponentsAndWithLengths) {
   // No "component" fields (every box is component 0), a length variable, an angle
   // interval running past π, an isolated solution, no "dimension".
