@@ -368,12 +368,13 @@ constraint_status constraint_drag(constraint_assembly* assembly, const char* var
   return Guard(assembly, [&](constraint_assembly& a) {
     if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
     const std::string name = variable == nullptr ? "" : variable;
-    constraint::StatusOr<constraint::DragResult> r = a.session->Drag(name, value);
-    if (!r.ok()) {
-      const bool unknown = r.status().message().find("no joint variable") != std::string::npos;
-      return Fail(a, unknown ? CONSTRAINT_NOT_FOUND : CONSTRAINT_INVALID_ARGUMENT,
-                  r.status().message());
+    // The session was built from these joints, so this is its own lookup (and the status
+    // does not depend on the wording of its message).
+    if (!FindVariable(a, name)) {
+      return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("drag: no joint variable named '{}'", name));
     }
+    constraint::StatusOr<constraint::DragResult> r = a.session->Drag(name, value);
+    if (!r.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, r.status().message());
     if (outcome != nullptr) {
       *outcome = r->outcome == constraint::DragOutcome::kReached      ? CONSTRAINT_DRAG_REACHED
                  : r->outcome == constraint::DragOutcome::kBranchEnds ? CONSTRAINT_DRAG_BRANCH_ENDS

@@ -90,6 +90,10 @@ static void drags_and_diagnoses(void) {
   CHECK(fabs(pose[3] - (cos(1.2) + sqrt(9 - sin(1.2) * sin(1.2)))) < 1e-9, "same branch after drag");
   CHECK(constraint_diagnose(a, &dof, &redundant) == CONSTRAINT_OK, "diagnose");
   CHECK(dof == 0 && redundant == 0, constraint_last_message(a));
+  /* An unknown variable is not found; a bad value for a known one is an invalid argument. */
+  CHECK(constraint_drag(a, "Z.theta", 1.0, &outcome, &reached) == CONSTRAINT_NOT_FOUND, "drag an unknown variable");
+  CHECK(strstr(constraint_last_error(a), "Z.theta") != NULL, constraint_last_error(a));
+  CHECK(constraint_drag(a, "A.theta", NAN, &outcome, &reached) == CONSTRAINT_INVALID_ARGUMENT, "drag to NaN");
   constraint_assembly_destroy(a);
 }
 
