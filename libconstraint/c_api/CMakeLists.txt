@@ -1,4 +1,4 @@
-# The stable C interface for CAD hosts (DESIGN.md, "Layout": c_api/).
+# The stable C interface for CAD hosts (README, "Embedding in a CAD host").
 add_library(constraint_c constraint_c.cc)
 add_library(constraint::c ALIAS constraint_c)
 target_include_directories(constraint_c PUBLIC
