@@ -4,29 +4,44 @@ file(GLOB_RECURSE CONSTRAINT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOUR
 if(NOT TARGET constraint_cli)  # the command-line tests need the program
   list(FILTER CONSTRAINT_TEST_SOURCES EXCLUDE REGEX "/tools/")
 endif()
-add_executable(constraint_tests ${CONSTRAINT_TEST_SOURCES})
-target_link_libraries(constraint_tests PRIVATE constraint::constraint GTest::gtest_main GTest::gmock fmt::fmt nlohmann_json::nlohmann_json)
-target_link_libraries(constraint_tests PRIVATE constraint::lp)  # the real LP pruner or its stub
-target_link_libraries(constraint_tests PRIVATE constraint::asmt)  # the .asmt reader
-if(TARGET constraint::step)  # the STEP plugin (OpenCASCADE); its tests skip without it
-  target_link_libraries(constraint_tests PRIVATE constraint::step TKPrim TKBO TKTopAlgo TKGeomBase)
-  target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_HAVE_STEP=1)
-endif()
-target_include_directories(constraint_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(constraint_tests PRIVATE ${CONSTRAINT_WARNING_FLAGS})
-target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-if(TARGET constraint_cli)
-  target_compile_definitions(constraint_tests PRIVATE CONSTRAINT_CLI="$<TARGET_FILE:constraint_cli>")
-  add_dependencies(constraint_tests constraint_cli)
-endif()
+# Two executables: the unit tests (ctest label "fast", the set CI also runs under the
+# sanitizers) and the thesis mechanisms of tests/cases/ with the command-line tests of
+# tests/tools/ (label "slow": whole searches, minutes in all).
+set(CONSTRAINT_SLOW_TEST_SOURCES ${CONSTRAINT_TEST_SOURCES})
+list(FILTER CONSTRAINT_SLOW_TEST_SOURCES INCLUDE REGEX "/(cases|tools)/")
+list(FILTER CONSTRAINT_TEST_SOURCES EXCLUDE REGEX "/(cases|tools)/")
 set(CONSTRAINT_TEST_ENVIRONMENT "")
 if(CONSTRAINT_SANITIZE)
   # The plot command's font and drawing libraries keep memory until exit by design.
   set(CONSTRAINT_TEST_ENVIRONMENT
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endif()
-gtest_discover_tests(constraint_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+foreach(tests constraint_tests constraint_slow_tests)
+  if(tests STREQUAL "constraint_tests")
+    set(sources ${CONSTRAINT_TEST_SOURCES})
+    set(label fast)
+  else()
+    set(sources ${CONSTRAINT_SLOW_TEST_SOURCES})
+    set(label slow)
+  endif()
+  add_executable(${tests} ${sources})
+  target_link_libraries(${tests} PRIVATE constraint::constraint GTest::gtest_main GTest::gmock fmt::fmt nlohmann_json::nlohmann_json)
+  target_link_libraries(${tests} PRIVATE constraint::lp)  # the real LP pruner or its stub
+  target_link_libraries(${tests} PRIVATE constraint::asmt)  # the .asmt reader
+  if(TARGET constraint::step)  # the STEP plugin (OpenCASCADE); its tests skip without it
+    target_link_libraries(${tests} PRIVATE constraint::step TKPrim TKBO TKTopAlgo TKGeomBase)
+    target_compile_definitions(${tests} PRIVATE CONSTRAINT_HAVE_STEP=1)
+  endif()
+  target_include_directories(${tests} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${tests} PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+  target_compile_definitions(${tests} PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  if(TARGET constraint_cli)
+    target_compile_definitions(${tests} PRIVATE CONSTRAINT_CLI="$<TARGET_FILE:constraint_cli>")
+    add_dependencies(${tests} constraint_cli)
+  endif()
+  gtest_discover_tests(${tests} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600 LABELS ${label} ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+endforeach()
 
 # The C interface from a C program (no C++ in the test itself).
 add_executable(c_api_test c_api/c_api_test.c)
@@ -37,5 +52,5 @@ target_compile_options(c_api_test PRIVATE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
 add_test(NAME CApi.FromAPlainCProgram
          COMMAND c_api_test ${PROJECT_SOURCE_DIR}/data/assemblies/four-bar.json)
-set_tests_properties(CApi.FromAPlainCProgram PROPERTIES TIMEOUT 120
+set_tests_properties(CApi.FromAPlainCProgram PROPERTIES TIMEOUT 120 LABELS fast
                      ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
