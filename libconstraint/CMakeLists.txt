@@ -1,4 +1,10 @@
 file(GLOB_RECURSE CONSTRAINT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+if(CONSTRAINT_BUILD_FUZZERS)
+  # A fuzzing tree (clang) holds the readers and the formulation, not the search: its
+  # corner-table kernels use GCC's __builtin_shuffle, which clang lacks.
+  list(FILTER CONSTRAINT_SOURCES EXCLUDE REGEX
+       "/(solve/(branch_and_prune|corner_tables|trapezoid_pruner|elimination_planner|two_phase_search)|plugin/pruner_registry|host/assembly_session|solve_mechanism)\\.cc$")
+endif()
 add_library(constraint ${CONSTRAINT_SOURCES})
 add_library(constraint::constraint ALIAS constraint)
 target_include_directories(constraint PUBLIC
@@ -28,4 +34,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVer
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/constraintConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/constraintConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/constraint)
-add_subdirectory(c_api)
+if(NOT CONSTRAINT_BUILD_FUZZERS)  # the C API is a session: it needs the search
+  add_subdirectory(c_api)
+endif()
