@@ -589,6 +589,26 @@ TEST(StepAssembly, SideFileErrorsNameTheItem) {
             std::string::npos);
 }
 
+// Found by bench/fuzz/step_joint_file_fuzzer (minimised).
+TEST(StepAssembly, SideFileFuzzFindingsAreOneLineErrors) {
+  const StepAssembly step = WriteAndRead("four-bar-fuzz", FourBarParts());
+  auto error = [&](const std::string& text) {
+    StatusOr<JointFile> file = ParseJointFile(text, "j.json", step);
+    return file.ok() ? std::string("no error") : file.status().message();
+  };
+  // A number beyond a double threw nlohmann's out_of_range out of ParseJointFile.
+  EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "joints": [1e999]})"),
+            "j.json: not valid JSON: number overflow parsing '1e999' (not a finite number)");
+  // Syntax errors without the library's exception tag.
+  EXPECT_EQ(error("{"), "j.json: not valid JSON: parse error at line 1, column 2: syntax error "
+                        "while parsing object key - unexpected end of input; expected string "
+                        "literal");
+  // Face 2^32 + 1 was cast to int, silently face 1.
+  EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "joints": [{"name": "A",
+                     "type": "revolute", "a": {"part": "crank", "face": 4294967297}, "b": "ground"}]})"),
+            "j.json: joints[0] (A).a.face: expected a face number ≥ 1");
+}
+
 }  // namespace
 }  // namespace constraint::step
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -99,7 +100,9 @@ JointEnd ReadEnd(const json& j, const std::string& where, const StepAssembly& st
   if (j.contains("face") && j.contains("frame")) Fail(where, "give a face or a frame, not both");
   if (j.contains("face")) {
     const json& face = j["face"];
-    if (!face.is_number_integer() || face.get<long long>() < 1) {
+    // Not cast before the check: 2^32 + 3 would become face 3.
+    if (!face.is_number_integer() || face.get<long long>() < 1 ||
+        face.get<long long>() > std::numeric_limits<int>::max()) {
       Fail(where + ".face", "expected a face number ≥ 1");
     }
     end.face = static_cast<int>(face.get<long long>());
@@ -201,8 +204,15 @@ StatusOr<JointFile> ParseJointFile(const std::string& text, const std::string& p
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return Status::Error(path + ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {
+    // Syntax errors, and numbers that overflow a double (out_of_range.406 for 1e999),
+    // without the library's "[json.exception.parse_error.101] " tag.
+    std::string what = e.what();
+    if (auto p = what.find("] "); what.rfind("[json.exception.", 0) == 0 && p != std::string::npos) {
+      what = what.substr(p + 2);
+    }
+    if (e.id == 406) what += " (not a finite number)";
+    return Status::Error(path + ": not valid JSON: " + what);
   }
   try {
     return Parse(root, path, step);
