@@ -23,9 +23,13 @@ inline void CheckErrorMessage(const std::string& message, const std::string& pat
   if (std::getenv("FUZZ_PRINT_ERRORS")) std::fprintf(stderr, "error: %s\n", message.c_str());
   if (message.rfind(path + ": ", 0) != 0) Finding("the error does not name the file", message);
   if (message.find('\n') != std::string::npos) Finding("the error is not one line", message);
-  // nlohmann::json's exceptions begin with their tag; the readers' own messages never do.
-  if (message.find("[json.exception.") != std::string::npos ||
-      message == path + ": std::bad_alloc") {
+  // What a reader's catch-all makes of an exception: the path, then its what(), whose tag
+  // a message's echo of the input cannot produce (libFuzzer learns such strings from
+  // this very comparison, and the only echo of a key there is an unknown field's).
+  const std::string rest = message.substr(path.size() + 2);
+  if ((rest.rfind("[json.exception.", 0) == 0 &&
+       message.find(": unknown field (") == std::string::npos) ||
+      rest == "std::bad_alloc") {
     Finding("an internal error as a message", message);
   }
 }

@@ -603,6 +603,9 @@ TEST(StepAssembly, SideFileFuzzFindingsAreOneLineErrors) {
   EXPECT_EQ(error("{"), "j.json: not valid JSON: parse error at line 1, column 2: syntax error "
                         "while parsing object key - unexpected end of input; expected string "
                         "literal");
+  // A misspelt top-level field was "j.json:.foriat".
+  EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "foriat": 1, "joints": []})"),
+            "j.json: foriat: unknown field (accepted: format, name, description, fixed, joints)");
   // Face 2^32 + 1 was cast to int, silently face 1.
   EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "joints": [{"name": "A",
                      "type": "revolute", "a": {"part": "crank", "face": 4294967297}, "b": "ground"}]})"),

@@ -33,7 +33,9 @@ void CheckKeys(const json& j, const std::string& where, std::initializer_list<co
     if (!known) {
       std::string list;
       for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
-      Fail(where + "." + it.key(), "unknown field (accepted: " + list + ")");
+      // At the top level `where` is "path:", then the key follows as a field.
+      Fail(where.back() == ':' ? where + " " + it.key() : where + "." + it.key(),
+           "unknown field (accepted: " + list + ")");
     }
   }
 }
