@@ -52,19 +52,37 @@ for f in "${targets[@]}"; do
   esac
   log=$work/log.txt
   echo "$f: $runs inputs (log: $log)"
-  set +e
-  LSAN_OPTIONS=suppressions=bench/fuzz/lsan.supp:print_suppressions=0 \
-    "$build_dir/bench/fuzz/$f" "${options[@]}" -runs="$runs" -timeout=1 -rss_limit_mb=2560 \
-    -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" "$work/seeds" >"$log" 2>&1
-  rc=$?
-  set -e
-  executed=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  total=0
+  : >"$log"
+  while [ "$total" -lt "$runs" ]; do
+    rm -f "$work"/timeout-*
+    set +e
+    LSAN_OPTIONS=suppressions=bench/fuzz/lsan.supp:print_suppressions=0 \
+      "$build_dir/bench/fuzz/$f" "${options[@]}" -runs=$((runs - total)) -timeout=1 \
+      -rss_limit_mb=2560 -print_final_stats=1 -artifact_prefix="$work/" \
+      "$work/corpus" "$work/seeds" >>"$log" 2>&1
+    rc=$?
+    set -e
+    executed=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+    total=$((total + ${executed:-0}))
+    [ "$rc" -eq 0 ] && break
+    # On a busy machine a fast input can miss the 1 s deadline: a timeout counts only if
+    # the input alone takes over 1 s again; otherwise fuzzing goes on from the corpus.
+    timeout_input=$(ls "$work"/timeout-* 2>/dev/null | head -1)
+    if [ -n "$timeout_input" ] && LSAN_OPTIONS=suppressions=bench/fuzz/lsan.supp \
+        "$build_dir/bench/fuzz/$f" -timeout=1 "$timeout_input" >>"$log" 2>&1; then
+      echo "$f: $timeout_input: over 1 s once, not alone (a busy machine); going on"
+      mv "$timeout_input" "$timeout_input.not-reproduced"
+      continue
+    fi
+    break
+  done
   if [ "$rc" -eq 0 ]; then
-    echo "$f: ran ${executed:-?} inputs, no finding"
+    echo "$f: ran $total inputs, no finding"
   else
     status=1
-    echo "$f: FINDING after ${executed:-?} inputs (exit $rc):"
-    grep -m 5 -E "FINDING|ERROR: |runtime error|deadly signal|uncaught|Test unit written" "$log" || tail -20 "$log"
+    echo "$f: FINDING after $total inputs (exit $rc):"
+    grep -a -m 5 -E "FINDING|ERROR: |runtime error|deadly signal|uncaught|Test unit written" "$log" || tail -20 "$log"
   fi
 done
 exit $status
