@@ -68,7 +68,8 @@ for f in "${targets[@]}"; do
     [ "$rc" -eq 0 ] && break
     # On a busy machine a fast input can miss the 1 s deadline: a timeout counts only if
     # the input alone takes over 1 s again; otherwise fuzzing goes on from the corpus.
-    timeout_input=$(ls "$work"/timeout-* 2>/dev/null | head -1)
+    timeout_input=
+    for t in "$work"/timeout-*; do [ -e "$t" ] && timeout_input=$t; done
     if [ -n "$timeout_input" ] && LSAN_OPTIONS=suppressions=bench/fuzz/lsan.supp \
         "$build_dir/bench/fuzz/$f" -timeout=1 "$timeout_input" >>"$log" 2>&1; then
       echo "$f: $timeout_input: over 1 s once, not alone (a busy machine); going on"
