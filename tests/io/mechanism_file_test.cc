@@ -485,6 +485,16 @@ TEST(MechanismFileTest, RefusesInvalidOptions) {
   ExpectRefused(doc, "options");
 }
 
+// Found by bench/fuzz/mechanism_file_fuzzer (minimised): the message began "f.json:: ".
+TEST(MechanismFileTest, AFileWithoutAMechanismIsOneLineNamingTheFile) {
+  StatusOr<MechanismFile> result = ParseMechanism(
+      R"({"format": "constraint-mechanism/1", "source": {"links": []}})", kFile);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.status().message(), std::string(kFile) +
+                                           ": missing \"dh_chain\" or \"bodies\" and \"joints\" "
+                                           "(the mechanism)");
+}
+
 TEST(MechanismFileTest, RefusesTooManyVariables) {
   json doc = GoodDocument();
   json link = doc["dh_chain"]["links"][0];

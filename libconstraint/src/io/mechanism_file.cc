@@ -402,7 +402,7 @@ MechanismFile Parse(const json& root, const std::string& path) {
     Fail(path + ": dh_chain", "a file holds a DH chain or an assembly (bodies and joints), not both");
   }
   if (!assembly && !root.contains("dh_chain")) {
-    Fail(path + ":", "missing \"dh_chain\" or \"bodies\" and \"joints\" (the mechanism)");
+    Fail(path, "missing \"dh_chain\" or \"bodies\" and \"joints\" (the mechanism)");
   }
   if (assembly) {
     file.assembly = ReadAssembly(root, path);
