@@ -495,6 +495,23 @@ TEST(MechanismFileTest, AFileWithoutAMechanismIsOneLineNamingTheFile) {
                                            "(the mechanism)");
 }
 
+// Found by bench/fuzz/mechanism_file_fuzzer (minimised): a key with a line break in it
+// made the message two lines.
+TEST(MechanismFileTest, AKeyWithALineBreakStaysOnOneLine) {
+  StatusOr<MechanismFile> unknown = ParseMechanism(
+      R"({"format": "constraint-mechanism/1", "a\nb": 1, "dh_chain": {}})", kFile);
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_THAT(unknown.status().message(),
+              HasSubstr(std::string(kFile) + ": a\\nb: unknown field (expected one of: "));
+  EXPECT_EQ(unknown.status().message().find('\n'), std::string::npos);
+  StatusOr<MechanismFile> malformed =
+      ParseMechanism("{\"format\": \"constraint-mechanism/1\", \"a\\nb\" 1}", kFile);
+  ASSERT_FALSE(malformed.ok());
+  EXPECT_THAT(malformed.status().message(),
+              HasSubstr(std::string(kFile) + ": a\\nb: malformed JSON: "));
+  EXPECT_EQ(malformed.status().message().find('\n'), std::string::npos);
+}
+
 TEST(MechanismFileTest, RefusesTooManyVariables) {
   json doc = GoodDocument();
   json link = doc["dh_chain"]["links"][0];

@@ -606,6 +606,12 @@ TEST(StepAssembly, SideFileFuzzFindingsAreOneLineErrors) {
   // A misspelt top-level field was "j.json:.foriat".
   EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "foriat": 1, "joints": []})"),
             "j.json: foriat: unknown field (accepted: format, name, description, fixed, joints)");
+  // A name with a line break in it (as the mechanism fuzzer found there) stays one line.
+  const std::string broken = error(R"({"format": "constraint-step-joints/1", "joints": [
+                                      {"name": "A\nB", "type": "hinge", "a": "ground", "b": "crank"}]})");
+  EXPECT_NE(broken.find("j.json: joints[0] (A\\nB).type: unknown joint type 'hinge'"), std::string::npos)
+      << broken;
+  EXPECT_EQ(broken.find('\n'), std::string::npos);
   // Face 2^32 + 1 was cast to int, silently face 1.
   EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "joints": [{"name": "A",
                      "type": "revolute", "a": {"part": "crank", "face": 4294967297}, "b": "ground"}]})"),

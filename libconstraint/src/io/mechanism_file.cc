@@ -468,6 +468,22 @@ MechanismFile Parse(const json& root, const std::string& path) {
   return file;
 }
 
+// A message stays one line when it echoes a key or a name that holds a line break
+// (a JSON string may): the break is written as its escape.
+Status OneLineError(const std::string& message) {
+  std::string line;
+  for (char c : message) {
+    if (c == '\n') {
+      line += "\\n";
+    } else if (c == '\r') {
+      line += "\\r";
+    } else {
+      line += c;
+    }
+  }
+  return Status::Error(line);
+}
+
 }  // namespace
 
 StatusOr<MechanismFile> ParseMechanism(const std::string& text, const std::string& path) {
@@ -476,14 +492,14 @@ StatusOr<MechanismFile> ParseMechanism(const std::string& text, const std::strin
     root = json::parse(text);
   } catch (const json::exception& e) {
     // Syntax errors, and numbers that overflow a double (out_of_range.406 for 1e999).
-    return Status::Error(JsonErrorMessage(text, path, e));
+    return OneLineError(JsonErrorMessage(text, path, e));
   }
   try {
     return Parse(root, path);
   } catch (const ParseError& e) {
-    return Status::Error(e.message);
+    return OneLineError(e.message);
   } catch (const std::exception& e) {
-    return Status::Error(path + ": " + e.what());
+    return OneLineError(path + ": " + e.what());
   }
 }
 

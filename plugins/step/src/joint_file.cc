@@ -199,6 +199,22 @@ JointFile Parse(const json& root, const std::string& path, const StepAssembly& s
   return file;
 }
 
+// A message stays one line when it echoes a key or a name that holds a line break
+// (a JSON string may): the break is written as its escape.
+Status OneLineError(const std::string& message) {
+  std::string line;
+  for (char c : message) {
+    if (c == '\n') {
+      line += "\\n";
+    } else if (c == '\r') {
+      line += "\\r";
+    } else {
+      line += c;
+    }
+  }
+  return Status::Error(line);
+}
+
 }  // namespace
 
 StatusOr<JointFile> ParseJointFile(const std::string& text, const std::string& path,
@@ -214,14 +230,14 @@ StatusOr<JointFile> ParseJointFile(const std::string& text, const std::string& p
       what = what.substr(p + 2);
     }
     if (e.id == 406) what += " (not a finite number)";
-    return Status::Error(path + ": not valid JSON: " + what);
+    return OneLineError(path + ": not valid JSON: " + what);
   }
   try {
     return Parse(root, path, step);
   } catch (const ParseError& e) {
-    return Status::Error(e.message);
+    return OneLineError(e.message);
   } catch (const json::exception& e) {
-    return Status::Error(path + ": " + e.what());
+    return OneLineError(path + ": " + e.what());
   }
 }
 
@@ -233,7 +249,7 @@ StatusOr<StepMechanism> ReadJointFile(const std::string& path, const StepAssembl
   StatusOr<JointFile> file = ParseJointFile(text.str(), path, step);
   if (!file.ok()) return file.status();
   StatusOr<StepMechanism> mechanism = MakeStepMechanism(step, file->joints, file->fixed_parts);
-  if (!mechanism.ok()) return Status::Error(path + ": " + mechanism.status().message());
+  if (!mechanism.ok()) return OneLineError(path + ": " + mechanism.status().message());
   return mechanism;
 }
 
