@@ -589,6 +589,35 @@ TEST(StepAssembly, SideFileErrorsNameTheItem) {
             std::string::npos);
 }
 
+// Found by bench/fuzz/step_joint_file_fuzzer (minimised).
+TEST(StepAssembly, SideFileFuzzFindingsAreOneLineErrors) {
+  const StepAssembly step = WriteAndRead("four-bar-fuzz", FourBarParts());
+  auto error = [&](const std::string& text) {
+    StatusOr<JointFile> file = ParseJointFile(text, "j.json", step);
+    return file.ok() ? std::string("no error") : file.status().message();
+  };
+  // A number beyond a double threw nlohmann's out_of_range out of ParseJointFile.
+  EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "joints": [1e999]})"),
+            "j.json: not valid JSON: number overflow parsing '1e999' (not a finite number)");
+  // Syntax errors without the library's exception tag.
+  EXPECT_EQ(error("{"), "j.json: not valid JSON: parse error at line 1, column 2: syntax error "
+                        "while parsing object key - unexpected end of input; expected string "
+                        "literal");
+  // A misspelt top-level field was "j.json:.foriat".
+  EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "foriat": 1, "joints": []})"),
+            "j.json: foriat: unknown field (accepted: format, name, description, fixed, joints)");
+  // A name with a line break in it (as the mechanism fuzzer found there) stays one line.
+  const std::string broken = error(R"({"format": "constraint-step-joints/1", "joints": [
+                                      {"name": "A\nB", "type": "hinge", "a": "ground", "b": "crank"}]})");
+  EXPECT_NE(broken.find("j.json: joints[0] (A\\nB).type: unknown joint type 'hinge'"), std::string::npos)
+      << broken;
+  EXPECT_EQ(broken.find('\n'), std::string::npos);
+  // Face 2^32 + 1 was cast to int, silently face 1.
+  EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "joints": [{"name": "A",
+                     "type": "revolute", "a": {"part": "crank", "face": 4294967297}, "b": "ground"}]})"),
+            "j.json: joints[0] (A).a.face: expected a face number ≥ 1");
+}
+
 }  // namespace
 }  // namespace constraint::step
 

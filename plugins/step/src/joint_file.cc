@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -32,7 +33,9 @@ void CheckKeys(const json& j, const std::string& where, std::initializer_list<co
     if (!known) {
       std::string list;
       for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
-      Fail(where + "." + it.key(), "unknown field (accepted: " + list + ")");
+      // At the top level `where` is "path:", then the key follows as a field.
+      Fail(where.back() == ':' ? where + " " + it.key() : where + "." + it.key(),
+           "unknown field (accepted: " + list + ")");
     }
   }
 }
@@ -99,7 +102,9 @@ JointEnd ReadEnd(const json& j, const std::string& where, const StepAssembly& st
   if (j.contains("face") && j.contains("frame")) Fail(where, "give a face or a frame, not both");
   if (j.contains("face")) {
     const json& face = j["face"];
-    if (!face.is_number_integer() || face.get<long long>() < 1) {
+    // Not cast before the check: 2^32 + 3 would become face 3.
+    if (!face.is_number_integer() || face.get<long long>() < 1 ||
+        face.get<long long>() > std::numeric_limits<int>::max()) {
       Fail(where + ".face", "expected a face number ≥ 1");
     }
     end.face = static_cast<int>(face.get<long long>());
@@ -194,6 +199,22 @@ JointFile Parse(const json& root, const std::string& path, const StepAssembly& s
   return file;
 }
 
+// A message stays one line when it echoes a key or a name that holds a line break
+// (a JSON string may): the break is written as its escape.
+Status OneLineError(const std::string& message) {
+  std::string line;
+  for (char c : message) {
+    if (c == '\n') {
+      line += "\\n";
+    } else if (c == '\r') {
+      line += "\\r";
+    } else {
+      line += c;
+    }
+  }
+  return Status::Error(line);
+}
+
 }  // namespace
 
 StatusOr<JointFile> ParseJointFile(const std::string& text, const std::string& path,
@@ -201,15 +222,22 @@ StatusOr<JointFile> ParseJointFile(const std::string& text, const std::string& p
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return Status::Error(path + ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {
+    // Syntax errors, and numbers that overflow a double (out_of_range.406 for 1e999),
+    // without the library's "[json.exception.parse_error.101] " tag.
+    std::string what = e.what();
+    if (auto p = what.find("] "); what.rfind("[json.exception.", 0) == 0 && p != std::string::npos) {
+      what = what.substr(p + 2);
+    }
+    if (e.id == 406) what += " (not a finite number)";
+    return OneLineError(path + ": not valid JSON: " + what);
   }
   try {
     return Parse(root, path, step);
   } catch (const ParseError& e) {
-    return Status::Error(e.message);
+    return OneLineError(e.message);
   } catch (const json::exception& e) {
-    return Status::Error(path + ": " + e.what());
+    return OneLineError(path + ": " + e.what());
   }
 }
 
@@ -221,7 +249,7 @@ StatusOr<StepMechanism> ReadJointFile(const std::string& path, const StepAssembl
   StatusOr<JointFile> file = ParseJointFile(text.str(), path, step);
   if (!file.ok()) return file.status();
   StatusOr<StepMechanism> mechanism = MakeStepMechanism(step, file->joints, file->fixed_parts);
-  if (!mechanism.ok()) return Status::Error(path + ": " + mechanism.status().message());
+  if (!mechanism.ok()) return OneLineError(path + ": " + mechanism.status().message());
   return mechanism;
 }
 
