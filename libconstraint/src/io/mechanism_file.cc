@@ -1,5 +1,6 @@
 #include "constraint/io/mechanism_file.h"
 
+
 #include <cerrno>
 #include <cmath>
 #include <cstddef>
@@ -14,6 +15,7 @@
 #include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
+#include "constraint/io/one_line_error.h"
 #include "constraint/algebra/nearest_rotation.h"
 
 namespace constraint {
@@ -474,22 +476,6 @@ MechanismFile Parse(const json& root, const std::string& path) {
     if (!file.solver.IsValid(&why)) Fail(ow, why);
   }
   return file;
-}
-
-// A message stays one line when it echoes a key or a name that holds a line break
-// (a JSON string may): the break is written as its escape.
-Status OneLineError(const std::string& message) {
-  std::string line;
-  for (char c : message) {
-    if (c == '\n') {
-      line += "\\n";
-    } else if (c == '\r') {
-      line += "\\r";
-    } else {
-      line += c;
-    }
-  }
-  return Status::Error(line);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // The joints side file of a STEP assembly (constraint-step-joints/1).
+
 #include "constraint/step/joint_file.h"
 
 #include <cmath>
@@ -9,6 +10,8 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include "constraint/io/one_line_error.h"
 
 namespace constraint::step {
 
@@ -197,22 +200,6 @@ JointFile Parse(const json& root, const std::string& path, const StepAssembly& s
     file.joints.push_back(std::move(joint));
   }
   return file;
-}
-
-// A message stays one line when it echoes a key or a name that holds a line break
-// (a JSON string may): the break is written as its escape.
-Status OneLineError(const std::string& message) {
-  std::string line;
-  for (char c : message) {
-    if (c == '\n') {
-      line += "\\n";
-    } else if (c == '\r') {
-      line += "\\r";
-    } else {
-      line += c;
-    }
-  }
-  return Status::Error(line);
 }
 
 }  // namespace
