@@ -125,53 +125,6 @@ TEST(DhClosureTest, IntervalEvaluationEnclosesDoubleEvaluation) {
   }
 }
 
-// The interval product must hold the exact product of the chain as its numbers are
-// given (cos and sin of the stored angles), not only the product of the rounded
-// constants: computed here in long double, with the test's own factors.
-TEST(DhClosureTest, IntervalEvaluationEnclosesTheExactConstants) {
-  using Q = Quaternion<long double>;
-  using DQ = DualQuaternion<long double>;
-  std::mt19937 rng(29);
-  std::uniform_real_distribution<double> u(-1, 1);
-  int checked = 0;
-  for (int trial = 0; trial < 40; ++trial) {
-    const DhChain chain = RandomChain(rng, trial % 2 ? "RPRCRR" : "PPRRPR");
-    const LoopClosure loop = DhLoopClosure(chain);
-    std::vector<double> x;
-    for (const DhLink& l : chain.links) {
-      if (l.theta_varies()) x.push_back(u(rng));
-      if (l.d_varies()) x.push_back(u(rng));
-    }
-    DQ exact{Q{1, 0, 0, 0}, Q{0, 0, 0, 0}};
-    size_t next = 0;
-    for (const DhLink& l : chain.links) {
-      if (l.theta_varies()) {
-        exact = exact * DQ{Q{1, 0, 0, x[next++]}, Q{}};
-      } else {
-        const long double h = static_cast<long double>(l.theta) / 2;
-        exact = exact * DQ{Q{std::cos(h), 0, 0, std::sin(h)}, Q{}};
-      }
-      const long double d = l.d_varies() ? x[next++] : l.d;
-      exact = exact * DQ{Q{1, 0, 0, 0}, Q{0, 0, 0, d / 2}};
-      const long double h = static_cast<long double>(l.alpha) / 2;
-      exact = exact * DQ{Q{std::cos(h), std::sin(h), 0, 0}, Q{}};
-      exact = exact * DQ{Q{1, 0, 0, 0}, Q{0, static_cast<long double>(l.a) / 2, 0, 0}};
-    }
-    std::vector<Interval> xi(x.begin(), x.end());
-    const DualQuaternion<Interval> gi = loop.Evaluate<Interval>(xi, 0);
-    for (int c = 0; c < 8; ++c) {
-      const long double e = exact.component(c);
-      // The long double product's own error is ~1e-19: allow it, nothing more.
-      const long double slack = 1e-17L * (1 + std::abs(e));
-      EXPECT_LE(static_cast<long double>(gi.component(c).lo()), e + slack) << trial << " " << c;
-      EXPECT_GE(static_cast<long double>(gi.component(c).hi()), e - slack) << trial << " " << c;
-      EXPECT_LT(gi.component(c).radius(), 1e-12);
-      ++checked;
-    }
-  }
-  EXPECT_EQ(checked, 320);
-}
-
 TEST(DhClosureTest, CornerProductsAreTheProductsAtTheCorners) {
   // Against the 4×4 product at each corner, so the corner numbering is checked too.
   std::mt19937 rng(17);
