@@ -35,8 +35,8 @@
 
 #include "constraint/io/mechanism_file.h"
 #include "constraint/lp/lp_pruner.h"
-#include "constraint/plugin/pruner_registry.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/search/pruner_registry.h"
+#include "constraint/pipeline/solve_mechanism.h"
 
 namespace {
 
@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
       return name.find(f) != std::string::npos;
     });
     if (!filters.empty() && !named) continue;
-    StatusOr<MechanismFile> file = ReadMechanismFile(path.string());
+    StatusOr<Problem> file = ReadMechanismFile(path.string());
     if (!file.ok()) {
       fmt::print(stderr, "{}\n", file.status().message());
       continue;
@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
     for (const Variant& v : variants) {
       if (v.eliminate && !kElimination.count(name)) continue;
       if (PlainTooSlow(name) && v.strategy == "plain" && !v.eliminate) continue;
-      MechanismFile m = file.value();
+      Problem m = file.value();
       m.strategy = v.strategy;
       if (v.eliminate) m.eliminate = kElimination.at(name);
       m.formulation.redundant_equation = v.redundant;

@@ -13,11 +13,11 @@
 #include <fmt/ranges.h>  // fmt::join
 
 #include "constraint/analyze/solution_set.h"
-#include "constraint/formulate/angle_chart.h"
+#include "constraint/system/angle_chart.h"
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/model/dh_chain.h"
-#include "constraint/solve/branch_and_prune.h"
-#include "constraint/solve/solver_options.h"
+#include "constraint/search/branch_and_prune.h"
+#include "constraint/search/solver_options.h"
 
 int main() {
   using namespace constraint;

@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "constraint/model/assembly.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 
 int main() {
   using namespace constraint;

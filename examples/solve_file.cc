@@ -10,7 +10,7 @@
 #include <fmt/ranges.h>  // fmt::join
 
 #include "constraint/io/mechanism_file.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 
 int main(int argc, char** argv) {
   using namespace constraint;
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "usage: solve_file MECHANISM.json\n");
     return 2;
   }
-  const StatusOr<MechanismFile> mechanism = ReadMechanismFile(argv[1]);
+  const StatusOr<Problem> mechanism = ReadMechanismFile(argv[1]);
   if (!mechanism.ok()) {
     fmt::print(stderr, "solve_file: {}\n", mechanism.status().message());
     return 2;

@@ -19,10 +19,10 @@ inline std::string DataPath(const std::string& relative) {
 }
 
 /// Reads data/mechanisms/<name>.json, failing the test on an error.
-inline MechanismFile LoadMechanism(const std::string& name) {
-  StatusOr<MechanismFile> file = ReadMechanismFile(DataPath("mechanisms/" + name + ".json"));
+inline Problem LoadMechanism(const std::string& name) {
+  StatusOr<Problem> file = ReadMechanismFile(DataPath("mechanisms/" + name + ".json"));
   EXPECT_TRUE(file.ok()) << file.status().message();
-  return file.ok() ? file.value() : MechanismFile{};
+  return file.ok() ? file.value() : Problem{};
 }
 
 /// A fresh directory under the system temporary directory, removed at the end.

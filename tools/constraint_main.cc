@@ -22,8 +22,8 @@
 #include "constraint/io/mechanism_file.h"
 #include "constraint/io/result_file.h"
 #include "constraint/lp/lp_pruner.h"
-#include "constraint/plugin/pruner_registry.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/search/pruner_registry.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "joint_plot.h"
 #include "joint_plot_options.h"
 #include "output_path.h"
@@ -196,7 +196,7 @@ void PrintSolutions(const SolveReport& r) {
   }
 }
 
-void PrintReport(const SolveReport& r, const MechanismFile& m) {
+void PrintReport(const SolveReport& r, const Problem& m) {
   const SolutionSet& set = r.solutions;
   fmt::print("Mechanism: {}{}\n", m.path, r.name.empty() ? "" : " (" + r.name + ")");
   if (r.assembly) {
@@ -305,7 +305,7 @@ std::optional<std::int64_t> ParseByteCount(const std::string& text) {
 
 // A mechanism file, or an OndselSolver (FreeCAD Assembly) file by its .asmt extension;
 // "-" reads a mechanism file from stdin.
-StatusOr<MechanismFile> ReadInput(const SolveArgs& args) {
+StatusOr<Problem> ReadInput(const SolveArgs& args) {
   if (args.file == "-") {
     const std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
     return ParseMechanism(text, "<stdin>");
@@ -316,16 +316,16 @@ StatusOr<MechanismFile> ReadInput(const SolveArgs& args) {
   options.apply_motions = !args.free_motions;
   StatusOr<AsmtFile> asmt = ReadAsmtFile(args.file, options);
   if (!asmt.ok()) return asmt.status();
-  return ToMechanismFile(*asmt);
+  return ToProblem(*asmt);
 }
 
 int RunSolve(const SolveArgs& args) {
-  StatusOr<MechanismFile> mechanism = ReadInput(args);
+  StatusOr<Problem> mechanism = ReadInput(args);
   if (!mechanism.ok()) {
     fmt::print(stderr, "constraint: {}\n", mechanism.status().message());
     return 2;
   }
-  MechanismFile m = std::move(mechanism).value();
+  Problem m = std::move(mechanism).value();
   SolverOptions options = m.solver;
   // The command line's values are checked here, so that a message names the option as
   // typed (SolverOptions::IsValid names its fields).

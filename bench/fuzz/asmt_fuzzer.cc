@@ -31,7 +31,7 @@ void ReadAndFormulate(const std::string& text, const AsmtReadOptions& options) {
   if (file->placements.size() != file->assembly.bodies().size()) {
     Finding("accepted", "a placement count that is not the body count");
   }
-  const MechanismFile mechanism = ToMechanismFile(*file);
+  const Problem mechanism = ToProblem(*file);
   try {
     const AssemblyFormulation formulation(*mechanism.assembly, mechanism.assembly_formulation);
     (void)formulation.system().num_variables();

@@ -39,7 +39,7 @@ void CheckChain(const DhChain& chain) {
 }
 
 // What SolveMechanism does before its search: formulate, and eliminate by hand.
-void Formulate(const MechanismFile& file) {
+void Formulate(const Problem& file) {
   if (file.is_assembly()) {
     const AssemblyFormulation formulation(*file.assembly, file.assembly_formulation);
     (void)formulation.system().num_variables();
@@ -68,7 +68,7 @@ void Formulate(const MechanismFile& file) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace constraint;
   const std::string text(reinterpret_cast<const char*>(data), size);
-  StatusOr<MechanismFile> file = ParseMechanism(text, fuzz::kPath);
+  StatusOr<Problem> file = ParseMechanism(text, fuzz::kPath);
   if (!file.ok()) {
     fuzz::CheckErrorMessage(file.status().message(), fuzz::kPath);
     return 0;

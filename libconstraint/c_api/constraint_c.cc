@@ -136,7 +136,7 @@ const char* constraint_last_message(const constraint_assembly* assembly) {
 constraint_status constraint_load_file(constraint_assembly* assembly, const char* path) {
   return Guard(assembly, [&](constraint_assembly& a) {
     if (!Named(path)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "load_file: no path");
-    constraint::StatusOr<constraint::MechanismFile> file = constraint::ReadMechanismFile(path);
+    constraint::StatusOr<constraint::Problem> file = constraint::ReadMechanismFile(path);
     if (!file.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, file.status().message());
     if (!file->is_assembly()) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT,

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/dh_closure.h"
-#include "constraint/solve/newton.h"
+#include "constraint/search/newton.h"
 
 namespace constraint {
 namespace {

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/dh_closure.h"
-#include "constraint/solve/branch_and_prune.h"
+#include "constraint/search/branch_and_prune.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -19,7 +19,7 @@ namespace {
 // points claim rank 1, more boxes than the real solutions have, so that the median rank
 // over all boxes is 1.
 TEST(SolutionSetTest, ARankDeficientClusterDoesNotHideRegularRoots) {
-  const MechanismFile file = testing::LoadMechanism("spherical-wrist");
+  const Problem file = testing::LoadMechanism("spherical-wrist");
   const EquationSystem system = BuildDhSystem(file.chain);
   SearchResult search = Solve(system, SolverOptions{});
   ASSERT_TRUE(search.summary.complete());

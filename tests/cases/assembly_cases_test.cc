@@ -20,7 +20,7 @@
 
 #include "cases/motion_points.h"
 #include "constraint/formulate/assembly_closure.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -34,13 +34,13 @@ using Values = std::map<std::string, double>;  // joint variable name → value
 
 double Wrap(double x) { return std::remainder(x, 2 * kPi); }  // into [-π, π]
 
-MechanismFile LoadAssembly(const std::string& name) {
-  StatusOr<MechanismFile> file = ReadMechanismFile(testing::DataPath("assemblies/" + name + ".json"));
+Problem LoadAssembly(const std::string& name) {
+  StatusOr<Problem> file = ReadMechanismFile(testing::DataPath("assemblies/" + name + ".json"));
   EXPECT_TRUE(file.ok()) << file.status().message();
-  return file.ok() ? file.value() : MechanismFile{};
+  return file.ok() ? file.value() : Problem{};
 }
 
-SolveReport SolveAssembly(const MechanismFile& m) {
+SolveReport SolveAssembly(const Problem& m) {
   StatusOr<SolveReport> report = SolveMechanism(m, m.solver);
   EXPECT_TRUE(report.ok()) << report.status().message();
   return report.ok() ? report.value() : SolveReport{};
@@ -231,7 +231,7 @@ CurveDistance NearestOnCurve(const std::array<double, 4>& centre, double window)
 }
 
 TEST(AssemblyCasesTest, FourBarFollowsItsClosedForm) {
-  const MechanismFile m = LoadAssembly("four-bar");
+  const Problem m = LoadAssembly("four-bar");
   const FileAssembly file = ReadFileAssembly("four-bar");
   const SolveReport r = SolveAssembly(m);
   ASSERT_TRUE(r.assembly.has_value());
@@ -417,7 +417,7 @@ std::vector<Values> AgileEyeModes(const std::vector<AgileEyeLeg>& legs) {
 }
 
 TEST(AssemblyCasesTest, AgileEyeHasItsEightAssemblyModes) {
-  const MechanismFile m = LoadAssembly("agile-eye");
+  const Problem m = LoadAssembly("agile-eye");
   const FileAssembly file = ReadFileAssembly("agile-eye");
   const std::vector<Values> modes = AgileEyeModes(AgileEyeLegs(file));
   ASSERT_EQ(modes.size(), 8u);
@@ -541,7 +541,7 @@ Values RpsJointValues(const PlatformPose& x) {
 }
 
 TEST(AssemblyCasesTest, ThreeRpsEquationsVanishExactlyAtItsAssemblyModes) {
-  const MechanismFile m = LoadAssembly("3-rps");
+  const Problem m = LoadAssembly("3-rps");
   const FileAssembly file = ReadFileAssembly("3-rps");
   ASSERT_TRUE(m.is_assembly());
   const AssemblyFormulation f(*m.assembly, m.assembly_formulation);
@@ -649,7 +649,7 @@ TEST(AssemblyCasesTest, ThreeRpsEquationsVanishExactlyAtItsAssemblyModes) {
 // joints) finds the 8 assembly modes, certified, in about a second; each is one of the
 // modes found above by Newton on the platform pose, and closes the file's joints.
 TEST(AssemblyCasesTest, ThreeRpsDefaultStrategyFindsTheEightModesCertified) {
-  const MechanismFile m = LoadAssembly("3-rps");
+  const Problem m = LoadAssembly("3-rps");
   const FileAssembly file = ReadFileAssembly("3-rps");
   StatusOr<SolveReport> report = SolveMechanism(m, m.solver);
   ASSERT_TRUE(report.ok()) << report.status().message();

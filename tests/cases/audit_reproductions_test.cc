@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "constraint/io/mechanism_file.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 
 namespace constraint {
 namespace {
@@ -54,7 +54,7 @@ SolveReport SolveText(const std::string& links, const std::string& target,
                       const std::string& options = "{}") {
   const std::string text = R"({"format":"constraint-mechanism/1","name":"audit","dh_chain":{"links":)" +
                            links + R"(,"target":)" + target + R"(},"options":)" + options + "}";
-  StatusOr<MechanismFile> file = ParseMechanism(text, "audit.json");
+  StatusOr<Problem> file = ParseMechanism(text, "audit.json");
   EXPECT_TRUE(file.ok()) << file.status().message();
   if (!file.ok()) return {};
   SolverOptions solver;
@@ -231,7 +231,7 @@ TEST(AuditReproductions, TwoPerpendicularSlidesBetweenTheSameBodies) {
        "body_b":"block","frame_b":{"origin":[0,0,0]},"range":[-2,2]},
       {"name":"p2","type":"prismatic","body_a":"ground","frame_a":{"origin":[0,0,0],"z":[1,0,0]},
        "body_b":"block","frame_b":{"origin":[0,0,0],"z":[1,0,0]},"range":[-2,2]}]})";
-  StatusOr<MechanismFile> file = ParseMechanism(text, "slides.json");
+  StatusOr<Problem> file = ParseMechanism(text, "slides.json");
   ASSERT_TRUE(file.ok()) << file.status().message();
   StatusOr<SolveReport> report = SolveMechanism(*file, SolverOptions{});
   ASSERT_TRUE(report.ok()) << report.status().message();

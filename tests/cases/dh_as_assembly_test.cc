@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "constraint/formulate/angle_chart.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/system/angle_chart.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "cases/dh_assembly.h"
 #include "cases/motion_points.h"
 #include "test_support.h"
@@ -27,8 +27,8 @@ struct Pair {
 };
 
 Pair SolveBothForms(const std::string& name, double sigma) {
-  MechanismFile dh = testing::LoadMechanism(name);
-  MechanismFile as = dh;
+  Problem dh = testing::LoadMechanism(name);
+  Problem as = dh;
   as.assembly = testing::DhAsAssembly(dh.chain);
   as.chain = {};
   SolverOptions options = dh.solver;
@@ -62,7 +62,7 @@ TEST_P(IsolatedCaseTest, AssemblyFormGivesTheSameCertifiedSolutions) {
     EXPECT_LT(match->residual, 1e-9);
   }
   // The body poses close the chain: the last link sits at the target.
-  const MechanismFile m = testing::LoadMechanism(GetParam());
+  const Problem m = testing::LoadMechanism(GetParam());
   for (size_t s = 0; s < r.assembly.assembly->configurations.size(); ++s) {
     const AssemblyConfiguration& c = r.assembly.assembly->configurations[s];
     const Eigen::Matrix4d last = c.poses.back();  // "link<n>", the last body added
@@ -92,7 +92,7 @@ TEST_P(MotionCaseTest, AssemblyFormGivesTheSameMotionSet) {
   EXPECT_EQ(r.assembly.solutions.dimension, r.dh.solutions.dimension);
   EXPECT_GE(r.assembly.solutions.dimension, 1);
   // Completeness: points on the motion found without the library lie in returned boxes.
-  const MechanismFile m = testing::LoadMechanism(GetParam().name);
+  const Problem m = testing::LoadMechanism(GetParam().name);
   const std::vector<std::vector<double>> points = testing::MotionPoints(m.chain);
   ASSERT_FALSE(points.empty());
   for (const auto& p : points) {

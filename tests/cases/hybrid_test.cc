@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "constraint/lp/lp_pruner.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -11,7 +11,7 @@ namespace {
 
 TEST(HybridTest, ClustersOfBadEg0CollapseToItsEightSolutions) {
   if (!LpPrunerAvailable()) GTEST_SKIP() << "built without CoinOR Clp";
-  const MechanismFile m = testing::LoadMechanism("6r-bad-eg0");
+  const Problem m = testing::LoadMechanism("6r-bad-eg0");
   const LpPruner lp;
   const StatusOr<SolveReport> plain = SolveMechanism(m, m.solver);
   const StatusOr<SolveReport> hybrid = SolveMechanism(m, m.solver, {nullptr, &lp});

@@ -9,10 +9,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "constraint/formulate/angle_chart.h"
+#include "constraint/system/angle_chart.h"
 #include "constraint/formulate/dh_closure.h"
-#include "constraint/solve/branch_and_prune.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/search/branch_and_prune.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "cases/motion_points.h"
 #include "test_support.h"
 
@@ -22,7 +22,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 SolveReport SolveCase(const std::string& name) {
-  const MechanismFile m = testing::LoadMechanism(name);
+  const Problem m = testing::LoadMechanism(name);
   StatusOr<SolveReport> report = SolveMechanism(m, m.solver);
   EXPECT_TRUE(report.ok()) << report.status().message();
   return report.ok() ? report.value() : SolveReport{};
@@ -59,7 +59,7 @@ TEST(MotionSetsTest, ExactBennettByDefaultIsOneMostlyVerifiedComponent) {
 }
 
 TEST(MotionSetsTest, VerifyingAlongTheSetVerifiesMoreBoxesOfACurve) {
-  const MechanismFile m = testing::LoadMechanism("bennett-4r-exact");
+  const Problem m = testing::LoadMechanism("bennett-4r-exact");
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
   SolverOptions options = m.solver;
   const SearchResult plain = Solve(system, options);
@@ -80,7 +80,7 @@ TEST(MotionSetsTest, VerifyingAlongTheSetVerifiesMoreBoxesOfACurve) {
 // mobile): a curve, one main component, and every independently computed point of the
 // motion inside a returned box.
 TEST(MotionSetsTest, ExactGoldbergIsACurveCoveringItsMotion) {
-  const MechanismFile m = testing::LoadMechanism("goldberg-5r-exact");
+  const Problem m = testing::LoadMechanism("goldberg-5r-exact");
   const SolveReport r = SolveCase("goldberg-5r-exact");
   ASSERT_EQ(r.solutions.dimension, 1);
   int largest = 0;
@@ -120,7 +120,7 @@ std::vector<std::vector<double>> MotionPointsDrivingEachJoint(const DhChain& cha
 // outside the library) are the largest components, a share of verified boxes, and
 // every independently computed point of the motion inside a returned box.
 void ExpectMotionCurvesCovered(const std::string& name, int curves, double verified_share) {
-  const MechanismFile m = testing::LoadMechanism(name);
+  const Problem m = testing::LoadMechanism(name);
   const SolveReport r = SolveCase(name);
   EXPECT_TRUE(r.summary.complete());
   ASSERT_EQ(r.solutions.dimension, 1);
@@ -173,7 +173,7 @@ TEST(MotionSetsTest, ExactDietmaierIsACurveCoveringItsMotion) {
 // not close the loop (4×4 residual 2), so they are checked to be off the loop; the
 // other eight must be found. Every singular point found must close the loop.
 TEST(MotionSetsTest, C5rHasTheNodesOfTheThesis) {
-  const MechanismFile m = testing::LoadMechanism("c5r-bricard-cylindrical");
+  const Problem m = testing::LoadMechanism("c5r-bricard-cylindrical");
   const SolveReport r = SolveCase("c5r-bricard-cylindrical");
   ASSERT_EQ(r.solutions.dimension, 1);
   const double h = kPi / 2, t = 2 * kPi / 3;

@@ -25,7 +25,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 
 namespace constraint::planted {
 
@@ -348,7 +348,7 @@ inline CaseResult CheckPlantedCase(const PlantedCase& c, std::int64_t max_boxes 
   result.expect = c.expect;
   result.jacobian_ratio = JacobianRatio(c.chain, c.root);
   if (result.jacobian_ratio < kSingularRatio) result.expect = Expect::kInBox;
-  MechanismFile mechanism;
+  Problem mechanism;
   mechanism.path = c.label;
   mechanism.name = c.label;
   mechanism.chain = c.chain;

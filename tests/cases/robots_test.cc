@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -179,7 +179,7 @@ struct IkResult {
 // solutions, all certified, each closing the loop by the test's own 4×4 product to 1e-8.
 IkResult SolveIk(const Robot& robot, const Mat4& target, bool limits, const std::string& what) {
   SCOPED_TRACE(what);
-  MechanismFile m;
+  Problem m;
   m.path = robot.key + (limits ? "-limits" : "");
   m.name = m.path;
   m.chain = ToChain(robot, target, limits);
@@ -283,7 +283,7 @@ TEST(RobotInverseKinematicsTest, MechanismFilesMatchTheTable) {
                                   {"stanford_arm", "stanford-arm-ik"}}) {
     SCOPED_TRACE(file);
     const Robot robot = LoadRobot(key);
-    const MechanismFile m = testing::LoadMechanism(file);
+    const Problem m = testing::LoadMechanism(file);
     EXPECT_EQ(m.name, file);
     EXPECT_TRUE(m.warnings.empty());
     const DhChain expected = ToChain(robot, robot.Fk(robot.seeds[0]), false);

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "constraint/formulate/angle_chart.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/system/angle_chart.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "cases/motion_points.h"
 #include "test_support.h"
 
@@ -16,7 +16,7 @@ namespace constraint {
 namespace {
 
 SolveReport SolveCase(const std::string& name, bool redundant = true) {
-  MechanismFile m = testing::LoadMechanism(name);
+  Problem m = testing::LoadMechanism(name);
   m.formulation.redundant_equation = redundant;
   StatusOr<SolveReport> report = SolveMechanism(m, m.solver);
   EXPECT_TRUE(report.ok()) << report.status().message();
@@ -106,7 +106,7 @@ TEST(ThesisCasesTest, SphericalWristHasTwoSolutions) {
 }
 
 TEST(ThesisCasesTest, ExactBennettBoxesCoverItsMotion) {
-  const MechanismFile m = testing::LoadMechanism("bennett-4r-exact");
+  const Problem m = testing::LoadMechanism("bennett-4r-exact");
   const SolveReport r = SolveCase("bennett-4r-exact");
   EXPECT_TRUE(r.summary.complete());
   EXPECT_EQ(r.solutions.dimension, 1);
@@ -126,7 +126,7 @@ TEST(ThesisCasesTest, RandomInverseKinematicsRecoversTheGeneratingAngles) {
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 4; ++trial) {
-    MechanismFile m;
+    Problem m;
     m.path = "random";
     for (int i = 0; i < 6; ++i) {
       const double d = 0.5 * u(rng), alpha = 1.5 * u(rng), a = 0.2 + 0.8 * std::abs(u(rng));

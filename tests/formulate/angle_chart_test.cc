@@ -1,4 +1,4 @@
-#include "constraint/formulate/angle_chart.h"
+#include "constraint/system/angle_chart.h"
 
 #include <cmath>
 #include <numbers>

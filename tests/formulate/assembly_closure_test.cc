@@ -13,7 +13,7 @@
 
 #include "constraint/algebra/dual_quaternion.h"
 #include "constraint/formulate/cyclic_permutation.h"
-#include "constraint/formulate/loop_closure.h"
+#include "constraint/system/loop_closure.h"
 #include "model/motion_matrices.h"
 
 namespace constraint {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "constraint/algebra/interval.h"
-#include "constraint/formulate/angle_chart.h"
+#include "constraint/system/angle_chart.h"
 
 namespace constraint {
 namespace {

@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "constraint/analyze/solution_set.h"
-#include "constraint/formulate/angle_chart.h"
+#include "constraint/system/angle_chart.h"
 #include "constraint/formulate/dh_closure.h"
-#include "constraint/solve/two_phase_search.h"
+#include "constraint/strategy/two_phase_search.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -71,7 +71,7 @@ void ExpectSameSolutions(const Compared& c) {
 // θ6 would not do: their axes intersect, a₅ = d₆ = 0, and the reduced equations are
 // then dependent.)
 TEST(EliminationTest, SixteenSolutionsWithT1T6Eliminated) {
-  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
   const Compared c = SolveBoth(m.chain, Mask({0, 5}), m.solver);
   ExpectSameSolutions(c);
   EXPECT_EQ(c.eliminated.certified(), 16);
@@ -82,7 +82,7 @@ TEST(EliminationTest, SixteenSolutionsWithT1T6Eliminated) {
 }
 
 TEST(EliminationTest, BadEg0WithTheWristEliminated) {
-  const MechanismFile m = testing::LoadMechanism("6r-bad-eg0");
+  const Problem m = testing::LoadMechanism("6r-bad-eg0");
   const Compared c = SolveBoth(m.chain, Mask({3, 4, 5}), m.solver);  // the wrist
   ExpectSameSolutions(c);
   EXPECT_EQ(c.eliminated.solutions.size(), 8u);

@@ -1,4 +1,4 @@
-#include "constraint/formulate/loop_closure.h"
+#include "constraint/system/loop_closure.h"
 
 #include <cmath>
 #include <random>

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "constraint/host/placement.h"
+#include "constraint/analyze/placement.h"
 #include "constraint/io/mechanism_file.h"
 #include "test_support.h"
 

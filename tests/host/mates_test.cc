@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "constraint/model/assembly.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 
 namespace constraint {
 namespace {

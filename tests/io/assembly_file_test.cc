@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "constraint/io/mechanism_file.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -53,10 +53,10 @@ json GoodDocument() {
       {"options", {{"sigma", 0.001}, {"redundant_loops", true}, {"cyclic_permutations", "variables"}}}};
 }
 
-StatusOr<MechanismFile> ParseJson(const json& doc) { return ParseMechanism(doc.dump(1), kFile); }
+StatusOr<Problem> ParseJson(const json& doc) { return ParseMechanism(doc.dump(1), kFile); }
 
 void ExpectRefused(const json& doc, const std::string& field) {
-  const StatusOr<MechanismFile> result = ParseJson(doc);
+  const StatusOr<Problem> result = ParseJson(doc);
   ASSERT_FALSE(result.ok()) << "accepted; expected an error naming " << field;
   const std::string& message = result.status().message();
   EXPECT_THAT(message, HasSubstr(kFile));
@@ -65,7 +65,7 @@ void ExpectRefused(const json& doc, const std::string& field) {
 }
 
 TEST(AssemblyFileTest, ReadsBodiesJointsFramesAndSettings) {
-  const StatusOr<MechanismFile> file = ParseJson(GoodDocument());
+  const StatusOr<Problem> file = ParseJson(GoodDocument());
   ASSERT_TRUE(file.ok()) << file.status().message();
   ASSERT_TRUE(file->is_assembly());
   const Assembly& a = *file->assembly;
@@ -91,7 +91,7 @@ TEST(AssemblyFileTest, ReadsBodiesJointsFramesAndSettings) {
 }
 
 TEST(AssemblyFileTest, SolvesWithDrivenAndFreeJointsAndReportsPoses) {
-  const StatusOr<MechanismFile> file = ParseJson(GoodDocument());
+  const StatusOr<Problem> file = ParseJson(GoodDocument());
   ASSERT_TRUE(file.ok()) << file.status().message();
   const StatusOr<SolveReport> r = SolveMechanism(*file, file->solver);
   ASSERT_TRUE(r.ok()) << r.status().message();
@@ -199,7 +199,7 @@ TEST(AssemblyFileTest, RefusesBadRangesValuesAndTypes) {
 TEST(AssemblyFileTest, AnAssemblyWithoutLoopsIsAnErrorNotACrash) {
   json doc = GoodDocument();
   doc["joints"] = {doc["joints"][4]};  // only the ball joint: a serial branch
-  const StatusOr<MechanismFile> file = ParseJson(doc);
+  const StatusOr<Problem> file = ParseJson(doc);
   ASSERT_TRUE(file.ok()) << file.status().message();
   const StatusOr<SolveReport> r = SolveMechanism(*file, file->solver);
   ASSERT_FALSE(r.ok());
@@ -223,7 +223,7 @@ TEST(AssemblyFileTest, EveryValueReplacedIsHandled) {
       for (const json& replacement : replacements) {
         json doc = good;
         doc[json::json_pointer(where)] = replacement;
-        const StatusOr<MechanismFile> file = ParseJson(doc);
+        const StatusOr<Problem> file = ParseJson(doc);
         if (!file.ok()) {
           EXPECT_THAT(file.status().message(), HasSubstr(kFile)) << where;
           EXPECT_THAT(file.status().message(), Not(HasSubstr("\n"))) << where;
@@ -243,7 +243,7 @@ TEST(AssemblyFileTest, ReadsEveryExampleAssembly) {
        std::filesystem::directory_iterator(std::string(CONSTRAINT_DATA_DIR) + "/assemblies")) {
     if (entry.path().extension() != ".json") continue;
     ++files;
-    StatusOr<MechanismFile> result = ReadMechanismFile(entry.path().string());
+    StatusOr<Problem> result = ReadMechanismFile(entry.path().string());
     EXPECT_TRUE(result.ok()) << result.status().message();
     if (result.ok()) {
       EXPECT_TRUE(result->is_assembly()) << entry.path();

@@ -59,7 +59,7 @@ json GoodDocument() {
                    {"max_boxes", 1000}}}};
 }
 
-StatusOr<MechanismFile> ParseJson(const json& doc) { return ParseMechanism(doc.dump(1), kFile); }
+StatusOr<Problem> ParseJson(const json& doc) { return ParseMechanism(doc.dump(1), kFile); }
 
 // The document with the number `placeholder` (as dumped) replaced by raw `text`, for
 // inputs that a json value cannot hold (1e999, NaN).
@@ -72,7 +72,7 @@ std::string WithRawValue(json doc, const std::string& pointer, const std::string
 }
 
 // The contract for every refused input: an error, on one line, naming file and field.
-void ExpectRefused(const StatusOr<MechanismFile>& result, const std::string& file,
+void ExpectRefused(const StatusOr<Problem>& result, const std::string& file,
                    const std::string& field) {
   ASSERT_FALSE(result.ok()) << "accepted; expected an error naming " << field;
   const std::string& message = result.status().message();
@@ -94,9 +94,9 @@ void ExpectRefused(const std::string& text, const std::string& field) {
 // Good input.
 
 TEST(MechanismFileTest, ReadsLinksTargetAndOptions) {
-  StatusOr<MechanismFile> result = ParseJson(GoodDocument());
+  StatusOr<Problem> result = ParseJson(GoodDocument());
   ASSERT_TRUE(result.ok()) << result.status().message();
-  const MechanismFile& m = *result;
+  const Problem& m = *result;
   EXPECT_EQ(m.path, kFile);
   EXPECT_EQ(m.name, "three kinds");
   ASSERT_EQ(m.chain.links.size(), 3u);
@@ -149,7 +149,7 @@ TEST(MechanismFileTest, DefaultsWithoutOptionsAndIdentityTarget) {
   doc.erase("name");
   doc["dh_chain"]["target"] = "identity";
   doc["dh_chain"]["links"][0].erase("range");
-  StatusOr<MechanismFile> result = ParseJson(doc);
+  StatusOr<Problem> result = ParseJson(doc);
   ASSERT_TRUE(result.ok()) << result.status().message();
   const SolverOptions defaults;
   EXPECT_EQ(result->solver.sigma, defaults.sigma);
@@ -170,7 +170,7 @@ TEST(MechanismFileTest, ProjectsARotationThatIsNotOrthonormalAndWarns) {
   }
   json doc = GoodDocument();
   doc["dh_chain"]["target"] = TargetJson(rounded);
-  StatusOr<MechanismFile> result = ParseJson(doc);
+  StatusOr<Problem> result = ParseJson(doc);
   ASSERT_TRUE(result.ok()) << result.status().message();
   ASSERT_EQ(result->warnings.size(), 1u);
   EXPECT_THAT(result->warnings[0], HasSubstr("dh_chain.target"));
@@ -192,7 +192,7 @@ TEST(MechanismFileTest, ReadsEveryExampleFile) {
        std::filesystem::directory_iterator(std::string(CONSTRAINT_DATA_DIR) + "/mechanisms")) {
     if (entry.path().extension() != ".json") continue;
     ++files;
-    StatusOr<MechanismFile> result = ReadMechanismFile(entry.path().string());
+    StatusOr<Problem> result = ReadMechanismFile(entry.path().string());
     EXPECT_TRUE(result.ok()) << result.status().message();
     if (result.ok()) {
       EXPECT_FALSE(result->chain.links.empty()) << entry.path();
@@ -204,7 +204,7 @@ TEST(MechanismFileTest, ReadsEveryExampleFile) {
 TEST(MechanismFileTest, ReadsAFileFromDisk) {
   testing::ScratchDir dir;
   const std::string path = dir.Write("good.json", GoodDocument().dump());
-  StatusOr<MechanismFile> result = ReadMechanismFile(path);
+  StatusOr<Problem> result = ReadMechanismFile(path);
   ASSERT_TRUE(result.ok()) << result.status().message();
   EXPECT_EQ(result->path, path);
   EXPECT_EQ(result->chain.links.size(), 3u);
@@ -512,7 +512,7 @@ TEST(MechanismFileTest, RefusesInvalidOptions) {
 
 // Found by bench/fuzz/mechanism_file_fuzzer (minimised): the message began "f.json:: ".
 TEST(MechanismFileTest, AFileWithoutAMechanismIsOneLineNamingTheFile) {
-  StatusOr<MechanismFile> result = ParseMechanism(
+  StatusOr<Problem> result = ParseMechanism(
       R"({"format": "constraint-mechanism/1", "source": {"links": []}})", kFile);
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(result.status().message(), std::string(kFile) +
@@ -523,13 +523,13 @@ TEST(MechanismFileTest, AFileWithoutAMechanismIsOneLineNamingTheFile) {
 // Found by bench/fuzz/mechanism_file_fuzzer (minimised): a key with a line break in it
 // made the message two lines.
 TEST(MechanismFileTest, AKeyWithALineBreakStaysOnOneLine) {
-  StatusOr<MechanismFile> unknown = ParseMechanism(
+  StatusOr<Problem> unknown = ParseMechanism(
       R"({"format": "constraint-mechanism/1", "a\nb": 1, "dh_chain": {}})", kFile);
   ASSERT_FALSE(unknown.ok());
   EXPECT_THAT(unknown.status().message(),
               HasSubstr(std::string(kFile) + ": a\\nb: unknown field (expected one of: "));
   EXPECT_EQ(unknown.status().message().find('\n'), std::string::npos);
-  StatusOr<MechanismFile> malformed =
+  StatusOr<Problem> malformed =
       ParseMechanism("{\"format\": \"constraint-mechanism/1\", \"a\\nb\" 1}", kFile);
   ASSERT_FALSE(malformed.ok());
   EXPECT_THAT(malformed.status().message(),
@@ -549,7 +549,7 @@ TEST(MechanismFileTest, RefusesTooManyVariables) {
 // Nothing crashes: every prefix of a good file, and every value replaced by every kind of
 // JSON value, is either read or refused with one line naming the file.
 
-void ExpectOkOrOneLine(const StatusOr<MechanismFile>& result, const std::string& what) {
+void ExpectOkOrOneLine(const StatusOr<Problem>& result, const std::string& what) {
   if (result.ok()) return;
   EXPECT_THAT(result.status().message(), HasSubstr(kFile)) << what;
   EXPECT_THAT(result.status().message(), Not(HasSubstr("\n"))) << what;
@@ -558,7 +558,7 @@ void ExpectOkOrOneLine(const StatusOr<MechanismFile>& result, const std::string&
 TEST(MechanismFileTest, EveryPrefixIsRefusedCleanly) {
   const std::string text = GoodDocument().dump(1);
   for (size_t n = 0; n < text.size(); ++n) {
-    StatusOr<MechanismFile> result = ParseMechanism(text.substr(0, n), kFile);
+    StatusOr<Problem> result = ParseMechanism(text.substr(0, n), kFile);
     EXPECT_FALSE(result.ok()) << n;
     ExpectOkOrOneLine(result, text.substr(0, n));
   }

@@ -14,8 +14,8 @@
 
 #include "constraint/asmt/asmt_file.h"
 #include "constraint/host/assembly_session.h"
-#include "constraint/host/placement.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/analyze/placement.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
 namespace constraint {

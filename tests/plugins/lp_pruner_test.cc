@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "constraint/plugin/pruner_registry.h"
-#include "constraint/solve/branch_and_prune.h"
-#include "constraint/solve/trapezoid_pruner.h"
+#include "constraint/search/pruner_registry.h"
+#include "constraint/search/branch_and_prune.h"
+#include "constraint/search/trapezoid_pruner.h"
 #include "solve/pruner_test_helpers.h"
 #include "solve/random_systems.h"
 

@@ -32,7 +32,7 @@ TEST(StepPlugin, Available) {
 #include <gp_Dir.hxx>
 #include <gp_Pnt.hxx>
 
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "constraint/step/joint_file.h"
 #include "constraint/step/joint_inference.h"
 #include "constraint/step/part_features.h"

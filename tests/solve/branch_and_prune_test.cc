@@ -1,4 +1,4 @@
-#include "constraint/solve/branch_and_prune.h"
+#include "constraint/search/branch_and_prune.h"
 
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,4 @@
-#include "constraint/solve/corner_tables.h"
+#include "constraint/search/corner_tables.h"
 
 #include <random>
 
@@ -53,7 +53,7 @@ TEST(CornerTablesTest, AxisUpdatesMatchDirectEvaluation) {
 // EquationSystem::ChartPolynomial (MultiAffinePolynomial::FlipChart) evaluated at every
 // corner, within the table's own error bound.
 TEST(CornerTablesTest, FarChartTablesMatchTheChartPolynomials) {
-  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
   const int n = system.num_variables();
   const CornerTableLayout layout(system);

@@ -1,6 +1,6 @@
 // The elimination planner (thesis chapter 6 chosen automatically): what it rejects, what
 // it picks on the thesis's 6R loops, and that its answer is the plain search's.
-#include "constraint/solve/elimination_planner.h"
+#include "constraint/strategy/elimination_planner.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/dh_closure.h"
-#include "constraint/solve_mechanism.h"
+#include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -27,7 +27,7 @@ bool Mentions(const std::vector<std::string>& lines, const std::string& what) {
 // elimination leaves a one-dimensional set (§6.2.1). No other pair meets (axes 6 and 1
 // are related through the target pose, not link 6 alone).
 TEST(EliminationPlannerTest, RejectsExactlyThePairsWhoseAxesMeet) {
-  const MechanismFile m = LoadMechanism("6r-16-solutions");
+  const Problem m = LoadMechanism("6r-16-solutions");
   std::vector<std::string> expected;
   const int n = static_cast<int>(m.chain.links.size());
   for (int i = 0; i + 1 < n; ++i) {
@@ -60,7 +60,7 @@ struct Answer {
 };
 
 Answer SolveWith(const std::string& name, const std::string& strategy) {
-  MechanismFile m = LoadMechanism(name);
+  Problem m = LoadMechanism(name);
   m.strategy = strategy;
   StatusOr<SolveReport> r = SolveMechanism(m, m.solver);
   EXPECT_TRUE(r.ok()) << r.status().message();

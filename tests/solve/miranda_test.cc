@@ -1,4 +1,4 @@
-#include "constraint/solve/miranda.h"
+#include "constraint/search/miranda.h"
 
 #include <vector>
 

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "constraint/formulate/dh_closure.h"
-#include "constraint/solve/branch_and_prune.h"
-#include "constraint/solve/corner_tables.h"
+#include "constraint/search/branch_and_prune.h"
+#include "constraint/search/corner_tables.h"
 #include "test_support.h"
 
 namespace constraint {
@@ -16,7 +16,7 @@ namespace {
 class ParallelSearchTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ParallelSearchTest, TwoThreadsGiveTheSequentialResult) {
-  const MechanismFile m = testing::LoadMechanism(GetParam());
+  const Problem m = testing::LoadMechanism(GetParam());
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
   SolverOptions options = m.solver;
   const SearchResult one = Solve(system, options);
@@ -42,7 +42,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, ParallelSearchTest,
                                            "bricard-trihedral-6r"));
 
 TEST(ParallelSearchTest, BoxLimitStopsEveryThread) {
-  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
   SolverOptions options = m.solver;
   options.threads = 2;
@@ -56,7 +56,7 @@ TEST(ParallelSearchTest, BoxLimitStopsEveryThread) {
 // reason in the summary; the boxes it kept stay within it, and searching the
 // unfinished boxes goes on from there.
 TEST(ParallelSearchTest, MemoryLimitStopsTheSearchWithItsReason) {
-  const MechanismFile m = testing::LoadMechanism("bennett-4r-exact");  // a motion set
+  const Problem m = testing::LoadMechanism("bennett-4r-exact");  // a motion set
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
   SolverOptions options = m.solver;
   options.max_memory_bytes = 0;
@@ -102,7 +102,7 @@ TEST(ParallelSearchTest, MemoryLimitStopsTheSearchWithItsReason) {
 // them continues it. Every root of the uninterrupted search (its verified points) must
 // lie in a solution box of the pieces, on one thread and on two.
 TEST(ParallelSearchTest, ResumingFromTheUnfinishedBoxesFindsEveryRoot) {
-  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
   const SearchResult whole = Solve(system, m.solver);
   ASSERT_TRUE(whole.summary.complete());

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "constraint/solve/branch_and_prune.h"
-#include "constraint/solve/corner_tables.h"
-#include "constraint/solve/pruner.h"
+#include "constraint/search/branch_and_prune.h"
+#include "constraint/search/corner_tables.h"
+#include "constraint/search/pruner.h"
 #include "solve/random_systems.h"
 
 namespace constraint::testing {

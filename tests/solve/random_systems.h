@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "constraint/algebra/multi_affine_polynomial.h"
-#include "constraint/formulate/loop_closure.h"
-#include "constraint/solve/equation_system.h"
+#include "constraint/system/loop_closure.h"
+#include "constraint/system/equation_system.h"
 
 namespace constraint::testing {
 

@@ -1,10 +1,10 @@
-#include "constraint/solve/trapezoid_pruner.h"
+#include "constraint/search/trapezoid_pruner.h"
 
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "constraint/solve/branch_and_prune.h"
+#include "constraint/search/branch_and_prune.h"
 #include "solve/pruner_test_helpers.h"
 #include "solve/random_systems.h"
 

@@ -74,7 +74,7 @@ TEST(CliTest, SolvesSixRWithSixteenCertifiedSolutions) {
   }
 
   // Check every solution independently: plug it into the 4×4 DH product.
-  StatusOr<MechanismFile> mechanism = ReadMechanismFile(SixR());
+  StatusOr<Problem> mechanism = ReadMechanismFile(SixR());
   ASSERT_TRUE(mechanism.ok()) << mechanism.status().message();
   const json& solutions = result.at("solutions");
   ASSERT_EQ(solutions.size(), 16u);

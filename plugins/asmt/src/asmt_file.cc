@@ -1065,8 +1065,8 @@ StatusOr<AsmtFile> ReadAsmtFile(const std::string& path, const AsmtReadOptions& 
   return ParseAsmt(text.str(), path, options);
 }
 
-MechanismFile ToMechanismFile(const AsmtFile& file) {
-  MechanismFile m;
+Problem ToProblem(const AsmtFile& file) {
+  Problem m;
   m.path = file.path;
   m.name = file.name;
   m.assembly = file.assembly;

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int expected = std::atoi(argv[2]);
-  const constraint::StatusOr<constraint::MechanismFile> file = constraint::ReadMechanismFile(argv[1]);
+  const constraint::StatusOr<constraint::Problem> file = constraint::ReadMechanismFile(argv[1]);
   if (!file.ok()) {
     std::fprintf(stderr, "%s\n", file.status().message().c_str());
     return 1;

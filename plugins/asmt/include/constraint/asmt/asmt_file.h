@@ -78,9 +78,9 @@ StatusOr<AsmtFile> ReadAsmtFile(const std::string& path, const AsmtReadOptions& 
 StatusOr<AsmtFile> ParseAsmt(const std::string& text, const std::string& path,
                              const AsmtReadOptions& options = {});
 
-/// A MechanismFile holding the assembly (default solver settings, the warnings), for
+/// A Problem holding the assembly (default solver settings, the warnings), for
 /// SolveMechanism and the command line.
-MechanismFile ToMechanismFile(const AsmtFile& file);
+Problem ToProblem(const AsmtFile& file);
 
 }  // namespace constraint
 

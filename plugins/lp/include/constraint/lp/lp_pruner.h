@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "constraint/plugin/pruner_registry.h"
-#include "constraint/solve/pruner.h"
+#include "constraint/search/pruner_registry.h"
+#include "constraint/search/pruner.h"
 
 namespace constraint {
 

@@ -1,0 +1,30 @@
+#ifndef CONSTRAINT_ANALYZE_CERTIFICATION_H_
+#define CONSTRAINT_ANALYZE_CERTIFICATION_H_
+
+#include <vector>
+
+#include "constraint/system/box.h"
+#include "constraint/system/equation_system.h"
+
+namespace constraint {
+
+/// The outcome of trying to prove that a root exists near a point.
+struct Certificate {
+  bool proven = false;
+  Box box;  ///< When proven: a box (chart coordinates) that contains a root.
+};
+
+/// Tries to prove that the primary equations have a root near x (chart coordinates,
+/// angles in `far_charts` in the far chart): Miranda's test (§3.3.1) on boxes of
+/// growing radius around x for the preconditioned system G = A F, A ≈ J(x)⁻¹.
+/// G is multi-affine, so its extremes on each face are at the face's corners; the
+/// corner values are enclosed by evaluating the loop products in outward-rounded
+/// interval arithmetic. A success is therefore a proof for the system whose
+/// constants are the loop factors as stored (double precision).
+/// Only square systems (as many primary equations as variables) can be certified.
+Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
+                        const std::vector<double>& x);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_ANALYZE_CERTIFICATION_H_

@@ -1,0 +1,132 @@
+#ifndef CONSTRAINT_HOST_ASSEMBLY_SESSION_H_
+#define CONSTRAINT_HOST_ASSEMBLY_SESSION_H_
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "constraint/host/diagnostics.h"
+#include "constraint/pipeline/solve_report.h"
+#include "constraint/model/assembly.h"
+#include "constraint/search/solver_options.h"
+#include "constraint/status.h"
+
+namespace constraint {
+
+struct SessionOptions {
+  SolverOptions solver;                    ///< sigma 1e-4 by default: isolated modes.
+  AssemblyFormulationOptions formulation;
+  /// L of PlacementDistance; 0 means CharacteristicLength of the assembly.
+  double length_scale = 0.0;
+  /// Largest change of a dragged variable between two solves (radians or length units);
+  /// smaller steps follow a branch through closer configurations.
+  double max_drag_step = 0.05;
+  /// Most solves one Drag may do. A drag that would need more steps of max_drag_step
+  /// is refused before it starts; one that halves its step so often that it runs out
+  /// on the way stops with an error and leaves the assembly where it was.
+  int max_drag_solves = 10000;
+};
+
+/// One configuration of the assembly as the host shows it.
+struct AssemblyMode {
+  std::vector<double> joint_values;     ///< Every joint variable, in joint order.
+  std::vector<Eigen::Matrix4d> poses;   ///< Every body's pose in the world.
+  bool certified = false;  ///< Proven to exist (isolated modes; a projection is not).
+  double distance = 0.0;   ///< PlacementDistance to the placement the solve started from.
+};
+
+/// How a drag ended.
+enum class DragOutcome {
+  kReached,      ///< At the requested value, on the same branch.
+  kBranchEnds,   ///< The branch ends (a limit or a turning point) before the value.
+  kInfeasible,   ///< No configuration exists at the first step: proven by a complete search.
+};
+
+struct DragResult {
+  DragOutcome outcome = DragOutcome::kReached;
+  double reached = 0.0;  ///< The value the variable has now (the last one on the branch).
+  int steps = 0;         ///< Solves done.
+  std::string message;   ///< One line for the host's user.
+};
+
+/// A CAD host's view of the solver: it holds an assembly and the configuration the
+/// host shows, finds every assembly mode with the one nearest the host's placement
+/// first, and drags a joint along the branch the assembly is on.
+///
+/// Movable: not thread-safe; separate sessions may be used from separate threads.
+class AssemblySession {
+ public:
+  /// An assembly without closed loops is fine: its one mode is the host's placement
+  /// (every joint free). @returns an error for invalid options or too many unknowns.
+  static StatusOr<AssemblySession> Create(Assembly assembly, SessionOptions options = {});
+
+  const Assembly& assembly() const { return assembly_; }
+
+  /// The placement the host shows now, one pose per body (world frame); the next Solve
+  /// orders the modes by their distance to it. Before any call: every body at identity.
+  Status SetPlacement(std::vector<Eigen::Matrix4d> poses);
+
+  /// Finds every configuration. Isolated modes (a rigid assembly) are all listed,
+  /// nearest first; for an assembly that moves, the one mode is the placement projected
+  /// onto the motion set (Newton with minimum-norm steps from the joint values the
+  /// placement implies). Joints on no loop keep the values the placement implies. The
+  /// nearest becomes current.
+  Status Solve();
+  const std::vector<AssemblyMode>& modes() const { return modes_; }
+  /// The configuration the host should show (after Solve, SelectMode or Drag).
+  const std::optional<AssemblyMode>& current() const { return current_; }
+  Status SelectMode(size_t index);
+  /// Of the loops' solution set: -1 nothing assembles; 0 rigid (isolated modes, and an
+  /// assembly without loops); ≥ 1 the motion's dimension. Joints on no loop add their
+  /// freedoms on top (see Diagnose).
+  int dimension() const { return dimension_; }
+  /// The statistics, solutions and warnings of the last part solved. (Independent
+  /// parts, loops that share no unknown, are solved separately, and a drag re-solves
+  /// only the parts through the dragged joint.)
+  const SolveReport& last_report() const { return report_; }
+  /// Whether the last solve searched the whole domain of every part it solved, so that
+  /// "no mode" is a proof.
+  bool complete() const { return complete_; }
+
+  /// Drives the variable "<joint>.<variable>" to `value` (it stays driven afterwards),
+  /// stepping from its current value and keeping at each step the configuration
+  /// nearest the previous one in joint space, so the assembly does not flip to another
+  /// mode. A step whose nearest and second-nearest candidates are not clearly apart is
+  /// halved. Needs a current configuration (Solve first).
+  ///
+  /// An angle turns at most one full turn: a target more than 2π away is taken modulo
+  /// 2π, in the direction of the drag (DragResult::reached then differs from `value`
+  /// by a multiple of 2π). @returns an error for a value that is not finite, or when
+  /// the drag would take more than SessionOptions::max_drag_solves solves.
+  StatusOr<DragResult> Drag(std::string_view variable, double value);
+
+  /// Degrees of freedom left, which joints carry them, redundant joints.
+  StatusOr<AssemblyDiagnostics> Diagnose() const;
+
+ private:
+  AssemblySession(Assembly assembly, SessionOptions options);
+  // Every configuration of `assembly`: its independent parts (loops that share no
+  // unknown) are solved one by one, only those through `only_joint` when it is ≥ 0
+  // (the others keep their values from `near_joint_values`).
+  StatusOr<std::vector<AssemblyMode>> SolveAt(const Assembly& assembly,
+                                              const std::vector<double>& near_joint_values,
+                                              int only_joint = -1);
+
+  Assembly assembly_;
+  SessionOptions options_;
+  std::vector<Eigen::Matrix4d> placement_;
+  std::vector<AssemblyMode> modes_;
+  std::optional<AssemblyMode> current_;
+  int dimension_ = -1;
+  bool complete_ = true;  // the last solve searched the whole domain of every part it solved
+  SolveReport report_;
+};
+
+std::string_view DragOutcomeName(DragOutcome outcome);  ///< "reached", "branch ends", …
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_HOST_ASSEMBLY_SESSION_H_

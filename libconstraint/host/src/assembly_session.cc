@@ -1,0 +1,469 @@
+#include "constraint/host/assembly_session.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "constraint/system/angle_chart.h"
+#include "constraint/analyze/placement.h"
+#include "constraint/search/newton.h"
+#include "constraint/pipeline/solve_mechanism.h"
+
+namespace constraint {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// The fastest any joint may move per unit of the dragged variable between two accepted
+// steps; faster means a jump to another branch (or a turning point, where the branch ends).
+constexpr double kMaxJointRate = 20.0;
+
+// Max-norm distance in joint space, angles modulo 2π.
+double JointDistance(const AssemblyFormulation& f, const std::vector<double>& a,
+                     const std::vector<double>& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    const double diff = f.joint_variables()[i].kind == VariableKind::kAngle
+                            ? std::remainder(a[i] - b[i], 2 * kPi)
+                            : a[i] - b[i];
+    d = std::max(d, std::abs(diff));
+  }
+  return d;
+}
+
+// Newton (minimum-norm steps) on the primary equations from the unknowns `start`.
+std::optional<std::vector<double>> NewtonFrom(const EquationSystem& system,
+                                              std::span<const double> start) {
+  Monomial far = 0;
+  const std::vector<double> x = SearchCoordinates(system, start, &far);
+  std::vector<MultiAffinePolynomial> equations;
+  for (int e : system.primary_equations()) equations.push_back(system.ChartPolynomial(e, far));
+  const NewtonResult newton = NewtonSolve(equations, x, {.max_iterations = 50});
+  if (!newton.converged) return std::nullopt;
+  return JointValues(system, far, newton.x);
+}
+
+// The point of the motion set near the joint values `near`: Newton from them, and from
+// the centre of the solution box nearest them (robust where `near` is far from the set
+// or at a singular configuration); the converged point nearest `near` wins.
+std::optional<std::vector<double>> ProjectJointValues(const AssemblyFormulation& f,
+                                                      const SolutionSet& set,
+                                                      const std::vector<double>& near) {
+  const EquationSystem& system = f.system();
+  std::vector<double> start(static_cast<size_t>(system.num_variables()), 0.0);
+  for (size_t i = 0; i < f.joint_variables().size(); ++i) {
+    const JointVariableInfo& v = f.joint_variables()[i];
+    if (v.role == VariableRole::kUnknown) start[v.unknown] = near[i];
+  }
+  auto distance = [&](const std::vector<double>& unknowns) {
+    double d = 0.0;
+    for (size_t i = 0; i < unknowns.size(); ++i) {
+      const double diff = system.variables()[i].kind == VariableKind::kAngle
+                              ? std::remainder(unknowns[i] - start[i], 2 * kPi)
+                              : unknowns[i] - start[i];
+      d = std::max(d, std::abs(diff));
+    }
+    return d;
+  };
+  std::vector<std::vector<double>> starts = {start};
+  double best_box = 1e300;
+  std::vector<double> box_centre;
+  for (const JointBox& b : set.boxes) {
+    std::vector<double> c(b.lo.size());
+    for (size_t i = 0; i < c.size(); ++i) c[i] = (b.lo[i] + b.hi[i]) / 2;
+    if (const double d = distance(c); d < best_box) best_box = d, box_centre = c;
+  }
+  if (!box_centre.empty()) starts.push_back(box_centre);
+  std::optional<std::vector<double>> best;
+  for (const std::vector<double>& s : starts) {
+    std::optional<std::vector<double>> found = NewtonFrom(system, s);
+    if (!found || f.ClosureResidual(*found) > 1e-9) continue;
+    if (!best || distance(*found) < distance(*best)) best = found;
+  }
+  if (!best) return std::nullopt;
+  return f.JointValues(*best);
+}
+
+// The independent parts of an assembly: its loops grouped by the unknowns they share
+// (a part's configurations do not depend on another's). Each part as its joints, sorted.
+std::vector<std::vector<int>> IndependentParts(const AssemblyFormulation& f) {
+  const LoopSet& loops = f.loops();
+  const int n = loops.independent;
+  std::vector<int> parent(static_cast<size_t>(n));
+  for (int l = 0; l < n; ++l) parent[l] = l;
+  auto root = [&](int l) {
+    while (parent[l] != l) l = parent[l] = parent[parent[l]];
+    return l;
+  };
+  std::vector<int> owner(f.joint_variables().size(), -1);  // a loop using each unknown
+  for (int l = 0; l < n; ++l) {
+    for (const JointStep& s : loops.loops[l].steps) {
+      const size_t count = JointVariables(f.assembly().joints()[s.joint].type).size();
+      for (size_t v = 0; v < count; ++v) {
+        const size_t i = static_cast<size_t>(f.first_variable(s.joint)) + v;
+        if (f.joint_variables()[i].role != VariableRole::kUnknown) continue;
+        if (owner[i] < 0) {
+          owner[i] = l;
+        } else {
+          parent[root(l)] = root(owner[i]);
+        }
+      }
+    }
+  }
+  std::map<int, std::set<int>> parts;
+  for (int l = 0; l < n; ++l) {
+    for (const JointStep& s : loops.loops[l].steps) parts[root(l)].insert(s.joint);
+  }
+  std::vector<std::vector<int>> result;
+  for (const auto& [r, joints] : parts) result.emplace_back(joints.begin(), joints.end());
+  return result;
+}
+
+// The assembly of just these joints and the bodies they join.
+StatusOr<Assembly> SubAssembly(const Assembly& assembly, const std::vector<int>& joints) {
+  std::set<int> bodies;
+  for (int j : joints) {
+    bodies.insert(assembly.BodyA(j));
+    bodies.insert(assembly.BodyB(j));
+  }
+  AssemblyBuilder builder;
+  for (int b : bodies) builder.AddBody(assembly.bodies()[static_cast<size_t>(b)]);
+  for (int j : joints) builder.AddJoint(assembly.joints()[static_cast<size_t>(j)]);
+  return builder.Build();
+}
+
+// The assembly with variable `index` of joint `joint` driven at `value`.
+StatusOr<Assembly> WithDriven(const Assembly& assembly, int joint, int index, double value) {
+  AssemblyBuilder builder;
+  for (const Body& b : assembly.bodies()) builder.AddBody(b);
+  for (size_t j = 0; j < assembly.joints().size(); ++j) {
+    Joint copy = assembly.joints()[j];
+    if (static_cast<int>(j) == joint) copy.variables[static_cast<size_t>(index)].value = value;
+    builder.AddJoint(std::move(copy));
+  }
+  return builder.Build();
+}
+
+}  // namespace
+
+std::string_view DragOutcomeName(DragOutcome outcome) {
+  switch (outcome) {
+    case DragOutcome::kReached: return "reached";
+    case DragOutcome::kBranchEnds: return "branch ends";
+    case DragOutcome::kInfeasible: break;
+  }
+  return "infeasible";
+}
+
+AssemblySession::AssemblySession(Assembly assembly, SessionOptions options)
+    : assembly_(std::move(assembly)),
+      options_(options),
+      placement_(assembly_.bodies().size(), Eigen::Matrix4d::Identity()) {
+  if (options_.length_scale <= 0) options_.length_scale = CharacteristicLength(assembly_);
+}
+
+StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOptions options) {
+  std::string why;
+  if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
+  if (!(options.max_drag_step > 0) || !std::isfinite(options.max_drag_step)) {
+    return Status::Error(fmt::format("options: max_drag_step must be a finite number > 0, got {}",
+                                     options.max_drag_step));
+  }
+  if (options.max_drag_solves < 1) {
+    return Status::Error(fmt::format("options: max_drag_solves must be >= 1, got {}",
+                                     options.max_drag_solves));
+  }
+  // Before the formulation expands the loops.
+  if (Status sizes = CheckLoopSizes(assembly, options.formulation); !sizes.ok()) return sizes;
+  try {
+    const AssemblyFormulation f(assembly, options.formulation);  // e.g. more than 64 unknowns
+  } catch (const std::invalid_argument& e) {
+    return Status::Error(e.what());
+  }
+  return AssemblySession(std::move(assembly), options);
+}
+
+Status AssemblySession::SetPlacement(std::vector<Eigen::Matrix4d> poses) {
+  if (poses.size() != assembly_.bodies().size()) {
+    return Status::Error(fmt::format("placement: {} poses for {} bodies", poses.size(),
+                                     assembly_.bodies().size()));
+  }
+  for (size_t b = 0; b < poses.size(); ++b) {
+    if (!poses[b].allFinite()) {
+      return Status::Error(fmt::format("placement: body '{}': not finite", assembly_.bodies()[b].name));
+    }
+  }
+  placement_ = std::move(poses);
+  return Status::Ok();
+}
+
+StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
+    const Assembly& assembly, const std::vector<double>& near_joint_values, int only_joint) {
+  const AssemblyFormulation full(assembly, options_.formulation);
+  const std::vector<std::vector<int>> parts = IndependentParts(full);
+  // Each part touched is solved alone; the others keep the values they have.
+  struct PartModes {
+    std::vector<int> joints;
+    std::vector<std::vector<double>> values;  // per mode, the part's joint values in order
+    std::vector<bool> certified;
+  };
+  std::vector<PartModes> solved;
+  int dimension = -1;
+  bool any_solved = false;
+  complete_ = true;
+  for (const std::vector<int>& part : parts) {
+    if (only_joint >= 0 && std::find(part.begin(), part.end(), only_joint) == part.end()) continue;
+    StatusOr<Assembly> sub = SubAssembly(assembly, part);
+    if (!sub.ok()) return sub.status();
+    StatusOr<SolveReport> report = SolveAssembly(*sub, options_.solver, options_.formulation);
+    if (!report.ok()) return report.status();
+    report_ = std::move(report).value();
+    complete_ = complete_ && report_.summary.complete();
+    const int part_dimension = report_.solutions.dimension;
+    PartModes modes{part, {}, {}};
+    if (part_dimension == 0) {
+      for (size_t k = 0; k < report_.assembly->configurations.size(); ++k) {
+        modes.values.push_back(report_.assembly->configurations[k].joint_values);
+        modes.certified.push_back(report_.solutions.solutions[k].certified);
+      }
+    } else if (part_dimension > 0) {
+      const AssemblyFormulation f(*sub, options_.formulation);
+      std::vector<double> near;
+      for (int j : part) {
+        const size_t n = JointVariables(assembly.joints()[j].type).size();
+        for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[full.first_variable(j) + v]);
+      }
+      if (std::optional<std::vector<double>> q = ProjectJointValues(f, report_.solutions, near)) {
+        modes.values.push_back(*q);
+        modes.certified.push_back(false);
+      }
+    }
+    if (modes.values.empty()) {  // this part cannot close: nothing assembles
+      dimension_ = -1;
+      return std::vector<AssemblyMode>{};
+    }
+    dimension = std::max(dimension, part_dimension);
+    any_solved = true;
+    solved.push_back(std::move(modes));
+  }
+  dimension_ = only_joint >= 0 && dimension_ > dimension ? dimension_ : dimension;
+  if (!any_solved) dimension_ = std::max(dimension_, 0);
+
+  // Every combination of the parts' modes (a rigid assembly of independent parts has the
+  // product of their modes), capped so that a host is not flooded.
+  constexpr size_t kMaxModes = 4096;
+  std::vector<AssemblyMode> modes;
+  std::vector<size_t> pick(solved.size(), 0);
+  while (modes.size() < kMaxModes) {
+    std::vector<double> all = near_joint_values;
+    bool certified = true;
+    for (size_t p = 0; p < solved.size(); ++p) {
+      const std::vector<double>& q = solved[p].values[pick[p]];
+      size_t at = 0;
+      for (int j : solved[p].joints) {
+        const size_t n = JointVariables(assembly.joints()[j].type).size();
+        for (size_t v = 0; v < n; ++v) all[full.first_variable(j) + v] = q[at++];
+      }
+      certified = certified && solved[p].certified[pick[p]];
+    }
+    // Driven variables at their values; free ones (on no loop) stay where the host has
+    // them; the parts just solved at their modes.
+    for (size_t i = 0; i < full.joint_variables().size(); ++i) {
+      const JointVariableInfo& v = full.joint_variables()[i];
+      if (v.role == VariableRole::kDriven) all[i] = v.value;
+    }
+    modes.push_back({all, full.PosesAtJointValues(all), certified, 0.0});
+    size_t p = 0;
+    while (p < solved.size() && ++pick[p] == solved[p].values.size()) pick[p++] = 0;
+    if (p == solved.size()) break;
+  }
+  return modes;
+}
+
+Status AssemblySession::Solve() {
+  const std::vector<double> near = JointValuesFromPlacements(assembly_, placement_);
+  StatusOr<std::vector<AssemblyMode>> modes = SolveAt(assembly_, near);
+  if (!modes.ok()) return modes.status();
+  modes_ = std::move(modes).value();
+  for (AssemblyMode& m : modes_) {
+    m.distance = PlacementDistance(m.poses, placement_, options_.length_scale);
+  }
+  std::stable_sort(modes_.begin(), modes_.end(),
+                   [](const AssemblyMode& a, const AssemblyMode& b) { return a.distance < b.distance; });
+  current_.reset();
+  if (!modes_.empty()) current_ = modes_.front();
+  return Status::Ok();
+}
+
+Status AssemblySession::SelectMode(size_t index) {
+  if (index >= modes_.size()) {
+    return Status::Error(fmt::format("mode {}: there are {} modes", index, modes_.size()));
+  }
+  current_ = modes_[index];
+  return Status::Ok();
+}
+
+StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double value) {
+  if (!current_) return Status::Error("drag: no current configuration (solve first)");
+  if (!std::isfinite(value)) return Status::Error("drag: the value is not finite");
+  int joint = -1, index = -1;
+  size_t flat = 0;
+  for (size_t j = 0, at = 0; j < assembly_.joints().size() && joint < 0; ++j) {
+    const Joint& jt = assembly_.joints()[j];
+    for (size_t v = 0; v < JointVariables(jt.type).size(); ++v, ++at) {
+      if (JointVariableName(jt, v) == variable) {
+        joint = static_cast<int>(j);
+        index = static_cast<int>(v);
+        flat = at;
+      }
+    }
+  }
+  if (joint < 0) return Status::Error(fmt::format("drag: no joint variable named '{}'", variable));
+
+  DragResult result;
+  double at = current_->joint_values[flat];
+  const JointVariableSpec& spec = JointVariables(assembly_.joints()[joint].type)[index];
+  if (spec.kind == VariableKind::kAngle && std::abs(value - at) > 2 * kPi) {
+    // The same angle less than a turn away, the same way round. fmod is exact, so a
+    // target of 1e300 keeps its angle; only the small differences round.
+    const double turn = 2 * kPi;
+    double d = std::fmod(std::fmod(value, turn) - std::fmod(at, turn), turn);
+    if (value > at && d < 0) d += turn;
+    if (value < at && d > 0) d -= turn;
+    value = at + d;
+  }
+  // Whole steps alone must fit in the budget, and each must move the value: a drag is
+  // bounded in solves and time.
+  const double full_steps = std::ceil(std::abs(value - at) / options_.max_drag_step);
+  if (full_steps + 1 > options_.max_drag_solves) {
+    return Status::Error(fmt::format(
+        "drag: {} from {:g} to {:g} would take more than max_drag_solves = {} steps of {:g}; "
+        "drag in shorter moves",
+        variable, at, value, options_.max_drag_solves, options_.max_drag_step));
+  }
+  if (value != at && (at + options_.max_drag_step == at || value - options_.max_drag_step == value)) {
+    return Status::Error(fmt::format("drag: {} = {:g}: a step of {:g} is below the precision of "
+                                     "the value", variable, at, options_.max_drag_step));
+  }
+  // The requested value first: if nothing assembles there, say so with the proof and
+  // leave the assembly where it is.
+  StatusOr<Assembly> target = WithDriven(assembly_, joint, index, value);
+  if (!target.ok()) return Status::Error("drag: " + target.status().message());
+  {
+    StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*target, current_->joint_values, joint);
+    if (!modes.ok()) return modes.status();
+    ++result.steps;
+    if (modes->empty()) {
+      result.outcome = DragOutcome::kInfeasible;
+      result.reached = at;
+      result.message =
+          complete_
+              ? fmt::format("no configuration exists with {} = {:g} (proven: the search of the "
+                            "whole domain found none); the assembly stays at {:g}",
+                            variable, value, at)
+              : fmt::format("no configuration was found with {} = {:g} (the search was cut "
+                            "short); the assembly stays at {:g}",
+                            variable, value, at);
+      return result;
+    }
+  }
+
+  const double full_step = options_.max_drag_step;
+  const double min_step = full_step / 1024;
+  double step = full_step;
+  AssemblyMode previous = *current_;
+  std::vector<AssemblyMode> last_modes = modes_;
+  std::optional<Assembly> last_assembly;
+  std::string stop;
+  while (value != at) {
+    if (result.steps >= options_.max_drag_solves) {
+      return Status::Error(fmt::format(
+          "drag: {} stopped after max_drag_solves = {} solves at {:g}, short of {:g} (the steps "
+          "were halved too often); the assembly was not moved",
+          variable, options_.max_drag_solves, at, value));
+    }
+    const double next = std::abs(value - at) <= step ? value : at + std::copysign(step, value - at);
+    StatusOr<Assembly> driven = WithDriven(assembly_, joint, index, next);
+    std::vector<AssemblyMode> candidates;
+    if (driven.ok()) {
+      StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*driven, previous.joint_values, joint);
+      if (!modes.ok()) return modes.status();
+      ++result.steps;
+      candidates = std::move(modes).value();
+    }
+    // Accept the nearest candidate when it is clearly nearer than any other: the
+    // configuration that continues the branch.
+    if (!candidates.empty()) {
+      const AssemblyFormulation f(*driven, options_.formulation);
+      std::vector<double> d;
+      for (const AssemblyMode& m : candidates) {
+        d.push_back(JointDistance(f, m.joint_values, previous.joint_values));
+      }
+      const size_t best = static_cast<size_t>(std::min_element(d.begin(), d.end()) - d.begin());
+      double second = 1e300;
+      for (size_t k = 0; k < d.size(); ++k) {
+        if (k != best) second = std::min(second, d[k]);
+      }
+      // Also near in absolute terms: joint values move at a bounded rate with the driven
+      // one away from singular configurations, so a far candidate is another branch.
+      const double jump_limit = kMaxJointRate * std::abs(next - at) + 1e-9;
+      if (d[best] <= 0.5 * second && d[best] <= jump_limit) {
+        previous = candidates[best];
+        last_modes = std::move(candidates);
+        last_assembly = std::move(driven).value();
+        at = next;
+        step = std::min(full_step, 2 * step);
+        continue;
+      }
+      stop = "the branch turns back or meets another there";
+    } else {
+      stop = driven.ok() ? "nothing assembles just beyond it on this branch"
+                         : "the joint's range ends there";
+    }
+    step /= 2;
+    if (step < min_step) {
+      result.outcome = DragOutcome::kBranchEnds;
+      result.message = fmt::format(
+          "the branch ends near {} = {:g}: {} ({:g} is reachable only on another branch); "
+          "the assembly stays there",
+          variable, at, stop, value);
+      break;
+    }
+  }
+  if (last_assembly) {
+    assembly_ = std::move(*last_assembly);  // the variable stays driven where the drag left it
+  } else if (StatusOr<Assembly> kept = WithDriven(assembly_, joint, index, at); kept.ok()) {
+    assembly_ = std::move(kept).value();
+  }
+  result.reached = at;
+  if (result.outcome == DragOutcome::kReached) {
+    result.message = fmt::format("{} = {:g} reached in {} solves", variable, at, result.steps);
+  }
+  current_ = previous;
+  modes_ = std::move(last_modes);
+  placement_ = previous.poses;
+  for (AssemblyMode& m : modes_) m.distance = PlacementDistance(m.poses, placement_, options_.length_scale);
+  std::stable_sort(modes_.begin(), modes_.end(),
+                   [](const AssemblyMode& a, const AssemblyMode& b) { return a.distance < b.distance; });
+  return result;
+}
+
+StatusOr<AssemblyDiagnostics> AssemblySession::Diagnose() const {
+  if (!current_) return Status::Error("diagnose: no current configuration (solve first)");
+  try {
+    const AssemblyFormulation f(assembly_, options_.formulation);
+    std::vector<double> unknowns(static_cast<size_t>(f.system().num_variables()));
+    for (size_t i = 0; i < f.joint_variables().size(); ++i) {
+      const JointVariableInfo& v = f.joint_variables()[i];
+      if (v.role == VariableRole::kUnknown) unknowns[v.unknown] = current_->joint_values[i];
+    }
+    return constraint::Diagnose(f, unknowns);
+  } catch (const std::invalid_argument& e) {
+    return Status::Error(e.what());
+  }
+}
+
+}  // namespace constraint

@@ -1,0 +1,47 @@
+#ifndef CONSTRAINT_PIPELINE_SOLVE_MECHANISM_H_
+#define CONSTRAINT_PIPELINE_SOLVE_MECHANISM_H_
+
+#include "constraint/pipeline/problem.h"
+#include "constraint/pipeline/solve_report.h"
+#include "constraint/status.h"
+
+namespace constraint {
+
+/// Which pruners a solve uses. Borrowed, not owned; null means the default.
+struct SolveStrategy {
+  const Pruner* pruner = nullptr;  ///< The search's pruner (trapezoid when null).
+  /// Optional second pass over the solution boxes only (thesis §4.2.2: the LP method
+  /// after the trapezoid method removes most of the clustering at a fraction of the
+  /// cost of an LP-only search).
+  const Pruner* filter = nullptr;
+};
+
+/// The most unknown joint variables one loop may have. A loop of n unknowns has closure
+/// equations of 2^n terms and corner tables of 2^n values per equation and box, so
+/// set-up time and memory grow 2 to 2.5 times with every joint. Measured on a random
+/// revolute loop, before the first box with the default strategy: 12 joints 0.3 s and
+/// 21 MB, 14 joints 1.5 s and 67 MB, 16 joints 9 s and 270 MB (20 took 18 s and 1 GB
+/// with the plain system alone).
+inline constexpr int kMaxLoopVariables = 14;
+
+/// An error naming the loop if one has more than kMaxLoopVariables unknowns. Cheap:
+/// it counts, and expands nothing. SolveMechanism and AssemblySession check it first.
+Status CheckLoopSizes(const DhChain& chain);
+Status CheckLoopSizes(const Assembly& assembly, const AssemblyFormulationOptions& options);
+
+/// The whole pipeline for a mechanism: formulate its closure equations, search under
+/// `options` (and filter) as `strategy` says, then cluster, refine and certify.
+/// Returns an error (not an exception) for a mechanism that cannot be formulated,
+/// such as one with a loop of more than kMaxLoopVariables unknowns.
+StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptions& options,
+                                     const SolveStrategy& strategy = {});
+
+/// The same for an assembly built in code (AssemblyBuilder): the report's `assembly`
+/// holds every configuration's joint values and body poses, and the mobility.
+StatusOr<SolveReport> SolveAssembly(const Assembly& assembly, const SolverOptions& options,
+                                    const AssemblyFormulationOptions& formulation = {},
+                                    const SolveStrategy& strategy = {});
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_PIPELINE_SOLVE_MECHANISM_H_

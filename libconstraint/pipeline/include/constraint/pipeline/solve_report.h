@@ -1,0 +1,54 @@
+#ifndef CONSTRAINT_PIPELINE_SOLVE_REPORT_H_
+#define CONSTRAINT_PIPELINE_SOLVE_REPORT_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "constraint/analyze/assembly_report.h"
+#include "constraint/analyze/singular_points.h"
+#include "constraint/analyze/solution_set.h"
+#include "constraint/search/solver_summary.h"
+
+namespace constraint {
+
+/// What SolveMechanism found, everything a result file holds (README, "Result files").
+struct SolveReport {
+  std::string mechanism_path;
+  std::string name;
+  std::vector<std::string> variables;
+  std::vector<VariableKind> variable_kinds;  ///< Parallel to variables.
+  SolverSummary summary;
+  std::string pruner = "trapezoid";
+  std::string filter;             ///< Empty when no filter ran.
+  SolverSummary filter_summary;   ///< The filter pass over the solution boxes, if any.
+  /// With elimination: the eliminated variables and phase 1 (the reduced system);
+  /// `summary` is then phase 2 (the full system on phase 1's boxes).
+  std::vector<std::string> eliminated;
+  SolverSummary reduced_summary;
+  /// Whether the search ran in two phases (reduced_summary is phase 1). Also true when
+  /// nothing was eliminated overall: pairs eliminated from cyclic permutations as
+  /// redundant equations, then the full system on their boxes.
+  bool two_phase() const { return reduced_summary.termination != Termination::kNotRun; }
+  /// How the formulation was chosen: "plain", "eliminate" (given by the user) or
+  /// "auto" (the planner, PlanElimination), with the planner's reason and race.
+  std::string strategy = "plain";
+  std::string strategy_reason;
+  std::int64_t planner_boxes = 0;  ///< Boxes the planner's race processed, winner included.
+  double planner_time_s = 0.0;
+  std::vector<std::string> planner_rejected;
+  SolutionSet solutions;
+  std::vector<SingularPoint> singular_points;  ///< Of a motion set (dimension ≥ 1).
+  std::optional<AssemblyReport> assembly;     ///< For the assembly form.
+  /// Formulation, search, clustering, refinement and certification (summary.time_s
+  /// is the search alone, the quantity of the thesis tables).
+  double total_time_s = 0.0;
+  double sigma = 0.0;
+  double rho = 0.0;
+  std::vector<std::string> warnings;
+};
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_PIPELINE_SOLVE_REPORT_H_

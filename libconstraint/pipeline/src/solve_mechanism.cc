@@ -1,0 +1,225 @@
+#include "constraint/pipeline/solve_mechanism.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "constraint/analyze/assembly_report.h"
+#include "constraint/analyze/singular_points.h"
+#include "constraint/analyze/solution_set.h"
+#include "constraint/formulate/assembly_closure.h"
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/graph/constraint_graph.h"
+#include "constraint/graph/loop_set.h"
+#include "constraint/analyze/placement.h"
+#include "constraint/search/branch_and_prune.h"
+#include "constraint/strategy/elimination_planner.h"
+#include "constraint/strategy/two_phase_search.h"
+
+namespace constraint {
+namespace {
+
+// With a placement from the source, the configurations nearest it come first (a CAD
+// user's current assembly mode), solutions and configurations reordered together.
+void OrderByPlacement(const Assembly& assembly, const std::vector<Eigen::Matrix4d>& placement,
+                      SolveReport* report) {
+  if (placement.size() != assembly.bodies().size() || !report->assembly) return;
+  std::vector<AssemblyConfiguration>& configs = report->assembly->configurations;
+  std::vector<Solution>& solutions = report->solutions.solutions;
+  if (configs.size() != solutions.size()) return;
+  const double length = CharacteristicLength(assembly);
+  for (AssemblyConfiguration& c : configs) c.distance = PlacementDistance(c.poses, placement, length);
+  std::vector<size_t> order(configs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return configs[a].distance < configs[b].distance; });
+  std::vector<AssemblyConfiguration> c2;
+  std::vector<Solution> s2;
+  for (size_t i : order) {
+    c2.push_back(std::move(configs[i]));
+    s2.push_back(std::move(solutions[i]));
+  }
+  configs = std::move(c2);
+  solutions = std::move(s2);
+}
+
+Status LoopTooLarge(const std::string& which, int unknowns, const std::string& advice) {
+  return Status::Error(fmt::format(
+      "{} has {} unknown joint variables; at most {} are supported (its closure equations "
+      "would have 2^{} terms){}",
+      which, unknowns, kMaxLoopVariables, unknowns, advice));
+}
+
+}  // namespace
+
+Status CheckLoopSizes(const DhChain& chain) {
+  int unknowns = 0;
+  for (const DhLink& link : chain.links) unknowns += link.theta_varies() + link.d_varies();
+  if (unknowns > kMaxLoopVariables) return LoopTooLarge("dh_chain: the loop", unknowns, "");
+  return Status::Ok();
+}
+
+Status CheckLoopSizes(const Assembly& assembly, const AssemblyFormulationOptions& options) {
+  const ConstraintGraph graph(assembly);
+  const LoopSet loops = FindLoops(assembly, graph, {.redundant_loops = options.redundant_loops});
+  for (size_t l = 0; l < loops.loops.size(); ++l) {
+    int unknowns = 0;
+    std::vector<std::string> names;
+    for (const JointStep& step : loops.loops[l].steps) {
+      const Joint& joint = assembly.joints()[static_cast<size_t>(step.joint)];
+      for (size_t v = 0; v < JointVariables(joint.type).size(); ++v) {
+        unknowns += !joint.setting(v).value.has_value();
+      }
+      names.push_back(joint.name);
+    }
+    if (unknowns > kMaxLoopVariables) {
+      return LoopTooLarge(fmt::format("loop {}{} ({})", l + 1,
+                                      loops.loops[l].redundant ? " (redundant)" : "",
+                                      fmt::join(names, ", ")),
+                          unknowns, ": drive some of its joints (a value), or split the loop");
+    }
+  }
+  return Status::Ok();
+}
+
+StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptions& options,
+                                     const SolveStrategy& strategy) {
+  const auto start = std::chrono::steady_clock::now();
+  // Messages name the problem's file, or its name when it was built in code.
+  const std::string source = !mechanism.path.empty()   ? mechanism.path
+                             : !mechanism.name.empty() ? mechanism.name
+                                                       : std::string("problem");
+  SolveReport report;
+  report.mechanism_path = mechanism.path;
+  report.name = mechanism.name;
+  report.warnings = mechanism.warnings;
+  report.sigma = options.sigma;
+  report.rho = options.rho;
+  try {
+    // Before anything is expanded: a large loop would take time and memory exponential
+    // in its size before the first box.
+    const Status sizes = mechanism.is_assembly()
+                             ? CheckLoopSizes(*mechanism.assembly, mechanism.assembly_formulation)
+                             : CheckLoopSizes(mechanism.chain);
+    if (!sizes.ok()) return Status::Error(source + ": " + sizes.message());
+    // The assembly form keeps its formulation to map solutions back to joints and poses.
+    std::optional<AssemblyFormulation> formulation;
+    if (mechanism.is_assembly()) {
+      formulation.emplace(*mechanism.assembly, mechanism.assembly_formulation);
+      if (formulation->loops().independent == 0) {
+        throw std::invalid_argument("the assembly has no closed loop: nothing to solve (every "
+                                    "joint is free)");
+      }
+    }
+    const EquationSystem system =
+        formulation ? formulation->system() : BuildDhSystem(mechanism.chain, mechanism.formulation);
+    report.variables = system.VariableNames();
+    for (const Variable& v : system.variables()) report.variable_kinds.push_back(v.kind);
+    SearchResult search;
+    // The planner races trapezoid searches; with another pruner (LP), or when told,
+    // the closure equations are searched as they are.
+    const bool trapezoid = !strategy.pruner || strategy.pruner->name() == "trapezoid";
+    if (mechanism.eliminate.empty() && (mechanism.strategy == "plain" || !trapezoid)) {
+      search = Solve(system, options, strategy.pruner);
+    } else if (mechanism.eliminate.empty()) {
+      EliminationPlan plan = PlanElimination(system, options, strategy.pruner);
+      report.strategy = "auto";
+      report.strategy_reason = plan.reason;
+      report.planner_boxes = plan.probe_boxes;
+      report.planner_time_s = plan.probe_time_s;
+      report.planner_rejected = plan.rejected;
+      if (!plan.chosen.reduced) {
+        search = std::move(plan.search);
+      } else {
+        const std::optional<EliminatedSystem>& reduced = plan.chosen.reduced;
+        for (int i = 0; i < system.num_variables(); ++i) {
+          if (reduced->eliminated >> i & 1) report.eliminated.push_back(system.variables()[i].name);
+        }
+        TwoPhaseResult phases =
+            CompleteTwoPhase(system, *reduced, std::move(plan.search), options, strategy.pruner);
+        report.reduced_summary = phases.reduced.summary;
+        search = std::move(phases.full);
+      }
+    } else {
+      report.strategy = "eliminate";
+      Monomial mask = 0;
+      for (const std::string& name : mechanism.eliminate) {
+        int found = -1;
+        for (int i = 0; i < system.num_variables(); ++i) {
+          if (system.variables()[i].name == name) found = i;
+        }
+        if (found < 0) {
+          return Status::Error(source + ": options.eliminate: no unknown named '" +
+                               name + "'");
+        }
+        mask |= Monomial{1} << found;
+      }
+      // Grouped by loop: the variables of one loop are eliminated together.
+      std::vector<LoopElimination> groups;
+      for (size_t l = 0; l < system.loops().size(); ++l) {
+        const Monomial in_loop = system.loops()[l].variables() & mask;
+        if (in_loop) groups.push_back({static_cast<int>(l), in_loop});
+      }
+      StatusOr<EliminatedSystem> reduced = EliminateVariables(system, groups);
+      if (!reduced.ok()) {
+        return Status::Error(source + ": options.eliminate: " + reduced.status().message());
+      }
+      TwoPhaseResult phases = SolveTwoPhase(system, *reduced, options, strategy.pruner);
+      report.eliminated = mechanism.eliminate;
+      report.reduced_summary = phases.reduced.summary;
+      search = std::move(phases.full);
+    }
+    report.summary = search.summary;
+    if (search.summary.termination == Termination::kInvalidOptions) {
+      return Status::Error(source + ": options: " + search.summary.message);
+    }
+    if (strategy.pruner) report.pruner = strategy.pruner->name();
+    if (strategy.filter && search.summary.complete()) {
+      std::vector<Box> boxes;
+      for (const SolutionBox& b : search.solution_boxes) boxes.push_back(b.box);
+      search = SolveFrom(system, boxes, options, strategy.filter);
+      report.filter = strategy.filter->name();
+      report.filter_summary = search.summary;
+    }
+    AnalysisOptions analysis;
+    analysis.closure_residual = [&](std::span<const double> values) {
+      return formulation ? formulation->ClosureResidual(values)
+                         : ClosureResidual(mechanism.chain, values);
+    };
+    report.solutions = AnalyzeSolutions(system, search, analysis);
+    if (report.solutions.dimension > 0) {
+      report.singular_points = FindSingularPoints(system, search, report.solutions.dimension);
+    }
+    if (formulation) {
+      report.assembly = MakeAssemblyReport(*formulation, report.solutions,
+                                           report.summary.complete() &&
+                                               (report.filter.empty() ||
+                                                report.filter_summary.complete()));
+      for (const std::string& w : report.assembly->warnings) report.warnings.push_back(w);
+      OrderByPlacement(*mechanism.assembly, mechanism.placement, &report);
+    }
+    report.total_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  } catch (const std::invalid_argument& e) {
+    return Status::Error(source + ": " + e.what());
+  }
+  return report;
+}
+
+StatusOr<SolveReport> SolveAssembly(const Assembly& assembly, const SolverOptions& options,
+                                    const AssemblyFormulationOptions& formulation,
+                                    const SolveStrategy& strategy) {
+  Problem mechanism;
+  mechanism.name = "assembly";
+  mechanism.assembly = assembly;
+  mechanism.assembly_formulation = formulation;
+  return SolveMechanism(mechanism, options, strategy);
+}
+
+}  // namespace constraint

@@ -1,0 +1,60 @@
+#ifndef CONSTRAINT_SEARCH_BRANCH_AND_PRUNE_H_
+#define CONSTRAINT_SEARCH_BRANCH_AND_PRUNE_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "constraint/system/box.h"
+#include "constraint/system/equation_system.h"
+#include "constraint/search/pruner.h"
+#include "constraint/search/solver_options.h"
+#include "constraint/search/solver_summary.h"
+
+namespace constraint {
+
+/// What a branch-and-prune search returns: the solution boxes (every root of the
+/// system in the search domain lies in one of them when the summary is complete)
+/// and the statistics.
+struct SearchResult {
+  SolverSummary summary;
+  std::vector<SolutionBox> solution_boxes;
+  /// When the box or the memory limit stopped the search: the boxes it had not
+  /// finished (bounds and charts). SolveFrom on them continues the search; its solution
+  /// boxes and these then cover every root. Empty when the search is complete.
+  std::vector<Box> unfinished;
+};
+
+/// The root boxes of the search: every combination of the chart pieces of the angle
+/// variables (ChartPieces of their ranges) and the ranges of the length variables.
+std::vector<Box> RootBoxes(const EquationSystem& system);
+
+/// Algorithm 3.1: branch and prune over RootBoxes(system) with `pruner` (the
+/// trapezoid pruner when null), repeating reduction while the volume shrinks below
+/// ρ, bisecting the widest side, until boxes are empty or smaller than σ. Solution
+/// boxes are verified with Miranda's test (rounding accounted for) or Newton from
+/// the centre converging inside the box (§3.3).
+/// Invalid options give a summary with Termination::kInvalidOptions, no exception.
+SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
+                   const Pruner* pruner = nullptr);
+
+/// The same search started from `roots` (chart coordinates, with their charts)
+/// instead of RootBoxes: for example the solution boxes of a trapezoid search, to
+/// filter them with a stronger pruner (the thesis's hybrid strategy, §4.2.2).
+/// @throws std::invalid_argument if a root has the wrong size, lo > hi, or a side whose
+/// width hi − lo is not finite.
+SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
+                       const SolverOptions& options, const Pruner* pruner = nullptr);
+
+/// The bytes SolverOptions::max_memory_bytes counts for `count` solution boxes in n
+/// variables (an estimate that errs high), for callers that keep the boxes of several
+/// searches.
+std::int64_t SolutionBoxesBytes(size_t count, int n);
+
+/// The summary's message when a search stops at the memory limit `limit` (bytes).
+std::string MemoryLimitMessage(std::int64_t limit);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SEARCH_BRANCH_AND_PRUNE_H_

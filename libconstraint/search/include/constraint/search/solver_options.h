@@ -1,0 +1,51 @@
+#ifndef CONSTRAINT_SEARCH_SOLVER_OPTIONS_H_
+#define CONSTRAINT_SEARCH_SOLVER_OPTIONS_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace constraint {
+
+/// Settings of a branch-and-prune solve (Algorithms 3.1–3.2). Plain struct with the
+/// thesis's defaults; check with IsValid before use (Solve does).
+struct SolverOptions {
+  /// Resolution σ: a box whose every side (in chart coordinates t, or length units)
+  /// is below σ is a solution box. Thesis: 1e-4 for isolated solutions, 1e-2 for
+  /// motion sets.
+  double sigma = 1e-4;
+  /// Box reduction repeats while the volume shrinks to at most ρ times its value.
+  double rho = 0.5;
+  /// Worker threads (oneTBB); 1 runs on the calling thread. At most kMaxThreads.
+  int threads = 1;
+  static constexpr int kMaxThreads = 1024;
+  /// Miranda's test and Newton from the centre on every solution box (Alg. 3.2, line
+  /// 13). Off only for intermediate searches whose boxes are checked later.
+  bool verify_solution_boxes = true;
+  /// On a motion set, Newton from a solution box's centre usually lands on the set
+  /// beside the box. When set, a second Newton run starts from that point moved along
+  /// the set towards the centre: about twice as many boxes of a curve are verified
+  /// (thesis sense, §3.3.2), for 1.3–1.6× the search time on motion sets.
+  bool verify_along_solution_set = false;
+  /// Stop (incomplete) after this many processed boxes; 0 means no limit.
+  std::int64_t max_boxes = 0;
+  /// Stop (incomplete, Termination::kMemoryLimit) before the search's boxes would take
+  /// more than this many bytes: the search lists of all threads, the boxes handed
+  /// between them and the solution boxes found. Counted per search (one Solve or
+  /// SolveFrom call), not the system or the root boxes. 0 means no limit. The default
+  /// leaves room for the analysis of the boxes, which took about 1.7 times as much
+  /// again on a motion set stopped at the limit.
+  std::int64_t max_memory_bytes = kDefaultMaxMemoryBytes;
+  static constexpr std::int64_t kDefaultMaxMemoryBytes = std::int64_t{1} << 30;  // 1 GiB
+  /// Called now and then with the share of the search volume already resolved
+  /// (0..1). Runs on the solving thread; keep it cheap.
+  std::function<void(double)> progress;
+
+  /// True if every field is in range; otherwise false with a message naming the
+  /// field and the bound it violates.
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SEARCH_SOLVER_OPTIONS_H_

@@ -1,0 +1,30 @@
+#include "constraint/search/solver_options.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace constraint {
+
+bool SolverOptions::IsValid(std::string* why) const {
+  auto fail = [&](std::string message) {
+    if (why) *why = std::move(message);
+    return false;
+  };
+  if (!(std::isfinite(sigma) && sigma > 0.0)) {
+    return fail(fmt::format("sigma must be a finite number > 0, got {}", sigma));
+  }
+  if (!(std::isfinite(rho) && rho > 0.0 && rho < 1.0)) {
+    return fail(fmt::format("rho must be in (0, 1), got {}", rho));
+  }
+  if (threads < 1 || threads > kMaxThreads) {
+    return fail(fmt::format("threads must be in [1, {}], got {}", kMaxThreads, threads));
+  }
+  if (max_boxes < 0) return fail(fmt::format("max_boxes must be >= 0, got {}", max_boxes));
+  if (max_memory_bytes < 0) {
+    return fail(fmt::format("max_memory_bytes must be >= 0 (0: no limit), got {}", max_memory_bytes));
+  }
+  return true;
+}
+
+}  // namespace constraint

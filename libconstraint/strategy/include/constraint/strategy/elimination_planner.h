@@ -1,0 +1,55 @@
+#ifndef CONSTRAINT_STRATEGY_ELIMINATION_PLANNER_H_
+#define CONSTRAINT_STRATEGY_ELIMINATION_PLANNER_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "constraint/formulate/elimination.h"
+#include "constraint/search/branch_and_prune.h"
+
+namespace constraint {
+
+/// One way to solve a system: the plain system (no eliminations) or a set of
+/// eliminations, one per loop (thesis chapter 6).
+struct EliminationCandidate {
+  std::vector<LoopElimination> eliminations;
+  std::string description;  ///< "plain system" or e.g. "eliminate theta1, theta6".
+  std::optional<EliminatedSystem> reduced;  ///< The reduced system, when eliminating.
+};
+
+/// The eliminations a planner may consider, from the loops' structure: runs of two
+/// consecutive angles of one loop, or three whose axes meet in a point (a wrist or a
+/// spherical joint), that no other loop shares, each with the right side taking the
+/// constant after the run (Eq. 6.6) or the one before it. Pairs of axes that intersect
+/// or are parallel are left out with the reason in `rejected`: their reduced equations
+/// have a larger solution set than the true one (thesis §6.2.1: θ5, θ6 of 6r-16).
+/// Combinations over several loops take one option (or none) per loop.
+std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& full,
+                                                        std::vector<std::string>* rejected);
+
+/// The planner's choice, with the race that made it.
+struct EliminationPlan {
+  EliminationCandidate chosen;   ///< Empty eliminations: the plain system.
+  std::string reason;            ///< One line for the summary.
+  std::int64_t probe_boxes = 0;  ///< Boxes processed by the race, the winner's included.
+  double probe_time_s = 0.0;
+  /// The winner's completed search (the reduced system's, i.e. phase 1, if it
+  /// eliminates), so that the caller need not repeat it.
+  SearchResult search;
+  std::vector<std::string> rejected;
+};
+
+/// Races the plain system against every candidate of EliminationCandidates: each is
+/// searched under a box budget that doubles (from 256) until one completes; the first
+/// to complete, with the fewest boxes, wins. Every candidate is a correct formulation
+/// (the reduced systems are necessary conditions, and the chosen one is followed by
+/// phase 2 on the full system), so the race only decides speed, never the answer.
+/// A plan depends only on the system: a caller solving it again may keep it.
+EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions& options,
+                                const Pruner* pruner = nullptr);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_STRATEGY_ELIMINATION_PLANNER_H_

@@ -1,0 +1,30 @@
+#ifndef CONSTRAINT_STRATEGY_TWO_PHASE_SEARCH_H_
+#define CONSTRAINT_STRATEGY_TWO_PHASE_SEARCH_H_
+
+#include "constraint/formulate/elimination.h"
+#include "constraint/search/branch_and_prune.h"
+
+namespace constraint {
+
+/// The two phases of thesis Tables 6.2 and 6.8.
+struct TwoPhaseResult {
+  SearchResult reduced;  ///< Phase 1: the reduced system over its own root boxes.
+  /// Phase 2: the full system on the phase-1 solution boxes, each extended by the whole
+  /// domain of the eliminated variables. Its solution boxes are the full system's, so
+  /// AnalyzeSolutions certifies on the original equations.
+  SearchResult full;
+};
+
+/// Phase 1 then phase 2, each under `options` (and `pruner`). If phase 1 is incomplete,
+/// phase 2 still runs on what it found, and full.summary is marked incomplete.
+TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
+                             const SolverOptions& options, const Pruner* pruner = nullptr);
+
+/// Phase 2 alone, from a phase-1 result already at hand (the planner's race).
+TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
+                                SearchResult reduced, const SolverOptions& options,
+                                const Pruner* pruner = nullptr);
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_STRATEGY_TWO_PHASE_SEARCH_H_

@@ -1,0 +1,251 @@
+#include "constraint/strategy/two_phase_search.h"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <optional>
+
+#include "constraint/algebra/interval.h"
+#include "constraint/system/angle_chart.h"
+
+namespace constraint {
+namespace {
+
+// The domain of an eliminated variable, as chart pieces (or a length's range).
+struct Piece {
+  double lo, hi;
+  bool far;
+};
+
+std::vector<Piece> DomainPieces(const Variable& v) {
+  std::vector<Piece> pieces;
+  if (v.kind == VariableKind::kAngle) {
+    for (const ChartPiece& c : ChartPieces(v.range)) {
+      pieces.push_back({c.t_lo, c.t_hi, c.chart == AngleChart::kFar});
+    }
+  } else {
+    pieces.push_back({v.range.lo / v.scale, v.range.hi / v.scale, false});
+  }
+  return pieces;
+}
+
+// Every combination of the pieces of `dropped` on top of `base`.
+void AppendCombinations(const Box& base, const std::vector<int>& dropped,
+                        const std::vector<std::vector<Piece>>& pieces, std::vector<Box>* out) {
+  std::vector<size_t> pick(dropped.size(), 0);
+  while (true) {
+    Box box = base;
+    for (size_t d = 0; d < dropped.size(); ++d) {
+      const Piece& p = pieces[d][pick[d]];
+      box.lo[dropped[d]] = p.lo;
+      box.hi[dropped[d]] = p.hi;
+      if (p.far) box.far_charts |= Monomial{1} << dropped[d];
+    }
+    out->push_back(std::move(box));
+    size_t d = 0;
+    while (d < dropped.size() && ++pick[d] == pieces[d].size()) pick[d++] = 0;
+    if (d == dropped.size()) break;
+  }
+}
+
+// An interval that holds every value of both (std::nullopt: unbounded).
+std::optional<Interval> Meet(std::optional<Interval> x, std::optional<Interval> y) {
+  if (!x) return y;
+  if (!y) return x;
+  return Interval(std::max(x->lo(), y->lo()), std::min(x->hi(), y->hi()));
+}
+
+std::optional<Interval> Ratio(Interval num, Interval den, bool negate) {
+  if (!den.IsPositive() && !den.IsNegative()) return std::nullopt;
+  return negate ? -(num / den) : num / den;
+}
+
+// Eq. 6.20 over a phase-1 box: v = C_r⁺ L(box) (widened by the pseudo-inverse's
+// defect) holds c′(1, t_a, t_b, t_a t_b) in the near charts, so t_a = v₁/v₀ = v₃/v₂ and,
+// in the far chart (t′ = −1/t), t′_a = −v₀/v₁ = −v₂/v₃; likewise for t_b. Each chart
+// piece is narrowed to what the ratios allow, and a piece they exclude is dropped.
+void AppendRecoveredRoots(const Box& base, const PairRecovery& r, const std::vector<Piece>& pa,
+                          const std::vector<Piece>& pb, std::vector<Box>* out) {
+  std::vector<Interval> x(base.lo.size(), Interval(0.0));
+  for (size_t i = 0; i < x.size(); ++i) x[i] = Interval(base.lo[i], base.hi[i]);
+  const DualQuaternion<Interval> l = r.left.Evaluate<Interval>(x, base.far_charts);
+  Interval v[4];
+  double largest = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    Interval sum(0.0);
+    for (int c = 0; c < 8; ++c) sum += Interval(r.pseudo_inverse[static_cast<size_t>(8 * i + c)]) * l.component(c);
+    v[i] = sum;
+    largest = std::max(largest, sum.mag());
+  }
+  // |v_true − C_r⁺L| ≤ e |v_true| and |v_true| ≤ |C_r⁺L| / (1 − e).
+  const double slack = r.inverse_error * largest / (1 - r.inverse_error) * (1 + 1e-12) + 1e-300;
+  for (Interval& vi : v) vi += Interval(-slack, slack);
+  const std::optional<Interval> a_near = Meet(Ratio(v[1], v[0], false), Ratio(v[3], v[2], false));
+  const std::optional<Interval> a_far = Meet(Ratio(v[0], v[1], true), Ratio(v[2], v[3], true));
+  const std::optional<Interval> b_near = Meet(Ratio(v[2], v[0], false), Ratio(v[3], v[1], false));
+  const std::optional<Interval> b_far = Meet(Ratio(v[0], v[2], true), Ratio(v[1], v[3], true));
+  auto narrowed = [](const Piece& p, const std::optional<Interval>& t) -> std::optional<Piece> {
+    if (!t) return p;
+    const double lo = std::max(p.lo, t->lo()), hi = std::min(p.hi, t->hi());
+    if (!(lo <= hi)) return std::nullopt;
+    return Piece{lo, hi, p.far};
+  };
+  for (const Piece& qa : pa) {
+    const std::optional<Piece> na = narrowed(qa, qa.far ? a_far : a_near);
+    if (!na) continue;
+    for (const Piece& qb : pb) {
+      const std::optional<Piece> nb = narrowed(qb, qb.far ? b_far : b_near);
+      if (!nb) continue;
+      Box box = base;
+      box.lo[r.a] = na->lo, box.hi[r.a] = na->hi;
+      box.lo[r.b] = nb->lo, box.hi[r.b] = nb->hi;
+      if (na->far) box.far_charts |= Monomial{1} << r.a;
+      if (nb->far) box.far_charts |= Monomial{1} << r.b;
+      out->push_back(std::move(box));
+    }
+  }
+}
+
+// The phase-2 roots of one elimination on top of `base`: by Eq. 6.20 when it applies,
+// else every chart combination of the eliminated variables.
+void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial variables,
+                         const std::optional<PairRecovery>& recovery, std::vector<Box>* out) {
+  std::vector<int> dropped;
+  std::vector<std::vector<Piece>> pieces;
+  for (int i = 0; i < full.num_variables(); ++i) {
+    if (!(variables >> i & 1)) continue;
+    dropped.push_back(i);
+    pieces.push_back(DomainPieces(full.variables()[i]));
+  }
+  if (recovery) {
+    AppendRecoveredRoots(base, *recovery, pieces[0], pieces[1], out);
+  } else {
+    AppendCombinations(base, dropped, pieces, out);
+  }
+}
+
+
+}  // namespace
+
+TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
+                             const SolverOptions& options, const Pruner* pruner) {
+  return CompleteTwoPhase(full, eliminated, Solve(eliminated.reduced, options, pruner), options,
+                          pruner);
+}
+
+TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
+                                SearchResult reduced, const SolverOptions& options,
+                                const Pruner* pruner) {
+  TwoPhaseResult result;
+  result.reduced = std::move(reduced);
+  const auto start = std::chrono::steady_clock::now();
+
+  // Each phase-1 box as a full box: the kept variables from it, the eliminated ones at 0
+  // until their loop's search below sets them.
+  std::vector<Box> bases;
+  for (const SolutionBox& s : result.reduced.solution_boxes) {
+    Box base;
+    base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
+    base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);
+    for (size_t k = 0; k < eliminated.kept.size(); ++k) {
+      const int i = eliminated.kept[k];
+      base.lo[i] = s.box.lo[k];
+      base.hi[i] = s.box.hi[k];
+      if (s.box.far_charts >> k & 1) base.far_charts |= Monomial{1} << i;
+    }
+    bases.push_back(std::move(base));
+  }
+
+  // Loops share no eliminated variable, so given a phase-1 box each loop's eliminated
+  // variables are found from that loop's equations alone: a search per loop (the other
+  // loops' eliminated variables held at a point, which its equations do not involve),
+  // then the full system on the combinations. Searching them jointly would bisect one
+  // loop's variables once per box of the other's.
+  SolverSummary& stats = result.full.summary;
+  stats.termination = Termination::kComplete;
+  // One eliminating loop that carries every equation (a single-loop mechanism): its
+  // search is the full system's already.
+  if (eliminated.eliminations.size() == 1 &&
+      std::all_of(full.equations().begin(), full.equations().end(), [&](const Equation& e) {
+        return e.loop == eliminated.eliminations[0].loop;
+      })) {
+    std::vector<Box> roots;
+    for (const Box& base : bases) {
+      AppendPhaseTwoRoots(full, base, eliminated.eliminated, eliminated.recoveries[0], &roots);
+    }
+    result.full = SolveFrom(full, roots, options, pruner);
+    if (!result.reduced.summary.complete()) {
+      result.full.summary.termination = result.reduced.summary.termination;
+      result.full.summary.message = result.reduced.summary.message;
+    }
+    return result;
+  }
+  std::vector<std::vector<std::vector<Box>>> found(bases.size());  // [base][loop] boxes
+  for (size_t g = 0; g < eliminated.eliminations.size(); ++g) {
+    const LoopElimination& group = eliminated.eliminations[g];
+    std::vector<Equation> equations;
+    for (const Equation& e : full.equations()) {
+      if (e.loop == group.loop) equations.push_back(e);
+    }
+    const EquationSystem loop_system(full.variables(), full.loops(), std::move(equations),
+                                     full.length_unit());
+    // One search per phase-1 box, so that each loop box is known to belong to it (a
+    // box on a face two phase-1 boxes share would otherwise fit either).
+    SolverOptions loop_options = options;
+    loop_options.verify_solution_boxes = false;  // the full system verifies below
+    for (size_t b = 0; b < bases.size(); ++b) {
+      std::vector<Box> roots;
+      AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g], &roots);
+      found[b].emplace_back();
+      if (roots.empty()) continue;
+      SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
+      stats.AddCounts(loop_search.summary);
+      if (!loop_search.summary.complete()) {
+        stats.termination = loop_search.summary.termination;
+        stats.message = loop_search.summary.message;
+      }
+      for (SolutionBox& s : loop_search.solution_boxes) found[b].back().push_back(std::move(s.box));
+    }
+  }
+  // The combinations of the loops' boxes, on the full system.
+  std::vector<Box> combined;
+  for (size_t b = 0; b < bases.size(); ++b) {
+    std::vector<Box> partial = {bases[b]};
+    for (size_t g = 0; g < eliminated.eliminations.size(); ++g) {
+      const Monomial mask = eliminated.eliminations[g].variables;
+      std::vector<Box> next;
+      for (const Box& p : partial) {
+        for (const Box& q : found[b][g]) {
+          Box c = p;
+          for (Monomial m = mask; m != 0; m &= m - 1) {
+            const int i = std::countr_zero(m);
+            c.lo[i] = q.lo[i];
+            c.hi[i] = q.hi[i];
+          }
+          c.far_charts = (c.far_charts & ~mask) | (q.far_charts & mask);
+          next.push_back(std::move(c));
+        }
+      }
+      partial = std::move(next);
+    }
+    for (Box& c : partial) combined.push_back(std::move(c));
+  }
+  SearchResult last = SolveFrom(full, combined, options, pruner);
+  stats.AddCounts(last.summary);
+  if (!last.summary.complete()) {
+    stats.termination = last.summary.termination;
+    stats.message = last.summary.message;
+  }
+  stats.solution_boxes = last.summary.solution_boxes;
+  stats.verified_boxes = last.summary.verified_boxes;
+  stats.resolved_share = 1.0;
+  result.full.solution_boxes = std::move(last.solution_boxes);
+  if (!result.reduced.summary.complete()) {
+    stats.termination = result.reduced.summary.termination;
+    stats.message = result.reduced.summary.message;
+  }
+  stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace constraint
