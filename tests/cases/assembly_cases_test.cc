@@ -20,6 +20,7 @@
 
 #include "cases/motion_points.h"
 #include "constraint/formulate/assembly_closure.h"
+#include "constraint/io/mechanism_file.h"
 #include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
