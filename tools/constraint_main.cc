@@ -55,6 +55,7 @@ struct SolveArgs {
   std::string filter;
   bool skip_unsupported = false;  // .asmt: leave out joints that are not lower pairs
   bool free_motions = false;      // .asmt: do not drive the joints the file's motions drive
+  bool motion_set = false;        // an assembly that moves: its whole motion set
 };
 
 std::string Degrees(double radians) { return fmt::format("{:10.5f}", radians * 180 / std::numbers::pi); }
@@ -196,6 +197,49 @@ void PrintSolutions(const SolveReport& r) {
   }
 }
 
+// An assembly solved part by part: each part's modes, then the configuration with each
+// part at its nearest mode.
+void PrintParts(const SolveReport& r) {
+  int loop_parts = 0;
+  for (const PartReport& p : r.parts) loop_parts += p.on_loops;
+  fmt::print("\n{} independent part{} ({} with loops, {} joints on no loop):\n", r.parts.size(),
+             r.parts.size() == 1 ? "" : "s", loop_parts, r.parts.size() - static_cast<size_t>(loop_parts));
+  for (size_t k = 0; k < r.parts.size(); ++k) {
+    const PartReport& p = r.parts[k];
+    if (!p.on_loops && r.parts.size() > 12) continue;  // many free joints: see --json
+    int certified = 0;
+    for (const PartReport::Mode& mode : p.modes) certified += mode.certified;
+    fmt::print("  part {:>3}: {}; dimension {}; {} mode{} ({} certified){}\n", k + 1,
+               fmt::join(p.joints, ", "), p.dimension, p.modes.size(), p.modes.size() == 1 ? "" : "s",
+               certified, p.complete() ? "" : " INCOMPLETE");
+    fmt::print("            {}\n", p.message);
+    // A loop part's modes, nearest first (the joints on no loop show in the configuration).
+    constexpr size_t kShownModes = 8;
+    for (size_t i = 0; p.on_loops && i < p.modes.size() && i < kShownModes; ++i) {
+      const PartReport::Mode& mode = p.modes[i];
+      std::vector<std::string> values;
+      for (size_t v = 0; v < mode.values.size(); ++v) {
+        values.push_back(fmt::format("{}={:.6f}", p.variables[v], mode.values[v]));
+      }
+      fmt::print("    mode {:>2}  {:<9}  distance {:.3g}   {}\n", i + 1,
+                 mode.certified ? "certified" : "unproven", mode.distance, fmt::join(values, "  "));
+    }
+    if (p.on_loops && p.modes.size() > kShownModes) {
+      fmt::print("    ... and {} more (see --json)\n", p.modes.size() - kShownModes);
+    }
+  }
+  const SolutionSet& set = r.solutions;
+  if (set.dimension < 0 || set.solutions.empty()) {
+    fmt::print("\nThe assembly does not assemble{}: see the parts above.\n",
+               r.summary.complete() ? " (proven)" : " in the searched part");
+    return;
+  }
+  fmt::print("\nThe configuration nearest the placement (each part at its nearest mode; "
+             "{} degree{} of freedom held):\n",
+             set.dimension, set.dimension == 1 ? "" : "s");
+  PrintConfigurations(r);
+}
+
 void PrintReport(const SolveReport& r, const Problem& m) {
   const SolutionSet& set = r.solutions;
   fmt::print("Mechanism: {}{}\n", m.path, r.name.empty() ? "" : " (" + r.name + ")");
@@ -215,7 +259,9 @@ void PrintReport(const SolveReport& r, const Problem& m) {
     fmt::print("WARNING: the search is incomplete ({}); solutions may be missing.\n",
                r.summary.BriefReport());
   }
-  if (set.dimension < 0) {
+  if (!r.parts.empty()) {
+    PrintParts(r);
+  } else if (set.dimension < 0) {
     fmt::print("\nNo solution exists{}.\n", r.summary.complete() ? " (the whole domain was searched)" : " in the searched part");
   } else if (set.dimension > 0) {
     PrintMotionSet(r);
@@ -326,6 +372,7 @@ int RunSolve(const SolveArgs& args) {
     return 2;
   }
   Problem m = std::move(mechanism).value();
+  if (args.motion_set) m.motion_set = true;
   SolverOptions options = m.solver;
   // The command line's values are checked here, so that a message names the option as
   // typed (SolverOptions::IsValid names its fields).
@@ -512,6 +559,9 @@ int main(int argc, char** argv) {
   solve->add_flag("--skip-unsupported", args.skip_unsupported,
                   ".asmt: leave out joints that are not lower pairs (gears, rack and pinion, "
                   "screws...), each with a warning, instead of refusing the file");
+  solve->add_flag("--motion-set", args.motion_set,
+                  "an assembly that moves: find its whole motion set instead of every mode at "
+                  "the placement with its freedoms held there");
   solve->add_flag("--free-motions", args.free_motions,
                   ".asmt: do not drive the joints the file's motions drive (at its start time)");
   solve->add_option("--json", args.json_out,

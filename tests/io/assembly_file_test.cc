@@ -197,14 +197,39 @@ TEST(AssemblyFileTest, RefusesBadRangesValuesAndTypes) {
   ExpectRefused(doc, "options.cyclic_permutations");
 }
 
-TEST(AssemblyFileTest, AnAssemblyWithoutLoopsIsAnErrorNotACrash) {
+TEST(AssemblyFileTest, AnAssemblyWithoutLoopsHasOneConfigurationAndNoSearch) {
   json doc = GoodDocument();
   doc["joints"] = {doc["joints"][4]};  // only the ball joint: a serial branch
   const StatusOr<Problem> file = ParseJson(doc);
   ASSERT_TRUE(file.ok()) << file.status().message();
   const StatusOr<SolveReport> r = SolveMechanism(*file, file->solver);
-  ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.status().message(), HasSubstr("no closed loop"));
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->parts.size(), 1u);
+  EXPECT_FALSE(r->parts[0].on_loops);
+  EXPECT_EQ(r->solutions.dimension, 3);  // the ball's three angles, each free
+  EXPECT_EQ(r->solutions.solutions.size(), 1u);
+  EXPECT_EQ(r->summary.processed_boxes, 0);
+}
+
+TEST(AssemblyFileTest, BodyPosesMakeThePlacementAndAskForTheModesThere) {
+  json doc = GoodDocument();
+  ASSERT_FALSE(ParseJson(doc)->placement.size());
+  doc["bodies"][1]["pose"] = {{0, -1, 0, 1}, {1, 0, 0, 2}, {0, 0, 1, 3}, {0, 0, 0, 1}};
+  StatusOr<Problem> file = ParseJson(doc);
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  ASSERT_EQ(file->placement.size(), doc["bodies"].size());
+  EXPECT_EQ(file->placement[1](1, 3), 2.0);
+  EXPECT_EQ(file->placement[0], Eigen::Matrix4d::Identity());
+  EXPECT_FALSE(file->wants_motion_set());
+  doc["options"]["motion_set"] = true;
+  file = ParseJson(doc);
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  EXPECT_TRUE(file->wants_motion_set());
+  doc["options"]["motion_set"] = "yes";
+  ExpectRefused(doc, "options.motion_set");
+  doc["options"].erase("motion_set");
+  doc["bodies"][1]["pose"] = {{2, 0, 0, 1}, {0, 1, 0, 2}, {0, 0, 1, 3}, {0, 0, 0, 1}};
+  ExpectRefused(doc, "bodies[1].pose");
 }
 
 // Any value replaced by any other kind of value: an error on one line or a file that

@@ -122,8 +122,21 @@ TEST(CliTest, EliminatesInTwoPhases) {
 TEST(CliTest, SolvesAFreeCadAssemblyFileNearestModeFirst) {
   const CliRun run = RunCli("solve " + Quote(kData + "/asmt/fourbar.asmt"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_THAT(run.out, HasSubstr("2 configurations (2 certified)"));
+  EXPECT_THAT(run.out, HasSubstr("2 modes (2 certified)"));
   EXPECT_THAT(run.out, HasSubstr("(nearest)"));
+  // Without a closed loop: no search, the file's placement as the configuration.
+  const std::string out = ::testing::TempDir() + "limits-result.json";
+  const CliRun tree = RunCli("solve " + Quote(kData + "/asmt/limits.asmt") + " --json " + Quote(out));
+  ASSERT_EQ(tree.exit_code, 0) << tree.err;
+  const json result = json::parse(ReadText(out));
+  EXPECT_EQ(result["dimension"], 2);
+  ASSERT_EQ(result["parts"].size(), 2u);
+  EXPECT_FALSE(result["parts"][0]["on_loops"].get<bool>());
+  EXPECT_LT(result["solutions"][0]["placement_distance"].get<double>(), 1e-9);
+  // A moving assembly asked for its motion set gets one.
+  const CliRun moving = RunCli("solve " + Quote(kData + "/asmt/dragCrankSlider.asmt") + " --motion-set --sigma 1e-2");
+  ASSERT_EQ(moving.exit_code, 0) << moving.err;
+  EXPECT_THAT(moving.out, HasSubstr("motion set of dimension 1"));
   const CliRun refused = RunCli("solve " + Quote(kData + "/asmt/rackPinion.asmt"));
   EXPECT_EQ(refused.exit_code, 2);
   ExpectOneLineError(refused, "RackPinion");

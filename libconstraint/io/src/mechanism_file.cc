@@ -216,6 +216,24 @@ void ReadSettings(const json& j, const std::string& where, Joint* joint) {
   }
 }
 
+// The bodies' optional placements ("pose": a 4×4 transform, body to world); every body
+// at identity when some have one and others not.
+std::vector<Eigen::Matrix4d> ReadPlacement(const json& bodies, const std::string& path,
+                                           std::vector<std::string>* warnings) {
+  std::vector<Eigen::Matrix4d> placement;
+  bool any = false;
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (!bodies[i].contains("pose")) {
+      placement.push_back(Eigen::Matrix4d::Identity());
+      continue;
+    }
+    any = true;
+    placement.push_back(ReadTarget(bodies[i]["pose"], fmt::format("{}: bodies[{}].pose", path, i), warnings));
+  }
+  if (!any) placement.clear();
+  return placement;
+}
+
 Assembly ReadAssembly(const json& root, const std::string& path) {
   AssemblyBuilder builder;
   if (!root.contains("bodies")) Fail(path + ": bodies", "missing");
@@ -236,7 +254,7 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
     const std::string where = fmt::format("{}: bodies[{}]", path, i);
     const json& b = bodies[i];
     if (!b.is_object()) Fail(where, "expected an object");
-    CheckKeys(b, where, {"name", "fixed", "description"});
+    CheckKeys(b, where, {"name", "fixed", "description", "pose"});
     Body body{name_of(b, where), false};
     if (b.contains("fixed")) {
       if (!b["fixed"].is_boolean()) Fail(where + ".fixed", "expected true or false");
@@ -413,6 +431,7 @@ Problem Parse(const json& root, const std::string& path) {
   }
   if (assembly) {
     file.assembly = ReadAssembly(root, path);
+    file.placement = ReadPlacement(root["bodies"], path, &file.warnings);
   } else {
     ReadChain(root["dh_chain"], path, &file);
   }
@@ -422,7 +441,11 @@ Problem Parse(const json& root, const std::string& path) {
     if (!o.is_object()) Fail(ow, "expected an object");
     CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "redundant_loops",
                       "cyclic_permutations", "eliminate", "strategy", "max_boxes",
-                      "max_memory_bytes"});
+                      "max_memory_bytes", "motion_set"});
+    if (o.contains("motion_set")) {
+      if (!o["motion_set"].is_boolean()) Fail(ow + ".motion_set", "expected true or false");
+      file.motion_set = o["motion_set"].get<bool>();
+    }
     if (o.contains("strategy")) {
       const json& st = o["strategy"];
       if (!st.is_string() || (st.get<std::string>() != "auto" && st.get<std::string>() != "plain")) {

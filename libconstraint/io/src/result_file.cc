@@ -95,6 +95,31 @@ void AddAssembly(const AssemblyReport& a, json* root) {
   }
 }
 
+// One entry per independent part: its joints, dimension, held variables and modes.
+json PartsJson(const std::vector<PartReport>& parts) {
+  json out = json::array();
+  for (const PartReport& p : parts) {
+    json modes = json::array();
+    for (const PartReport::Mode& m : p.modes) {
+      json joints = json::object();
+      for (size_t i = 0; i < m.values.size() && i < p.variables.size(); ++i) joints[p.variables[i]] = m.values[i];
+      modes.push_back({{"joints", std::move(joints)},
+                       {"certified", m.certified},
+                       {"placement_distance", m.distance},
+                       {"residual", m.residual}});
+    }
+    out.push_back({{"joints", p.joints},
+                   {"on_loops", p.on_loops},
+                   {"dimension", p.dimension},
+                   {"held", p.held},
+                   {"complete", p.complete()},
+                   {"message", p.message},
+                   {"stats", StatsJson(p.summary)},
+                   {"solutions", std::move(modes)}});
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string ResultJson(const SolveReport& report) {
@@ -165,6 +190,7 @@ std::string ResultJson(const SolveReport& report) {
     root["filter_stats"] = StatsJson(report.filter_summary);
   }
   if (report.assembly) AddAssembly(*report.assembly, &root);
+  if (!report.parts.empty()) root["parts"] = PartsJson(report.parts);
   root["warnings"] = report.warnings;
   return root.dump(1);
 }

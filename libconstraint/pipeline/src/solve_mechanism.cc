@@ -18,6 +18,7 @@
 #include "constraint/graph/constraint_graph.h"
 #include "constraint/graph/loop_set.h"
 #include "constraint/analyze/placement.h"
+#include "constraint/pipeline/solve_by_parts.h"
 #include "constraint/search/branch_and_prune.h"
 #include "constraint/strategy/elimination_planner.h"
 #include "constraint/strategy/two_phase_search.h"
@@ -108,15 +109,17 @@ StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptio
                              ? CheckLoopSizes(*mechanism.assembly, mechanism.assembly_formulation)
                              : CheckLoopSizes(mechanism.chain);
     if (!sizes.ok()) return Status::Error(source + ": " + sizes.message());
-    // The assembly form keeps its formulation to map solutions back to joints and poses.
-    std::optional<AssemblyFormulation> formulation;
+    // The CAD question (the modes at the placement), and an assembly with no closed
+    // loop, are answered part by part.
     if (mechanism.is_assembly()) {
-      formulation.emplace(*mechanism.assembly, mechanism.assembly_formulation);
-      if (formulation->loops().independent == 0) {
-        throw std::invalid_argument("the assembly has no closed loop: nothing to solve (every "
-                                    "joint is free)");
+      const ConstraintGraph graph(*mechanism.assembly);
+      if (!mechanism.wants_motion_set() || FindLoops(*mechanism.assembly, graph).independent == 0) {
+        return SolveAssemblyByParts(mechanism, options, strategy);
       }
     }
+    // The assembly form keeps its formulation to map solutions back to joints and poses.
+    std::optional<AssemblyFormulation> formulation;
+    if (mechanism.is_assembly()) formulation.emplace(*mechanism.assembly, mechanism.assembly_formulation);
     const EquationSystem system =
         formulation ? formulation->system() : BuildDhSystem(mechanism.chain, mechanism.formulation);
     report.variables = system.VariableNames();

@@ -37,6 +37,11 @@ struct Problem {
   /// Without `eliminate`: "auto" lets the planner choose what to eliminate (or
   /// nothing), "plain" searches the closure equations as they are.
   std::string strategy = "auto";
+  /// For an assembly that moves: true asks for its whole motion set, false for every
+  /// mode at the placement with its freedoms held there (README, "The CAD path"). Unset:
+  /// the modes at the placement when the problem has one, else the motion set.
+  std::optional<bool> motion_set;
+  bool wants_motion_set() const { return motion_set.value_or(placement.empty()); }
   /// What the reader repaired or left out (a target rotation that was not orthonormal),
   /// one line each; carried into the result's warnings.
   std::vector<std::string> warnings;

@@ -13,6 +13,33 @@
 
 namespace constraint {
 
+/// One independent part of an assembly (SplitIntoParts) as solved at the placement
+/// (README, "The CAD path").
+struct PartReport {
+  std::vector<std::string> joints;     ///< Its joints' names, in assembly order.
+  /// Its joint variables that are not driven ("crank.theta"), in joint order: the
+  /// unknowns of its loops, and those held. Mode values are parallel to this.
+  std::vector<std::string> variables;
+  /// Variables held at their values in the placement: the part's freedoms there (every
+  /// variable of a joint on no loop).
+  std::vector<std::string> held;
+  bool on_loops = false;  ///< A loop part; else one joint on no loop (no search).
+  /// Degrees of freedom at the placement (held variables, plus the dimension of what is
+  /// left when that is not 0); -1 when the part cannot close.
+  int dimension = -1;
+  struct Mode {
+    std::vector<double> values;  ///< Parallel to `variables`.
+    bool certified = false;      ///< Proven to exist (a tree part always is).
+    /// PlacementDistance of the part's bodies to their placement.
+    double distance = 0.0;
+    double residual = 0.0;       ///< 4×4 closure error of the part's loops.
+  };
+  std::vector<Mode> modes;   ///< Every mode with the held variables as they are, nearest first.
+  SolverSummary summary;     ///< Its search (not run for a tree part).
+  std::string message;       ///< One line: how it was solved, or why it cannot close.
+  bool complete() const { return !on_loops || summary.complete(); }
+};
+
 /// What SolveMechanism found, everything a result file holds (README, "Result files").
 struct SolveReport {
   std::string mechanism_path;
@@ -41,6 +68,10 @@ struct SolveReport {
   SolutionSet solutions;
   std::vector<SingularPoint> singular_points;  ///< Of a motion set (dimension ≥ 1).
   std::optional<AssemblyReport> assembly;     ///< For the assembly form.
+  /// The assembly's independent parts, when it was solved part by part (at its
+  /// placement, or without a closed loop): `solutions[0]` is then the configuration
+  /// with each part at its nearest mode, and the dimension the sum over the parts.
+  std::vector<PartReport> parts;
   /// Formulation, search, clustering, refinement and certification (summary.time_s
   /// is the search alone, the quantity of the thesis tables).
   double total_time_s = 0.0;

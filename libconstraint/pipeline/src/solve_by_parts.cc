@@ -1,0 +1,424 @@
+#include "constraint/pipeline/solve_by_parts.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "constraint/algebra/dense_multi_affine.h"
+#include "constraint/algebra/system_jacobian.h"
+#include "constraint/analyze/placement.h"
+#include "constraint/formulate/assembly_closure.h"
+#include "constraint/graph/assembly_parts.h"
+#include "constraint/graph/constraint_graph.h"
+#include "constraint/graph/loop_set.h"
+#include "constraint/graph/tree_poses.h"
+#include "constraint/search/newton.h"
+
+namespace constraint {
+namespace {
+
+// Rank decisions on the Jacobian at the projected placement (relative to its largest
+// pivot), as Newton's own (newton.h).
+constexpr double kRankThreshold = 1e-8;
+
+// The assembly of just these joints (in this order) and the bodies they join.
+Assembly SubAssembly(const Assembly& assembly, const std::vector<int>& joints,
+                     const std::vector<std::pair<int, double>>& held_values,
+                     const std::vector<int>& first) {
+  std::vector<bool> used(assembly.bodies().size(), false);
+  for (int j : joints) {
+    used[static_cast<size_t>(assembly.BodyA(j))] = true;
+    used[static_cast<size_t>(assembly.BodyB(j))] = true;
+  }
+  AssemblyBuilder builder;
+  for (size_t b = 0; b < used.size(); ++b) {
+    if (used[b]) builder.AddBody(assembly.bodies()[b]);
+  }
+  for (int j : joints) {
+    Joint copy = assembly.joints()[static_cast<size_t>(j)];
+    const size_t n = JointVariables(copy.type).size();
+    for (const auto& [index, value] : held_values) {
+      if (index < first[j] || index >= first[j] + static_cast<int>(n)) continue;
+      copy.variables.resize(n);
+      copy.variables[static_cast<size_t>(index - first[j])].value = value;
+    }
+    builder.AddJoint(std::move(copy));
+  }
+  StatusOr<Assembly> built = builder.Build();
+  if (!built.ok()) throw std::invalid_argument(built.status().message());
+  return std::move(built).value();
+}
+
+// Newton with minimum-norm steps on the primary equations from the unknowns `start`
+// (joint values): the nearest point of the closure, as unknowns' joint values, with the
+// Jacobian there in search coordinates.
+struct Projection {
+  std::vector<double> unknowns;
+  Eigen::MatrixXd jacobian;
+};
+std::optional<Projection> Project(const EquationSystem& system, std::span<const double> start) {
+  Monomial far = 0;
+  const std::vector<double> x = SearchCoordinates(system, start, &far);
+  std::vector<DenseMultiAffine> equations;
+  for (int e : system.primary_equations()) equations.emplace_back(system.ChartPolynomial(e, far));
+  const NewtonResult newton = NewtonSolve(equations, x, {.max_iterations = 50});
+  if (!newton.converged) return std::nullopt;
+  Projection p;
+  p.unknowns = JointValues(system, far, newton.x);
+  Eigen::VectorXd f;
+  const Eigen::VectorXd at = Eigen::Map<const Eigen::VectorXd>(newton.x.data(), static_cast<Eigen::Index>(newton.x.size()));
+  EvaluateWithJacobian(equations, at, &f, &p.jacobian);
+  return p;
+}
+
+struct PartContext {
+  const Problem& problem;
+  const SolverOptions& options;
+  const SolveStrategy& strategy;
+  const Assembly& assembly;
+  const LoopSet& loops;
+  const std::vector<int>& first;
+  const std::vector<Eigen::Matrix4d>& placement;
+  double length_scale;
+};
+
+// The part's bodies' world poses at the part's joint values (sub-assembly order of
+// joints), floating roots at their placement.
+double PartDistance(const PartContext& c, const AssemblyFormulation& f,
+                    const std::vector<int>& sub_bodies, std::span<const double> sub_values) {
+  const std::vector<Eigen::Matrix4d> relative = f.PosesAtJointValues(sub_values);
+  std::vector<Eigen::Matrix4d> world, target;
+  for (size_t b = 0; b < relative.size(); ++b) {
+    const int body = sub_bodies[b];
+    const Eigen::Matrix4d root = f.loops().floating[b]
+                                     ? c.placement[static_cast<size_t>(sub_bodies[static_cast<size_t>(f.loops().root[b])])]
+                                     : Eigen::Matrix4d::Identity();
+    world.push_back(root * relative[b]);
+    target.push_back(c.placement[static_cast<size_t>(body)]);
+  }
+  return PlacementDistance(world, target, c.length_scale);
+}
+
+// Solves one loop part at the placement; fills `part` and the part's entries of `all`
+// (joint-order values of the whole assembly) with its nearest mode.
+void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
+                   std::vector<double>* all, PartReport* part, SolverSummary* total) {
+  const Assembly sub = SubAssembly(c.assembly, joints, {}, c.first);
+  std::vector<int> sub_bodies;  // sub body → assembly body
+  for (const Body& b : sub.bodies()) {
+    for (size_t k = 0; k < c.assembly.bodies().size(); ++k) {
+      if (c.assembly.bodies()[k].name == b.name) sub_bodies.push_back(static_cast<int>(k));
+    }
+  }
+  // Joint-order values of the sub-assembly ↔ of the whole one.
+  std::vector<int> sub_index;
+  for (int j : joints) {
+    const size_t n = JointVariables(c.assembly.joints()[static_cast<size_t>(j)].type).size();
+    for (size_t v = 0; v < n; ++v) sub_index.push_back(c.first[j] + static_cast<int>(v));
+  }
+  std::vector<double> near(sub_index.size());
+  for (size_t i = 0; i < near.size(); ++i) near[i] = (*all)[static_cast<size_t>(sub_index[i])];
+
+  const AssemblyFormulation f(sub, c.problem.assembly_formulation);
+  const std::vector<JointVariableInfo>& vars = f.joint_variables();
+  for (const JointVariableInfo& v : vars) {
+    if (v.role != VariableRole::kDriven) part->variables.push_back(v.name);
+  }
+  std::vector<int> loop_ids;  // the part's loops, in the whole assembly's LoopSet
+  for (int l = 0; l < c.loops.independent; ++l) {
+    const std::vector<JointStep>& steps = c.loops.loops[l].steps;
+    if (std::all_of(steps.begin(), steps.end(), [&](const JointStep& s) {
+          return std::binary_search(joints.begin(), joints.end(), s.joint);
+        })) {
+      loop_ids.push_back(l);
+    }
+  }
+  std::vector<std::string> joint_names;
+  for (int j : joints) joint_names.push_back(c.assembly.joints()[static_cast<size_t>(j)].name);
+
+  const EquationSystem& system = f.system();
+  if (system.num_variables() == 0) {  // every joint fixed or driven: closes or not
+    const double residual = f.ClosureResidual({});
+    const double tolerance = 1e-9 * std::max(1.0, c.length_scale);
+    if (residual <= tolerance) {
+      part->dimension = 0;
+      part->modes.push_back({{}, false, PartDistance(c, f, sub_bodies, near), residual});
+      part->message = fmt::format("closes as given (residual {:.1e}; nothing to find)", residual);
+    } else {
+      part->dimension = -1;
+      part->message = fmt::format("inconsistent: the joints {} cannot all hold as given (closure "
+                                  "error {:.3g}); remove or change one of them",
+                                  fmt::join(joint_names, ", "), residual);
+    }
+    part->summary.termination = Termination::kComplete;
+    return;
+  }
+
+  std::vector<double> start;
+  for (size_t i = 0; i < vars.size(); ++i) {
+    if (vars[i].role == VariableRole::kUnknown) start.push_back(near[i]);
+  }
+  // Hold the freedoms the projected placement shows; the rest is rigid.
+  std::vector<std::pair<int, double>> held;  // sub joint-order index, value
+  if (const std::optional<Projection> p = Project(system, start)) {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p->jacobian);
+    qr.setThreshold(kRankThreshold);
+    const Eigen::Index rank = qr.rank();
+    for (Eigen::Index k = rank; k < p->jacobian.cols(); ++k) {
+      const int unknown = qr.colsPermutation().indices()(k);
+      for (size_t i = 0; i < vars.size(); ++i) {
+        if (vars[i].role == VariableRole::kUnknown && vars[i].unknown == unknown) {
+          held.emplace_back(static_cast<int>(i), p->unknowns[static_cast<size_t>(unknown)]);
+        }
+      }
+    }
+  }
+  std::sort(held.begin(), held.end());
+  for (const auto& [i, value] : held) part->held.push_back(vars[static_cast<size_t>(i)].name);
+
+  // Sub-assembly joint order is the part's; the held variables become driven.
+  std::vector<int> sub_first;
+  int unused = 0;
+  sub_first = FirstJointVariables(sub, &unused);
+  std::vector<int> in_sub(joints.size());
+  for (size_t k = 0; k < joints.size(); ++k) in_sub[k] = static_cast<int>(k);
+  const Assembly rigid = SubAssembly(sub, in_sub, held, sub_first);
+  Problem rigid_problem;
+  rigid_problem.name = fmt::format("part ({})", fmt::join(joint_names, ", "));
+  rigid_problem.assembly = rigid;
+  rigid_problem.assembly_formulation = c.problem.assembly_formulation;
+  rigid_problem.strategy = c.problem.strategy;
+  rigid_problem.motion_set = true;
+  StatusOr<SolveReport> solved = SolveMechanism(rigid_problem, c.options, c.strategy);
+  if (!solved.ok()) throw std::invalid_argument(solved.status().message());
+  const SolveReport& r = *solved;
+  part->summary = r.summary;
+  total->AddCounts(r.summary);
+  total->time_s += r.summary.time_s;
+  if (r.solutions.dimension > 0) {
+    part->dimension = static_cast<int>(held.size()) + r.solutions.dimension;
+    part->message = fmt::format("still moves with {} held ({} more freedoms): listed as a motion "
+                                "set only with --motion-set",
+                                held.size(), r.solutions.dimension);
+  } else {
+    part->dimension = r.solutions.dimension < 0 ? -1 : static_cast<int>(held.size());
+  }
+  // Its modes (isolated configurations of what is left), nearest the placement first.
+  for (size_t s = 0; r.assembly && s < r.assembly->configurations.size() && s < r.solutions.solutions.size(); ++s) {
+    const std::vector<double>& q = r.assembly->configurations[s].joint_values;
+    PartReport::Mode mode;
+    for (size_t i = 0; i < vars.size(); ++i) {
+      if (vars[i].role != VariableRole::kDriven) mode.values.push_back(q[i]);
+    }
+    mode.certified = r.solutions.solutions[s].certified;
+    mode.distance = PartDistance(c, f, sub_bodies, q);
+    mode.residual = LoopResidual(c.assembly, c.loops, loop_ids, [&] {
+      std::vector<double> whole = *all;
+      for (size_t i = 0; i < q.size(); ++i) whole[static_cast<size_t>(sub_index[i])] = q[i];
+      return whole;
+    }());
+    part->modes.push_back(std::move(mode));
+  }
+  std::stable_sort(part->modes.begin(), part->modes.end(),
+                   [](const PartReport::Mode& a, const PartReport::Mode& b) { return a.distance < b.distance; });
+  if (part->modes.empty()) {
+    if (r.summary.complete() && r.solutions.dimension < 0) {
+      part->dimension = -1;
+      part->message = held.empty()
+                          ? fmt::format("cannot close: no configuration of the joints {} exists (proven)",
+                                        fmt::join(joint_names, ", "))
+                          : fmt::format("cannot close with {} held where the placement shows them "
+                                        "(proven); the joints: {}",
+                                        fmt::join(part->held, ", "), fmt::join(joint_names, ", "));
+    }
+    return;
+  }
+  if (part->message.empty()) {
+    part->message = fmt::format("{} mode{}{}", part->modes.size(), part->modes.size() == 1 ? "" : "s",
+                                held.empty() ? "" : fmt::format(" with {} held", fmt::join(part->held, ", ")));
+  }
+  // The nearest mode into the whole assembly's values.
+  const PartReport::Mode& nearest = part->modes.front();
+  size_t at = 0;
+  for (size_t i = 0; i < vars.size(); ++i) {
+    if (vars[i].role != VariableRole::kDriven) (*all)[static_cast<size_t>(sub_index[i])] = nearest.values[at++];
+  }
+}
+
+}  // namespace
+
+StatusOr<SolveReport> SolveAssemblyByParts(const Problem& problem, const SolverOptions& options,
+                                           const SolveStrategy& strategy) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string source = !problem.path.empty() ? problem.path
+                             : !problem.name.empty() ? problem.name
+                                                     : std::string("assembly");
+  if (!problem.assembly) return Status::Error(source + ": not an assembly");
+  const Assembly& assembly = *problem.assembly;
+  SolveReport report;
+  report.mechanism_path = problem.path;
+  report.name = problem.name;
+  report.warnings = problem.warnings;
+  report.sigma = options.sigma;
+  report.rho = options.rho;
+  report.strategy = "parts";
+  try {
+    const ConstraintGraph graph(assembly);
+    const LoopSet loops = FindLoops(assembly, graph);
+    const AssemblyParts split = SplitIntoParts(assembly, loops);
+    int total = 0;
+    const std::vector<int> first = FirstJointVariables(assembly, &total);
+    std::vector<Eigen::Matrix4d> placement = problem.placement;
+    if (placement.size() != assembly.bodies().size()) {
+      placement.assign(assembly.bodies().size(), Eigen::Matrix4d::Identity());
+    }
+    // The values the placement shows; driven variables at their values.
+    std::vector<double> all = JointValuesFromPlacements(assembly, placement);
+    std::vector<JointVariableInfo> info;
+    for (size_t j = 0; j < assembly.joints().size(); ++j) {
+      const Joint& joint = assembly.joints()[j];
+      const auto specs = JointVariables(joint.type);
+      for (size_t v = 0; v < specs.size(); ++v) {
+        JointVariableInfo item;
+        item.name = joint.name + "." + std::string(specs[v].suffix);
+        item.joint = static_cast<int>(j);
+        item.index = static_cast<int>(v);
+        item.kind = specs[v].kind;
+        const size_t i = static_cast<size_t>(first[j]) + v;
+        if (const std::optional<double> value = joint.setting(v).value) {
+          all[i] = *value;
+          item.role = VariableRole::kDriven;
+        } else {
+          item.role = loops.in_loop[j] ? VariableRole::kUnknown : VariableRole::kFree;
+        }
+        item.value = all[i];
+        info.push_back(std::move(item));
+      }
+    }
+    const PartContext context{problem, options, strategy, assembly, loops, first, placement,
+                              CharacteristicLength(assembly)};
+    SolverSummary summary;
+    summary.termination = Termination::kComplete;
+    int dimension = 0;
+    bool all_certified = true;
+    for (const AssemblyParts::Part& p : split.parts) {
+      PartReport part;
+      part.on_loops = p.on_loops;
+      for (int j : p.joints) part.joints.push_back(assembly.joints()[static_cast<size_t>(j)].name);
+      if (!p.on_loops) {  // one joint on no loop: held where the placement shows it
+        const int j = p.joints.front();
+        PartReport::Mode mode;
+        mode.certified = true;
+        for (size_t v = 0; v < JointVariables(assembly.joints()[static_cast<size_t>(j)].type).size(); ++v) {
+          const size_t i = static_cast<size_t>(first[j]) + v;
+          if (info[i].role == VariableRole::kDriven) continue;
+          part.variables.push_back(info[i].name);
+          part.held.push_back(info[i].name);
+          mode.values.push_back(all[i]);
+        }
+        part.dimension = static_cast<int>(part.held.size());
+        part.summary.termination = Termination::kComplete;
+        part.message = "on no loop: held where the placement shows it";
+        part.modes.push_back(std::move(mode));
+      } else {
+        if (Status sizes = CheckLoopSizes(SubAssembly(assembly, p.joints, {}, first), problem.assembly_formulation);
+            !sizes.ok()) {
+          return Status::Error(source + ": " + sizes.message());
+        }
+        SolveLoopPart(context, p.joints, &all, &part, &summary);
+      }
+      if (!part.complete()) summary.termination = part.summary.termination;
+      if (part.dimension < 0 || dimension < 0) {
+        dimension = -1;
+      } else {
+        dimension += part.dimension;
+      }
+      all_certified = all_certified && !part.modes.empty() && part.modes.front().certified;
+      report.parts.push_back(std::move(part));
+    }
+    summary.resolved_share = summary.complete() ? 1.0 : 0.0;
+    report.summary = summary;
+
+    // The configuration with each part at its nearest mode, and every body's pose.
+    AssemblyReport a;
+    for (size_t b = 0; b < assembly.bodies().size(); ++b) {
+      a.bodies.push_back(assembly.bodies()[b].name);
+      a.pose_reference.push_back(assembly.bodies()[static_cast<size_t>(loops.root[b])].name);
+      a.floating.push_back(loops.floating[b]);
+    }
+    a.joint_variables = info;
+    for (int l = 0; l < loops.independent; ++l) {
+      std::vector<std::string> names;
+      for (const JointStep& s : loops.loops[l].steps) {
+        names.push_back((s.forward ? "" : "~") + assembly.joints()[static_cast<size_t>(s.joint)].name);
+      }
+      a.loops.push_back(std::move(names));
+    }
+    a.independent_loops = loops.independent;
+    MobilityReport& m = a.mobility;
+    m.bodies = graph.num_vertices();
+    m.joints = static_cast<int>(assembly.joints().size());
+    for (const JointVariableInfo& v : info) {
+      ++m.joint_freedoms;
+      m.driven += v.role == VariableRole::kDriven;
+      m.unknowns += v.role == VariableRole::kUnknown;
+      m.free_variables += v.role == VariableRole::kFree;
+    }
+    m.grubler = 6 * (graph.num_vertices() - graph.num_components()) - (6 * m.joints - m.joint_freedoms);
+    m.loops = loops.independent;
+    m.dimension = dimension;
+    m.found = dimension;
+    m.verdict = dimension < 0   ? "does not assemble (see the parts)"
+                : dimension == 0 ? "rigid at the placement: every mode is isolated"
+                                 : fmt::format("moves: {} degree{} of freedom at the placement, held there",
+                                               dimension, dimension == 1 ? "" : "s");
+    for (size_t b = 0; b < assembly.bodies().size(); ++b) {
+      if (loops.floating[b] && loops.root[b] == static_cast<int>(b)) {
+        a.warnings.push_back(fmt::format("body '{}' and those joined to it touch no fixed body: they stay "
+                                         "where the placement puts them",
+                                         assembly.bodies()[b].name));
+      }
+    }
+    report.variables.clear();
+    for (const JointVariableInfo& v : info) {
+      if (v.role == VariableRole::kDriven) continue;
+      report.variables.push_back(v.name);
+      report.variable_kinds.push_back(v.kind);
+    }
+    report.solutions.dimension = dimension;
+    if (dimension >= 0) {
+      AssemblyConfiguration config;
+      config.joint_values = all;
+      config.poses = TreePoses(assembly, loops, all, placement);
+      config.distance = problem.placement.empty()
+                            ? -1.0
+                            : PlacementDistance(config.poses, placement, context.length_scale);
+      Solution solution;
+      for (size_t i = 0; i < info.size(); ++i) {
+        if (info[i].role != VariableRole::kDriven) solution.values.push_back(all[i]);
+      }
+      solution.certified = all_certified;
+      std::vector<int> every(static_cast<size_t>(loops.independent));
+      for (int l = 0; l < loops.independent; ++l) every[static_cast<size_t>(l)] = l;
+      solution.residual = LoopResidual(assembly, loops, every, all);
+      report.solutions.solutions.push_back(std::move(solution));
+      a.configurations.push_back(std::move(config));
+    }
+    for (const std::string& w : a.warnings) report.warnings.push_back(w);
+    report.assembly = std::move(a);
+  } catch (const std::invalid_argument& e) {
+    return Status::Error(source + ": " + e.what());
+  }
+  report.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace constraint
