@@ -8,3 +8,10 @@ add_executable(planted_roots planted_roots.cc)
 target_link_libraries(planted_roots PRIVATE constraint::constraint fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(planted_roots PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(planted_roots PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+
+# CAD-scale assemblies through the CAD path: generated (bolted parts, four-bars, hinges)
+# beside one four-bar, and the .asmt files of data/asmt.
+add_executable(cad_assemblies cad_assemblies.cc)
+target_link_libraries(cad_assemblies PRIVATE constraint::constraint constraint::asmt fmt::fmt)
+target_compile_options(cad_assemblies PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+target_compile_definitions(cad_assemblies PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -80,7 +80,7 @@ void ExpectClosed(const Assembly& assembly, const Loop& loop) {
 
 // A body's tree path walks from its root (the ground, or the part's root body) to it.
 void ExpectPath(const Assembly& assembly, const LoopSet& set, int body) {
-  const std::vector<JointStep>& path = set.paths[body];
+  const std::vector<JointStep> path = set.PathTo(body);
   int at = Vertex(assembly, set.root[body]);
   if (!set.floating[body]) {
     EXPECT_EQ(at, -1) << assembly.bodies()[body].name;
@@ -101,7 +101,7 @@ std::vector<int> SortedJoints(const Loop& loop) {
 }
 
 void ExpectConsistent(const Assembly& assembly, const LoopSet& set) {
-  ASSERT_EQ(set.paths.size(), assembly.bodies().size());
+  ASSERT_EQ(set.tree_step.size(), assembly.bodies().size());
   ASSERT_EQ(set.root.size(), assembly.bodies().size());
   ASSERT_EQ(set.floating.size(), assembly.bodies().size());
   ASSERT_EQ(set.in_loop.size(), assembly.joints().size());
@@ -165,11 +165,11 @@ TEST(LoopSetTest, FourBarHasOneLoopOfFourSteps) {
     EXPECT_FALSE(set.floating[b]);
     EXPECT_EQ(set.root[b], 0);
   }
-  EXPECT_TRUE(set.paths[0].empty());
+  EXPECT_TRUE(set.PathTo(0).empty());
   // Breadth first from the ground: crank and rocker are one joint away, the coupler two.
-  EXPECT_EQ(set.paths[1].size(), 1u);
-  EXPECT_EQ(set.paths[3].size(), 1u);
-  EXPECT_EQ(set.paths[2].size(), 2u);
+  EXPECT_EQ(set.PathTo(1).size(), 1u);
+  EXPECT_EQ(set.PathTo(3).size(), 1u);
+  EXPECT_EQ(set.PathTo(2).size(), 2u);
   // Both directions occur: a loop around the four-bar runs against A or D, and C
   // (defined rocker → coupler) against the other two.
   int backward = 0;
@@ -200,7 +200,7 @@ TEST(LoopSetTest, ThreeLegsHaveTwoIndependentLoops) {
   for (const Loop& loop : set.loops) EXPECT_EQ(loop.steps.size(), 4u);
   EXPECT_NE(SortedJoints(set.loops[0]), SortedJoints(set.loops[1]));
   for (bool b : set.in_loop) EXPECT_TRUE(b);
-  EXPECT_EQ(set.paths[1].size(), 2u);  // the platform is two joints from the ground
+  EXPECT_EQ(set.PathTo(1).size(), 2u);  // the platform is two joints from the ground
 }
 
 TEST(LoopSetTest, RedundantLoopsAddTheComposedLoop) {
@@ -250,10 +250,10 @@ TEST(LoopSetTest, PendantBodyHasATreePathButNoLoop) {
   for (int j = 0; j < 4; ++j) EXPECT_TRUE(set.in_loop[j]);
   EXPECT_FALSE(set.floating[4]);
   EXPECT_FALSE(set.floating[5]);
-  ASSERT_EQ(set.paths[4].size(), 3u);
-  EXPECT_EQ(set.paths[4].back(), (JointStep{4, false}));
-  ASSERT_EQ(set.paths[5].size(), 4u);
-  EXPECT_EQ(set.paths[5].back(), (JointStep{5, true}));
+  ASSERT_EQ(set.PathTo(4).size(), 3u);
+  EXPECT_EQ(set.PathTo(4).back(), (JointStep{4, false}));
+  ASSERT_EQ(set.PathTo(5).size(), 4u);
+  EXPECT_EQ(set.PathTo(5).back(), (JointStep{5, true}));
   EXPECT_EQ(set.root[5], 0);
 }
 
@@ -272,13 +272,13 @@ TEST(LoopSetTest, UnjoinedBodiesAndUngroundedPartsFloat) {
   EXPECT_FALSE(set.floating[1]);
   EXPECT_TRUE(set.floating[2]);
   EXPECT_EQ(set.root[2], 2);
-  EXPECT_TRUE(set.paths[2].empty());
+  EXPECT_TRUE(set.PathTo(2).empty());
   for (int body : {3, 4, 5}) {
     EXPECT_TRUE(set.floating[body]);
     EXPECT_EQ(set.root[body], 3);  // the part's first body
   }
-  EXPECT_EQ(set.paths[4], (std::vector<JointStep>{{1, true}}));
-  EXPECT_EQ(set.paths[5], (std::vector<JointStep>{{1, true}, {2, false}}));
+  EXPECT_EQ(set.PathTo(4), (std::vector<JointStep>{{1, true}}));
+  EXPECT_EQ(set.PathTo(5), (std::vector<JointStep>{{1, true}, {2, false}}));
   for (bool b : set.in_loop) EXPECT_FALSE(b);
 }
 
@@ -318,8 +318,8 @@ TEST(LoopSetTest, FixedBodiesAreOneGround) {
       EXPECT_EQ(loop.steps[0].joint, 0);
     }
   }
-  EXPECT_TRUE(set.paths[0].empty());
-  EXPECT_TRUE(set.paths[2].empty());
+  EXPECT_TRUE(set.PathTo(0).empty());
+  EXPECT_TRUE(set.PathTo(2).empty());
   EXPECT_FALSE(set.floating[2]);
 }
 

@@ -92,9 +92,17 @@ std::vector<JointVariableInfo> ClassifyVariables(const Assembly& assembly, const
   return result;
 }
 
-// One joint step as loop factors: F_a · M(q) · F_b⁻¹ forward, F_b · M(q)⁻¹ · F_a⁻¹ back.
+// The frame a step starts from, F_a forward or F_b back, with its radius.
+DualQuaternion<double> LeadingFrame(const Assembly& assembly, const JointStep& step,
+                                    DualQuaternion<double>* radius) {
+  const Joint& joint = assembly.joints()[step.joint];
+  return DualQuaternionFromTransform((step.forward ? joint.frame_a : joint.frame_b).Transform(), radius);
+}
+
+// One joint step as loop factors: F_a · M(q) · F_b⁻¹ forward, F_b · M(q)⁻¹ · F_a⁻¹ back;
+// without its leading frame when `lead` is false (the loop's first step, conjugated).
 void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& variables,
-                int first, const JointStep& step, FactorList* out) {
+                int first, const JointStep& step, FactorList* out, bool lead = true) {
   const Joint& joint = assembly.joints()[step.joint];
   const auto specs = JointVariables(joint.type);
   // A frame's rotation is the one its computed quaternion defines; the translation's
@@ -102,7 +110,7 @@ void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& 
   DualQuaternion<double> ra, rb;
   const DualQuaternion<double> fa = DualQuaternionFromTransform(joint.frame_a.Transform(), &ra);
   const DualQuaternion<double> fb = DualQuaternionFromTransform(joint.frame_b.Transform(), &rb);
-  out->Constant(step.forward ? fa : fb, step.forward ? ra : rb);
+  if (lead) out->Constant(step.forward ? fa : fb, step.forward ? ra : rb);
   for (size_t n = 0; n < specs.size(); ++n) {
     const size_t v = step.forward ? n : specs.size() - 1 - n;
     const JointVariableInfo& info = variables[first + v];
@@ -148,10 +156,18 @@ EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,
   // loop l of the LoopSet; then the cyclic permutations of each.
   std::vector<LoopClosure> closures, permuted;
   for (size_t l = 0; l < loops.loops.size(); ++l) {
+    // The loop conjugated by its first frame F₀: F₀·X = I exactly when X·F₀ = I, so the
+    // product starts with the first joint's motion and the constants no longer carry
+    // where the loop sits in the world (a linkage far from the origin gets the equations
+    // it would have at the origin, with coefficients of its own size).
     FactorList factors;
-    for (const JointStep& step : loops.loops[l].steps) {
-      AppendStep(assembly, variables, first_variable[step.joint], step, &factors);
+    const std::vector<JointStep>& steps = loops.loops[l].steps;
+    for (size_t k = 0; k < steps.size(); ++k) {
+      AppendStep(assembly, variables, first_variable[steps[k].joint], steps[k], &factors, k > 0);
     }
+    DualQuaternion<double> lead_radius;
+    const DualQuaternion<double> lead = LeadingFrame(assembly, steps.front(), &lead_radius);
+    factors.Constant(lead, lead_radius);
     LoopClosure closure(factors.Take());
     for (LoopClosure& p : CyclicPermutationsOf(closure, options.cyclic_permutations)) {
       permuted.push_back(std::move(p));
@@ -201,11 +217,11 @@ std::vector<Eigen::Matrix4d> AssemblyFormulation::PosesAtJointValues(
   if (all.size() != variables_.size()) {
     throw std::invalid_argument("AssemblyFormulation: wrong number of joint values");
   }
-  std::vector<Eigen::Matrix4d> poses;
-  for (const std::vector<JointStep>& path : loops_.paths) {
-    Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
-    for (const JointStep& step : path) pose = pose * StepTransform(step, all);
-    poses.push_back(pose);
+  std::vector<Eigen::Matrix4d> poses(loops_.tree_order.size(), Eigen::Matrix4d::Identity());
+  for (int b : loops_.tree_order) {
+    const JointStep& step = loops_.tree_step[static_cast<size_t>(b)];
+    if (step.joint < 0) continue;  // a root: the identity
+    poses[static_cast<size_t>(b)] = poses[static_cast<size_t>(loops_.parent[static_cast<size_t>(b)])] * StepTransform(step, all);
   }
   return poses;
 }

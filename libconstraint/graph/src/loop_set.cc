@@ -13,16 +13,22 @@ namespace {
 using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
                                     boost::property<boost::edge_index_t, int>>;
 
-// Records, for each vertex reached, the joint (edge index) that reached it.
+// Records, for each vertex reached, the joint (edge index) that reached it, and the
+// order in which vertices are discovered.
 class TreeRecorder : public boost::default_bfs_visitor {
  public:
-  explicit TreeRecorder(std::vector<int>* reached_by) : reached_by_(reached_by) {}
+  TreeRecorder(std::vector<int>* reached_by, std::vector<int>* order)
+      : reached_by_(reached_by), order_(order) {}
   void tree_edge(Graph::edge_descriptor e, const Graph& g) const {
     (*reached_by_)[boost::target(e, g)] = boost::get(boost::edge_index, g, e);
+  }
+  void discover_vertex(Graph::vertex_descriptor v, const Graph&) const {
+    order_->push_back(static_cast<int>(v));
   }
 
  private:
   std::vector<int>* reached_by_;
+  std::vector<int>* order_;
 };
 
 JointStep Inverted(JointStep s) { return {s.joint, !s.forward}; }
@@ -83,38 +89,42 @@ LoopSet FindLoops(const Assembly& assembly, const ConstraintGraph& graph,
     const int v = graph.VertexOf(static_cast<int>(b));
     if (root_vertex[graph.component()[v]] < 0) root_vertex[graph.component()[v]] = v;
   }
+  std::vector<int> order;  // vertices, each after its parent
   for (int root : root_vertex) {
-    boost::breadth_first_search(g, root, boost::visitor(TreeRecorder(&reached_by)));
+    boost::breadth_first_search(g, root, boost::visitor(TreeRecorder(&reached_by, &order)));
   }
-
-  // Tree paths: walk up from each vertex to its root.
-  std::vector<std::vector<JointStep>> vertex_path(nv);
+  // Each vertex's tree step from its parent, parent and depth.
+  std::vector<JointStep> step_of(nv, JointStep{-1, true});
+  std::vector<int> parent_vertex(nv, -1), depth(nv, 0);
   std::vector<bool> is_tree(nj, false);
-  for (int v = 0; v < nv; ++v) {
-    std::vector<JointStep> up;
-    for (int at = v; reached_by[at] >= 0;) {
-      const int j = reached_by[at];
-      is_tree[j] = true;
-      const auto [a, b] = graph.Ends(j);
-      up.push_back({j, b == at});  // Forward when the joint leads from parent a to child b.
-      at = b == at ? a : b;
-    }
-    vertex_path[v].assign(up.rbegin(), up.rend());
+  for (int v : order) {
+    const int j = reached_by[v];
+    if (j < 0) continue;
+    is_tree[j] = true;
+    const auto [a, b] = graph.Ends(j);
+    step_of[v] = {j, b == v};  // forward when the joint leads from parent a to child b
+    parent_vertex[v] = b == v ? a : b;
+    depth[v] = depth[parent_vertex[v]] + 1;
   }
 
   LoopSet set;
   set.parts = graph.num_components();
+  // One fundamental cycle per joint outside the tree: up from u to the common ancestor,
+  // the joint, then down to v (up from v, reversed).
   for (int j = 0; j < nj; ++j) {
     if (is_tree[j]) continue;
-    const auto [u, v] = graph.Ends(j);
-    const std::vector<JointStep>& pu = vertex_path[u];
-    const std::vector<JointStep>& pv = vertex_path[v];
-    size_t common = 0;
-    while (common < pu.size() && common < pv.size() && pu[common] == pv[common]) ++common;
+    int u = graph.Ends(j).first, v = graph.Ends(j).second;
+    std::vector<JointStep> up_u, up_v;  // from u (v) towards the ancestor
+    while (depth[u] > depth[v]) up_u.push_back(step_of[u]), u = parent_vertex[u];
+    while (depth[v] > depth[u]) up_v.push_back(step_of[v]), v = parent_vertex[v];
+    while (u != v) {
+      up_u.push_back(step_of[u]), u = parent_vertex[u];
+      up_v.push_back(step_of[v]), v = parent_vertex[v];
+    }
     Loop loop;
-    loop.steps.assign(pu.begin() + static_cast<std::ptrdiff_t>(common), pu.end());
+    for (auto it = up_u.rbegin(); it != up_u.rend(); ++it) loop.steps.push_back(*it);
     loop.steps.push_back({j, true});
-    for (size_t i = pv.size(); i > common; --i) loop.steps.push_back(Inverted(pv[i - 1]));
+    for (const JointStep& s : up_v) loop.steps.push_back(Inverted(s));
     set.loops.push_back(std::move(loop));
   }
   set.independent = static_cast<int>(set.loops.size());
@@ -144,22 +154,37 @@ LoopSet FindLoops(const Assembly& assembly, const ConstraintGraph& graph,
     for (const JointStep& s : set.loops[i].steps) set.in_loop[s.joint] = true;
   }
   const size_t nb = assembly.bodies().size();
-  set.paths.resize(nb);
+  set.tree_step.assign(nb, JointStep{-1, true});
+  set.parent.assign(nb, -1);
   set.root.resize(nb);
   set.floating.resize(nb);
   std::vector<int> first_body_of_vertex(nv, -1);
+  std::vector<std::vector<int>> bodies_of_vertex(nv);
   for (size_t b = 0; b < nb; ++b) {
     const int v = graph.VertexOf(static_cast<int>(b));
     if (first_body_of_vertex[v] < 0) first_body_of_vertex[v] = static_cast<int>(b);
+    bodies_of_vertex[v].push_back(static_cast<int>(b));
   }
   for (size_t b = 0; b < nb; ++b) {
     const int v = graph.VertexOf(static_cast<int>(b));
     const int part = graph.component()[v];
-    set.paths[b] = vertex_path[v];
+    set.tree_step[b] = step_of[v];
+    if (parent_vertex[v] >= 0) set.parent[b] = first_body_of_vertex[parent_vertex[v]];
     set.root[b] = first_body_of_vertex[root_vertex[part]];
     set.floating[b] = !graph.ground() || part != graph.component()[*graph.ground()];
   }
+  for (int v : order) {
+    for (int b : bodies_of_vertex[v]) set.tree_order.push_back(b);
+  }
   return set;
+}
+
+std::vector<JointStep> LoopSet::PathTo(int body) const {
+  std::vector<JointStep> path;
+  for (int b = body; b >= 0 && tree_step[static_cast<size_t>(b)].joint >= 0; b = parent[static_cast<size_t>(b)]) {
+    path.push_back(tree_step[static_cast<size_t>(b)]);
+  }
+  return {path.rbegin(), path.rend()};
 }
 
 }  // namespace constraint

@@ -35,13 +35,15 @@ std::vector<Eigen::Matrix4d> TreePoses(const Assembly& assembly, const LoopSet& 
                                        std::span<const double> values,
                                        std::span<const Eigen::Matrix4d> placement) {
   const std::vector<int> first = FirstJointVariables(assembly, nullptr);
-  std::vector<Eigen::Matrix4d> poses;
-  poses.reserve(loops.paths.size());
-  for (size_t b = 0; b < loops.paths.size(); ++b) {
-    Eigen::Matrix4d pose = loops.floating[b] ? placement[static_cast<size_t>(loops.root[b])]
-                                             : Eigen::Matrix4d::Identity();
-    for (const JointStep& step : loops.paths[b]) pose = pose * StepTransform(assembly, first, step, values);
-    poses.push_back(pose);
+  std::vector<Eigen::Matrix4d> poses(loops.tree_order.size(), Eigen::Matrix4d::Identity());
+  for (int b : loops.tree_order) {
+    const JointStep& step = loops.tree_step[static_cast<size_t>(b)];
+    if (step.joint >= 0) {
+      poses[static_cast<size_t>(b)] =
+          poses[static_cast<size_t>(loops.parent[static_cast<size_t>(b)])] * StepTransform(assembly, first, step, values);
+    } else if (loops.floating[static_cast<size_t>(b)]) {
+      poses[static_cast<size_t>(b)] = placement[static_cast<size_t>(loops.root[static_cast<size_t>(b)])];
+    }
   }
   return poses;
 }

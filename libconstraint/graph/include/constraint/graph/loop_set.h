@@ -37,9 +37,14 @@ struct LoopOptions {
 struct LoopSet {
   std::vector<Loop> loops;   ///< The independent loops first, then the redundant ones.
   int independent = 0;       ///< How many of `loops` are independent.
-  /// Per body: the tree path from its part's root to it; the body's pose is the
-  /// product of the steps' transforms (the root's pose is the identity).
-  std::vector<std::vector<JointStep>> paths;
+  /// Per body: the joint step of the spanning tree that reaches it from `parent`
+  /// (joint -1 for a part's root and for every fixed body). A body's pose is its
+  /// parent's times the step's transform (a root's is the identity, or its placement).
+  std::vector<JointStep> tree_step;
+  /// Per body: the body its tree step leads from, -1 when it has none.
+  std::vector<int> parent;
+  /// Every body, each after its parent (breadth-first).
+  std::vector<int> tree_order;
   /// Per body: the body its pose is relative to (a fixed body for the grounded part).
   std::vector<int> root;
   /// Per body: it is in a part with no fixed body (free-floating; poses are relative).
@@ -47,6 +52,11 @@ struct LoopSet {
   /// Per joint: it lies on some loop (its variables are unknowns of the equations).
   std::vector<bool> in_loop;
   int parts = 0;  ///< Connected parts of the graph.
+
+  /// The tree path from the part's root to `body`: the product of its steps' transforms
+  /// is the body's pose relative to the root. O(depth); poses of every body are better
+  /// taken along tree_order.
+  std::vector<JointStep> PathTo(int body) const;
 };
 
 LoopSet FindLoops(const Assembly& assembly, const ConstraintGraph& graph,
