@@ -306,6 +306,28 @@ TEST(SolveByPartsTest, ConflictingMatesAreNamed) {
   EXPECT_LT(MaxDifference(report->assembly->configurations[0].poses[1], Trans(1, 0, 0)), 1e-12);
 }
 
+TEST(SolveByPartsTest, TheSmallestSetOfConflictingJointsIsNamed) {
+  // Two hinges put the arm's origin at (0,0) and at (5,0): they conflict. A third hinge
+  // and a ball joint close a second loop through them (one part), and are not to blame.
+  AssemblyBuilder b;
+  b.AddBody({"ground", true}).AddBody({"arm"}).AddBody({"link"});
+  b.AddJoint({"hinge1", JointType::kRevolute, "ground", At(0), "arm", At(0), {}});
+  b.AddJoint({"hinge2", JointType::kRevolute, "ground", At(5), "arm", At(0), {}});
+  // The ball's centre: 3 from (2.5, 3) on the link, 2 from the arm's origin; either
+  // hinge alone lets it close (|(2.5, 3)| = |(2.5, 3) − (5, 0)| = 3.9, between 1 and 5).
+  b.AddJoint({"hinge3", JointType::kRevolute, "ground", At(2.5, 3), "link", At(0), {}});
+  b.AddJoint({"ball", JointType::kSpherical, "link", At(3), "arm", At(0, 2), {}});
+  const Problem p = AssemblyProblem(b, {Mat4::Identity(), Mat4::Identity(), Trans(2.5, 3, 0)});
+  const StatusOr<SolveReport> report = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  EXPECT_EQ(report->solutions.dimension, -1);
+  ASSERT_EQ(report->parts.size(), 1u);
+  const std::string& message = report->parts[0].message;
+  EXPECT_THAT(message, HasSubstr("the joints hinge1, hinge2 conflict"));
+  EXPECT_THAT(message, ::testing::Not(HasSubstr("hinge3")));
+  EXPECT_THAT(message, ::testing::Not(HasSubstr("ball")));
+}
+
 TEST(SolveByPartsTest, AFourBarThatCannotCloseAtTheDrivenAngleSaysSo) {
   AssemblyBuilder far;
   far.AddBody({"ground", true});

@@ -79,7 +79,11 @@ std::optional<Projection> Project(const EquationSystem& system, std::span<const 
   return p;
 }
 
+StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& options,
+                                   const SolveStrategy& strategy, bool diagnose);
+
 struct PartContext {
+  bool diagnose;  // name the smallest set of joints that conflict when a part cannot close
   const Problem& problem;
   const SolverOptions& options;
   const SolveStrategy& strategy;
@@ -105,6 +109,41 @@ double PartDistance(const PartContext& c, const AssemblyFormulation& f,
     target.push_back(c.placement[static_cast<size_t>(body)]);
   }
   return PlacementDistance(world, target, c.length_scale);
+}
+
+// The part of the problem made of `joints` and the bodies they join (placement and
+// settings kept), as a problem of its own.
+Problem SubProblem(const PartContext& c, const std::vector<int>& joints) {
+  Problem sub;
+  sub.name = c.problem.name;
+  sub.assembly = SubAssembly(c.assembly, joints, {}, c.first);
+  sub.assembly_formulation = c.problem.assembly_formulation;
+  sub.strategy = c.problem.strategy;
+  sub.motion_set = false;
+  for (const Body& b : sub.assembly->bodies()) {
+    for (size_t k = 0; k < c.assembly.bodies().size(); ++k) {
+      if (c.assembly.bodies()[k].name == b.name) sub.placement.push_back(c.placement[k]);
+    }
+  }
+  return sub;
+}
+
+// A smallest set of the part's joints that cannot all hold (each of them needed: without
+// any one the rest assembles), by deletion: a joint is left out for good when the others
+// still cannot close. Nothing when a check is not conclusive (an incomplete search).
+std::optional<std::vector<int>> MinimalConflict(const PartContext& c, const std::vector<int>& joints) {
+  std::vector<int> conflict = joints;
+  for (int j : joints) {
+    std::vector<int> without;
+    for (int k : conflict) {
+      if (k != j) without.push_back(k);
+    }
+    if (without.empty()) continue;
+    StatusOr<SolveReport> r = SolveByParts(SubProblem(c, without), c.options, c.strategy, false);
+    if (!r.ok() || !r->summary.complete()) return std::nullopt;
+    if (r->solutions.dimension < 0) conflict = std::move(without);
+  }
+  return conflict;
 }
 
 // Solves one loop part at the placement; fills `part` and the part's entries of `all`
@@ -232,6 +271,17 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
   if (part->modes.empty()) {
     if (r.summary.complete() && r.solutions.dimension < 0) {
       part->dimension = -1;
+      if (c.diagnose) {
+        if (const std::optional<std::vector<int>> conflict = MinimalConflict(c, joints)) {
+          std::vector<std::string> names;
+          for (int j : *conflict) names.push_back(c.assembly.joints()[static_cast<size_t>(j)].name);
+          part->message = fmt::format("cannot close: the joints {} conflict (no configuration "
+                                      "satisfies them all{}; proven): remove or change one of them",
+                                      fmt::join(names, ", "),
+                                      held.empty() ? "" : fmt::format(" with {} held", fmt::join(part->held, ", ")));
+          return;
+        }
+      }
       part->message = held.empty()
                           ? fmt::format("cannot close: no configuration of the joints {} exists (proven)",
                                         fmt::join(joint_names, ", "))
@@ -253,10 +303,8 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
   }
 }
 
-}  // namespace
-
-StatusOr<SolveReport> SolveAssemblyByParts(const Problem& problem, const SolverOptions& options,
-                                           const SolveStrategy& strategy) {
+StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& options,
+                                   const SolveStrategy& strategy, bool diagnose) {
   const auto start = std::chrono::steady_clock::now();
   const std::string source = !problem.path.empty() ? problem.path
                              : !problem.name.empty() ? problem.name
@@ -303,8 +351,8 @@ StatusOr<SolveReport> SolveAssemblyByParts(const Problem& problem, const SolverO
         info.push_back(std::move(item));
       }
     }
-    const PartContext context{problem, options, strategy, assembly, loops, first, placement,
-                              CharacteristicLength(assembly)};
+    const PartContext context{diagnose, problem, options, strategy, assembly, loops, first,
+                              placement, CharacteristicLength(assembly)};
     SolverSummary summary;
     summary.termination = Termination::kComplete;
     int dimension = 0;
@@ -419,6 +467,13 @@ StatusOr<SolveReport> SolveAssemblyByParts(const Problem& problem, const SolverO
   }
   report.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+}  // namespace
+
+StatusOr<SolveReport> SolveAssemblyByParts(const Problem& problem, const SolverOptions& options,
+                                           const SolveStrategy& strategy) {
+  return SolveByParts(problem, options, strategy, /*diagnose=*/true);
 }
 
 }  // namespace constraint
