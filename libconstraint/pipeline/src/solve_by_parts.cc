@@ -306,9 +306,7 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
 StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& options,
                                    const SolveStrategy& strategy, bool diagnose) {
   const auto start = std::chrono::steady_clock::now();
-  const std::string source = !problem.path.empty() ? problem.path
-                             : !problem.name.empty() ? problem.name
-                                                     : std::string("assembly");
+  const std::string source = problem.source();
   if (!problem.assembly) return Status::Error(source + ": not an assembly");
   const Assembly& assembly = *problem.assembly;
   SolveReport report;

@@ -92,10 +92,7 @@ Status CheckLoopSizes(const Assembly& assembly, const AssemblyFormulationOptions
 StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptions& options,
                                      const SolveStrategy& strategy) {
   const auto start = std::chrono::steady_clock::now();
-  // Messages name the problem's file, or its name when it was built in code.
-  const std::string source = !mechanism.path.empty()   ? mechanism.path
-                             : !mechanism.name.empty() ? mechanism.name
-                                                       : std::string("problem");
+  const std::string source = mechanism.source();
   SolveReport report;
   report.mechanism_path = mechanism.path;
   report.name = mechanism.name;

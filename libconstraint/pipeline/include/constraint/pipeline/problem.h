@@ -47,6 +47,8 @@ struct Problem {
   std::vector<std::string> warnings;
 
   bool is_assembly() const { return assembly.has_value(); }
+  /// What messages name it by: the path, else the name, else "problem".
+  std::string source() const { return !path.empty() ? path : !name.empty() ? name : "problem"; }
 };
 
 }  // namespace constraint
