@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "constraint/io/mechanism_file.h"
+#include "constraint/io/result_file.h"
 #include "constraint/pipeline/solve_mechanism.h"
 #include "test_support.h"
 
