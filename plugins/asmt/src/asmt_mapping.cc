@@ -1,0 +1,723 @@
+// What an .asmt file's items mean (asmt_mapping.h): bodies and markers, joints (the
+// compound ones through virtual bodies), motions and limits, onto an Assembly with the
+// file's placement.
+#include "asmt_mapping.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "asmt_expression.h"
+#include "constraint/algebra/nearest_rotation.h"
+
+namespace constraint::asmt_internal {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// A rotation block farther than this from orthonormal is refused; nearer than
+// kSilentRotationDefect it is projected silently (the file's printing precision).
+constexpr double kMaxRotationDefect = 1e-4;
+constexpr double kSilentRotationDefect = 1e-9;
+
+Eigen::Vector3d Position(const Node& item, const std::string& where) {
+  const Node& f = Field(item, "Position3D", where);
+  const std::vector<double> v = Row(Value(f, where), 3, where + ": Position3D");
+  return {v[0], v[1], v[2]};
+}
+
+// Rotation blocks projected onto the nearest rotation, reported in one warning.
+struct Repairs {
+  int count = 0;
+  double worst = 0.0;
+  std::string worst_at;
+};
+
+Eigen::Matrix3d Rotation(const Node& item, const std::string& where, Repairs* repairs) {
+  const Node& f = Field(item, "RotationMatrix", where);
+  const std::string at = where + ": RotationMatrix";
+  if (f.children.size() != 3) {
+    Fail(at, fmt::format("expected 3 rows, got {}", f.children.size()), f.line);
+  }
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i) {
+    const std::vector<double> row =
+        Row(f.children[static_cast<size_t>(i)], 3, fmt::format("{}: row {}", at, i + 1));
+    r.row(i) << row[0], row[1], row[2];
+  }
+  const double defect = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double det = r.determinant();
+  if (!(defect <= kMaxRotationDefect) || !(det > 0)) {
+    Fail(at,
+         fmt::format("not a rotation (max |RᵀR − I| = {:.2g}, det = {:.6g}; at most {:g} "
+                     "is accepted)",
+                     defect, det, kMaxRotationDefect),
+         f.line);
+  }
+  if (defect > kSilentRotationDefect) {
+    ++repairs->count;
+    if (defect > repairs->worst) repairs->worst = defect, repairs->worst_at = at;
+  }
+  return NearestRotation(r);
+}
+
+Eigen::Matrix4d Placement(const Node& item, const std::string& where, Repairs* repairs) {
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  t.block<3, 1>(0, 3) = Position(item, where);
+  t.block<3, 3>(0, 0) = Rotation(item, where, repairs);
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------
+// Geometry helpers.
+
+Eigen::Matrix4d Rot(const Eigen::Matrix3d& r) {
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  t.block<3, 3>(0, 0) = r;
+  return t;
+}
+Eigen::Matrix4d RotX(double a) {
+  return Rot(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix());
+}
+Eigen::Matrix4d RotY(double a) {
+  return Rot(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix());
+}
+Eigen::Matrix4d RotZ(double a) {
+  return Rot(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+}
+Eigen::Matrix4d Trans(double x, double y, double z) {
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  t.block<3, 1>(0, 3) << x, y, z;
+  return t;
+}
+Eigen::Matrix4d Inverse(const Eigen::Matrix4d& t) {
+  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
+  inv.block<3, 3>(0, 0) = t.block<3, 3>(0, 0).transpose();
+  inv.block<3, 1>(0, 3) = -inv.block<3, 3>(0, 0) * t.block<3, 1>(0, 3);
+  return inv;
+}
+// Exact rotations by π (and identity) as matrices, so snapped frames stay orthonormal.
+Eigen::Matrix4d HalfTurn(int axis) {
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  for (int k = 0; k < 3; ++k) {
+    if (k != axis) t(k, k) = -1.0;
+  }
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------
+// The mapping.
+
+struct Marker {
+  int body = 0;
+  Eigen::Matrix4d frame;  // on its body
+};
+
+// How a file joint's variables can be driven and limited: which produced joint and
+// variable carries its angle about, and its slide along, marker I's z axis.
+struct JointHandle {
+  std::string type;
+  int angle_joint = -1, angle_index = -1;
+  int slide_joint = -1, slide_index = -1;
+  std::string marker_i, marker_j;
+};
+
+struct Bounds {
+  std::optional<double> lo, hi;
+};
+
+class Mapper {
+ public:
+  Mapper(std::string path, const AsmtReadOptions& options)
+      : path_(std::move(path)), options_(options) {}
+
+  AsmtFile Read(const AsmtSyntax& syntax);
+
+ private:
+  void ReadMarkers(const Node& container, const std::string& prefix, int body,
+                   const std::string& where);
+  void ReadJoints(const Node& joints);
+  void ReadMotions(const Node& motions, double time);
+  void ReadLimits(const Node& limits, double time);
+  int AddBody(const std::string& name, bool fixed, const Eigen::Matrix4d& pose);
+  int AddJoint(const std::string& name, JointType type, int body_a, const Eigen::Matrix4d& frame_a,
+               int body_b, const Eigen::Matrix4d& frame_b);
+  const Marker& FindMarker(const Node& item, std::string_view key, const std::string& where,
+                           std::string* full_name);
+  Eigen::Matrix4d World(const Marker& m) const {
+    return poses_[static_cast<size_t>(m.body)] * m.frame;
+  }
+  std::string JointName(const std::string& reference) const;
+
+  std::string path_;
+  AsmtReadOptions options_;
+  std::string name_;
+  std::vector<std::string> warnings_;
+  Repairs repairs_;
+  std::vector<Body> bodies_;
+  std::vector<Eigen::Matrix4d> poses_;
+  std::vector<Joint> joints_;
+  std::map<std::string, Marker> markers_;
+  std::map<std::string, JointHandle> handles_;    // by file joint name
+  std::map<std::pair<int, int>, Bounds> limits_;  // by (joint, variable)
+  std::map<std::pair<int, int>, std::string> driven_by_;
+  double bound_ = 1.0;
+};
+
+int Mapper::AddBody(const std::string& name, bool fixed, const Eigen::Matrix4d& pose) {
+  for (const Body& b : bodies_) {
+    if (b.name == name)
+      Fail(fmt::format("part '{}'", name), "Name: used twice (or the assembly's name)", 0);
+  }
+  bodies_.push_back({name, fixed});
+  poses_.push_back(pose);
+  return static_cast<int>(bodies_.size()) - 1;
+}
+
+int Mapper::AddJoint(const std::string& name, JointType type, int body_a,
+                     const Eigen::Matrix4d& frame_a, int body_b, const Eigen::Matrix4d& frame_b) {
+  Joint j;
+  j.name = name;
+  j.type = type;
+  j.body_a = bodies_[static_cast<size_t>(body_a)].name;
+  j.frame_a = Frame::FromTransform(frame_a);
+  j.body_b = bodies_[static_cast<size_t>(body_b)].name;
+  j.frame_b = Frame::FromTransform(frame_b);
+  j.variables.resize(JointVariables(type).size());
+  joints_.push_back(std::move(j));
+  return static_cast<int>(joints_.size()) - 1;
+}
+
+void Mapper::ReadMarkers(const Node& container, const std::string& prefix, int body,
+                         const std::string& where) {
+  const Node* ref_points = container.Child("RefPoints");
+  if (!ref_points) return;
+  for (const Node& rp : ref_points->children) {
+    const std::string rp_where = where + ": RefPoints";
+    if (rp.text != "RefPoint") Fail(rp_where, fmt::format("unexpected '{}'", rp.text), rp.line);
+    const Eigen::Matrix4d ref = Placement(rp, rp_where + ": RefPoint", &repairs_);
+    const Node* list = rp.Child("Markers");
+    if (!list) continue;
+    for (const Node& m : list->children) {
+      if (m.text != "Marker")
+        Fail(rp_where + ": Markers", fmt::format("unexpected '{}'", m.text), m.line);
+      const std::string name = TextValue(m, "Name", rp_where + ": Marker");
+      const std::string m_where = fmt::format("{}: marker '{}'", where, name);
+      const std::string full = prefix + "/" + name;
+      if (markers_.count(full)) Fail(m_where, "Name: used twice", m.line);
+      markers_[full] = Marker{body, ref * Placement(m, m_where, &repairs_)};
+    }
+  }
+}
+
+const Marker& Mapper::FindMarker(const Node& item, std::string_view key, const std::string& where,
+                                 std::string* full_name) {
+  const Node& f = Field(item, key, where);
+  *full_name = Value(f, where).text;
+  auto it = markers_.find(*full_name);
+  if (it == markers_.end()) {
+    Fail(fmt::format("{}: {}", where, key), fmt::format("no marker '{}'", *full_name), f.line);
+  }
+  return it->second;
+}
+
+std::string Mapper::JointName(const std::string& reference) const {
+  const std::string prefix = "/" + name_ + "/";
+  if (reference.rfind(prefix, 0) == 0) return reference.substr(prefix.size());
+  return reference;
+}
+
+// The joint kinds this mapping takes, and the extra fields each reads.
+enum class Kind {
+  kUnsupported,
+  kFixed,
+  kRevolute,
+  kCylindrical,
+  kTranslational,
+  kSpherical,
+  kUniversal,
+  kPlanar,
+  kRevRev,
+  kRevCyl,
+  kCylSph,
+  kSphSph,
+  kPointInLine,
+  kPointInPlane
+};
+
+Kind KindOf(std::string_view type) {
+  static const std::map<std::string_view, Kind> kKinds = {
+      {"FixedJoint", Kind::kFixed},
+      {"RevoluteJoint", Kind::kRevolute},
+      {"CylindricalJoint", Kind::kCylindrical},
+      {"TranslationalJoint", Kind::kTranslational},
+      {"SphericalJoint", Kind::kSpherical},
+      {"UniversalJoint", Kind::kUniversal},
+      {"PlanarJoint", Kind::kPlanar},
+      {"RevRevJoint", Kind::kRevRev},
+      {"RevCylJoint", Kind::kRevCyl},
+      {"CylSphJoint", Kind::kCylSph},
+      {"SphSphJoint", Kind::kSphSph},
+      {"PointInLineJoint", Kind::kPointInLine},
+      {"PointInPlaneJoint", Kind::kPointInPlane}};
+  auto it = kKinds.find(type);
+  return it == kKinds.end() ? Kind::kUnsupported : it->second;
+}
+
+bool HasDistance(Kind k) {
+  return k == Kind::kRevRev || k == Kind::kRevCyl || k == Kind::kCylSph || k == Kind::kSphSph;
+}
+bool HasOffset(Kind k) { return k == Kind::kPlanar || k == Kind::kPointInPlane; }
+
+// Why a type is not mapped, for the message.
+std::string UnsupportedWhy(std::string_view type) {
+  static const std::vector<std::string_view> kKnown = {
+      "AngleJoint",         "GearJoint",       "NoRotationJoint", "ParallelAxesJoint",
+      "PerpendicularJoint", "RackPinionJoint", "ScrewJoint",      "ConstantVelocityJoint",
+      "LineInPlaneJoint"};
+  if (std::find(kKnown.begin(), kKnown.end(), type) != kKnown.end()) {
+    return fmt::format("{}, not a lower pair", type);
+  }
+  return fmt::format("unknown joint type '{}'", type);
+}
+
+void Mapper::ReadJoints(const Node& joints) {
+  // Refuse unsupported joints all at once, by name, before mapping anything.
+  std::vector<std::string> unsupported;
+  for (const Node& jn : joints.children) {
+    const std::string name = TextValue(jn, "Name", fmt::format("Joints: {}", jn.text));
+    if (KindOf(jn.text) == Kind::kUnsupported) {
+      unsupported.push_back(fmt::format("'{}' ({})", name, UnsupportedWhy(jn.text)));
+      if (options_.skip_unsupported_joints) {
+        warnings_.push_back(fmt::format("joint '{}': {}: left out (skip_unsupported_joints)", name,
+                                        UnsupportedWhy(jn.text)));
+      }
+    }
+  }
+  if (!unsupported.empty() && !options_.skip_unsupported_joints) {
+    std::string list;
+    for (const std::string& u : unsupported) list += (list.empty() ? "" : ", ") + u;
+    Fail(fmt::format("unsupported joint{}", unsupported.size() > 1 ? "s" : ""),
+         list +
+             "; only lower pairs and their compounds are mapped (skip_unsupported_joints "
+             "leaves such joints out)",
+         0);
+  }
+
+  for (const Node& jn : joints.children) {
+    const Kind kind = KindOf(jn.text);
+    if (kind == Kind::kUnsupported) continue;
+    const std::string name = TextValue(jn, "Name", "Joints");
+    const std::string where = fmt::format("joint '{}'", name);
+    if (handles_.count(name)) Fail(where, "Name: used twice", jn.line);
+    for (const Node& f : jn.children) {
+      const bool known = f.text == "Name" || f.text == "MarkerI" || f.text == "MarkerJ" ||
+                         (HasDistance(kind) && f.text == "distanceIJ") ||
+                         (HasOffset(kind) && f.text == "offset");
+      if (!known)
+        warnings_.push_back(fmt::format("{}: field '{}' ignored (line {})", where, f.text, f.line));
+    }
+    JointHandle h;
+    h.type = jn.text;
+    const Marker mi = FindMarker(jn, "MarkerI", where, &h.marker_i);
+    const Marker mj = FindMarker(jn, "MarkerJ", where, &h.marker_j);
+    if (mi.body == mj.body) {
+      Fail(where,
+           fmt::format("MarkerI and MarkerJ are both on '{}'",
+                       bodies_[static_cast<size_t>(mi.body)].name),
+           jn.line);
+    }
+    Eigen::Matrix4d fi = mi.frame, fj = mj.frame;
+    double distance = 0.0;
+    if (HasDistance(kind)) distance = std::abs(NumberValue(jn, "distanceIJ", where));
+    if (HasOffset(kind)) {
+      const double offset = jn.Child("offset") ? NumberValue(jn, "offset", where) : 0.0;
+      fi = fi * Trans(0, 0, offset);
+    }
+    const Eigen::Matrix4d wi = poses_[static_cast<size_t>(mi.body)] * fi;
+    const Eigen::Matrix4d wj = poses_[static_cast<size_t>(mj.body)] * fj;
+    // Marker J in marker I's frame, in the file's placement.
+    const Eigen::Matrix4d rel = Inverse(wi) * wj;
+    const Eigen::Vector3d p = rel.block<3, 1>(0, 3);
+    // OndselSolver's axis joints hold z_J = ±z_I: model the branch of the placement.
+    auto flip_axis = [&] {
+      if (rel(2, 2) < 0) fj = fj * HalfTurn(0);
+    };
+    // Fixed and translational joints allow four relative orientations (z_J = ±z_I,
+    // x_J = ±x_I): take the nearest to the placement.
+    auto snap_orientation = [&] {
+      int best = -1;
+      double best_trace = -1e300;
+      for (int axis = -1; axis < 3; ++axis) {
+        const Eigen::Matrix4d s = axis < 0 ? Eigen::Matrix4d::Identity() : HalfTurn(axis);
+        const double trace = (s.block<3, 3>(0, 0).transpose() * rel.block<3, 3>(0, 0)).trace();
+        if (trace > best_trace) best_trace = trace, best = axis;
+      }
+      if (best >= 0) fj = fj * HalfTurn(best);
+    };
+    const Eigen::Matrix4d id = Eigen::Matrix4d::Identity();
+    const int bi = mi.body, bj = mj.body;
+    const double azimuth = std::hypot(p.x(), p.y()) > 0 ? std::atan2(p.y(), p.x()) : 0.0;
+    // A virtual body between marker I and marker J.
+    auto link = [&](const std::string& suffix, const Eigen::Matrix4d& pose) {
+      return AddBody(name + "/" + suffix, false, pose);
+    };
+    Kind k = kind;
+    if (distance == 0.0) {  // the compounds degenerate to simple joints
+      if (k == Kind::kRevRev) k = Kind::kRevolute;
+      if (k == Kind::kRevCyl) k = Kind::kCylindrical;
+      if (k == Kind::kSphSph) k = Kind::kSpherical;
+      if (k == Kind::kCylSph) k = Kind::kPointInLine;
+    }
+    switch (k) {
+      case Kind::kFixed:
+        snap_orientation();
+        AddJoint(name, JointType::kFixed, bi, fi, bj, fj);
+        break;
+      case Kind::kRevolute:
+        flip_axis();
+        h.angle_joint = AddJoint(name, JointType::kRevolute, bi, fi, bj, fj), h.angle_index = 0;
+        break;
+      case Kind::kCylindrical:
+        flip_axis();
+        h.angle_joint = h.slide_joint = AddJoint(name, JointType::kCylindrical, bi, fi, bj, fj);
+        h.angle_index = 0, h.slide_index = 1;
+        break;
+      case Kind::kTranslational:
+        snap_orientation();
+        h.slide_joint = AddJoint(name, JointType::kPrismatic, bi, fi, bj, fj), h.slide_index = 0;
+        break;
+      case Kind::kSpherical:
+        AddJoint(name, JointType::kSpherical, bi, fi, bj, fj);
+        break;
+      case Kind::kUniversal: {
+        // OndselSolver: z_I ⊥ z_J. Ours: Rz(θ₁)·Ry(θ₂), whose second axis is y of frame b,
+        // so frame b gets the columns (y_J, z_J, x_J).
+        Eigen::Matrix4d perm = Eigen::Matrix4d::Zero();
+        perm(1, 0) = 1, perm(2, 1) = 1, perm(0, 2) = 1, perm(3, 3) = 1;
+        AddJoint(name, JointType::kUniversal, bi, fi, bj, fj * perm);
+        break;
+      }
+      case Kind::kPlanar:
+        flip_axis();
+        AddJoint(name, JointType::kPlanar, bi, fi, bj, fj);
+        break;
+      case Kind::kRevRev:
+      case Kind::kRevCyl: {
+        // Distancexy(I, J) = d with z_J ∥ z_I (and, for RevRev, J in I's xy plane):
+        // a turn (and slide) about z_I, a link of length d along x, a parallel revolute.
+        flip_axis();
+        const bool slides = k == Kind::kRevCyl;
+        const int v = link("link", wi * RotZ(azimuth) * Trans(0, 0, slides ? p.z() : 0.0));
+        const int first = AddJoint(
+            name + "/I", slides ? JointType::kCylindrical : JointType::kRevolute, bi, fi, v, id);
+        if (slides) h.slide_joint = first, h.slide_index = 1;
+        AddJoint(name + "/J", JointType::kRevolute, v, Trans(distance, 0, 0), bj, fj);
+        break;
+      }
+      case Kind::kCylSph: {
+        // Distancexy(I, J) = d: J's origin on a cylinder of radius d about z_I.
+        const int v = link("link", wi * RotZ(azimuth) * Trans(0, 0, p.z()));
+        h.slide_joint = AddJoint(name + "/I", JointType::kCylindrical, bi, fi, v, id),
+        h.slide_index = 1;
+        AddJoint(name + "/J", JointType::kSpherical, v, Trans(distance, 0, 0), bj, fj);
+        break;
+      }
+      case Kind::kSphSph: {
+        // Distance(I, J) = d: a universal pointing a link of length d anywhere, then a
+        // ball. The universal's singular directions (±z of its frame) are put
+        // perpendicular to the placement's I→J direction.
+        Eigen::Vector3d u =
+            p.norm() > 0 ? Eigen::Vector3d(p.normalized()) : Eigen::Vector3d::UnitX();
+        Eigen::Index least;
+        u.cwiseAbs().minCoeff(&least);
+        const Eigen::Vector3d z0 = u.cross(Eigen::Vector3d::Unit(least)).normalized();
+        Eigen::Matrix3d r0;
+        r0.col(0) = u, r0.col(1) = z0.cross(u), r0.col(2) = z0;
+        const int v = link("link", wi * Rot(r0));
+        AddJoint(name + "/I", JointType::kUniversal, bi, fi * Rot(r0), v, id);
+        AddJoint(name + "/J", JointType::kSpherical, v, Trans(distance, 0, 0), bj, fj);
+        break;
+      }
+      case Kind::kPointInLine: {
+        // J's origin on z_I: a slide along z_I, then a ball.
+        const int v = link("link", wi * Trans(0, 0, p.z()));
+        h.slide_joint = AddJoint(name + "/I", JointType::kPrismatic, bi, fi, v, id),
+        h.slide_index = 0;
+        AddJoint(name + "/J", JointType::kSpherical, v, id, bj, fj);
+        break;
+      }
+      case Kind::kPointInPlane: {
+        // J's origin in I's xy plane (at the offset): slides along x_I and y_I, a ball.
+        const Eigen::Matrix4d to_x = RotY(kPi / 2), to_y = RotX(-kPi / 2);
+        const Eigen::Matrix4d v1_pose = wi * Trans(p.x(), 0, 0);
+        const int v1 = link("link1", v1_pose);
+        const int v2 = link("link2", v1_pose * Trans(0, p.y(), 0));
+        AddJoint(name + "/x", JointType::kPrismatic, bi, fi * to_x, v1, to_x);
+        AddJoint(name + "/y", JointType::kPrismatic, v1, to_y, v2, to_y);
+        AddJoint(name + "/J", JointType::kSpherical, v2, id, bj, fj);
+        break;
+      }
+      case Kind::kUnsupported:
+        break;
+    }
+    handles_[name] = h;
+  }
+}
+
+void Mapper::ReadMotions(const Node& motions, double time) {
+  for (const Node& mn : motions.children) {
+    const std::string name = TextValue(mn, "Name", fmt::format("Motions: {}", mn.text));
+    const std::string where = fmt::format("motion '{}'", name);
+    const bool rotation = mn.text == "RotationalMotion";
+    if (!rotation && mn.text != "TranslationalMotion") {
+      warnings_.push_back(
+          fmt::format("{}: {} is not applied (only rotational and translational "
+                      "motions drive a joint)",
+                      where, mn.text));
+      continue;
+    }
+    const Node* joint_field = mn.Child("MotionJoint");
+    if (!joint_field) {
+      warnings_.push_back(where + ": not on a joint (no MotionJoint); not applied");
+      continue;
+    }
+    const std::string joint = JointName(Value(*joint_field, where).text);
+    auto it = handles_.find(joint);
+    if (it == handles_.end()) {
+      if (options_.skip_unsupported_joints) {
+        warnings_.push_back(
+            fmt::format("{}: MotionJoint: no joint '{}' is mapped; not applied", where, joint));
+        continue;
+      }
+      Fail(where + ": MotionJoint", fmt::format("no joint '{}'", joint), joint_field->line);
+    }
+    const std::string key = rotation ? "RotationZ" : "TranslationZ";
+    const std::string expression = TextValue(mn, key, where);
+    if (!options_.apply_motions) {
+      warnings_.push_back(
+          fmt::format("{}: {} = {} on joint '{}' not applied (apply_motions is off)", where, key,
+                      expression, joint));
+      continue;
+    }
+    const JointHandle& h = it->second;
+    const int j = rotation ? h.angle_joint : h.slide_joint;
+    const int index = rotation ? h.angle_index : h.slide_index;
+    if (j < 0) {
+      warnings_.push_back(fmt::format("{}: a {} cannot drive joint '{}' ({}); not applied", where,
+                                      mn.text, joint, h.type));
+      continue;
+    }
+    std::string why;
+    std::optional<double> value = EvaluateExpression(expression, time, &why);
+    if (!value) {
+      warnings_.push_back(fmt::format("{}: {}: cannot evaluate '{}' at time {:g} ({}); not applied",
+                                      where, key, expression, time, why));
+      continue;
+    }
+    if (rotation) value = std::remainder(*value, 2 * kPi);
+    const std::pair<int, int> var{j, index};
+    if (driven_by_.count(var)) {
+      Fail(where,
+           fmt::format("joint '{}' is already driven by motion '{}'", joint, driven_by_[var]),
+           mn.line);
+    }
+    driven_by_[var] = name;
+    joints_[static_cast<size_t>(j)].variables[static_cast<size_t>(index)].value = *value;
+  }
+}
+
+void Mapper::ReadLimits(const Node& limits, double time) {
+  for (const Node& ln : limits.children) {
+    const std::string name = TextValue(ln, "Name", fmt::format("Limits: {}", ln.text));
+    const std::string where = fmt::format("limit '{}'", name);
+    const bool rotation = ln.text == "RotationLimit";
+    if (!rotation && ln.text != "TranslationLimit") {
+      warnings_.push_back(
+          fmt::format("{}: {} is not mapped to a joint range; ignored", where, ln.text));
+      continue;
+    }
+    const JointHandle* h = nullptr;
+    std::string joint;
+    if (const Node* jf = ln.Child("MotionJoint"); jf && !jf->children.empty()) {
+      joint = JointName(jf->children.front().text);
+      auto it = handles_.find(joint);
+      if (it != handles_.end()) h = &it->second;
+    } else if (ln.Child("MarkerI") && ln.Child("MarkerJ")) {
+      const std::string mi = TextValue(ln, "MarkerI", where), mj = TextValue(ln, "MarkerJ", where);
+      for (const auto& [n, handle] : handles_) {
+        if (handle.marker_i == mi && handle.marker_j == mj) h = &handle, joint = n;
+      }
+    }
+    if (!h && !joint.empty() && !options_.skip_unsupported_joints) {
+      Fail(where + ": MotionJoint", fmt::format("no joint '{}'", joint), ln.line);
+    }
+    if (!h) {
+      warnings_.push_back(fmt::format("{}: on no mapped joint{}; ignored", where,
+                                      joint.empty() ? "" : " ('" + joint + "')"));
+      continue;
+    }
+    const int j = rotation ? h->angle_joint : h->slide_joint;
+    const int index = rotation ? h->angle_index : h->slide_index;
+    if (j < 0) {
+      warnings_.push_back(fmt::format("{}: a {} does not apply to joint '{}' ({}); ignored", where,
+                                      ln.text, joint, h->type));
+      continue;
+    }
+    const std::string expression = TextValue(ln, "Limit", where);
+    std::string why;
+    const std::optional<double> value = EvaluateExpression(expression, time, &why);
+    if (!value)
+      Fail(where + ": Limit", fmt::format("cannot evaluate '{}' ({})", expression, why),
+           ln.line);
+    const std::string type = TextValue(ln, "Type", where);
+    Bounds& b = limits_[{j, index}];
+    if (type == "=>" || type == ">=") {
+      b.lo = b.lo ? std::max(*b.lo, *value) : *value;
+    } else if (type == "=<" || type == "<=") {
+      b.hi = b.hi ? std::min(*b.hi, *value) : *value;
+    } else {
+      Fail(where + ": Type", fmt::format("expected '=>' or '=<', got '{}'", type), ln.line);
+    }
+  }
+}
+
+AsmtFile Mapper::Read(const AsmtSyntax& syntax) {
+  const Node& root = syntax.assembly;
+
+  name_ = TextValue(root, "Name", "Assembly");
+  const Eigen::Matrix4d assembly_pose = Placement(root, "Assembly", &repairs_);
+  const Eigen::Matrix4d to_assembly = Inverse(assembly_pose);
+  // Sections OndselSolver always writes; one missing means a truncated file.
+  for (const char* key :
+       {"Parts", "ConstraintSets", "SimulationParameters", "AnimationParameters"}) {
+    if (!root.Child(key)) {
+      Fail("Assembly",
+           fmt::format("missing {} (the file is truncated or not an assembly file)", key),
+           syntax.last_line);
+    }
+  }
+  AddBody(name_, true, Eigen::Matrix4d::Identity());
+  ReadMarkers(root, "/" + name_, 0, fmt::format("assembly '{}'", name_));
+  for (const char* key : {"RefCurves", "RefSurfaces"}) {
+    if (const Node* n = root.Child(key); n && !n->children.empty()) {
+      warnings_.push_back(
+          fmt::format("assembly '{}': {} ignored (markers are read from RefPoints)", name_, key));
+    }
+  }
+  for (const Node& pn : root.Child("Parts")->children) {
+    if (pn.text != "Part") Fail("Parts", fmt::format("unexpected '{}'", pn.text), pn.line);
+    const std::string part = TextValue(pn, "Name", "Parts: Part");
+    const std::string where = fmt::format("part '{}'", part);
+    const int body = AddBody(part, false, to_assembly * Placement(pn, where, &repairs_));
+    ReadMarkers(pn, "/" + name_ + "/" + part, body, where);
+  }
+
+  const Node& sets = *root.Child("ConstraintSets");
+  const Node& joints = Field(sets, "Joints", "ConstraintSets");
+  // The assembly's size bounds the sliding variables.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+  for (const auto& [full, m] : markers_) {
+    const Eigen::Vector3d o = World(m).block<3, 1>(0, 3);
+    lo = lo.cwiseMin(o), hi = hi.cwiseMax(o);
+  }
+  double size = markers_.empty() ? 0.0 : (hi - lo).norm();
+  for (const Node& jn : joints.children) {
+    for (const char* key : {"distanceIJ", "offset"}) {
+      const Node* f = jn.Child(key);
+      if (!f || f->children.empty()) continue;
+      const std::vector<double> v = Numbers(f->children.front(), "joint: " + std::string(key));
+      if (v.size() == 1) size = std::max(size, std::abs(v[0]));
+    }
+  }
+  if (!(size > 0)) size = 1.0;
+  if (!(options_.length_range_factor > 0) || !std::isfinite(options_.length_range_factor)) {
+    Fail("options", "length_range_factor must be a finite number > 0", 0);
+  }
+  bound_ = options_.length_range_factor * size;
+
+  ReadJoints(joints);
+  double time = 0.0;
+  if (const Node* sim = root.Child("SimulationParameters"); sim && sim->Child("tstart")) {
+    time = NumberValue(*sim, "tstart", "SimulationParameters");
+  }
+  if (const Node* motions = sets.Child("Motions")) ReadMotions(*motions, time);
+  if (const Node* limits = sets.Child("Limits")) ReadLimits(*limits, time);
+  if (const Node* general = sets.Child("GeneralConstraintSets");
+      general && !general->children.empty()) {
+    Fail("ConstraintSets: GeneralConstraintSets", "general constraint sets are not supported",
+         general->line);
+  }
+  if (const Node* kin = root.Child("KinematicIJs"); kin && !kin->children.empty()) {
+    Fail("KinematicIJs", "kinematic IJ items are not supported", kin->line);
+  }
+
+  // Ranges: limits where the file gives them; lengths otherwise ±bound (widened to a
+  // driven value beyond it).
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    Joint& joint = joints_[j];
+    const std::span<const JointVariableSpec> specs = JointVariables(joint.type);
+    for (size_t v = 0; v < specs.size(); ++v) {
+      JointVariableSetting& s = joint.variables[v];
+      auto it = limits_.find({static_cast<int>(j), static_cast<int>(v)});
+      const bool angle = specs[v].kind == VariableKind::kAngle;
+      if (it != limits_.end()) {
+        const Bounds& b = it->second;
+        if (angle) {
+          double l = b.lo ? std::remainder(*b.lo, 2 * kPi) : -kPi;
+          double u = b.hi ? std::remainder(*b.hi, 2 * kPi) : kPi;
+          if (b.lo && !b.hi && l >= kPi) u = l;
+          if (u < l) u += 2 * kPi;  // a range across ±π
+          s.range = Range{l, u};
+        } else {
+          double l = b.lo.value_or(-bound_), u = b.hi.value_or(bound_);
+          if (!b.hi && u < l) u = l + bound_;
+          if (!b.lo && u < l) l = u - bound_;
+          s.range = Range{l, u};
+        }
+      } else if (!angle) {
+        double l = -bound_, u = bound_;
+        if (s.value) l = std::min(l, *s.value), u = std::max(u, *s.value);
+        s.range = Range{l, u};
+      }
+    }
+  }
+
+  if (repairs_.count > 0) {
+    warnings_.insert(warnings_.begin(),
+                     fmt::format("{} rotation matri{} not orthonormal to {:g} (the worst, {}, by "
+                                 "max |RᵀR − I| = {:.2g}): projected onto the nearest rotation",
+                                 repairs_.count, repairs_.count > 1 ? "ces were" : "x was",
+                                 kSilentRotationDefect, repairs_.worst_at, repairs_.worst));
+  }
+  AssemblyBuilder builder;
+  for (const Body& b : bodies_) builder.AddBody(b);
+  for (const Joint& j : joints_) builder.AddJoint(j);
+  StatusOr<Assembly> assembly = builder.Build();
+  if (!assembly.ok()) throw AsmtError(assembly.status().message());
+  AsmtFile file;
+  file.path = path_;
+  file.name = name_;
+  file.assembly = std::move(assembly).value();
+  file.placements = poses_;
+  file.length_bound = bound_;
+  file.warnings = std::move(warnings_);
+  return file;
+}
+
+}  // namespace
+
+AsmtFile MapAsmt(const AsmtSyntax& syntax, const std::string& path, const AsmtReadOptions& options) {
+  Mapper mapper(path, options);
+  return mapper.Read(syntax);
+}
+
+}  // namespace constraint::asmt_internal
