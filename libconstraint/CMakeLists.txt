@@ -45,6 +45,16 @@ constraint_add_stage(analyze DEPENDS search formulate LIBRARIES fmt::fmt CGAL::C
 constraint_add_stage(pipeline DEPENDS strategy analyze LIBRARIES fmt::fmt)
 constraint_add_stage(io DEPENDS pipeline LIBRARIES fmt::fmt nlohmann_json::nlohmann_json)
 constraint_add_stage(host DEPENDS pipeline LIBRARIES fmt::fmt)
+# The JSON field readers of io/internal/ (json_fields.h, json_joint_fields.h), shared by the
+# mechanism file, the STEP joints file (plugins/step) and the plot's result-file reader
+# (tools): header-only and private, so neither installed nor exported. Link it PRIVATE,
+# and as $<BUILD_INTERFACE:constraint_json_fields> from an installed target.
+add_library(constraint_json_fields INTERFACE)
+target_include_directories(constraint_json_fields INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/internal>)
+target_link_libraries(constraint_json_fields INTERFACE
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt>)
+target_link_libraries(constraint_stage_io PRIVATE constraint_json_fields)
 if(CONSTRAINT_WITH_TBB)
   target_compile_definitions(constraint_stage_search PRIVATE CONSTRAINT_HAVE_TBB=1)
 endif()

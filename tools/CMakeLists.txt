@@ -5,7 +5,7 @@ option(CONSTRAINT_WITH_PLPLOT "constraint plot on PLplot and its cairo drivers" 
 add_library(constraint_plot STATIC plot_data.cc joint_plot_options.cc plot_command.cc
                                    output_path.cc)
 target_link_libraries(constraint_plot PUBLIC constraint::constraint PRIVATE fmt::fmt
-                                              nlohmann_json::nlohmann_json)
+                                              nlohmann_json::nlohmann_json constraint_json_fields)
 target_include_directories(constraint_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(constraint_plot PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 if(CONSTRAINT_WITH_PLPLOT)

@@ -28,7 +28,8 @@ target_include_directories(constraint_step SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_D
 target_link_libraries(constraint_step
   PUBLIC constraint::constraint TKernel TKMath TKG3d TKBRep
   PRIVATE TKGeomBase TKTopAlgo TKLCAF TKCAF TKXCAF TKXSBase TKSTEP TKXDESTEP
-          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt>)
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:fmt::fmt>
+          $<BUILD_INTERFACE:constraint_json_fields>)
 target_compile_options(constraint_step PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 set_target_properties(constraint_step PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME step
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

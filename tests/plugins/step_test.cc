@@ -598,14 +598,15 @@ TEST(StepAssembly, SideFileFuzzFindingsAreOneLineErrors) {
   };
   // A number beyond a double threw nlohmann's out_of_range out of ParseJointFile.
   EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "joints": [1e999]})"),
-            "j.json: not valid JSON: number overflow parsing '1e999' (not a finite number)");
+            "j.json: malformed JSON: number overflow parsing '1e999' (not a finite number)");
   // Syntax errors without the library's exception tag.
-  EXPECT_EQ(error("{"), "j.json: not valid JSON: parse error at line 1, column 2: syntax error "
+  EXPECT_EQ(error("{"), "j.json: malformed JSON: parse error at line 1, column 2: syntax error "
                         "while parsing object key - unexpected end of input; expected string "
                         "literal");
   // A misspelt top-level field was "j.json:.foriat".
   EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "foriat": 1, "joints": []})"),
-            "j.json: foriat: unknown field (accepted: format, name, description, fixed, joints)");
+            "j.json: foriat: unknown field (expected one of: format, name, description, fixed, "
+            "joints)");
   // A name with a line break in it (as the mechanism fuzzer found there) stays one line.
   const std::string broken = error(R"({"format": "constraint-step-joints/1", "joints": [
                                       {"name": "A\nB", "type": "hinge", "a": "ground", "b": "crank"}]})");

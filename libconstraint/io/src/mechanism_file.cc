@@ -1,72 +1,23 @@
 #include "constraint/io/mechanism_file.h"
 
-
-#include <cerrno>
 #include <cmath>
 #include <cstddef>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <set>
-#include <sstream>
+#include <cstdint>
 #include <vector>
 
 #include <fmt/format.h>
 #include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
-#include "constraint/io/one_line_error.h"
 #include "constraint/algebra/nearest_rotation.h"
+#include "json_fields.h"
+#include "json_joint_fields.h"
 
 namespace constraint {
 namespace {
 
 using nlohmann::json;
-
-// A parse failure carrying its one-line message; caught at the file boundary.
-struct ParseError {
-  std::string message;
-};
-
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw ParseError{where + ": " + what};
-}
-
-std::string TypeName(const json& j) { return j.is_null() ? "null" : j.type_name(); }
-
-void CheckKeys(const json& object, const std::string& where, const std::set<std::string>& known) {
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    if (!known.count(it.key())) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      const std::string field = where.back() == ':' ? where + " " + it.key() : where + "." + it.key();
-      Fail(field, "unknown field (expected one of: " + list + ")");
-    }
-  }
-}
-
-double Number(const json& j, const std::string& where) {
-  if (!j.is_number()) Fail(where, "expected a number, got " + TypeName(j));
-  const double x = j.get<double>();
-  if (!std::isfinite(x)) Fail(where, "expected a finite number");
-  return x;
-}
-
-double NumberOr(const json& object, const char* key, const std::string& where, double fallback) {
-  return object.contains(key) ? Number(object[key], where + "." + key) : fallback;
-}
-
-Range ReadRange(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 2) Fail(where, "expected [lo, hi]");
-  const Range r{Number(j[0], where + "[0]"), Number(j[1], where + "[1]")};
-  if (r.lo > r.hi) Fail(where, fmt::format("lo > hi ({} > {})", r.lo, r.hi));
-  // The search splits the domain by its widths and volumes, which would overflow.
-  if (!std::isfinite(r.hi - r.lo)) {
-    Fail(where, fmt::format("the width hi - lo of [{}, {}] overflows a double; give a "
-                            "narrower range", r.lo, r.hi));
-  }
-  return r;
-}
+using namespace json_fields;
 
 constexpr double kMaxTargetRepair = 1e-2;
 
@@ -108,8 +59,7 @@ DhLink ReadLink(const json& j, const std::string& where) {
   if (!j.is_object()) Fail(where, "expected an object");
   CheckKeys(j, where, {"joint", "theta", "d", "alpha", "a", "range", "d_range", "name"});
   if (!j.contains("joint")) Fail(where + ".joint", "missing (\"R\", \"P\" or \"C\")");
-  if (!j["joint"].is_string()) Fail(where + ".joint", "expected a string, got " + TypeName(j["joint"]));
-  const std::string type = j["joint"].get<std::string>();
+  const std::string type = String(j["joint"], where + ".joint");
   DhLink link;
   if (type == "R") {
     link.joint = DhJoint::kRevolute;
@@ -155,67 +105,6 @@ DhLink ReadLink(const json& j, const std::string& where) {
   return link;
 }
 
-Eigen::Vector3d ReadVector(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 3) Fail(where, "expected [x, y, z]");
-  return {Number(j[0], where + "[0]"), Number(j[1], where + "[1]"), Number(j[2], where + "[2]")};
-}
-
-constraint::Frame ReadFrame(const json& j, const std::string& where) {
-  if (!j.is_object()) Fail(where, "expected an object with \"origin\", \"z\" and \"x\"");
-  CheckKeys(j, where, {"origin", "z", "x"});
-  constraint::Frame f;
-  if (j.contains("origin")) f.origin = ReadVector(j["origin"], where + ".origin");
-  if (j.contains("z")) f.z = ReadVector(j["z"], where + ".z");
-  if (j.contains("x")) {
-    f.x = ReadVector(j["x"], where + ".x");
-  } else if (j.contains("z") && f.z.allFinite() && f.z.norm() > 0) {
-    f.x = PerpendicularTo(f.z);  // a revolute's zero angle is well defined without an "x"
-  }
-  if (auto defect = FrameDefect(f)) throw ParseError{where + "." + *defect};
-  return f;
-}
-
-// "range": [lo, hi] for a joint of one variable, or {"theta": [lo, hi], …} by variable;
-// "value" likewise (a number, or an object by variable).
-void ReadSettings(const json& j, const std::string& where, Joint* joint) {
-  const auto specs = JointVariables(joint->type);
-  joint->variables.assign(specs.size(), {});
-  auto index_of = [&](const std::string& key, const std::string& field) -> size_t {
-    for (size_t v = 0; v < specs.size(); ++v) {
-      if (specs[v].suffix == key) return v;
-    }
-    std::string list;
-    for (const auto& s : specs) list += (list.empty() ? "" : ", ") + std::string(s.suffix);
-    Fail(field + "." + key, fmt::format("a {} joint has no variable '{}' (it has: {})",
-                                        JointTypeName(joint->type), key,
-                                        list.empty() ? "none" : list));
-  };
-  for (const char* key : {"range", "value"}) {
-    if (!j.contains(key)) continue;
-    const json& field = j[key];
-    const std::string fw = where + "." + key;
-    if (specs.empty()) Fail(fw, "a fixed joint has no variables");
-    const bool is_range = std::string(key) == "range";
-    auto set = [&](size_t v, const json& item, const std::string& iw) {
-      if (is_range) {
-        joint->variables[v].range = ReadRange(item, iw);
-      } else {
-        joint->variables[v].value = Number(item, iw);
-      }
-    };
-    if (field.is_object()) {
-      for (auto it = field.begin(); it != field.end(); ++it) {
-        set(index_of(it.key(), fw), it.value(), fw + "." + it.key());
-      }
-    } else if (specs.size() == 1) {
-      set(0, field, fw);
-    } else {
-      Fail(fw, fmt::format("a {} joint has {} variables: give an object by variable name",
-                           JointTypeName(joint->type), specs.size()));
-    }
-  }
-}
-
 Assembly ReadAssembly(const json& root, const std::string& path) {
   AssemblyBuilder builder;
   if (!root.contains("bodies")) Fail(path + ": bodies", "missing");
@@ -227,8 +116,7 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
   if (bodies.empty()) Fail(path + ": bodies", "the assembly has no bodies");
   auto name_of = [&](const json& item, const std::string& where) {
     if (!item.contains("name")) Fail(where + ".name", "missing");
-    if (!item["name"].is_string()) Fail(where + ".name", "expected a string, got " + TypeName(item["name"]));
-    const std::string name = item["name"].get<std::string>();
+    const std::string name = String(item["name"], where + ".name");
     if (name.empty()) Fail(where + ".name", "empty");
     return name;
   };
@@ -238,10 +126,7 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
     if (!b.is_object()) Fail(where, "expected an object");
     CheckKeys(b, where, {"name", "fixed", "description"});
     Body body{name_of(b, where), false};
-    if (b.contains("fixed")) {
-      if (!b["fixed"].is_boolean()) Fail(where + ".fixed", "expected true or false");
-      body.fixed = b["fixed"].get<bool>();
-    }
+    body.fixed = BoolOr(b, "fixed", where, false);
     builder.AddBody(std::move(body));
   }
   for (size_t i = 0; i < joints.size(); ++i) {
@@ -254,10 +139,10 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
     CheckKeys(j, where, {"name", "type", "body_a", "frame_a", "body_b", "frame_b", "range",
                          "value", "description"});
     if (!j.contains("type")) Fail(where + ".type", "missing");
-    if (!j["type"].is_string()) Fail(where + ".type", "expected a string, got " + TypeName(j["type"]));
-    const std::optional<JointType> type = ParseJointType(j["type"].get<std::string>());
+    const std::string type_name = String(j["type"], where + ".type");
+    const std::optional<JointType> type = ParseJointType(type_name);
     if (!type) {
-      Fail(where + ".type", "unknown joint type \"" + j["type"].get<std::string>() +
+      Fail(where + ".type", "unknown joint type \"" + type_name +
                                 "\" (expected revolute, prismatic, cylindrical, spherical, "
                                 "universal, planar or fixed)");
     }
@@ -270,11 +155,11 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
     joint.body_b = j["body_b"].get<std::string>();
     if (j.contains("frame_a")) joint.frame_a = ReadFrame(j["frame_a"], where + ".frame_a");
     if (j.contains("frame_b")) joint.frame_b = ReadFrame(j["frame_b"], where + ".frame_b");
-    ReadSettings(j, where, &joint);
+    ReadJointSettings(j, where, joint.type, &joint.variables);
     builder.AddJoint(std::move(joint));
   }
   StatusOr<Assembly> assembly = builder.Build();
-  if (!assembly.ok()) throw ParseError{path + ": " + assembly.status().message()};
+  if (!assembly.ok()) throw FieldError{path + ": " + assembly.status().message()};
   return std::move(assembly).value();
 }
 
@@ -352,11 +237,7 @@ class PathTracker {
 // One line: "f.json: dh_chain.links[1].alpha: malformed JSON: …".
 std::string JsonErrorMessage(const std::string& text, const std::string& path,
                              const json::exception& e) {
-  std::string what = e.what();
-  if (auto p = what.find("] "); what.rfind("[json.exception.", 0) == 0 && p != std::string::npos) {
-    what = what.substr(p + 2);
-  }
-  if (e.id == 406) what += " (not a finite number)";
+  const std::string what = JsonErrorText(e);
   PathTracker tracker;
   std::string where;
   try {
@@ -400,10 +281,7 @@ Problem Parse(const json& root, const std::string& path) {
   if (root["format"] != kMechanismFormat) {
     Fail(path + ": format", std::string("unsupported (expected \"") + kMechanismFormat + "\")");
   }
-  if (root.contains("name")) {
-    if (!root["name"].is_string()) Fail(path + ": name", "expected a string");
-    file.name = root["name"].get<std::string>();
-  }
+  if (root.contains("name")) file.name = String(root["name"], path + ": name");
   const bool assembly = root.contains("bodies") || root.contains("joints");
   if (assembly && root.contains("dh_chain")) {
     Fail(path + ": dh_chain", "a file holds a DH chain or an assembly (bodies and joints), not both");
@@ -457,14 +335,11 @@ Problem Parse(const json& root, const std::string& path) {
     if (o.contains("max_boxes")) file.solver.max_boxes = count("max_boxes");
     if (o.contains("max_memory_bytes")) file.solver.max_memory_bytes = count("max_memory_bytes");
     if (o.contains("redundant_equation")) {
-      if (!o["redundant_equation"].is_boolean()) Fail(ow + ".redundant_equation", "expected true or false");
-      file.formulation.redundant_equation = o["redundant_equation"].get<bool>();
+      file.formulation.redundant_equation = Bool(o["redundant_equation"], ow + ".redundant_equation");
       file.assembly_formulation.redundant_equation = file.formulation.redundant_equation;
     }
-    if (o.contains("redundant_loops")) {
-      if (!o["redundant_loops"].is_boolean()) Fail(ow + ".redundant_loops", "expected true or false");
-      file.assembly_formulation.redundant_loops = o["redundant_loops"].get<bool>();
-    }
+    file.assembly_formulation.redundant_loops =
+        BoolOr(o, "redundant_loops", ow, file.assembly_formulation.redundant_loops);
     if (o.contains("cyclic_permutations")) {
       const json& c = o["cyclic_permutations"];
       const auto mode = c.is_string() ? ParseCyclicPermutations(c.get<std::string>()) : std::nullopt;
@@ -481,38 +356,14 @@ Problem Parse(const json& root, const std::string& path) {
 }  // namespace
 
 StatusOr<Problem> ParseMechanism(const std::string& text, const std::string& path) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    // Syntax errors, and numbers that overflow a double (out_of_range.406 for 1e999).
-    return OneLineError(JsonErrorMessage(text, path, e));
-  }
-  try {
-    return Parse(root, path);
-  } catch (const ParseError& e) {
-    return OneLineError(e.message);
-  } catch (const std::exception& e) {
-    return OneLineError(path + ": " + e.what());
-  }
+  return ParseJson(text, path, [&](const json& root) { return Parse(root, path); },
+                   [&](const json::exception& e) { return JsonErrorMessage(text, path, e); });
 }
 
 StatusOr<Problem> ReadMechanismFile(const std::string& path) {
-  errno = 0;
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return Status::Error(path + ": cannot read: is a directory, not a mechanism file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    return Status::Error(path + ": cannot open the file for reading" +
-                         (error != 0 ? std::string(" (") + std::strerror(error) + ")" : ""));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Status::Error(path + ": read error");
-  return ParseMechanism(text.str(), path);
+  StatusOr<std::string> text = ReadTextFile(path, "the mechanism file");
+  if (!text.ok()) return text.status();
+  return ParseMechanism(*text, path);
 }
 
 }  // namespace constraint
