@@ -31,6 +31,8 @@
 #include "constraint/host/mates.h"
 #include "constraint/analyze/placement.h"
 #include "constraint/io/mechanism_file.h"
+#include "constraint/io/reader.h"
+#include "constraint/io/reader_registry.h"
 #include "constraint/io/result_file.h"
 #include "constraint/model/assembly.h"
 #include "constraint/model/dh_chain.h"
