@@ -1,8 +1,8 @@
 # Reader of OndselSolver (FreeCAD Assembly) .asmt files; no external dependency. The text
 # into its syntax (asmt_parse.cc, with asmt_expression.cc), what that means
-# (asmt_mapping.cc), and the public entry points (asmt_file.cc).
+# (asmt_mapping.cc), the public entry points (asmt_file.cc) and the Reader (asmt_reader.cc).
 add_library(constraint_asmt src/asmt_file.cc src/asmt_parse.cc src/asmt_expression.cc
-                            src/asmt_mapping.cc)
+                            src/asmt_mapping.cc src/asmt_reader.cc)
 add_library(constraint::asmt ALIAS constraint_asmt)
 target_include_directories(constraint_asmt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

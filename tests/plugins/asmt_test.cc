@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "constraint/asmt/asmt_file.h"
+#include "constraint/asmt/asmt_reader.h"
 #include "constraint/host/assembly_session.h"
 #include "constraint/analyze/placement.h"
 #include "constraint/pipeline/solve_mechanism.h"
@@ -407,6 +408,39 @@ TEST(AsmtTest, MotionsDriveTheirJointAtTheStartTime) {
   EXPECT_NE(f.warnings[0].find("motion 'M3': RotationZ: cannot evaluate 'spline(time)'"),
             std::string::npos)
       << f.warnings[0];
+}
+
+// The .asmt Reader, found by the extension: ReadOptions act as the AsmtReadOptions of
+// the same names.
+TEST(AsmtTest, TheReaderTakesTheReadOptions) {
+  ReaderRegistry readers;
+  RegisterAsmtReader(&readers);
+  StatusOr<Problem> refused = readers.Read(Sample("rackPinion.asmt"), {});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("'rackPinion#RackPinion' (RackPinionJoint, not a lower pair)"),
+            std::string::npos)
+      << refused.status().message();
+  ReadOptions skip;
+  skip.skip_unsupported_joints = true;
+  StatusOr<Problem> skipped = readers.Read(Sample("rackPinion.asmt"), skip);
+  ASSERT_TRUE(skipped.ok()) << skipped.status().message();
+  ASSERT_TRUE(skipped->is_assembly());
+  EXPECT_EQ(skipped->assembly->joints().size(), 5u);  // the grounding, three revolutes, the slider
+  EXPECT_FALSE(skipped->warnings.empty());
+
+  // fourbar.asmt's Motion1 drives Joint1 (at 0, its time-0 value) unless motions are off.
+  StatusOr<Problem> driven = readers.Read(Sample("fourbar.asmt"), {});
+  ASSERT_TRUE(driven.ok()) << driven.status().message();
+  EXPECT_EQ(driven->name, "Assembly1");
+  EXPECT_EQ(driven->path, Sample("fourbar.asmt"));
+  EXPECT_EQ(driven->placement.size(), driven->assembly->bodies().size());
+  ASSERT_TRUE(driven->assembly->joints()[0].setting(0).value.has_value());
+  EXPECT_NEAR(*driven->assembly->joints()[0].setting(0).value, 0.0, 1e-15);
+  ReadOptions free;
+  free.apply_motions = false;
+  StatusOr<Problem> moving = readers.Read(Sample("fourbar.asmt"), free);
+  ASSERT_TRUE(moving.ok()) << moving.status().message();
+  EXPECT_FALSE(moving->assembly->joints()[0].setting(0).value.has_value());
 }
 
 TEST(AsmtTest, BadInputIsOneLineNamingFileItemAndField) {
