@@ -38,6 +38,7 @@ TEST(StepPlugin, Available) {
 #include "constraint/step/part_features.h"
 #include "constraint/step/step_assembly.h"
 #include "constraint/step/step_mechanism.h"
+#include "constraint/step/step_reader.h"
 
 namespace constraint::step {
 namespace {
@@ -587,6 +588,47 @@ TEST(StepAssembly, SideFileErrorsNameTheItem) {
   EXPECT_NE(error(R"({"name": "A", "type": "revolute", "a": "ground", "b": "crank", "colour": 1})")
                 .find("(A).colour: unknown field"),
             std::string::npos);
+}
+
+// The STEP Reader: without a joints file an error says how to give one; with
+// data/step's joints file for AS1, the problem of the rod turning in its two brackets.
+TEST(StepAssembly, ReaderNeedsTheJointsFileAndGivesTheProblem) {
+  ReaderRegistry readers;
+  RegisterStepReader(&readers);
+  const std::string model = DataPath("as1-oc-214.stp");
+  StatusOr<Problem> none = readers.Read(model, {});
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.status().message(), model + ": a STEP file holds no joints: give them in a joints "
+                                             "file (format constraint-step-joints/1) with --joints JOINTS.json");
+  ReadOptions options;
+  options.joints_path = TempPath("no-such-joints.json");
+  StatusOr<Problem> missing = readers.Read(model, options);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().message().rfind(options.joints_path + ": cannot open the joints file", 0), 0u)
+      << missing.status().message();
+
+  options.joints_path = DataPath("as1-oc-214-joints.json");
+  StatusOr<Problem> problem = readers.Read(model, options);
+  ASSERT_TRUE(problem.ok()) << problem.status().message();
+  EXPECT_EQ(problem->name, "as1");  // the root product
+  EXPECT_EQ(problem->path, model);
+  ASSERT_TRUE(problem->is_assembly());
+  const Assembly& assembly = *problem->assembly;
+  ASSERT_EQ(assembly.bodies().size(), 3u);
+  ASSERT_EQ(assembly.joints().size(), 2u);
+  EXPECT_EQ(assembly.joints()[0].type, JointType::kRevolute);
+  EXPECT_EQ(assembly.joints()[1].type, JointType::kCylindrical);
+  // The placement: the fixed brackets at the world frame, the rod where the file has it
+  // (along world x at (-10, 75, 60)).
+  Eigen::Matrix4d rod;
+  rod << 0, 0, 1, -10, 0, 1, 0, 75, -1, 0, 0, 60, 0, 0, 0, 1;
+  ASSERT_EQ(problem->placement.size(), 3u);
+  for (size_t b = 0; b < 3; ++b) {
+    const Body& body = assembly.bodies()[b];
+    const Eigen::Matrix4d expected = body.fixed ? Eigen::Matrix4d::Identity() : rod;
+    EXPECT_EQ(body.fixed, body.name != "rod_1") << body.name;
+    EXPECT_LT((problem->placement[b] - expected).cwiseAbs().maxCoeff(), 1e-12) << body.name;
+  }
 }
 
 // Found by bench/fuzz/step_joint_file_fuzzer (minimised).
