@@ -30,6 +30,10 @@ add_executable(constraint_cli constraint_main.cc)
 set_target_properties(constraint_cli PROPERTIES OUTPUT_NAME constraint)
 target_link_libraries(constraint_cli PRIVATE constraint::constraint constraint::lp constraint::asmt constraint_plot
                                              CLI11::CLI11 fmt::fmt)
+if(TARGET constraint::step)  # STEP files (OpenCASCADE); without it a .step file is refused
+  target_link_libraries(constraint_cli PRIVATE constraint::step)
+  target_compile_definitions(constraint_cli PRIVATE CONSTRAINT_HAVE_STEP=1)
+endif()
 target_compile_options(constraint_cli PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(constraint_cli PRIVATE CONSTRAINT_VERSION_STRING="${PROJECT_VERSION}")
 install(TARGETS constraint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <iostream>
 #include <iterator>
 #include <limits>
@@ -18,12 +17,16 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
-#include "constraint/asmt/asmt_file.h"
+#include "constraint/asmt/asmt_reader.h"
 #include "constraint/io/mechanism_file.h"
+#include "constraint/io/reader_registry.h"
 #include "constraint/io/result_file.h"
 #include "constraint/lp/lp_pruner.h"
 #include "constraint/search/pruner_registry.h"
 #include "constraint/pipeline/solve_mechanism.h"
+#ifdef CONSTRAINT_HAVE_STEP
+#include "constraint/step/step_reader.h"
+#endif
 #include "joint_plot.h"
 #include "joint_plot_options.h"
 #include "output_path.h"
@@ -55,6 +58,7 @@ struct SolveArgs {
   std::string filter;
   bool skip_unsupported = false;  // .asmt: leave out joints that are not lower pairs
   bool free_motions = false;      // .asmt: do not drive the joints the file's motions drive
+  std::string joints;             // STEP: the joints side file
 };
 
 std::string Degrees(double radians) { return fmt::format("{:10.5f}", radians * 180 / std::numbers::pi); }
@@ -303,24 +307,42 @@ std::optional<std::int64_t> ParseByteCount(const std::string& text) {
   return value << shift;
 }
 
-// A mechanism file, or an OndselSolver (FreeCAD Assembly) file by its .asmt extension;
-// "-" reads a mechanism file from stdin.
-StatusOr<Problem> ReadInput(const SolveArgs& args) {
+// The formats `constraint solve` reads, by extension: mechanism JSON, .asmt and, when
+// the STEP plugin is built, STEP (otherwise a .step file is refused with the reason).
+ReaderRegistry Readers() {
+  ReaderRegistry readers;
+  RegisterBuiltinReaders(&readers);
+  RegisterAsmtReader(&readers);
+#ifdef CONSTRAINT_HAVE_STEP
+  step::RegisterStepReader(&readers);
+#else
+  readers.RegisterUnavailable("STEP", {".step", ".stp"},
+                              "the STEP plugin (plugins/step) was not built: it needs OpenCASCADE "
+                              "(scripts/deps.sh) and CONSTRAINT_WITH_OCCT=ON");
+#endif
+  return readers;
+}
+
+// The file through the reader its extension selects; "-" reads a mechanism file from
+// stdin.
+StatusOr<Problem> ReadInput(const SolveArgs& args, const ReaderRegistry& readers) {
   if (args.file == "-") {
+    if (!args.joints.empty()) {
+      return Status::Error("<stdin>: a joints file (" + args.joints +
+                           ") was given, but a mechanism JSON file holds its own joints");
+    }
     const std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
     return ParseMechanism(text, "<stdin>");
   }
-  if (std::filesystem::path(args.file).extension() != ".asmt") return ReadMechanismFile(args.file);
-  AsmtReadOptions options;
+  ReadOptions options;
   options.skip_unsupported_joints = args.skip_unsupported;
   options.apply_motions = !args.free_motions;
-  StatusOr<AsmtFile> asmt = ReadAsmtFile(args.file, options);
-  if (!asmt.ok()) return asmt.status();
-  return ToProblem(*asmt);
+  options.joints_path = args.joints;
+  return readers.Read(args.file, options);
 }
 
-int RunSolve(const SolveArgs& args) {
-  StatusOr<Problem> mechanism = ReadInput(args);
+int RunSolve(const SolveArgs& args, const ReaderRegistry& readers) {
+  StatusOr<Problem> mechanism = ReadInput(args, readers);
   if (!mechanism.ok()) {
     fmt::print(stderr, "constraint: {}\n", mechanism.status().message());
     return 2;
@@ -461,10 +483,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", CONSTRAINT_VERSION_STRING, "Print the version and exit");
   SolveArgs args;
+  const ReaderRegistry readers = Readers();
   CLI::App* solve = app.add_subcommand("solve", "Solve a mechanism file and print the solutions");
   solve->add_option("file", args.file,
-                    "Mechanism file (JSON, format constraint-mechanism/1), or an OndselSolver / "
-                    "FreeCAD Assembly file (.asmt); - reads a mechanism file from stdin")
+                    "The model, in the format its extension names: " + readers.FormatList() +
+                        "; - reads mechanism JSON (constraint-mechanism/1) from stdin")
       ->required();
   solve->add_option("--sigma", args.sigma,
                     "Resolution: largest side of a solution box, in t = tan(theta/2) and length "
@@ -514,6 +537,9 @@ int main(int argc, char** argv) {
                   "screws...), each with a warning, instead of refusing the file");
   solve->add_flag("--free-motions", args.free_motions,
                   ".asmt: do not drive the joints the file's motions drive (at its start time)");
+  solve->add_option("--joints", args.joints,
+                    "STEP: the joints side file (JSON, constraint-step-joints/1): the joints "
+                    "between the parts, the fixed parts, ranges and driven values");
   solve->add_option("--json", args.json_out,
                     "Write the result file (JSON) here; - writes it to stdout instead of the summary");
   solve->add_option("--plot", args.plot_out,
@@ -553,7 +579,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return app.got_subcommand(plot) ? cli::RunPlot(plot_args) : RunSolve(args);
+    return app.got_subcommand(plot) ? cli::RunPlot(plot_args) : RunSolve(args, readers);
   } catch (const std::exception& e) {
     fmt::print(stderr, "constraint: internal error: {}\n", e.what());
     return 4;

@@ -1,9 +1,11 @@
 // Tests of the `constraint` program as a user runs it: exit status, what goes to stdout
 // and stderr, and the result file (README, "Command line" and "Result files").
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <gmock/gmock.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -34,7 +36,8 @@ std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
 
 const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes", "--max-memory",
                                 "--redundant", "--no-redundant", "--verify-along", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet",
-                                "--cyclic", "--redundant-loops", "--eliminate", "--skip-unsupported", "--free-motions"};
+                                "--cyclic", "--redundant-loops", "--eliminate", "--skip-unsupported", "--free-motions",
+                                "--joints"};
 
 TEST(CliTest, HelpMentionsEveryOption) {
   for (const std::string args : {"--help", "solve --help"}) {
@@ -127,6 +130,67 @@ TEST(CliTest, SolvesAFreeCadAssemblyFileNearestModeFirst) {
   const CliRun refused = RunCli("solve " + Quote(kData + "/asmt/rackPinion.asmt"));
   EXPECT_EQ(refused.exit_code, 2);
   ExpectOneLineError(refused, "RackPinion");
+}
+
+// A STEP file of data/step with its joints file: AS1's rod turns in the two fixed
+// L-brackets (revolute A, driven 0.5 rad, and cylindrical B, on one axis), so in the one
+// configuration B turns as A does and does not slide, and the rod is its placement in
+// the file turned 0.5 rad about its own axis (its z, along world x through (-10, 75, 60)).
+TEST(CliTest, SolvesAStepFileWithItsJointsFile) {
+  const std::string model = kData + "/step/as1-oc-214.stp";
+  const std::string joints = kData + "/step/as1-oc-214-joints.json";
+  testing::ScratchDir dir;
+  const std::string out = dir.Path("result.json");
+  const CliRun run = RunCli("solve " + Quote(model) + " --joints " + Quote(joints) + " --json " + Quote(out));
+#ifndef CONSTRAINT_HAVE_STEP
+  ExpectOneLineError(run, model + ": cannot read STEP files: the STEP plugin (plugins/step) was not built");
+#else
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("Mechanism: " + model + " (as1)"));
+  EXPECT_THAT(run.out, HasSubstr("1 configuration"));
+  const json result = json::parse(ReadText(out));
+  ASSERT_EQ(result.at("solutions").size(), 1u);
+  const json& solution = result["solutions"][0];
+  EXPECT_NEAR(solution.at("joints").at("A.theta").get<double>(), 0.5, 1e-15);
+  EXPECT_NEAR(solution["joints"].at("B.theta").get<double>(), 0.5, 1e-9);
+  EXPECT_NEAR(solution["joints"].at("B.d").get<double>(), 0.0, 1e-9);
+  Eigen::Matrix4d placement, turn = Eigen::Matrix4d::Identity();
+  placement << 0, 0, 1, -10, 0, 1, 0, 75, -1, 0, 0, 60, 0, 0, 0, 1;
+  turn.topLeftCorner<2, 2>() << std::cos(0.5), -std::sin(0.5), std::sin(0.5), std::cos(0.5);
+  const Eigen::Matrix4d expected = placement * turn;
+  const json& pose = solution.at("poses").at("rod_1").at("matrix");
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_NEAR(pose.at(r).at(c).get<double>(), expected(r, c), 1e-9) << r << ", " << c;
+    }
+  }
+  // Without the joints file: one line saying how to give it.
+  const CliRun no_joints = RunCli("solve " + Quote(model));
+  ExpectOneLineError(no_joints, model + ": a STEP file holds no joints");
+  EXPECT_THAT(no_joints.err, HasSubstr("--joints"));
+#endif
+}
+
+// The format is the extension's, in any case; an unknown one is refused in one line
+// that names the file and the formats; a joints file only goes with a STEP file.
+TEST(CliTest, ChoosesTheFormatByTheExtension) {
+  testing::ScratchDir dir;
+  const std::string upper = dir.Path("WRIST.JSON");
+  std::filesystem::copy_file(kData + "/mechanisms/spherical-wrist.json", upper);
+  const CliRun run = RunCli("solve " + Quote(upper));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("2 solutions (2 certified)"));
+
+  const std::string other = dir.Write("wrist.mech", ReadText(kData + "/mechanisms/spherical-wrist.json"));
+  const CliRun unknown = RunCli("solve " + Quote(other));
+  ExpectOneLineError(unknown, other + ": unknown file format '.mech' (known: mechanism JSON (.json), "
+                              "FreeCAD assembly (.asmt), STEP (.step, .stp");
+
+  const CliRun joints = RunCli("solve " + Quote(upper) + " --joints " + Quote(dir.Path("j.json")));
+  ExpectOneLineError(joints, upper + ": a joints file (" + dir.Path("j.json") +
+                                 ") was given, but a mechanism JSON file holds its own joints");
+  const CliRun piped = RunCli("solve - --joints j.json", 0, kData + "/mechanisms/spherical-wrist.json");
+  ExpectOneLineError(piped, "<stdin>: a joints file (j.json) was given");
 }
 
 TEST(CliTest, QuietPrintsNothingOnStdout) {
