@@ -5,7 +5,7 @@ option(CONSTRAINT_WITH_PLPLOT "constraint plot on PLplot and its cairo drivers" 
 add_library(constraint_plot STATIC plot_data.cc joint_plot_options.cc plot_command.cc
                                    output_path.cc)
 target_link_libraries(constraint_plot PUBLIC constraint::constraint PRIVATE fmt::fmt
-                                              nlohmann_json::nlohmann_json)
+                                              nlohmann_json::nlohmann_json constraint_json_fields)
 target_include_directories(constraint_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(constraint_plot PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 if(CONSTRAINT_WITH_PLPLOT)
@@ -30,6 +30,10 @@ add_executable(constraint_cli constraint_main.cc)
 set_target_properties(constraint_cli PROPERTIES OUTPUT_NAME constraint)
 target_link_libraries(constraint_cli PRIVATE constraint::constraint constraint::lp constraint::asmt constraint_plot
                                              CLI11::CLI11 fmt::fmt)
+if(TARGET constraint::step)  # STEP files (OpenCASCADE); without it a .step file is refused
+  target_link_libraries(constraint_cli PRIVATE constraint::step)
+  target_compile_definitions(constraint_cli PRIVATE CONSTRAINT_HAVE_STEP=1)
+endif()
 target_compile_options(constraint_cli PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(constraint_cli PRIVATE CONSTRAINT_VERSION_STRING="${PROJECT_VERSION}")
 install(TARGETS constraint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
