@@ -328,6 +328,36 @@ TEST(SolveByPartsTest, TheSmallestSetOfConflictingJointsIsNamed) {
   EXPECT_THAT(message, ::testing::Not(HasSubstr("ball")));
 }
 
+TEST(SolveByPartsTest, CoaxialJointsFarFromTheOriginCloseAtOnePoint) {
+  // A rod turning in one hole (revolute, driven) and turning and sliding in another on
+  // the same axis (cylindrical), far from the origin: the loop's constants cancel to
+  // rounding, which must not set the length unit (a unit of 2^-46 made d's range
+  // astronomically wide in search units).
+  for (const double far : {0.0, 75.0, 1e4}) {
+    Frame axis;
+    axis.origin = {-10, far, 60};
+    axis.z = {1, 0, 0};
+    axis.x = {0, 1, 0};
+    Frame own;
+    own.z = {1, 0, 0};
+    own.x = {0, 1, 0};
+    AssemblyBuilder b;
+    b.AddBody({"ground", true}).AddBody({"rod"});
+    b.AddJoint({"A", JointType::kRevolute, "ground", axis, "rod", own, {{.value = 0.5}}});
+    b.AddJoint({"B", JointType::kCylindrical, "ground", axis, "rod", own, {{}, {.range = Range{-50, 50}}}});
+    const Mat4 rod = axis.Transform() * testing::RotZ(0.5) * testing::RigidInverse(own.Transform());
+    const Problem p = AssemblyProblem(b, {Mat4::Identity(), rod});
+    const StatusOr<SolveReport> report = SolveMechanism(p, p.solver);
+    ASSERT_TRUE(report.ok()) << report.status().message();
+    ASSERT_EQ(report->parts.size(), 1u);
+    ASSERT_EQ(report->parts[0].modes.size(), 1u) << "far " << far;
+    EXPECT_TRUE(report->parts[0].modes[0].certified);
+    EXPECT_NEAR(report->parts[0].modes[0].values[0], 0.5, 1e-9);  // B.theta
+    EXPECT_NEAR(report->parts[0].modes[0].values[1], 0.0, 1e-9);  // B.d
+    EXPECT_LT(report->summary.processed_boxes, 100);
+  }
+}
+
 TEST(SolveByPartsTest, AFourBarThatCannotCloseAtTheDrivenAngleSaysSo) {
   AssemblyBuilder far;
   far.AddBody({"ground", true});

@@ -160,7 +160,7 @@ TEST(CliTest, SolvesAStepFileWithItsJointsFile) {
 #else
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("Mechanism: " + model + " (as1)"));
-  EXPECT_THAT(run.out, HasSubstr("1 configuration"));
+  EXPECT_THAT(run.out, HasSubstr("1 mode (1 certified)"));
   const json result = json::parse(ReadText(out));
   ASSERT_EQ(result.at("solutions").size(), 1u);
   const json& solution = result["solutions"][0];

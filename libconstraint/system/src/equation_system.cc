@@ -73,10 +73,14 @@ double LengthUnit(const std::vector<LoopClosure>& loops) {
       // (times the norm of q, which merged constants keep near 1).
       const Quaternion<double>& d = f.constant.dual;
       const Quaternion<double>& r = f.constant.real;
+      const Quaternion<double>& dr = f.radius.dual;
       const double rotation = std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
       if (!(rotation > 0)) continue;
-      longest = std::max(longest, 2 * std::sqrt(d.w * d.w + d.x * d.x + d.y * d.y + d.z * d.z) /
-                                      rotation);
+      // A translation within its rounding radius is no length at all (frames that cancel,
+      // as two coaxial joints between the same bodies): it must not set the unit.
+      const double norm = std::sqrt(d.w * d.w + d.x * d.x + d.y * d.y + d.z * d.z);
+      if (norm <= 4 * (std::abs(dr.w) + std::abs(dr.x) + std::abs(dr.y) + std::abs(dr.z))) continue;
+      longest = std::max(longest, 2 * norm / rotation);
     }
   }
   if (!(longest > 0) || !std::isfinite(longest)) return 1.0;

@@ -70,7 +70,8 @@ class EquationSystem {
 inline constexpr int kMaxClosureVariables = 20;
 
 /// The length unit of a system of `loops`: the power of two nearest the longest
-/// translation among their constant factors (1 if there is none).
+/// translation among their constant factors, leaving out translations within their
+/// rounding radius (1 if there is none).
 double LengthUnit(const std::vector<LoopClosure>& loops);
 
 /// Builds the closure equations of `loops`, with lengths in units of their
