@@ -513,3 +513,62 @@ TEST(AsmtTest, TruncatedAndCorruptFilesNeverCrash) {
 
 }  // namespace
 }  // namespace constraint
+
+namespace constraint {
+namespace {
+
+// fourbar.asmt with `replace` replaced by `with` (once; the text must hold it).
+std::string EditedFourBar(const std::string& replace, const std::string& with) {
+  std::string text = ReadText(Sample("fourbar.asmt"));
+  const size_t at = text.find(replace);
+  EXPECT_NE(at, std::string::npos) << replace;
+  if (at != std::string::npos) text.replace(at, replace.size(), with);
+  return text;
+}
+
+TEST(AsmtTest, AJointWithAnEmptyNameGetsOneFromItsLine) {
+  // FreeCAD writes joints whose Name has no value line.
+  const std::string text = EditedFourBar("\t\t\t\tName\n\t\t\t\t\tJoint2\n", "\t\t\t\tName\n\t\t\t\t\t\n");
+  StatusOr<AsmtFile> file = ParseAsmt(text, "noname.asmt");
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  bool named = false;
+  for (const Joint& j : file->assembly.joints()) named = named || j.name.rfind("RevoluteJoint@line", 0) == 0;
+  EXPECT_TRUE(named);
+  bool warned = false;
+  for (const std::string& w : file->warnings) warned = warned || w.find("no name") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // It still assembles as the four-bar does: two certified modes.
+  const Problem p = ToProblem(*file);
+  const StatusOr<SolveReport> report = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  ASSERT_EQ(report->parts.size(), 1u);
+  EXPECT_EQ(report->parts[0].modes.size(), 2u);
+}
+
+TEST(AsmtTest, AJointBetweenTwoGroundMarkersHoldsOrIsNamedAsInconsistent) {
+  // The assembly's Marker1 is at (2, 0, 0), Marker2 at the origin, both with z up.
+  auto with_joint = [](const std::string& type) {
+    return EditedFourBar("\t\tJoints\n", "\t\tJoints\n\t\t\t" + type +
+                                             "\n\t\t\t\tName\n\t\t\t\t\tGround\n\t\t\t\tMarkerI\n"
+                                             "\t\t\t\t\t/Assembly1/Marker2\n\t\t\t\tMarkerJ\n"
+                                             "\t\t\t\t\t/Assembly1/Marker1\n");
+  };
+  // A planar joint allows the shift in its plane: it holds, and constrains nothing.
+  StatusOr<AsmtFile> planar = ParseAsmt(with_joint("PlanarJoint"), "ground-planar.asmt");
+  ASSERT_TRUE(planar.ok()) << planar.status().message();
+  EXPECT_EQ(planar->assembly.joints().size(), 4u);
+  bool noted = false;
+  for (const std::string& w : planar->warnings) noted = noted || w.find("joint 'Ground'") != std::string::npos;
+  EXPECT_TRUE(noted);
+  // A revolute joint needs the two origins on one axis: 2 apart, inconsistent.
+  StatusOr<AsmtFile> revolute = ParseAsmt(with_joint("RevoluteJoint"), "ground-revolute.asmt");
+  ASSERT_FALSE(revolute.ok());
+  const std::string& message = revolute.status().message();
+  EXPECT_NE(message.find("ground-revolute.asmt"), std::string::npos) << message;
+  EXPECT_NE(message.find("joint 'Ground'"), std::string::npos) << message;
+  EXPECT_NE(message.find("inconsistent"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace constraint

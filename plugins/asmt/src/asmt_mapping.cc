@@ -18,6 +18,7 @@
 
 #include "asmt_expression.h"
 #include "constraint/algebra/nearest_rotation.h"
+#include "constraint/analyze/placement.h"
 
 namespace constraint::asmt_internal {
 namespace {
@@ -289,11 +290,63 @@ std::string UnsupportedWhy(std::string_view type) {
   return fmt::format("unknown joint type '{}'", type);
 }
 
+// A joint's name; FreeCAD writes joints with an empty one, which get "<type>@line<N>".
+std::string JointNameOf(const Node& jn) {
+  if (const Node* f = jn.Child("Name"); f && f->children.empty()) {
+    return fmt::format("{}@line{}", jn.text, jn.line);
+  }
+  return TextValue(jn, "Name", fmt::format("Joints: {}", jn.text));
+}
+
+// The lower pair a simple joint kind maps to (none for the compounds).
+std::optional<JointType> SimpleType(Kind kind) {
+  switch (kind) {
+    case Kind::kFixed: return JointType::kFixed;
+    case Kind::kRevolute: return JointType::kRevolute;
+    case Kind::kCylindrical: return JointType::kCylindrical;
+    case Kind::kTranslational: return JointType::kPrismatic;
+    case Kind::kSpherical: return JointType::kSpherical;
+    case Kind::kUniversal: return JointType::kUniversal;
+    case Kind::kPlanar: return JointType::kPlanar;
+    default: return std::nullopt;
+  }
+}
+
+// How far a joint of `type` between frames fi and fj on one body is from holding: the
+// smallest error of F_i · M(q) · F_j⁻¹ − I over the orientations OndselSolver accepts
+// (z_J = ±z_I, x_J = ±x_I), q read from the frames as a placement would give it.
+double SameBodyJointError(JointType type, const Eigen::Matrix4d& fi, const Eigen::Matrix4d& fj,
+                          double bound) {
+  double best = 1e300;
+  for (int turn = -1; turn < 3; ++turn) {
+    Eigen::Matrix4d fjt = turn < 0 ? fj : fj * HalfTurn(turn);
+    if (type == JointType::kUniversal) {  // as mapped below: frame b is (y_J, z_J, x_J)
+      Eigen::Matrix4d perm = Eigen::Matrix4d::Zero();
+      perm(1, 0) = 1, perm(2, 1) = 1, perm(0, 2) = 1, perm(3, 3) = 1;
+      fjt = fjt * perm;
+    }
+    AssemblyBuilder builder;
+    builder.AddBody({"a", true}).AddBody({"b"});
+    Joint joint{"check", type, "a", Frame::FromTransform(fi), "b", Frame::FromTransform(fjt), {}};
+    joint.variables.resize(JointVariables(type).size());
+    for (size_t v = 0; v < joint.variables.size(); ++v) {
+      if (JointVariables(type)[v].kind == VariableKind::kLength) joint.variables[v].range = Range{-2 * bound, 2 * bound};
+    }
+    builder.AddJoint(joint);
+    StatusOr<Assembly> a = builder.Build();
+    if (!a.ok()) continue;
+    const std::vector<Eigen::Matrix4d> same(2, Eigen::Matrix4d::Identity());
+    const std::vector<double> q = JointValuesFromPlacements(*a, same);
+    best = std::min(best, (JointTransform(a->joints()[0], q) - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff());
+  }
+  return best;
+}
+
 void Mapper::ReadJoints(const Node& joints) {
   // Refuse unsupported joints all at once, by name, before mapping anything.
   std::vector<std::string> unsupported;
   for (const Node& jn : joints.children) {
-    const std::string name = TextValue(jn, "Name", fmt::format("Joints: {}", jn.text));
+    const std::string name = JointNameOf(jn);
     if (KindOf(jn.text) == Kind::kUnsupported) {
       unsupported.push_back(fmt::format("'{}' ({})", name, UnsupportedWhy(jn.text)));
       if (options_.skip_unsupported_joints) {
@@ -315,9 +368,13 @@ void Mapper::ReadJoints(const Node& joints) {
   for (const Node& jn : joints.children) {
     const Kind kind = KindOf(jn.text);
     if (kind == Kind::kUnsupported) continue;
-    const std::string name = TextValue(jn, "Name", "Joints");
+    const std::string name = JointNameOf(jn);
     const std::string where = fmt::format("joint '{}'", name);
     if (handles_.count(name)) Fail(where, "Name: used twice", jn.line);
+    if (jn.Child("Name") && jn.Child("Name")->children.empty()) {
+      warnings_.push_back(fmt::format("{} (line {}): the file gives it no name; called '{}'", jn.text,
+                                      jn.line, name));
+    }
     for (const Node& f : jn.children) {
       const bool known = f.text == "Name" || f.text == "MarkerI" || f.text == "MarkerJ" ||
                          (HasDistance(kind) && f.text == "distanceIJ") ||
@@ -330,10 +387,26 @@ void Mapper::ReadJoints(const Node& joints) {
     const Marker mi = FindMarker(jn, "MarkerI", where, &h.marker_i);
     const Marker mj = FindMarker(jn, "MarkerJ", where, &h.marker_j);
     if (mi.body == mj.body) {
-      Fail(where,
-           fmt::format("MarkerI and MarkerJ are both on '{}'",
-                       bodies_[static_cast<size_t>(mi.body)].name),
-           jn.line);
+      // Two markers on one body (often both on the ground): nothing can move between
+      // them, so the joint holds as the markers are, or the file is inconsistent.
+      const std::string& body = bodies_[static_cast<size_t>(mi.body)].name;
+      const std::optional<JointType> simple = SimpleType(kind);
+      if (!simple || (HasDistance(kind) && jn.Child("distanceIJ"))) {
+        Fail(where, fmt::format("MarkerI and MarkerJ are both on '{}' (a {} between them is not "
+                                "supported)", body, jn.text), jn.line);
+      }
+      Eigen::Matrix4d fi = mi.frame;
+      if (HasOffset(kind) && jn.Child("offset")) fi = fi * Trans(0, 0, NumberValue(jn, "offset", where));
+      const double error = SameBodyJointError(*simple, fi, mj.frame, bound_);
+      if (!(error <= 1e-9 * std::max(1.0, bound_))) {
+        Fail(where, fmt::format("MarkerI and MarkerJ are both on '{}' and the {} does not hold "
+                                "between them (off by {:.3g}): the assembly is inconsistent",
+                                body, jn.text, error), jn.line);
+      }
+      warnings_.push_back(fmt::format("{}: MarkerI and MarkerJ are both on '{}' and it holds there; "
+                                      "left out (it constrains nothing)", where, body));
+      handles_[name] = JointHandle{};
+      continue;
     }
     Eigen::Matrix4d fi = mi.frame, fj = mj.frame;
     double distance = 0.0;
