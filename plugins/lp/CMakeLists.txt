@@ -15,20 +15,8 @@ if(CONSTRAINT_WITH_CLP)
 endif()
 
 if(CONSTRAINT_LP_HAVE_CLP)
-  add_library(constraint_lp src/lp_pruner_clp.cc)
+  constraint_add_plugin(lp SOURCES src/lp_pruner_clp.cc)
   target_link_libraries(constraint_lp PRIVATE PkgConfig::CLP)
 else()
-  add_library(constraint_lp src/lp_pruner_stub.cc)
+  constraint_add_plugin(lp SOURCES src/lp_pruner_stub.cc)
 endif()
-add_library(constraint::lp ALIAS constraint_lp)
-target_include_directories(constraint_lp PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(constraint_lp PUBLIC constraint::constraint)
-target_compile_options(constraint_lp PRIVATE ${CONSTRAINT_WARNING_FLAGS})
-set_target_properties(constraint_lp PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME lp
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-install(TARGETS constraint_lp EXPORT constraintTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
