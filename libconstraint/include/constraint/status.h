@@ -8,23 +8,55 @@
 
 namespace constraint {
 
-/// Success, or a one-line message for a recoverable error (a bad file, a bad field).
-/// Copyable value type, in the manner of absl::Status.
+/// What kind of outcome a Status is, so that a caller (the C API, a host) can act on it
+/// without reading its message.
+enum class StatusCode {
+  kOk,                  ///< Success.
+  kInvalidArgument,     ///< A bad name, field or value; a file that cannot be read.
+  kNotFound,            ///< No such body, joint variable or mode.
+  kFailedPrecondition,  ///< The call needs another state first (e.g. a solve before a drag).
+  kCancelled,           ///< Stopped by a cancel request (CancelToken); nothing was changed.
+  kInternal,            ///< A broken invariant: a bug.
+};
+
+/// Success, or a code and a one-line message for a recoverable error (a bad file, a bad
+/// field, a cancelled solve). Copyable value type, in the manner of absl::Status.
 class Status {
  public:
   static Status Ok() { return Status(); }
-  static Status Error(std::string message) { return Status(std::move(message)); }
-
-  bool ok() const { return !message_.has_value(); }
-  const std::string& message() const {
-    static const std::string kEmpty;
-    return message_ ? *message_ : kEmpty;
+  /// An invalid argument (the most common error: bad input).
+  static Status Error(std::string message) {
+    return Status(StatusCode::kInvalidArgument, std::move(message));
   }
+  /// @throws std::invalid_argument for StatusCode::kOk (an error needs an error code).
+  static Status Error(StatusCode code, std::string message) {
+    if (code == StatusCode::kOk) throw std::invalid_argument("Status::Error: kOk is not an error");
+    return Status(code, std::move(message));
+  }
+  static Status NotFound(std::string message) {
+    return Status(StatusCode::kNotFound, std::move(message));
+  }
+  /// The call needs another state first (StatusCode::kFailedPrecondition).
+  static Status BadState(std::string message) {
+    return Status(StatusCode::kFailedPrecondition, std::move(message));
+  }
+  static Status Cancelled(std::string message) {
+    return Status(StatusCode::kCancelled, std::move(message));
+  }
+  static Status Internal(std::string message) {
+    return Status(StatusCode::kInternal, std::move(message));
+  }
+
+  bool ok() const { return code_ == StatusCode::kOk; }
+  StatusCode code() const { return code_; }
+  /// "" when ok().
+  const std::string& message() const { return message_; }
 
  private:
   Status() = default;
-  explicit Status(std::string message) : message_(std::move(message)) {}
-  std::optional<std::string> message_;
+  Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
+  StatusCode code_ = StatusCode::kOk;
+  std::string message_;
 };
 
 /// A value of type T, or the Status that explains why there is none.
