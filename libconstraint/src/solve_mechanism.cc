@@ -49,6 +49,14 @@ void OrderByPlacement(const Assembly& assembly, const std::vector<Eigen::Matrix4
   solutions = std::move(s2);
 }
 
+// The share of the pipeline's progress that phase 1 (the planner's race) takes before
+// phase 2, and that the search takes before a filter pass.
+constexpr double kFirstStageProgress = 0.9;
+
+Status Cancelled(const MechanismFile& mechanism) {
+  return Status::Cancelled(mechanism.path + ": cancelled");
+}
+
 Status LoopTooLarge(const std::string& which, int unknowns, const std::string& advice) {
   return Status::Error(fmt::format(
       "{} has {} unknown joint variables; at most {} are supported (its closure equations "
@@ -115,6 +123,15 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
     }
     const EquationSystem system =
         formulation ? formulation->system() : BuildDhSystem(mechanism.chain, mechanism.formulation);
+    if (options.cancel.cancelled()) return Cancelled(mechanism);
+    // Each search gets the time left of the limit, and its share of the progress.
+    const double search_share = strategy.filter ? kFirstStageProgress : 1.0;
+    auto stage = [&](double from, double to) {
+      SolverOptions o = options;
+      o.progress = ProgressStage(options.progress, from * search_share, to * search_share);
+      o.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+      return o;
+    };
     report.variables = system.VariableNames();
     for (const Variable& v : system.variables()) report.variable_kinds.push_back(v.kind);
     SearchResult search;
@@ -122,9 +139,9 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
     // the closure equations are searched as they are.
     const bool trapezoid = !strategy.pruner || strategy.pruner->name() == "trapezoid";
     if (mechanism.eliminate.empty() && (mechanism.strategy == "plain" || !trapezoid)) {
-      search = Solve(system, options, strategy.pruner);
+      search = Solve(system, stage(0, 1), strategy.pruner);
     } else if (mechanism.eliminate.empty()) {
-      EliminationPlan plan = PlanElimination(system, options, strategy.pruner);
+      EliminationPlan plan = PlanElimination(system, stage(0, kFirstStageProgress), strategy.pruner);
       report.strategy = "auto";
       report.strategy_reason = plan.reason;
       report.planner_boxes = plan.probe_boxes;
@@ -137,8 +154,8 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
         for (int i = 0; i < system.num_variables(); ++i) {
           if (reduced->eliminated >> i & 1) report.eliminated.push_back(system.variables()[i].name);
         }
-        TwoPhaseResult phases =
-            CompleteTwoPhase(system, *reduced, std::move(plan.search), options, strategy.pruner);
+        TwoPhaseResult phases = CompleteTwoPhase(system, *reduced, std::move(plan.search),
+                                                 stage(kFirstStageProgress, 1), strategy.pruner);
         report.reduced_summary = phases.reduced.summary;
         search = std::move(phases.full);
       }
@@ -166,22 +183,34 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
       if (!reduced.ok()) {
         return Status::Error(mechanism.path + ": options.eliminate: " + reduced.status().message());
       }
-      TwoPhaseResult phases = SolveTwoPhase(system, *reduced, options, strategy.pruner);
+      TwoPhaseResult phases = SolveTwoPhase(system, *reduced, stage(0, 1), strategy.pruner);
       report.eliminated = mechanism.eliminate;
       report.reduced_summary = phases.reduced.summary;
       search = std::move(phases.full);
     }
+    // A search stopped inside by the time left reports the caller's limit.
+    auto limit_message = [&](SolverSummary* s) {
+      if (s->termination == Termination::kTimeLimit) s->message = TimeLimitMessage(options.time_limit_s);
+    };
+    limit_message(&search.summary);
+    limit_message(&report.reduced_summary);
     report.summary = search.summary;
     if (search.summary.termination == Termination::kInvalidOptions) {
       return Status::Error(mechanism.path + ": options: " + search.summary.message);
     }
+    if (options.cancel.cancelled()) return Cancelled(mechanism);
     if (strategy.pruner) report.pruner = strategy.pruner->name();
     if (strategy.filter && search.summary.complete()) {
       std::vector<Box> boxes;
       for (const SolutionBox& b : search.solution_boxes) boxes.push_back(b.box);
-      search = SolveFrom(system, boxes, options, strategy.filter);
+      SolverOptions filter = options;
+      filter.progress = ProgressStage(options.progress, search_share, 1);
+      filter.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+      search = SolveFrom(system, boxes, filter, strategy.filter);
+      limit_message(&search.summary);
       report.filter = strategy.filter->name();
       report.filter_summary = search.summary;
+      if (options.cancel.cancelled()) return Cancelled(mechanism);
     }
     AnalysisOptions analysis;
     analysis.closure_residual = [&](std::span<const double> values) {
@@ -189,6 +218,7 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
                          : ClosureResidual(mechanism.chain, values);
     };
     report.solutions = AnalyzeSolutions(system, search, analysis);
+    if (options.cancel.cancelled()) return Cancelled(mechanism);
     if (report.solutions.dimension > 0) {
       report.singular_points = FindSingularPoints(system, search, report.solutions.dimension);
     }
@@ -200,6 +230,12 @@ StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const Solve
       for (const std::string& w : report.assembly->warnings) report.warnings.push_back(w);
       OrderByPlacement(*mechanism.assembly, mechanism.placement, &report);
     }
+    if (options.cancel.cancelled()) return Cancelled(mechanism);
+    // The planner's plain winner leaves phase 2's share unreported.
+    const bool complete = report.summary.complete() &&
+                          (report.filter.empty() || report.filter_summary.complete()) &&
+                          (!report.two_phase() || report.reduced_summary.complete());
+    if (options.progress && complete) options.progress(1.0);
     report.total_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   } catch (const std::invalid_argument& e) {

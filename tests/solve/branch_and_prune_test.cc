@@ -1,5 +1,6 @@
 #include "constraint/solve/branch_and_prune.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -7,6 +8,7 @@
 
 #include "constraint/analyze/solution_set.h"
 #include "constraint/formulate/dh_closure.h"
+#include "test_support.h"
 
 namespace constraint {
 namespace {
@@ -94,6 +96,125 @@ TEST(BranchAndPruneTest, OptionsBoundThreadsAndMemory) {
   const SearchResult r = Solve(BuildDhSystem(chain), options);
   EXPECT_EQ(r.summary.termination, Termination::kInvalidOptions);
   EXPECT_NE(r.summary.message.find("threads"), std::string::npos) << r.summary.message;
+}
+
+TEST(BranchAndPruneTest, OptionsBoundTheTimeLimit) {
+  SolverOptions options;
+  std::string why;
+  EXPECT_EQ(options.time_limit_s, 0.0);  // no limit by default
+  for (const double bad : {-1.0, std::nan(""), HUGE_VAL}) {
+    options.time_limit_s = bad;
+    EXPECT_FALSE(options.IsValid(&why)) << bad;
+    EXPECT_NE(why.find("time_limit_s"), std::string::npos) << why;
+  }
+  options.time_limit_s = 1e300;  // far away, but a time
+  EXPECT_TRUE(options.IsValid(&why)) << why;
+}
+
+// The Bennett motion set at σ = 1e-6: millions of boxes (the plain search at 1e-5 took
+// 12 s), so any limit below a second stops it.
+struct LongSearch {
+  LongSearch() : m(testing::LoadMechanism("bennett-4r-exact")), system(BuildDhSystem(m.chain, m.formulation)) {
+    options = m.solver;
+    options.sigma = 1e-6;
+  }
+  MechanismFile m;
+  EquationSystem system;
+  SolverOptions options;
+};
+
+TEST(BranchAndPruneTest, ATimeLimitStopsTheSearchAndSaysSo) {
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    LongSearch search;
+    search.options.threads = threads;
+    search.options.time_limit_s = 0.2;
+    SearchResult r;
+    const double seconds = testing::SecondsTaken([&] { r = Solve(search.system, search.options); });
+    EXPECT_EQ(r.summary.termination, Termination::kTimeLimit);
+    EXPECT_FALSE(r.summary.complete());
+    EXPECT_NE(r.summary.message.find("time_limit_s = 0.2"), std::string::npos) << r.summary.message;
+    EXPECT_NE(r.summary.FullReport().find("stopped at the time limit (incomplete)"), std::string::npos);
+    EXPECT_GE(r.summary.time_s, 0.2);  // not before the limit
+    EXPECT_LT(seconds, 5.0);           // but soon after it
+    EXPECT_FALSE(r.unfinished.empty());
+    EXPECT_GT(r.summary.processed_boxes, 0);
+    EXPECT_LT(r.summary.resolved_share, 1.0);
+  }
+}
+
+TEST(BranchAndPruneTest, ACancelFromAnotherThreadStopsTheSearchPromptly) {
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    LongSearch search;
+    search.options.threads = threads;
+    const CancelToken token = search.options.cancel;  // shares the search's flag
+    SearchResult r;
+    double seconds = 0;
+    {
+      const testing::RunLater cancel(0.2, [token] { token.Cancel(); });
+      seconds = testing::SecondsTaken([&] { r = Solve(search.system, search.options); });
+    }
+    EXPECT_EQ(r.summary.termination, Termination::kCancelled);
+    EXPECT_NE(r.summary.message.find("cancelled"), std::string::npos) << r.summary.message;
+    EXPECT_GE(seconds, 0.2);  // it ran until the cancel
+    EXPECT_LT(seconds, 5.0);  // and stopped soon after
+    EXPECT_FALSE(r.unfinished.empty());
+    // The search only reads the flag: still raised, it stops the next one at once.
+    EXPECT_TRUE(token.cancelled());
+    const SearchResult again = SolveFrom(search.system, r.unfinished, search.options);
+    EXPECT_EQ(again.summary.termination, Termination::kCancelled);
+    EXPECT_EQ(again.summary.processed_boxes, 0);
+    EXPECT_EQ(again.unfinished.size(), r.unfinished.size());
+  }
+}
+
+TEST(BranchAndPruneTest, ACancelBeforeTheSearchStopsItAtTheFirstBox) {
+  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  SolverOptions options = m.solver;
+  const CancelToken copy = options.cancel;
+  copy.Cancel();
+  const SearchResult r = Solve(system, options);
+  EXPECT_EQ(r.summary.termination, Termination::kCancelled);
+  EXPECT_EQ(r.summary.processed_boxes, 0);
+  EXPECT_EQ(r.unfinished.size(), RootBoxes(system).size());
+  EXPECT_TRUE(r.solution_boxes.empty());
+  // Lowered, the flag stops nothing: the search completes with its 16 solutions' boxes.
+  EXPECT_TRUE(options.cancel.Clear());
+  EXPECT_FALSE(copy.cancelled());
+  EXPECT_FALSE(options.cancel.Clear());
+  const SearchResult whole = Solve(system, options);
+  EXPECT_TRUE(whole.summary.complete());
+  EXPECT_FALSE(whole.solution_boxes.empty());
+}
+
+// Progress on one thread and on two: every share in [0, 1], none below the one before
+// (with two workers too, whichever reports), some on the way, then 1.
+TEST(BranchAndPruneTest, ProgressNeverDecreasesAndEndsAtOne) {
+  const MechanismFile m = testing::LoadMechanism("bricard-trihedral-6r");  // ~26000 boxes
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    testing::ProgressLog log;
+    SolverOptions options = m.solver;
+    options.threads = threads;
+    options.progress = log.Callback();
+    const SearchResult r = Solve(system, options);
+    ASSERT_TRUE(r.summary.complete());
+    EXPECT_EQ(log.Problems(), "");
+    EXPECT_TRUE(log.ReportedOnTheWay());
+    EXPECT_TRUE(log.ReachedOne());
+  }
+  // A search stopped short does not claim to be done.
+  testing::ProgressLog log;
+  SolverOptions options = m.solver;
+  options.max_boxes = 9000;
+  options.progress = log.Callback();
+  ASSERT_EQ(Solve(system, options).summary.termination, Termination::kBoxLimit);
+  EXPECT_EQ(log.Problems(), "");
+  EXPECT_FALSE(log.shares().empty());
+  EXPECT_LT(log.shares().back(), 1.0);
 }
 
 }  // namespace

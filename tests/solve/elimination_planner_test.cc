@@ -125,5 +125,54 @@ TEST(EliminationPlannerTest, AgreesWithThePlainSearchOnTheRobots) {
   }
 }
 
+// The race reports progress (the candidate furthest ahead), never backwards, up to 1
+// when the winner completes: 6r-16 races six formulations and eliminates theta1, theta6.
+TEST(EliminationPlannerTest, TheRaceReportsProgressUpToOne) {
+  const MechanismFile m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  testing::ProgressLog log;
+  SolverOptions options = m.solver;
+  options.progress = log.Callback();
+  const EliminationPlan plan = PlanElimination(system, options);
+  ASSERT_TRUE(plan.search.summary.complete());
+  ASSERT_TRUE(plan.chosen.reduced.has_value()) << plan.reason;  // a real race, won by a reduction
+  EXPECT_EQ(log.Problems(), "");
+  EXPECT_TRUE(log.ReportedOnTheWay());
+  EXPECT_TRUE(log.ReachedOne());
+}
+
+// The trihedral Bricard loop at σ = 1e-5: seven candidates, a race of seconds (3 s at
+// 1e-4). A cancel from another thread and a time limit each end it soon, saying why.
+TEST(EliminationPlannerTest, TheRaceStopsAtACancelOrTheTimeLimit) {
+  const MechanismFile m = testing::LoadMechanism("bricard-trihedral-6r");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  SolverOptions options = m.solver;
+  options.sigma = 1e-5;
+  {
+    SolverOptions cancelled = options;
+    cancelled.cancel = CancelToken();
+    const CancelToken token = cancelled.cancel;
+    EliminationPlan plan;
+    double seconds = 0;
+    {
+      const testing::RunLater cancel(0.2, [token] { token.Cancel(); });
+      seconds = testing::SecondsTaken([&] { plan = PlanElimination(system, cancelled); });
+    }
+    EXPECT_EQ(plan.search.summary.termination, Termination::kCancelled) << plan.reason;
+    EXPECT_GE(seconds, 0.2);
+    EXPECT_LT(seconds, 5.0);
+  }
+  SolverOptions limited = options;
+  limited.cancel = CancelToken();  // a flag of its own: copies of the options share theirs
+  limited.time_limit_s = 0.3;
+  EliminationPlan plan;
+  const double seconds = testing::SecondsTaken([&] { plan = PlanElimination(system, limited); });
+  EXPECT_EQ(plan.search.summary.termination, Termination::kTimeLimit) << plan.reason;
+  EXPECT_NE(plan.search.summary.message.find("time_limit_s = 0.3"), std::string::npos)
+      << plan.search.summary.message;
+  EXPECT_GE(seconds, 0.3);
+  EXPECT_LT(seconds, 5.0);
+}
+
 }  // namespace
 }  // namespace constraint

@@ -41,6 +41,7 @@
 #include "constraint/model/variable_kind.h"
 #include "constraint/plugin/pruner_registry.h"
 #include "constraint/solve/box.h"
+#include "constraint/solve/cancel_token.h"
 #include "constraint/solve/branch_and_prune.h"
 #include "constraint/solve/corner_tables.h"
 #include "constraint/solve/elimination_planner.h"

@@ -33,6 +33,16 @@ Status CheckLoopSizes(const Assembly& assembly, const AssemblyFormulationOptions
 /// `options` (and filter) as `strategy` says, then cluster, refine and certify.
 /// Returns an error (not an exception) for a mechanism that cannot be formulated,
 /// such as one with a loop of more than kMaxLoopVariables unknowns.
+///
+/// options.time_limit_s bounds all its searches together (the planner's race, both
+/// phases, the filter), counted from the call; formulation and analysis come on top.
+/// A search stopped by it, or by max_boxes or max_memory_bytes, gives an incomplete
+/// report whose summary names the limit. When options.cancel is raised before the call
+/// returns, the searches stop at their next box and the call returns
+/// StatusCode::kCancelled with no report (the flag is left raised). options.progress
+/// gets one non-decreasing share of the whole solve: the search (with elimination,
+/// phase 1 for 0.9 and phase 2 for the rest; with a filter, the search for 0.9 and the
+/// filter for the rest), and 1 once a complete solve is analysed.
 StatusOr<SolveReport> SolveMechanism(const MechanismFile& mechanism, const SolverOptions& options,
                                      const SolveStrategy& strategy = {});
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -205,14 +206,17 @@ namespace {
 // What every worker shares: read-only once the search starts.
 struct SearchContext {
   SearchContext(const EquationSystem& s, const CornerTableLayout& l, const Pruner& p,
-                const SolverOptions& o)
-      : system(s), layout(l), pruner(p), options(o) {}
+                const SolverOptions& o, std::chrono::steady_clock::time_point t)
+      : system(s), layout(l), pruner(p), options(o), start(t) {}
   const EquationSystem& system;
   const CornerTableLayout& layout;
   const Pruner& pruner;
   const SolverOptions& options;
+  const std::chrono::steady_clock::time_point start;  // of the search, for the time limit
   std::atomic<std::int64_t> processed{0};  // counted only under a box limit
-  std::atomic<bool> stopped{false};  // the box or the memory limit was reached
+  std::atomic<bool> stopped{false};  // a limit was reached, or the search was cancelled
+  std::atomic<bool> cancelled{false};  // stopped by SolverOptions::cancel
+  std::atomic<bool> timed_out{false};  // stopped by the time limit
   // Bytes of every worker's stack arena, of the blocks handed between workers and of
   // the solution boxes: counted only under a memory limit.
   std::atomic<std::int64_t> memory{0};
@@ -220,6 +224,7 @@ struct SearchContext {
   std::int64_t solution_bytes = 0;  // the estimate for one solution box
   std::atomic<double> resolved{0.0};
   std::mutex progress_mutex;
+  double reported = 0.0;  // the last share reported (under progress_mutex)
 };
 
 // Adds `bytes` to the search's memory if that keeps it within the limit (always when
@@ -260,7 +265,7 @@ struct Worker {
   PrimaryChartCache primary;
   SolverSummary stats;
   std::vector<SolutionBox> solutions;
-  std::vector<Box> unfinished;  // left on the stack when the box limit stopped the search
+  std::vector<Box> unfinished;  // left on the stack when a limit or a cancel stopped the search
   std::int64_t unreported_boxes = 0;
   double unreported_resolved = 0.0;  // share of the volume resolved since the last report
 };
@@ -278,10 +283,23 @@ bool MakeRoom(SearchContext& ctx, Worker& w) {
 
 // Takes the box on top of the worker's stack through one step of Algorithm 3.1:
 // reduces it (Alg. 3.2) and pops it as empty or as a solution box, or replaces it by
-// its two halves (the lower on top). Returns false once the box or the memory limit is
-// reached; the box is then still on the stack, unprocessed.
+// its two halves (the lower on top). Returns false once the search is cancelled or a
+// limit (time, boxes, memory) is reached; the box is then still on the stack,
+// unprocessed.
 bool ProcessTop(SearchContext& ctx, Worker& w) {
   const int n = ctx.system.num_variables();
+  if (ctx.options.cancel.cancelled()) {
+    ctx.cancelled.store(true, std::memory_order_relaxed);
+    ctx.stopped.store(true, std::memory_order_relaxed);
+    return false;
+  }
+  if (ctx.options.time_limit_s > 0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - ctx.start).count() >=
+          ctx.options.time_limit_s) {
+    ctx.timed_out.store(true, std::memory_order_relaxed);
+    ctx.stopped.store(true, std::memory_order_relaxed);
+    return false;
+  }
   if (ctx.options.max_boxes > 0) {  // exact count, shared: only when there is a limit
     if (ctx.processed.fetch_add(1, std::memory_order_relaxed) + 1 > ctx.options.max_boxes) {
       ctx.stopped.store(true, std::memory_order_relaxed);
@@ -298,14 +316,20 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     }
   }
   // Progress is gathered per worker and published in batches, so that workers do not
-  // contend for one cache line on every box.
+  // contend for one cache line on every box. The share is read again under the lock:
+  // another worker may have added to it and reported since this one did.
   if (ctx.options.progress && ++w.unreported_boxes == kProgressInterval) {
     w.unreported_boxes = 0;
-    const double resolved =
-        ctx.resolved.fetch_add(w.unreported_resolved, std::memory_order_relaxed) + w.unreported_resolved;
+    ctx.resolved.fetch_add(w.unreported_resolved, std::memory_order_relaxed);
     w.unreported_resolved = 0.0;
     std::unique_lock<std::mutex> lock(ctx.progress_mutex, std::try_to_lock);
-    if (lock) ctx.options.progress(std::min(1.0, resolved));
+    if (lock) {
+      const double resolved = std::min(1.0, ctx.resolved.load(std::memory_order_relaxed));
+      if (resolved > ctx.reported) {
+        ctx.reported = resolved;
+        ctx.options.progress(resolved);
+      }
+    }
   }
   BoxView box(ctx.layout, w.stack.Top());
   ++w.stats.processed_boxes;
@@ -528,6 +552,17 @@ std::string MemoryLimitMessage(std::int64_t limit) {
   return fmt::format("its boxes would have taken more than max_memory_bytes = {} ({})", limit, size);
 }
 
+std::string TimeLimitMessage(double limit_s) {
+  return fmt::format("the search ran for more than time_limit_s = {:g} s", limit_s);
+}
+
+double RemainingTimeLimit(double limit_s, std::chrono::steady_clock::time_point start) {
+  if (limit_s == 0) return 0;
+  const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Never 0, which would mean no limit: the smallest positive time stops at the first box.
+  return std::max(limit_s - spent, std::numeric_limits<double>::min());
+}
+
 // The struct (twice, for the slack of a growing vector) and its three vectors of n
 // doubles (bounds and refined point) with their heap headers.
 std::int64_t SolutionBoxesBytes(size_t count, int n) {
@@ -568,7 +603,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   }
   stats.initial_boxes = static_cast<std::int64_t>(roots.size());
 
-  SearchContext ctx(system, layout, *pruner, options);
+  SearchContext ctx(system, layout, *pruner, options, start);
   ctx.solution_bytes = SolutionBoxesBytes(1, n);
   bool parallel = options.threads > 1;
 #if CONSTRAINT_HAVE_TBB
@@ -609,12 +644,22 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     result.unfinished = std::move(w.unfinished);
   }
   SortSolutionBoxes(&result.solution_boxes, parallel ? options.threads : 1);
-  stats.termination = ctx.out_of_memory.load() ? Termination::kMemoryLimit
-                      : ctx.stopped.load()     ? Termination::kBoxLimit
-                                               : Termination::kComplete;
-  if (ctx.out_of_memory.load()) {
+  // Several workers may stop for different reasons: a cancel is the caller's word and
+  // comes first, then the limits.
+  stats.termination = ctx.cancelled.load()       ? Termination::kCancelled
+                      : ctx.out_of_memory.load() ? Termination::kMemoryLimit
+                      : ctx.timed_out.load()     ? Termination::kTimeLimit
+                      : ctx.stopped.load()       ? Termination::kBoxLimit
+                                                 : Termination::kComplete;
+  const std::string reason = stats.termination == Termination::kCancelled ? "cancelled"
+                             : stats.termination == Termination::kMemoryLimit
+                                 ? MemoryLimitMessage(options.max_memory_bytes)
+                             : stats.termination == Termination::kTimeLimit
+                                 ? TimeLimitMessage(options.time_limit_s)
+                                 : "";
+  if (!reason.empty()) {
     if (!stats.message.empty()) stats.message += "; ";
-    stats.message += MemoryLimitMessage(options.max_memory_bytes);
+    stats.message += reason;
   }
   if (options.progress && stats.complete()) options.progress(1.0);
   stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

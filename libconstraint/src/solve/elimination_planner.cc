@@ -233,6 +233,15 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
     r.result.summary.termination = Termination::kComplete;
   }
+  // The race reports the share of its roots done by the candidate furthest ahead (the
+  // winner reaches 1), never less than it reported before.
+  double reported = 0.0;
+  auto report = [&](double share) {
+    if (options.progress && share > reported) {
+      reported = share;
+      options.progress(share);
+    }
+  };
   int winner = -1;
   bool decided_early = false;
   while (winner < 0) {
@@ -291,8 +300,13 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
         leader = leader < 0 ? runners[i].cost : std::min(leader, runners[i].cost);
       }
     }
-    SolverOptions root_options = options;
+    SolverOptions root_options = options;  // its cancel token too
     root_options.progress = nullptr;
+    if (options.progress) {
+      const double done = static_cast<double>(r.next), roots = static_cast<double>(r.roots.size());
+      root_options.progress = [&report, done, roots](double share) { report((done + share) / roots); };
+    }
+    root_options.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
     if (leader >= 0) {
       root_options.max_boxes = std::max({kMinimumRootBudget, 2 * leader, r.budget});
     }
@@ -325,11 +339,13 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     s.AddCounts(one.summary);
     s.time_s += one.summary.time_s;
     for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
-    if (!one.summary.complete()) {  // the caller's box or memory limit: return what it allowed
+    if (!one.summary.complete()) {  // the caller's limit or cancel: return what it allowed
       s.termination = one.summary.termination;
-      // A memory stop under the share of the limit the race left: report the limit.
+      // A stop under the share of a limit the race left: report the caller's limit.
       s.message = one.summary.termination == Termination::kMemoryLimit
                       ? MemoryLimitMessage(options.max_memory_bytes)
+                  : one.summary.termination == Termination::kTimeLimit
+                      ? TimeLimitMessage(options.time_limit_s)
                       : one.summary.message;
       winner = c;
     }
@@ -338,6 +354,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   plan.chosen = candidates[static_cast<size_t>(winner)];
   plan.search = std::move(runners[static_cast<size_t>(winner)].result);
   plan.search.summary.resolved_share = plan.search.summary.complete() ? 1.0 : 0.0;
+  if (plan.search.summary.complete()) report(1.0);
   if (candidates.size() == 1) {
     plan.reason = "plain system: no loop has consecutive axes to eliminate";
   } else {

@@ -1,5 +1,6 @@
 #include "constraint/solve/solver_options.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -24,7 +25,19 @@ bool SolverOptions::IsValid(std::string* why) const {
   if (max_memory_bytes < 0) {
     return fail(fmt::format("max_memory_bytes must be >= 0 (0: no limit), got {}", max_memory_bytes));
   }
+  if (!(std::isfinite(time_limit_s) && time_limit_s >= 0.0)) {
+    return fail(fmt::format("time_limit_s must be a finite number >= 0 (0: no limit), got {}",
+                            time_limit_s));
+  }
   return true;
+}
+
+std::function<void(double)> ProgressStage(const std::function<void(double)>& progress,
+                                          double from, double to) {
+  if (!progress) return {};
+  return [progress, from, to](double share) {
+    progress(from + std::clamp(share, 0.0, 1.0) * (to - from));
+  };
 }
 
 }  // namespace constraint

@@ -11,6 +11,8 @@ const char* TerminationName(Termination t) {
     case Termination::kComplete: return "complete";
     case Termination::kBoxLimit: return "stopped at the box limit (incomplete)";
     case Termination::kMemoryLimit: return "stopped at the memory limit (incomplete)";
+    case Termination::kTimeLimit: return "stopped at the time limit (incomplete)";
+    case Termination::kCancelled: return "cancelled (incomplete)";
     case Termination::kInvalidOptions: return "invalid options";
   }
   return "?";

@@ -11,6 +11,10 @@
 namespace constraint {
 namespace {
 
+// SolveTwoPhase's progress: phase 1 takes this share, phase 2 the rest (phase 2 is
+// usually much the smaller: 19 boxes to 278 on 6r-16 with theta1, theta6 eliminated).
+constexpr double kPhaseOneProgress = 0.9;
+
 // The domain of an eliminated variable, as chart pieces (or a length's range).
 struct Piece {
   double lo, hi;
@@ -125,12 +129,27 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
 }
 
 
+// A cancel or the time limit: the searches left would stop at their first box.
+bool Ended(const SolverSummary& s) {
+  return s.termination == Termination::kCancelled || s.termination == Termination::kTimeLimit;
+}
+
 }  // namespace
 
 TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
                              const SolverOptions& options, const Pruner* pruner) {
-  return CompleteTwoPhase(full, eliminated, Solve(eliminated.reduced, options, pruner), options,
-                          pruner);
+  const auto start = std::chrono::steady_clock::now();
+  SolverOptions phase1 = options;
+  phase1.progress = ProgressStage(options.progress, 0.0, kPhaseOneProgress);
+  SearchResult reduced = Solve(eliminated.reduced, phase1, pruner);
+  SolverOptions phase2 = options;
+  phase2.progress = ProgressStage(options.progress, kPhaseOneProgress, 1.0);
+  phase2.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+  TwoPhaseResult result = CompleteTwoPhase(full, eliminated, std::move(reduced), phase2, pruner);
+  if (result.full.summary.termination == Termination::kTimeLimit) {
+    result.full.summary.message = TimeLimitMessage(options.time_limit_s);
+  }
+  return result;
 }
 
 TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
@@ -163,6 +182,11 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   // loop's variables once per box of the other's.
   SolverSummary& stats = result.full.summary;
   stats.termination = Termination::kComplete;
+  if (Ended(result.reduced.summary)) {  // no time left, or cancelled: phase 2 is not begun
+    stats.termination = result.reduced.summary.termination;
+    stats.message = result.reduced.summary.message;
+    return result;
+  }
   // One eliminating loop that carries every equation (a single-loop mechanism): its
   // search is the full system's already.
   if (eliminated.eliminations.size() == 1 &&
@@ -173,7 +197,12 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     for (const Box& base : bases) {
       AppendPhaseTwoRoots(full, base, eliminated.eliminated, eliminated.recoveries[0], &roots);
     }
-    result.full = SolveFrom(full, roots, options, pruner);
+    SolverOptions one = options;
+    one.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+    result.full = SolveFrom(full, roots, one, pruner);
+    if (result.full.summary.termination == Termination::kTimeLimit) {
+      result.full.summary.message = TimeLimitMessage(options.time_limit_s);
+    }
     if (!result.reduced.summary.complete()) {
       result.full.summary.termination = result.reduced.summary.termination;
       result.full.summary.message = result.reduced.summary.message;
@@ -181,6 +210,16 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     return result;
   }
   std::vector<std::vector<std::vector<Box>>> found(bases.size());  // [base][loop] boxes
+  // Progress: each of the searches below (one per loop and base, then the last) an
+  // equal share.
+  const double searches = static_cast<double>(eliminated.eliminations.size() * bases.size() + 1);
+  double searched = 0;
+  auto stage = [&](SolverOptions* o) {
+    o->progress = ProgressStage(options.progress, searched / searches, (searched + 1) / searches);
+    o->time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+    ++searched;
+  };
+  bool ended = false;
   for (size_t g = 0; g < eliminated.eliminations.size(); ++g) {
     const LoopElimination& group = eliminated.eliminations[g];
     std::vector<Equation> equations;
@@ -194,22 +233,25 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     SolverOptions loop_options = options;
     loop_options.verify_solution_boxes = false;  // the full system verifies below
     for (size_t b = 0; b < bases.size(); ++b) {
+      found[b].emplace_back();
+      stage(&loop_options);
+      if (ended) continue;
       std::vector<Box> roots;
       AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g], &roots);
-      found[b].emplace_back();
       if (roots.empty()) continue;
       SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
       stats.AddCounts(loop_search.summary);
       if (!loop_search.summary.complete()) {
         stats.termination = loop_search.summary.termination;
         stats.message = loop_search.summary.message;
+        ended = Ended(loop_search.summary);
       }
       for (SolutionBox& s : loop_search.solution_boxes) found[b].back().push_back(std::move(s.box));
     }
   }
   // The combinations of the loops' boxes, on the full system.
   std::vector<Box> combined;
-  for (size_t b = 0; b < bases.size(); ++b) {
+  for (size_t b = 0; b < bases.size() && !ended; ++b) {
     std::vector<Box> partial = {bases[b]};
     for (size_t g = 0; g < eliminated.eliminations.size(); ++g) {
       const Monomial mask = eliminated.eliminations[g].variables;
@@ -230,12 +272,18 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     }
     for (Box& c : partial) combined.push_back(std::move(c));
   }
-  SearchResult last = SolveFrom(full, combined, options, pruner);
-  stats.AddCounts(last.summary);
-  if (!last.summary.complete()) {
-    stats.termination = last.summary.termination;
-    stats.message = last.summary.message;
+  SearchResult last;  // not run when a cancel or the time limit ended the loops' searches
+  if (!ended) {
+    SolverOptions last_options = options;
+    stage(&last_options);
+    last = SolveFrom(full, combined, last_options, pruner);
+    stats.AddCounts(last.summary);
+    if (!last.summary.complete()) {
+      stats.termination = last.summary.termination;
+      stats.message = last.summary.message;
+    }
   }
+  if (stats.termination == Termination::kTimeLimit) stats.message = TimeLimitMessage(options.time_limit_s);
   stats.solution_boxes = last.summary.solution_boxes;
   stats.verified_boxes = last.summary.verified_boxes;
   stats.resolved_share = 1.0;

@@ -1,6 +1,7 @@
 #ifndef CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_
 #define CONSTRAINT_SOLVE_BRANCH_AND_PRUNE_H_
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -20,9 +21,9 @@ namespace constraint {
 struct SearchResult {
   SolverSummary summary;
   std::vector<SolutionBox> solution_boxes;
-  /// When the box or the memory limit stopped the search: the boxes it had not
-  /// finished (bounds and charts). SolveFrom on them continues the search; its solution
-  /// boxes and these then cover every root. Empty when the search is complete.
+  /// When a limit (boxes, memory, time) or a cancel stopped the search: the boxes it had
+  /// not finished (bounds and charts). SolveFrom on them continues the search; its
+  /// solution boxes and these then cover every root. Empty when the search is complete.
   std::vector<Box> unfinished;
 };
 
@@ -54,6 +55,15 @@ std::int64_t SolutionBoxesBytes(size_t count, int n);
 
 /// The summary's message when a search stops at the memory limit `limit` (bytes).
 std::string MemoryLimitMessage(std::int64_t limit);
+
+/// The summary's message when a search stops at the time limit `limit_s` (seconds).
+std::string TimeLimitMessage(double limit_s);
+
+/// The time_limit_s for a search that starts now, in a solve limited to `limit_s`
+/// seconds from `start`: 0 (no limit) when `limit_s` is 0; else what is left, and when
+/// nothing is, the smallest positive time, so that the search stops at its first box.
+/// For callers that run several searches under one limit.
+double RemainingTimeLimit(double limit_s, std::chrono::steady_clock::time_point start);
 
 }  // namespace constraint
 

@@ -47,6 +47,10 @@ struct EliminationPlan {
 /// (the reduced systems are necessary conditions, and the chosen one is followed by
 /// phase 2 on the full system), so the race only decides speed, never the answer.
 /// A plan depends only on the system: a caller solving it again may keep it.
+/// The race honours options.cancel, max_boxes, max_memory_bytes and time_limit_s (from
+/// the planner's start) as one search would: stopped, `search` is the candidate's
+/// incomplete search so far, with the reason. options.progress gets the share of its
+/// root boxes done by the candidate furthest ahead, 1 when the winner completes.
 EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions& options,
                                 const Pruner* pruner = nullptr);
 

@@ -5,6 +5,8 @@
 #include <functional>
 #include <string>
 
+#include "constraint/solve/cancel_token.h"
+
 namespace constraint {
 
 /// Settings of a branch-and-prune solve (Algorithms 3.1–3.2). Plain struct with the
@@ -37,14 +39,35 @@ struct SolverOptions {
   /// again on a motion set stopped at the limit.
   std::int64_t max_memory_bytes = kDefaultMaxMemoryBytes;
   static constexpr std::int64_t kDefaultMaxMemoryBytes = std::int64_t{1} << 30;  // 1 GiB
-  /// Called now and then with the share of the search volume already resolved
-  /// (0..1). Runs on the solving thread; keep it cheap.
+  /// Stop (incomplete, Termination::kTimeLimit) once the search has run this many
+  /// seconds (wall time, from the start of the Solve or SolveFrom call; the pipeline,
+  /// SolveMechanism, counts from its own start over all its searches). Checked before
+  /// each box, so it overshoots by at most one box's reduction. 0 means no limit.
+  double time_limit_s = 0.0;
+  /// Called now and then with the share of the work done, in [0, 1] and never
+  /// decreasing, and with 1 when the search completes (not when a limit or a cancel
+  /// stops it). For one search the share is of the search volume resolved. Runs on a
+  /// solving thread (with threads > 1 not always the caller's), never on two at once;
+  /// keep it cheap.
   std::function<void(double)> progress;
+  /// Raised from any thread, stops the search before its next box (incomplete,
+  /// Termination::kCancelled; the unfinished boxes are kept as for max_boxes). The
+  /// pipeline (SolveMechanism) then returns StatusCode::kCancelled. Searches only read
+  /// the flag; lowering it again is the caller's (CancelToken::Clear). Copies of the
+  /// options share the token (the pipeline hands copies to its searches): assign a
+  /// fresh CancelToken() to a copy to cancel it apart.
+  CancelToken cancel;
 
   /// True if every field is in range; otherwise false with a message naming the
   /// field and the bound it violates.
   bool IsValid(std::string* why) const;
 };
+
+/// `progress` as one stage of a longer solve: the returned callback reports
+/// from + f·(to − from) for a stage's share f in [0, 1], so that stages in order report
+/// one non-decreasing share. Empty when `progress` is. @pre 0 <= from <= to <= 1.
+std::function<void(double)> ProgressStage(const std::function<void(double)>& progress,
+                                          double from, double to);
 
 }  // namespace constraint
 

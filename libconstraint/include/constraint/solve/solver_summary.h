@@ -12,6 +12,8 @@ enum class Termination {
   kComplete,       ///< Every box was resolved: no solution outside the returned boxes.
   kBoxLimit,       ///< SolverOptions::max_boxes was reached: the search is incomplete.
   kMemoryLimit,    ///< SolverOptions::max_memory_bytes would have been passed: incomplete.
+  kTimeLimit,      ///< SolverOptions::time_limit_s was reached: incomplete.
+  kCancelled,      ///< SolverOptions::cancel was raised: incomplete.
   kInvalidOptions, ///< The options failed IsValid; see `message`.
 };
 
@@ -28,7 +30,7 @@ struct SolverSummary {
   std::int64_t verified_boxes = 0;   ///< Solution boxes passing Miranda's test or Newton's.
   std::int64_t initial_boxes = 0;    ///< Chart combinations times range pieces.
   /// Share of the root boxes' volume (in chart coordinates) removed as empty or reduced
-  /// to solution boxes: 1 when complete; under a box or memory limit, how far the
+  /// to solution boxes: 1 when complete; stopped by a limit or a cancel, how far the
   /// search got.
   double resolved_share = 0.0;
   double time_s = 0.0;

@@ -16,11 +16,15 @@ struct TwoPhaseResult {
 };
 
 /// Phase 1 then phase 2, each under `options` (and `pruner`). If phase 1 is incomplete,
-/// phase 2 still runs on what it found, and full.summary is marked incomplete.
+/// phase 2 still runs on what it found, and full.summary is marked incomplete; after a
+/// cancel or at the time limit (counted from the start of the call over both phases)
+/// phase 2 is not begun. options.progress: phase 1 counts for 0.9, phase 2 for the rest.
 TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
                              const SolverOptions& options, const Pruner* pruner = nullptr);
 
-/// Phase 2 alone, from a phase-1 result already at hand (the planner's race).
+/// Phase 2 alone, from a phase-1 result already at hand (the planner's race). Its time
+/// limit counts from the start of the call; options.progress gets the share of its
+/// searches (one per loop and phase-1 box, then the full system's) done.
 TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
                                 SearchResult reduced, const SolverOptions& options,
                                 const Pruner* pruner = nullptr);
