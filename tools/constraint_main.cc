@@ -44,6 +44,7 @@ struct SolveArgs {
   int threads = 1;
   std::optional<std::int64_t> max_boxes;
   std::string max_memory;
+  std::optional<double> time_limit;
   std::optional<bool> redundant;
   bool redundant_loops = false;
   std::string cyclic;
@@ -342,9 +343,15 @@ int RunSolve(const SolveArgs& args) {
                *args.max_boxes);
     return 2;
   }
+  if (args.time_limit && !(std::isfinite(*args.time_limit) && *args.time_limit >= 0.0)) {
+    fmt::print(stderr, "constraint: --time-limit: expected a number of seconds >= 0 (0: no limit), got {}\n",
+               *args.time_limit);
+    return 2;
+  }
   if (args.sigma) options.sigma = *args.sigma;
   if (args.rho) options.rho = *args.rho;
   if (args.max_boxes) options.max_boxes = *args.max_boxes;
+  if (args.time_limit) options.time_limit_s = *args.time_limit;
   if (args.redundant) {
     m.formulation.redundant_equation = *args.redundant;
     m.assembly_formulation.redundant_equation = *args.redundant;
@@ -480,6 +487,9 @@ int main(int argc, char** argv) {
   solve->add_option("--max-memory", args.max_memory,
                     "Stop (incomplete) before the search's boxes take more than this many bytes; "
                     "K, M or G for KiB, MiB or GiB (default: the file's, else 1G; 0: no limit)");
+  solve->add_option("--time-limit", args.time_limit,
+                    "Stop the search (incomplete) after this many seconds; formulation and "
+                    "analysis come on top (default: the file's, else no limit; 0: no limit)");
   solve->add_flag_callback(
       "--redundant", [&args] { args.redundant = true; },
       "Use the seventh, redundant epsilon closure equation per loop (thesis 5.1; the default "

@@ -156,6 +156,7 @@ TEST(MechanismFileTest, DefaultsWithoutOptionsAndIdentityTarget) {
   EXPECT_EQ(result->solver.rho, defaults.rho);
   EXPECT_EQ(result->solver.max_boxes, defaults.max_boxes);
   EXPECT_EQ(result->solver.max_memory_bytes, SolverOptions::kDefaultMaxMemoryBytes);
+  EXPECT_EQ(result->solver.time_limit_s, 0.0);  // no time limit by default
   EXPECT_GT(result->solver.max_memory_bytes, 0);  // memory is bounded by default
   EXPECT_FALSE(result->chain.links[0].theta_range.has_value());
   EXPECT_TRUE(result->chain.TargetOrIdentity().isIdentity(0.0));
@@ -496,6 +497,16 @@ TEST(MechanismFileTest, RefusesInvalidOptions) {
   doc["options"]["max_memory_bytes"] = 1 << 20;
   ASSERT_TRUE(ParseJson(doc).ok()) << ParseJson(doc).status().message();
   EXPECT_EQ(ParseJson(doc)->solver.max_memory_bytes, 1 << 20);
+
+  for (const json& seconds : {json(-0.5), json("1"), json(true)}) {
+    doc = GoodDocument();
+    doc["options"]["time_limit_s"] = seconds;
+    ExpectRefused(doc, "options.time_limit_s");
+  }
+  doc = GoodDocument();
+  doc["options"]["time_limit_s"] = 2.5;
+  ASSERT_TRUE(ParseJson(doc).ok()) << ParseJson(doc).status().message();
+  EXPECT_EQ(ParseJson(doc)->solver.time_limit_s, 2.5);
 
   doc = GoodDocument();
   doc["options"]["redundant_equation"] = 1;

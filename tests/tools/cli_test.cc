@@ -32,7 +32,7 @@ const std::string kData = CONSTRAINT_DATA_DIR;
 
 std::string SixR() { return kData + "/mechanisms/6r-16-solutions.json"; }
 
-const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes", "--max-memory",
+const char* const kOptions[] = {"--sigma", "--rho",  "--threads", "--max-boxes", "--max-memory", "--time-limit",
                                 "--redundant", "--no-redundant", "--verify-along", "--pruner", "--filter", "--json", "--plot", "-q", "--quiet",
                                 "--cyclic", "--redundant-loops", "--eliminate", "--skip-unsupported", "--free-motions"};
 
@@ -240,6 +240,8 @@ TEST(CliTest, RefusesOtherInvalidOptions) {
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --threads 0"), "--threads");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory 2X"), "--max-memory");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --max-memory -1"), "--max-memory");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --time-limit -1"), "--time-limit");
+  ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --time-limit nan"), "--time-limit");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --no-such-option"), "no-such-option");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --pruner simplex"), "simplex");
   ExpectOneLineError(RunCli("solve " + Quote(SixR()) + " --filter simplex"), "simplex");
@@ -317,6 +319,29 @@ TEST(CliTest, AMemoryLimitEndsTheSearchAsIncomplete) {
   const CliRun from_file = RunCli("solve " + Quote(file));
   EXPECT_EQ(from_file.exit_code, 0) << from_file.err;
   EXPECT_THAT(from_file.out, HasSubstr("stopped at the memory limit (incomplete)"));
+}
+
+// The four-bar's motion at σ = 1e-6 would take tens of seconds; the limit ends it. The
+// file's own limit is read too, and the command line overrides it.
+TEST(CliTest, ATimeLimitEndsTheSearchAsIncomplete) {
+  const std::string four_bar = kData + "/assemblies/four-bar.json";
+  const CliRun run = RunCli("solve " + Quote(four_bar) + " --sigma 1e-6 --time-limit 0.2", 60);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("WARNING: the search is incomplete"));
+  EXPECT_THAT(run.out, HasSubstr("stopped at the time limit (incomplete)"));
+  EXPECT_THAT(run.out, HasSubstr("time_limit_s = 0.2 s"));
+  testing::ScratchDir dir;
+  json doc = json::parse(ReadText(four_bar));
+  doc["options"]["sigma"] = 1e-6;
+  doc["options"]["time_limit_s"] = 0.2;
+  const std::string file = dir.Write("four-bar.json", doc.dump());
+  const CliRun from_file = RunCli("solve " + Quote(file) + " --json -", 60);
+  EXPECT_EQ(from_file.exit_code, 0) << from_file.err;
+  const json result = json::parse(from_file.out);
+  EXPECT_EQ(result["complete"], false);
+  const CliRun overridden = RunCli("solve " + Quote(file) + " --sigma 1e-2 --time-limit 0", 60);
+  EXPECT_EQ(overridden.exit_code, 0) << overridden.err;
+  EXPECT_THAT(overridden.out, HasSubstr("Search:            complete"));
 }
 
 TEST(CliTest, HybridFilterCollapsesTheClustersOfTheSixR) {

@@ -422,7 +422,7 @@ MechanismFile Parse(const json& root, const std::string& path) {
     if (!o.is_object()) Fail(ow, "expected an object");
     CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "redundant_loops",
                       "cyclic_permutations", "eliminate", "strategy", "max_boxes",
-                      "max_memory_bytes"});
+                      "max_memory_bytes", "time_limit_s"});
     if (o.contains("strategy")) {
       const json& st = o["strategy"];
       if (!st.is_string() || (st.get<std::string>() != "auto" && st.get<std::string>() != "plain")) {
@@ -456,6 +456,11 @@ MechanismFile Parse(const json& root, const std::string& path) {
     };
     if (o.contains("max_boxes")) file.solver.max_boxes = count("max_boxes");
     if (o.contains("max_memory_bytes")) file.solver.max_memory_bytes = count("max_memory_bytes");
+    file.solver.time_limit_s = NumberOr(o, "time_limit_s", ow, file.solver.time_limit_s);
+    if (!(file.solver.time_limit_s >= 0)) {
+      Fail(ow + ".time_limit_s", fmt::format("expected a number of seconds >= 0 (0: no limit), got {}",
+                                             file.solver.time_limit_s));
+    }
     if (o.contains("redundant_equation")) {
       if (!o["redundant_equation"].is_boolean()) Fail(ow + ".redundant_equation", "expected true or false");
       file.formulation.redundant_equation = o["redundant_equation"].get<bool>();
