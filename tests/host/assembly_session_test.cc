@@ -2,9 +2,11 @@
 // proofs of infeasibility, and the diagnostics a CAD user reads.
 #include "constraint/host/assembly_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -375,6 +377,174 @@ TEST(AssemblySessionTest, ALoopTooLargeIsRefusedBeforeItIsExpanded) {
   EXPECT_NE(session.status().message().find("40 unknown joint variables; at most 14"), std::string::npos)
       << session.status().message();
   EXPECT_NE(session.status().message().find("J0"), std::string::npos) << session.status().message();
+}
+
+// Each failure has the code a host acts on, whatever its wording.
+TEST(AssemblySessionTest, ErrorsCarryTheirCodes) {
+  StatusOr<AssemblySession> session = AssemblySession::Create(SliderCrank(-5, 5), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  EXPECT_EQ(session->Drag("A.theta", 1.0).status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(session->Diagnose().status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(session->SelectMode(0).code(), StatusCode::kNotFound);
+  ASSERT_TRUE(session->Solve().ok());
+  EXPECT_EQ(session->Drag("Z.theta", 1.0).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(session->Drag("B.theta", std::nan("")).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(session->SelectMode(2).code(), StatusCode::kNotFound);  // two modes
+  EXPECT_EQ(session->SetPlacement({}).code(), StatusCode::kInvalidArgument);
+  SessionOptions bad = Options();
+  bad.strategy = "fast";
+  StatusOr<AssemblySession> refused = AssemblySession::Create(SliderCrank(-5, 5), bad);
+  EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(refused.status().message().find("strategy"), std::string::npos) << refused.status().message();
+  bad = Options();
+  bad.solver.time_limit_s = -1;
+  refused = AssemblySession::Create(SliderCrank(-5, 5), bad);
+  EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(refused.status().message().find("time_limit_s"), std::string::npos) << refused.status().message();
+}
+
+TEST(AssemblySessionTest, TheStrategyIsTheSessions) {
+  for (const std::string strategy : {"auto", "plain"}) {
+    SessionOptions options = Options();
+    options.strategy = strategy;
+    StatusOr<AssemblySession> session = AssemblySession::Create(SliderCrank(-5, 5), options);
+    ASSERT_TRUE(session.ok()) << session.status().message();
+    ASSERT_TRUE(session->Solve().ok());
+    EXPECT_EQ(session->last_report().strategy, strategy);
+    EXPECT_EQ(session->modes().size(), 2u);
+  }
+}
+
+// The four-bar's motion at σ = 1e-6 would take tens of seconds.
+SessionOptions LongSolve() {
+  SessionOptions options = Options();
+  options.solver.sigma = 1e-6;
+  return options;
+}
+
+TEST(AssemblySessionTest, ATimeLimitCutsTheSolveShortAndSaysSo) {
+  SessionOptions options = LongSolve();
+  options.solver.time_limit_s = 0.2;
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), options);
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  Status solved = Status::Internal("not run");
+  const double seconds = testing::SecondsTaken([&] { solved = session->Solve(); });
+  ASSERT_TRUE(solved.ok()) << solved.message();
+  EXPECT_LT(seconds, 5.0);
+  EXPECT_FALSE(session->complete());
+  EXPECT_EQ(session->last_report().summary.termination, Termination::kTimeLimit);
+  EXPECT_NE(session->last_report().summary.message.find("time_limit_s = 0.2"), std::string::npos)
+      << session->last_report().summary.message;
+}
+
+// A cancel from another thread ends a long solve promptly and leaves what the last
+// solve found: modes, current configuration, report.
+TEST(AssemblySessionTest, ACancelFromAnotherThreadLeavesTheLastSolve) {
+  SessionOptions options = LongSolve();
+  options.solver.time_limit_s = 0.5;  // the first solve: cut short, but it finds the mode
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), options);
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_TRUE(session->current().has_value());
+  const std::vector<AssemblyMode> modes = session->modes();
+  const std::vector<double> current = session->current()->joint_values;
+  const std::int64_t boxes = session->last_report().summary.processed_boxes;
+  const int dimension = session->dimension();
+  Status solved = Status::Ok();
+  double seconds = 0;
+  {
+    const testing::RunLater cancel(0.1, [&] { session->Cancel(); });
+    seconds = testing::SecondsTaken([&] { solved = session->Solve(); });
+  }
+  EXPECT_EQ(solved.code(), StatusCode::kCancelled) << solved.message();
+  EXPECT_GE(seconds, 0.1);
+  EXPECT_LT(seconds, 0.5);  // before the time limit would have ended it
+  ASSERT_EQ(session->modes().size(), modes.size());
+  for (size_t k = 0; k < modes.size(); ++k) EXPECT_EQ(session->modes()[k].joint_values, modes[k].joint_values);
+  EXPECT_EQ(session->current()->joint_values, current);
+  EXPECT_EQ(session->last_report().summary.processed_boxes, boxes);
+  EXPECT_EQ(session->dimension(), dimension);
+}
+
+// A cancel made before a solve or a drag starts is not lost: that one stops at once and
+// changes nothing, and the cancel is used up, so the next one runs.
+TEST(AssemblySessionTest, ACancelBeforeASolveOrDragStopsThatOneOnly) {
+  StatusOr<AssemblySession> session = AssemblySession::Create(SliderCrank(-5, 5), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  session->Cancel();
+  EXPECT_EQ(session->Solve().code(), StatusCode::kCancelled);
+  EXPECT_TRUE(session->modes().empty());
+  EXPECT_FALSE(session->current().has_value());
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_EQ(session->modes().size(), 2u);
+  const AssemblyMode before = *session->current();
+  session->Cancel();
+  StatusOr<DragResult> drag = session->Drag("A.theta", 1.2);
+  EXPECT_EQ(drag.status().code(), StatusCode::kCancelled);
+  EXPECT_EQ(session->current()->joint_values, before.joint_values);
+  EXPECT_EQ(session->assembly().joints()[0].setting(0).value, 0.4);  // still driven at 0.4
+  ASSERT_EQ(session->modes().size(), 2u);
+  drag = session->Drag("A.theta", 1.2);
+  ASSERT_TRUE(drag.ok()) << drag.status().message();
+  EXPECT_EQ(drag->outcome, DragOutcome::kReached) << drag->message;
+  EXPECT_EQ(session->current()->joint_values[0], 1.2);
+}
+
+TEST(AssemblySessionTest, ProgressOfASolveAndADragNeverDecreasesAndReachesOne) {
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  testing::ProgressLog solve;
+  session->SetProgress(solve.Callback());
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_TRUE(session->complete());
+  EXPECT_EQ(solve.Problems(), "");
+  EXPECT_TRUE(solve.ReportedOnTheWay());  // the planner's race over the root boxes
+  EXPECT_TRUE(solve.ReachedOne());
+  testing::ProgressLog drag;
+  session->SetProgress(drag.Callback());
+  StatusOr<DragResult> dragged = session->Drag("A.theta", session->current()->joint_values[0] + 0.5);
+  ASSERT_TRUE(dragged.ok()) << dragged.status().message();
+  ASSERT_EQ(dragged->outcome, DragOutcome::kReached);
+  EXPECT_EQ(drag.Problems(), "");
+  EXPECT_TRUE(drag.ReportedOnTheWay());  // ten steps of 0.05
+  EXPECT_TRUE(drag.ReachedOne());
+  const size_t reported = drag.shares().size();
+  session->SetProgress(nullptr);
+  ASSERT_TRUE(session->Solve().ok());
+  EXPECT_EQ(drag.shares().size(), reported);  // nothing more reported
+}
+
+// The whole motion of a Grashof crank-rocker: both assembly branches, each over the
+// whole turn of the crank, every mode on the closed form of its branch.
+TEST(AssemblySessionTest, TheWholeMotionSetCoversBothBranchesOverTheWholeTurn) {
+  const double c = 1, l = 3, r = 2.5, g = 3.5;
+  SessionOptions options = Options();
+  options.motion_modes = MotionModes::kWholeSet;
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(c, l, r, g), options);
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  EXPECT_EQ(session->dimension(), 1);
+  ASSERT_GT(session->modes().size(), 100u);
+  std::vector<double> cranks[2];  // per branch
+  for (const AssemblyMode& m : session->modes()) {
+    const double a = m.joint_values[0];
+    const double up = std::abs(Wrapped(m.joint_values[3] - RockerAngle(a, c, l, r, g, 1)));
+    const double down = std::abs(Wrapped(m.joint_values[3] - RockerAngle(a, c, l, r, g, -1)));
+    ASSERT_LT(std::min(up, down), 1e-8) << "crank " << a;
+    EXPECT_FALSE(m.certified);
+    cranks[up < down ? 0 : 1].push_back(Wrapped(a));
+  }
+  for (std::vector<double>& branch : cranks) {
+    ASSERT_FALSE(branch.empty());
+    std::sort(branch.begin(), branch.end());
+    double gap = branch.front() + 2 * kPi - branch.back();  // across ±π
+    for (size_t k = 1; k < branch.size(); ++k) gap = std::max(gap, branch[k] - branch[k - 1]);
+    EXPECT_LT(gap, 0.2);
+  }
+  // The nearest mode first, as with one mode.
+  for (size_t k = 1; k < session->modes().size(); ++k) {
+    EXPECT_LE(session->modes()[k - 1].distance, session->modes()[k].distance);
+  }
 }
 
 }  // namespace

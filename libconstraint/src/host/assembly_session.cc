@@ -1,6 +1,7 @@
 #include "constraint/host/assembly_session.h"
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <set>
 #include <cmath>
@@ -10,6 +11,8 @@
 
 #include "constraint/formulate/angle_chart.h"
 #include "constraint/host/placement.h"
+#include "constraint/io/mechanism_file.h"
+#include "constraint/solve/branch_and_prune.h"
 #include "constraint/solve/newton.h"
 #include "constraint/solve_mechanism.h"
 
@@ -87,6 +90,29 @@ std::optional<std::vector<double>> ProjectJointValues(const AssemblyFormulation&
   return f.JointValues(*best);
 }
 
+// Points of the whole solution set of a part that moves: Newton from the centre of every
+// box of its moving components (every k-th box when there are more than `most`), kept
+// where it converges onto the set.
+std::vector<std::vector<double>> MotionSetPoints(const AssemblyFormulation& f,
+                                                 const SolutionSet& set, size_t most) {
+  const EquationSystem& system = f.system();
+  std::vector<const JointBox*> boxes;
+  for (const JointBox& b : set.boxes) {
+    if (b.component >= 0 && set.components[static_cast<size_t>(b.component)].dimension > 0) {
+      boxes.push_back(&b);
+    }
+  }
+  const size_t stride = std::max<size_t>(1, (boxes.size() + most - 1) / most);
+  std::vector<std::vector<double>> points;
+  for (size_t k = 0; k < boxes.size(); k += stride) {
+    std::vector<double> centre(boxes[k]->lo.size());
+    for (size_t i = 0; i < centre.size(); ++i) centre[i] = (boxes[k]->lo[i] + boxes[k]->hi[i]) / 2;
+    std::optional<std::vector<double>> found = NewtonFrom(system, centre);
+    if (found && f.ClosureResidual(*found) <= 1e-9) points.push_back(f.JointValues(*found));
+  }
+  return points;
+}
+
 // The independent parts of an assembly: its loops grouped by the unknowns they share
 // (a part's configurations do not depend on another's). Each part as its joints, sorted.
 std::vector<std::vector<int>> IndependentParts(const AssemblyFormulation& f) {
@@ -161,6 +187,7 @@ std::string_view DragOutcomeName(DragOutcome outcome) {
 AssemblySession::AssemblySession(Assembly assembly, SessionOptions options)
     : assembly_(std::move(assembly)),
       options_(options),
+      cancel_(options_.solver.cancel),
       placement_(assembly_.bodies().size(), Eigen::Matrix4d::Identity()) {
   if (options_.length_scale <= 0) options_.length_scale = CharacteristicLength(assembly_);
 }
@@ -168,6 +195,10 @@ AssemblySession::AssemblySession(Assembly assembly, SessionOptions options)
 StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOptions options) {
   std::string why;
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
+  if (options.strategy != "auto" && options.strategy != "plain") {
+    return Status::Error(fmt::format("options: strategy must be \"auto\" or \"plain\", got \"{}\"",
+                                     options.strategy));
+  }
   if (!(options.max_drag_step > 0) || !std::isfinite(options.max_drag_step)) {
     return Status::Error(fmt::format("options: max_drag_step must be a finite number > 0, got {}",
                                      options.max_drag_step));
@@ -200,62 +231,91 @@ Status AssemblySession::SetPlacement(std::vector<Eigen::Matrix4d> poses) {
   return Status::Ok();
 }
 
-StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
-    const Assembly& assembly, const std::vector<double>& near_joint_values, int only_joint) {
+StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
+    const Assembly& assembly, const std::vector<double>& near_joint_values, int only_joint,
+    MotionModes motion, const std::function<void(double)>& progress) const {
+  const auto start = std::chrono::steady_clock::now();
   const AssemblyFormulation full(assembly, options_.formulation);
-  const std::vector<std::vector<int>> parts = IndependentParts(full);
+  std::vector<std::vector<int>> parts = IndependentParts(full);
+  if (only_joint >= 0) {
+    std::erase_if(parts, [&](const std::vector<int>& part) {
+      return std::find(part.begin(), part.end(), only_joint) == part.end();
+    });
+  }
   // Each part touched is solved alone; the others keep the values they have.
   struct PartModes {
     std::vector<int> joints;
     std::vector<std::vector<double>> values;  // per mode, the part's joint values in order
     std::vector<bool> certified;
   };
+  constexpr size_t kMaxModes = 4096;
+  Solved out;
   std::vector<PartModes> solved;
   int dimension = -1;
-  bool any_solved = false;
-  complete_ = true;
-  for (const std::vector<int>& part : parts) {
-    if (only_joint >= 0 && std::find(part.begin(), part.end(), only_joint) == part.end()) continue;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const std::vector<int>& part = parts[p];
     StatusOr<Assembly> sub = SubAssembly(assembly, part);
     if (!sub.ok()) return sub.status();
-    StatusOr<SolveReport> report = SolveAssembly(*sub, options_.solver, options_.formulation);
+    MechanismFile mechanism;  // as SolveAssembly, with the session's strategy
+    mechanism.path = "assembly";
+    mechanism.assembly = *sub;
+    mechanism.assembly_formulation = options_.formulation;
+    mechanism.strategy = options_.strategy;
+    SolverOptions solver = options_.solver;
+    const double parts_count = static_cast<double>(parts.size());
+    solver.progress = ProgressStage(progress, static_cast<double>(p) / parts_count,
+                                    static_cast<double>(p + 1) / parts_count);
+    solver.time_limit_s = RemainingTimeLimit(options_.solver.time_limit_s, start);
+    StatusOr<SolveReport> report = SolveMechanism(mechanism, solver);
     if (!report.ok()) return report.status();
-    report_ = std::move(report).value();
-    complete_ = complete_ && report_.summary.complete();
-    const int part_dimension = report_.solutions.dimension;
+    out.report = std::move(report).value();
+    for (SolverSummary* summary : {&out.report.summary, &out.report.reduced_summary}) {
+      if (summary->termination == Termination::kTimeLimit) {  // name the session's limit
+        summary->message = TimeLimitMessage(options_.solver.time_limit_s);
+      }
+    }
+    const SolveReport& r = out.report;
+    out.complete = out.complete && r.summary.complete();
+    const int part_dimension = r.solutions.dimension;
     PartModes modes{part, {}, {}};
-    if (part_dimension == 0) {
-      for (size_t k = 0; k < report_.assembly->configurations.size(); ++k) {
-        modes.values.push_back(report_.assembly->configurations[k].joint_values);
-        modes.certified.push_back(report_.solutions.solutions[k].certified);
+    if (part_dimension == 0 || (part_dimension > 0 && motion == MotionModes::kWholeSet)) {
+      for (size_t k = 0; k < r.assembly->configurations.size(); ++k) {
+        modes.values.push_back(r.assembly->configurations[k].joint_values);
+        modes.certified.push_back(r.solutions.solutions[k].certified);
       }
-    } else if (part_dimension > 0) {
+    }
+    if (part_dimension > 0) {
       const AssemblyFormulation f(*sub, options_.formulation);
-      std::vector<double> near;
-      for (int j : part) {
-        const size_t n = JointVariables(assembly.joints()[j].type).size();
-        for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[full.first_variable(j) + v]);
-      }
-      if (std::optional<std::vector<double>> q = ProjectJointValues(f, report_.solutions, near)) {
-        modes.values.push_back(*q);
-        modes.certified.push_back(false);
+      if (motion == MotionModes::kWholeSet) {
+        for (std::vector<double>& q : MotionSetPoints(f, r.solutions, kMaxModes)) {
+          modes.values.push_back(std::move(q));
+          modes.certified.push_back(false);
+        }
+      } else {
+        std::vector<double> near;
+        for (int j : part) {
+          const size_t n = JointVariables(assembly.joints()[j].type).size();
+          for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[full.first_variable(j) + v]);
+        }
+        if (std::optional<std::vector<double>> q = ProjectJointValues(f, r.solutions, near)) {
+          modes.values.push_back(*q);
+          modes.certified.push_back(false);
+        }
       }
     }
     if (modes.values.empty()) {  // this part cannot close: nothing assembles
-      dimension_ = -1;
-      return std::vector<AssemblyMode>{};
+      out.dimension = -1;
+      return out;
     }
     dimension = std::max(dimension, part_dimension);
-    any_solved = true;
     solved.push_back(std::move(modes));
   }
-  dimension_ = only_joint >= 0 && dimension_ > dimension ? dimension_ : dimension;
-  if (!any_solved) dimension_ = std::max(dimension_, 0);
+  out.dimension = only_joint >= 0 && dimension_ > dimension ? dimension_ : dimension;
+  if (solved.empty()) out.dimension = std::max(out.dimension, 0);
 
   // Every combination of the parts' modes (a rigid assembly of independent parts has the
   // product of their modes), capped so that a host is not flooded.
-  constexpr size_t kMaxModes = 4096;
-  std::vector<AssemblyMode> modes;
+  std::vector<AssemblyMode>& modes = out.modes;
   std::vector<size_t> pick(solved.size(), 0);
   while (modes.size() < kMaxModes) {
     std::vector<double> all = near_joint_values;
@@ -280,14 +340,25 @@ StatusOr<std::vector<AssemblyMode>> AssemblySession::SolveAt(
     while (p < solved.size() && ++pick[p] == solved[p].values.size()) pick[p++] = 0;
     if (p == solved.size()) break;
   }
-  return modes;
+  return out;
+}
+
+void AssemblySession::SetProgress(std::function<void(double)> progress) {
+  options_.solver.progress = std::move(progress);
 }
 
 Status AssemblySession::Solve() {
   const std::vector<double> near = JointValuesFromPlacements(assembly_, placement_);
-  StatusOr<std::vector<AssemblyMode>> modes = SolveAt(assembly_, near);
-  if (!modes.ok()) return modes.status();
-  modes_ = std::move(modes).value();
+  StatusOr<Solved> solved = SolveAt(assembly_, near, -1, options_.motion_modes, options_.solver.progress);
+  // A cancel made before this point stops this solve, whether or not a search saw it,
+  // and is used up here; one made later stops the next solve.
+  if (cancel_.Clear()) return Status::Cancelled("solve: cancelled; the session is as it was");
+  if (!solved.ok()) return solved.status();
+  modes_ = std::move(solved->modes);
+  dimension_ = solved->dimension;
+  complete_ = solved->complete;
+  report_ = std::move(solved->report);
+  if (options_.solver.progress && complete_) options_.solver.progress(1.0);
   for (AssemblyMode& m : modes_) {
     m.distance = PlacementDistance(m.poses, placement_, options_.length_scale);
   }
@@ -300,14 +371,38 @@ Status AssemblySession::Solve() {
 
 Status AssemblySession::SelectMode(size_t index) {
   if (index >= modes_.size()) {
-    return Status::Error(fmt::format("mode {}: there are {} modes", index, modes_.size()));
+    return Status::NotFound(fmt::format("mode {}: there are {} modes", index, modes_.size()));
   }
   current_ = modes_[index];
   return Status::Ok();
 }
 
 StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double value) {
-  if (!current_) return Status::Error("drag: no current configuration (solve first)");
+  StatusOr<PendingDrag> pending = DragSteps(variable, value);
+  // As in Solve: a cancel made before this point stops the drag and is used up here.
+  if (cancel_.Clear()) return Status::Cancelled("drag: cancelled; the assembly has not moved");
+  if (!pending.ok()) return pending.status();
+  if (pending->solved) {
+    report_ = std::move(pending->solved->report);
+    complete_ = pending->solved->complete;
+    if (pending->moved) dimension_ = pending->solved->dimension;
+  }
+  if (pending->moved) {
+    assembly_ = std::move(pending->assembly);
+    current_ = std::move(pending->current);
+    modes_ = std::move(pending->modes);
+    placement_ = current_->poses;
+    for (AssemblyMode& m : modes_) m.distance = PlacementDistance(m.poses, placement_, options_.length_scale);
+    std::stable_sort(modes_.begin(), modes_.end(),
+                     [](const AssemblyMode& a, const AssemblyMode& b) { return a.distance < b.distance; });
+  }
+  if (options_.solver.progress) options_.solver.progress(1.0);
+  return pending->result;
+}
+
+StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_view variable,
+                                                                  double value) const {
+  if (!current_) return Status::BadState("drag: no current configuration (solve first)");
   if (!std::isfinite(value)) return Status::Error("drag: the value is not finite");
   int joint = -1, index = -1;
   size_t flat = 0;
@@ -321,10 +416,12 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
       }
     }
   }
-  if (joint < 0) return Status::Error(fmt::format("drag: no joint variable named '{}'", variable));
+  if (joint < 0) return Status::NotFound(fmt::format("drag: no joint variable named '{}'", variable));
 
-  DragResult result;
+  PendingDrag pending;
+  DragResult& result = pending.result;
   double at = current_->joint_values[flat];
+  const double start = at;
   const JointVariableSpec& spec = JointVariables(assembly_.joints()[joint].type)[index];
   if (spec.kind == VariableKind::kAngle && std::abs(value - at) > 2 * kPi) {
     // The same angle less than a turn away, the same way round. fmod is exact, so a
@@ -353,21 +450,23 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
   StatusOr<Assembly> target = WithDriven(assembly_, joint, index, value);
   if (!target.ok()) return Status::Error("drag: " + target.status().message());
   {
-    StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*target, current_->joint_values, joint);
-    if (!modes.ok()) return modes.status();
+    StatusOr<Solved> solved =
+        SolveAt(*target, current_->joint_values, joint, MotionModes::kProjection, nullptr);
+    if (!solved.ok()) return solved.status();
     ++result.steps;
-    if (modes->empty()) {
+    if (solved->modes.empty()) {
       result.outcome = DragOutcome::kInfeasible;
       result.reached = at;
       result.message =
-          complete_
+          solved->complete
               ? fmt::format("no configuration exists with {} = {:g} (proven: the search of the "
                             "whole domain found none); the assembly stays at {:g}",
                             variable, value, at)
               : fmt::format("no configuration was found with {} = {:g} (the search was cut "
                             "short); the assembly stays at {:g}",
                             variable, value, at);
-      return result;
+      pending.solved = std::move(solved).value();
+      return pending;
     }
   }
 
@@ -377,6 +476,7 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
   AssemblyMode previous = *current_;
   std::vector<AssemblyMode> last_modes = modes_;
   std::optional<Assembly> last_assembly;
+  std::optional<Solved> last_solved;
   std::string stop;
   while (value != at) {
     if (result.steps >= options_.max_drag_solves) {
@@ -388,11 +488,14 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
     const double next = std::abs(value - at) <= step ? value : at + std::copysign(step, value - at);
     StatusOr<Assembly> driven = WithDriven(assembly_, joint, index, next);
     std::vector<AssemblyMode> candidates;
+    std::optional<Solved> step_solved;
     if (driven.ok()) {
-      StatusOr<std::vector<AssemblyMode>> modes = SolveAt(*driven, previous.joint_values, joint);
-      if (!modes.ok()) return modes.status();
+      StatusOr<Solved> solved =
+          SolveAt(*driven, previous.joint_values, joint, MotionModes::kProjection, nullptr);
+      if (!solved.ok()) return solved.status();
       ++result.steps;
-      candidates = std::move(modes).value();
+      candidates = std::move(solved->modes);
+      step_solved = std::move(solved).value();
     }
     // Accept the nearest candidate when it is clearly nearer than any other: the
     // configuration that continues the branch.
@@ -414,8 +517,10 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
         previous = candidates[best];
         last_modes = std::move(candidates);
         last_assembly = std::move(driven).value();
+        last_solved = std::move(step_solved);
         at = next;
         step = std::min(full_step, 2 * step);
+        if (options_.solver.progress) options_.solver.progress(std::abs(at - start) / std::abs(value - start));
         continue;
       }
       stop = "the branch turns back or meets another there";
@@ -433,26 +538,25 @@ StatusOr<DragResult> AssemblySession::Drag(std::string_view variable, double val
       break;
     }
   }
+  pending.moved = true;
+  pending.assembly = assembly_;
   if (last_assembly) {
-    assembly_ = std::move(*last_assembly);  // the variable stays driven where the drag left it
+    pending.assembly = std::move(*last_assembly);  // the variable stays driven where the drag left it
   } else if (StatusOr<Assembly> kept = WithDriven(assembly_, joint, index, at); kept.ok()) {
-    assembly_ = std::move(kept).value();
+    pending.assembly = std::move(kept).value();
   }
   result.reached = at;
   if (result.outcome == DragOutcome::kReached) {
     result.message = fmt::format("{} = {:g} reached in {} solves", variable, at, result.steps);
   }
-  current_ = previous;
-  modes_ = std::move(last_modes);
-  placement_ = previous.poses;
-  for (AssemblyMode& m : modes_) m.distance = PlacementDistance(m.poses, placement_, options_.length_scale);
-  std::stable_sort(modes_.begin(), modes_.end(),
-                   [](const AssemblyMode& a, const AssemblyMode& b) { return a.distance < b.distance; });
-  return result;
+  pending.current = std::move(previous);
+  pending.modes = std::move(last_modes);
+  pending.solved = std::move(last_solved);
+  return pending;
 }
 
 StatusOr<AssemblyDiagnostics> AssemblySession::Diagnose() const {
-  if (!current_) return Status::Error("diagnose: no current configuration (solve first)");
+  if (!current_) return Status::BadState("diagnose: no current configuration (solve first)");
   try {
     const AssemblyFormulation f(assembly_, options_.formulation);
     std::vector<double> unknowns(static_cast<size_t>(f.system().num_variables()));

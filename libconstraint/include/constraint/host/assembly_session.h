@@ -1,6 +1,7 @@
 #ifndef CONSTRAINT_HOST_ASSEMBLY_SESSION_H_
 #define CONSTRAINT_HOST_ASSEMBLY_SESSION_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -16,9 +17,28 @@
 
 namespace constraint {
 
+/// How the session answers an assembly that moves.
+enum class MotionModes {
+  /// One mode: the host's placement projected onto the motion set (the default).
+  kProjection,
+  /// The whole solution set: a mode per solution box of the parts of the set that move,
+  /// projected onto the set by Newton from the box's centre (so a point along the motion
+  /// at about every σ), and every isolated mode beside them. At most 4096 modes in all;
+  /// a part with more boxes is sampled evenly over its boxes. A coarse σ (1e-2) suits it.
+  kWholeSet,
+};
+
 struct SessionOptions {
-  SolverOptions solver;                    ///< sigma 1e-4 by default: isolated modes.
+  /// sigma 1e-4 by default: isolated modes. Its rho, threads, max_boxes,
+  /// max_memory_bytes and time_limit_s apply to each solve (Solve, and each step of a
+  /// Drag), its progress to Solve and Drag (see AssemblySession::SetProgress), and its
+  /// cancel token is the session's (AssemblySession::Cancel).
+  SolverOptions solver;
   AssemblyFormulationOptions formulation;
+  /// "auto" (the planner chooses what to eliminate) or "plain" (the closure equations
+  /// as they are), as MechanismFile::strategy.
+  std::string strategy = "auto";
+  MotionModes motion_modes = MotionModes::kProjection;
   /// L of PlacementDistance; 0 means CharacteristicLength of the assembly.
   double length_scale = 0.0;
   /// Largest change of a dragged variable between two solves (radians or length units);
@@ -56,11 +76,13 @@ struct DragResult {
 /// host shows, finds every assembly mode with the one nearest the host's placement
 /// first, and drags a joint along the branch the assembly is on.
 ///
-/// Movable: not thread-safe; separate sessions may be used from separate threads.
+/// Movable: not thread-safe, except Cancel(); separate sessions may be used from
+/// separate threads.
 class AssemblySession {
  public:
   /// An assembly without closed loops is fine: its one mode is the host's placement
-  /// (every joint free). @returns an error for invalid options or too many unknowns.
+  /// (every joint free). @returns an error (StatusCode::kInvalidArgument) for invalid
+  /// options or too many unknowns.
   static StatusOr<AssemblySession> Create(Assembly assembly, SessionOptions options = {});
 
   const Assembly& assembly() const { return assembly_; }
@@ -72,8 +94,10 @@ class AssemblySession {
   /// Finds every configuration. Isolated modes (a rigid assembly) are all listed,
   /// nearest first; for an assembly that moves, the one mode is the placement projected
   /// onto the motion set (Newton with minimum-norm steps from the joint values the
-  /// placement implies). Joints on no loop keep the values the placement implies. The
-  /// nearest becomes current.
+  /// placement implies), or the whole set (SessionOptions::motion_modes). Joints on no
+  /// loop keep the values the placement implies. The nearest becomes current.
+  /// @returns StatusCode::kCancelled, with the session as it was (modes, current
+  /// configuration, last report), when Cancel() was called before Solve decided.
   Status Solve();
   const std::vector<AssemblyMode>& modes() const { return modes_; }
   /// The configuration the host should show (after Solve, SelectMode or Drag).
@@ -99,10 +123,28 @@ class AssemblySession {
   ///
   /// An angle turns at most one full turn: a target more than 2π away is taken modulo
   /// 2π, in the direction of the drag (DragResult::reached then differs from `value`
-  /// by a multiple of 2π). @returns an error for a value that is not finite, or when
-  /// the drag would take more than SessionOptions::max_drag_solves solves.
+  /// by a multiple of 2π). @returns an error for a value that is not finite
+  /// (kInvalidArgument), an unknown variable (kNotFound), no current configuration
+  /// (kFailedPrecondition), when the drag would take more than
+  /// SessionOptions::max_drag_solves solves (kInvalidArgument), or kCancelled after
+  /// Cancel(); after an error the assembly has not moved. A moving part is followed by
+  /// projection whatever SessionOptions::motion_modes says.
   StatusOr<DragResult> Drag(std::string_view variable, double value);
 
+  /// Called during Solve and Drag with the share done: non-decreasing in [0, 1], and 1
+  /// when a Solve completes (every part searched completely) or a Drag ends (its share
+  /// is of the distance to the value). With several independent parts each solve takes
+  /// an equal share. Runs on a solving thread, never on two at once. Empty: none.
+  /// Replaces SessionOptions::solver.progress.
+  void SetProgress(std::function<void(double)> progress);
+
+  /// Stops the Solve or Drag running now, or if none is, the next one to start: it
+  /// returns StatusCode::kCancelled promptly (its searches stop at their next box) and
+  /// leaves the session as it was. The one call that is safe from another thread while
+  /// Solve or Drag runs. Each cancel stops one solve: the solve that sees it lowers the
+  /// flag as it decides its outcome, so a cancel made after that (as a solve returns)
+  /// stops the next one instead, at once, which changes nothing either.
+  void Cancel() const { cancel_.Cancel(); }
   /// Degrees of freedom left, which joints carry them, redundant joints.
   StatusOr<AssemblyDiagnostics> Diagnose() const;
 
@@ -111,12 +153,30 @@ class AssemblySession {
   // Every configuration of `assembly`: its independent parts (loops that share no
   // unknown) are solved one by one, only those through `only_joint` when it is ≥ 0
   // (the others keep their values from `near_joint_values`).
-  StatusOr<std::vector<AssemblyMode>> SolveAt(const Assembly& assembly,
-                                              const std::vector<double>& near_joint_values,
-                                              int only_joint = -1);
+  // What a solve found; the session takes it only when the solve is not cancelled.
+  struct Solved {
+    std::vector<AssemblyMode> modes;
+    int dimension = -1;
+    bool complete = true;
+    SolveReport report;  // of the last part solved
+  };
+  // A drag's outcome, computed before anything changes.
+  struct PendingDrag {
+    DragResult result;
+    bool moved = false;            // false: infeasible, the assembly stays as it is
+    Assembly assembly;             // with the variable driven where the drag left it
+    AssemblyMode current;
+    std::vector<AssemblyMode> modes;
+    std::optional<Solved> solved;  // the last accepted step's (infeasible: the failed solve's)
+  };
+  StatusOr<Solved> SolveAt(const Assembly& assembly, const std::vector<double>& near_joint_values,
+                           int only_joint, MotionModes motion,
+                           const std::function<void(double)>& progress) const;
+  StatusOr<PendingDrag> DragSteps(std::string_view variable, double value) const;
 
   Assembly assembly_;
   SessionOptions options_;
+  CancelToken cancel_;  // options_.solver.cancel, kept apart so that Cancel() reads only it
   std::vector<Eigen::Matrix4d> placement_;
   std::vector<AssemblyMode> modes_;
   std::optional<AssemblyMode> current_;
