@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <map>
 #include <new>
 #include <optional>
@@ -17,13 +18,16 @@
 #include "constraint/io/mechanism_file.h"
 
 struct constraint_assembly {
+  constraint_assembly() { options.solver.cancel = cancel; }
   std::vector<constraint::Body> bodies;
   std::vector<constraint::Joint> joints;
   std::map<std::string, Eigen::Matrix4d> placement;
-  constraint::SessionOptions options;
+  constraint::SessionOptions options;  // its solver.cancel is `cancel`, in every session
   std::optional<constraint::AssemblySession> session;  // built at solve; reset by edits
   std::string error;
   std::string message;
+  // The one member constraint_cancel touches, from any thread: set once, never assigned.
+  const constraint::CancelToken cancel;
 };
 
 namespace {
@@ -53,6 +57,30 @@ constraint_status Guard(const constraint_assembly* a, F&& body) {
 constraint_status Fail(constraint_assembly& a, constraint_status status, std::string message) {
   a.error = std::move(message);
   return status;
+}
+
+// The C status of a library Status, by its code alone (never by its message).
+constraint_status ToC(const constraint::Status& status) {
+  switch (status.code()) {
+    case constraint::StatusCode::kOk: return CONSTRAINT_OK;
+    case constraint::StatusCode::kInvalidArgument: return CONSTRAINT_INVALID_ARGUMENT;
+    case constraint::StatusCode::kNotFound: return CONSTRAINT_NOT_FOUND;
+    case constraint::StatusCode::kFailedPrecondition: return CONSTRAINT_BAD_STATE;
+    case constraint::StatusCode::kCancelled: return CONSTRAINT_CANCELLED;
+    case constraint::StatusCode::kInternal: break;
+  }
+  return CONSTRAINT_INTERNAL;
+}
+
+constraint_status Fail(constraint_assembly& a, const constraint::Status& status) {
+  return Fail(a, ToC(status), status.message());
+}
+
+// A solve or drag that ends before its session runs: a cancel made before now is used
+// up here, as the session's own solve would (so that it cannot stop a later one).
+constraint_status FailBeforeSolve(constraint_assembly& a, constraint_status status, std::string message) {
+  if (a.cancel.Clear()) return Fail(a, CONSTRAINT_CANCELLED, "cancelled");
+  return Fail(a, status, std::move(message));
 }
 
 bool Named(const char* s) { return s != nullptr && s[0] != '\0'; }
@@ -137,7 +165,7 @@ constraint_status constraint_load_file(constraint_assembly* assembly, const char
   return Guard(assembly, [&](constraint_assembly& a) {
     if (!Named(path)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "load_file: no path");
     constraint::StatusOr<constraint::MechanismFile> file = constraint::ReadMechanismFile(path);
-    if (!file.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, file.status().message());
+    if (!file.ok()) return Fail(a, file.status());
     if (!file->is_assembly()) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
                   std::string(path) + ": a DH chain, not an assembly of bodies and joints");
@@ -145,8 +173,12 @@ constraint_status constraint_load_file(constraint_assembly* assembly, const char
     a.bodies = file->assembly->bodies();
     a.joints = file->assembly->joints();
     a.placement.clear();
-    a.options.solver = file->solver;
+    constraint::SolverOptions solver = file->solver;  // the file's settings, the handle's
+    solver.progress = a.options.solver.progress;      // callback and cancel flag
+    solver.cancel = a.cancel;
+    a.options.solver = std::move(solver);
     a.options.formulation = file->assembly_formulation;
+    a.options.strategy = file->strategy;
     a.session.reset();
     return CONSTRAINT_OK;
   });
@@ -234,6 +266,116 @@ constraint_status constraint_set_sigma(constraint_assembly* assembly, double sig
   });
 }
 
+constraint_status constraint_set_rho(constraint_assembly* assembly, double rho) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!(rho > 0 && rho < 1)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, fmt::format("rho: must be in (0, 1), got {}", rho));
+    }
+    a.options.solver.rho = rho;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_threads(constraint_assembly* assembly, int threads) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (threads < 1 || threads > constraint::SolverOptions::kMaxThreads) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("threads: must be in [1, {}], got {}",
+                              constraint::SolverOptions::kMaxThreads, threads));
+    }
+    a.options.solver.threads = threads;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_strategy(constraint_assembly* assembly, const char* strategy) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    const std::string s = strategy == nullptr ? "" : strategy;
+    if (s != "auto" && s != "plain") {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("strategy: expected \"auto\" or \"plain\", got \"{}\"", s));
+    }
+    a.options.strategy = s;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_max_boxes(constraint_assembly* assembly, int64_t max_boxes) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (max_boxes < 0) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("max_boxes: must be >= 0 (0: no limit), got {}", max_boxes));
+    }
+    a.options.solver.max_boxes = max_boxes;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_max_memory(constraint_assembly* assembly, int64_t bytes) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (bytes < 0) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("max_memory: must be >= 0 bytes (0: no limit), got {}", bytes));
+    }
+    a.options.solver.max_memory_bytes = bytes;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_time_limit(constraint_assembly* assembly, double seconds) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!(seconds >= 0) || !std::isfinite(seconds)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("time_limit: must be a finite number of seconds >= 0 (0: no limit), "
+                              "got {}",
+                              seconds));
+    }
+    a.options.solver.time_limit_s = seconds;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_motion_modes(constraint_assembly* assembly,
+                                              constraint_motion_modes modes) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (modes != CONSTRAINT_MOTION_PROJECTION && modes != CONSTRAINT_MOTION_WHOLE_SET) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("motion_modes: expected CONSTRAINT_MOTION_PROJECTION (0) or "
+                              "CONSTRAINT_MOTION_WHOLE_SET (1), got {}",
+                              static_cast<int>(modes)));
+    }
+    a.options.motion_modes = modes == CONSTRAINT_MOTION_WHOLE_SET ? constraint::MotionModes::kWholeSet
+                                                                   : constraint::MotionModes::kProjection;
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_set_progress_callback(constraint_assembly* assembly,
+                                                   constraint_progress_callback callback,
+                                                   void* user) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    std::function<void(double)> progress;
+    if (callback != nullptr) progress = [callback, user](double share) { callback(share, user); };
+    a.options.solver.progress = progress;
+    if (a.session) a.session->SetProgress(std::move(progress));
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_cancel(constraint_assembly* assembly) {
+  // Not through Guard: it would clear the error message another thread may be writing.
+  if (assembly == nullptr) return CONSTRAINT_INVALID_ARGUMENT;
+  assembly->cancel.Cancel();
+  return CONSTRAINT_OK;
+}
+
 constraint_status constraint_set_placement(constraint_assembly* assembly, const char* body,
                                            const double pose[16]) {
   return Guard(assembly, [&](constraint_assembly& a) {
@@ -257,7 +399,7 @@ constraint_status constraint_set_placement(constraint_assembly* assembly, const 
     if (a.session) {
       // Keep the session (its drag state); only the next solve's ordering changes.
       const constraint::Status set = a.session->SetPlacement(SessionPlacement(a));
-      if (!set.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, set.message());
+      if (!set.ok()) return Fail(a, set);
     }
     return CONSTRAINT_OK;
   });
@@ -265,35 +407,48 @@ constraint_status constraint_set_placement(constraint_assembly* assembly, const 
 
 constraint_status constraint_solve(constraint_assembly* assembly, int* mode_count) {
   return Guard(assembly, [&](constraint_assembly& a) {
-    if (!a.session) {
+    const bool fresh = !a.session;  // built by this call: dropped again if the solve fails
+    if (fresh) {
       constraint::AssemblyBuilder builder;
       for (const constraint::Body& b : a.bodies) builder.AddBody(b);
       for (const constraint::Joint& j : a.joints) builder.AddJoint(j);
       constraint::StatusOr<constraint::Assembly> built = builder.Build();
-      if (!built.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, built.status().message());
+      if (!built.ok()) return FailBeforeSolve(a, ToC(built.status()), built.status().message());
       for (const auto& [name, pose] : a.placement) {
         if (!built->FindBody(name)) {
-          return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("placement: no body named '{}'", name));
+          return FailBeforeSolve(a, CONSTRAINT_NOT_FOUND, fmt::format("placement: no body named '{}'", name));
         }
       }
       constraint::StatusOr<AssemblySession> session =
           AssemblySession::Create(std::move(built).value(), a.options);
-      if (!session.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, session.status().message());
+      if (!session.ok()) return FailBeforeSolve(a, ToC(session.status()), session.status().message());
       a.session.emplace(std::move(session).value());
       const constraint::Status set = a.session->SetPlacement(SessionPlacement(a));
-      if (!set.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, set.message());
+      if (!set.ok()) {
+        a.session.reset();
+        return FailBeforeSolve(a, ToC(set), set.message());
+      }
     }
     const constraint::Status solved = a.session->Solve();
-    if (!solved.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, solved.message());
+    if (!solved.ok()) {
+      if (fresh) a.session.reset();  // as before the call: no solve yet
+      return Fail(a, solved);
+    }
     const size_t modes = a.session->modes().size();
     if (mode_count != nullptr) *mode_count = static_cast<int>(modes);
     const int dim = a.session->dimension();
-    a.message = dim < 0 ? (a.session->complete()
-                               ? std::string("no configuration exists (proven: the search was complete)")
-                               : std::string("no configuration found (the search was cut short)"))
+    const bool complete = a.session->complete();
+    a.message = dim < 0 ? (complete ? std::string("no configuration exists (proven: the search was complete)")
+                                    : std::string("no configuration found"))
               : dim == 0 ? fmt::format("{} assembly mode{}", modes, modes == 1 ? "" : "s")
                          : fmt::format("the assembly moves ({} degree{} of freedom)", dim,
                                        dim == 1 ? "" : "s");
+    if (!complete) {
+      const constraint::SolverSummary& summary = a.session->last_report().summary;
+      a.message += " (the search was cut short" +
+                   (summary.complete() || summary.message.empty() ? "" : ": " + summary.message) +
+                   "; modes may be missing)";
+    }
     return CONSTRAINT_OK;
   });
 }
@@ -310,7 +465,7 @@ constraint_status constraint_select_mode(constraint_assembly* assembly, int mode
   return Guard(assembly, [&](constraint_assembly& a) {
     if (mode < 0 || ModeOf(a, mode) == nullptr) return NoMode(a, mode);
     const constraint::Status s = a.session->SelectMode(static_cast<size_t>(mode));
-    if (!s.ok()) return Fail(a, CONSTRAINT_NOT_FOUND, s.message());
+    if (!s.ok()) return Fail(a, s);
     return CONSTRAINT_OK;
   });
 }
@@ -366,15 +521,12 @@ constraint_status constraint_drag(constraint_assembly* assembly, const char* var
                                   double value, constraint_drag_outcome* outcome,
                                   double* reached) {
   return Guard(assembly, [&](constraint_assembly& a) {
-    if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
-    const std::string name = variable == nullptr ? "" : variable;
-    // The session was built from these joints, so this is its own lookup (and the status
-    // does not depend on the wording of its message).
-    if (!FindVariable(a, name)) {
-      return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("drag: no joint variable named '{}'", name));
+    if (!a.session) {
+      return FailBeforeSolve(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
     }
+    const std::string name = variable == nullptr ? "" : variable;
     constraint::StatusOr<constraint::DragResult> r = a.session->Drag(name, value);
-    if (!r.ok()) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, r.status().message());
+    if (!r.ok()) return Fail(a, r.status());
     if (outcome != nullptr) {
       *outcome = r->outcome == constraint::DragOutcome::kReached      ? CONSTRAINT_DRAG_REACHED
                  : r->outcome == constraint::DragOutcome::kBranchEnds ? CONSTRAINT_DRAG_BRANCH_ENDS
@@ -395,7 +547,7 @@ constraint_status constraint_diagnose(constraint_assembly* assembly, int* degree
   return Guard(assembly, [&](constraint_assembly& a) {
     if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
     constraint::StatusOr<constraint::AssemblyDiagnostics> d = a.session->Diagnose();
-    if (!d.ok()) return Fail(a, CONSTRAINT_BAD_STATE, d.status().message());
+    if (!d.ok()) return Fail(a, d.status());
     if (degrees_of_freedom != nullptr) *degrees_of_freedom = d->degrees_of_freedom;
     if (redundant_joints != nullptr) *redundant_joints = static_cast<int>(d->redundant_joints.size());
     a.message = d->summary;

@@ -4,8 +4,10 @@
  * reads back every assembly mode, the one nearest its current placement first. Handles
  * are opaque; every call returns a status, and constraint_last_error() gives a one-line
  * message for the last failing call on that handle. No C++ exception crosses this
- * interface. A handle must not be used from two threads at once; separate handles are
- * independent and may be used from separate threads.
+ * interface. A handle must not be used from two threads at once, with one exception:
+ * constraint_cancel() may be called from any thread at any time, also while another
+ * thread is in constraint_solve() or constraint_drag() on the handle. Separate handles
+ * are independent and may be used from separate threads.
  *
  * Conventions: lengths in the host's units; angles in radians; a pose is a 4x4
  * homogeneous matrix as 16 doubles in row-major order, body to world. Joint variables
@@ -15,6 +17,8 @@
  */
 #ifndef CONSTRAINT_C_API_CONSTRAINT_C_H_
 #define CONSTRAINT_C_API_CONSTRAINT_C_H_
+
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -32,8 +36,19 @@ typedef enum constraint_status {
   CONSTRAINT_INVALID_ARGUMENT = 1, /* a bad name, field or value; a file that cannot be read */
   CONSTRAINT_NOT_FOUND = 2,        /* no such body, joint variable or mode */
   CONSTRAINT_BAD_STATE = 3,        /* e.g. reading modes before solving */
-  CONSTRAINT_INTERNAL = 4          /* a bug: please report the message */
+  CONSTRAINT_INTERNAL = 4,         /* a bug: please report the message */
+  CONSTRAINT_CANCELLED = 5         /* stopped by constraint_cancel(); nothing was changed */
 } constraint_status;
+
+/* How an assembly that moves is answered (constraint_set_motion_modes). */
+typedef enum constraint_motion_modes {
+  CONSTRAINT_MOTION_PROJECTION = 0, /* one mode: the placement projected onto the motion */
+  CONSTRAINT_MOTION_WHOLE_SET = 1   /* a mode at about every sigma along the whole motion */
+} constraint_motion_modes;
+
+/* Receives the share of a solve or drag done, in [0, 1]: see
+ * constraint_set_progress_callback(). */
+typedef void (*constraint_progress_callback)(double fraction, void* user);
 
 typedef enum constraint_drag_outcome {
   CONSTRAINT_DRAG_REACHED = 0,     /* at the value, on the same branch */
@@ -65,7 +80,8 @@ const char* constraint_last_error(const constraint_assembly* assembly);
 const char* constraint_last_message(const constraint_assembly* assembly);
 
 /* Replaces the assembly by the one in a mechanism file (assembly form, JSON), with its
- * options. */
+ * options (sigma, rho, max_boxes, max_memory_bytes, time_limit_s, strategy), which
+ * replace those set before; the progress callback stays. */
 constraint_status constraint_load_file(constraint_assembly* assembly, const char* path);
 /* Adds a body; fixed != 0 makes it part of the ground. */
 constraint_status constraint_add_body(constraint_assembly* assembly, const char* name, int fixed);
@@ -82,8 +98,63 @@ constraint_status constraint_set_range(constraint_assembly* assembly, const char
 /* Drives a joint variable at a value (a motor angle, a leg length). */
 constraint_status constraint_set_value(constraint_assembly* assembly, const char* variable,
                                        double value);
-/* The search resolution (default 1e-4; the modes are refined beyond it either way). */
+/* Settings of the solves. Each setter checks its value and returns
+ * CONSTRAINT_INVALID_ARGUMENT, with a message that names the setting, for one that is
+ * out of range or not finite, and then changes nothing. A setting that is accepted
+ * applies from the next solve; like an edit of the assembly it discards the modes of
+ * the last solve (reading them is CONSTRAINT_BAD_STATE until the next solve). */
+
+/* The search resolution sigma, > 0 (default 1e-4; the modes are refined beyond it
+ * either way). */
 constraint_status constraint_set_sigma(constraint_assembly* assembly, double sigma);
+/* rho, in (0, 1) (default 0.5): box reduction repeats while a pass shrinks the box
+ * volume to at most rho times its previous value. */
+constraint_status constraint_set_rho(constraint_assembly* assembly, double rho);
+/* Worker threads of the search, 1 to 1024 (default 1). */
+constraint_status constraint_set_threads(constraint_assembly* assembly, int threads);
+/* "auto" (default: the planner chooses which variables to eliminate) or "plain" (the
+ * closure equations as they are). */
+constraint_status constraint_set_strategy(constraint_assembly* assembly, const char* strategy);
+/* Stop each search after this many processed boxes, >= 0 (default 0: no limit). */
+constraint_status constraint_set_max_boxes(constraint_assembly* assembly, int64_t max_boxes);
+/* Stop each search before its boxes take more than this many bytes, >= 0 (default
+ * 1 GiB; 0: no limit). */
+constraint_status constraint_set_max_memory(constraint_assembly* assembly, int64_t bytes);
+/* Stop the searches of a solve (of each step of a drag) after this many seconds of
+ * wall time, finite and >= 0 (default 0: no limit); the analysis comes on top. */
+constraint_status constraint_set_time_limit(constraint_assembly* assembly, double seconds);
+/* A solve stopped by max_boxes, max_memory or the time limit still returns CONSTRAINT_OK
+ * with the modes it found; constraint_last_message() then says that it was cut short,
+ * and "nothing assembles" is no longer a proof. */
+
+/* How an assembly that moves is answered (default CONSTRAINT_MOTION_PROJECTION). With
+ * CONSTRAINT_MOTION_WHOLE_SET each solution box of the motion is projected onto it, so
+ * the modes are points along the whole motion, about sigma apart (a sigma of 1e-2
+ * suits it), with any isolated modes beside it: at most 4096 modes, a larger motion
+ * being sampled evenly. A drag follows the current branch either way. */
+constraint_status constraint_set_motion_modes(constraint_assembly* assembly,
+                                              constraint_motion_modes modes);
+
+/* Calls `callback(fraction, user)` during constraint_solve() and constraint_drag() with
+ * the share done: non-decreasing, in [0, 1], and 1 when a solve completes (a search cut
+ * short by a limit, or cancelled, does not reach 1) or a drag ends. It runs on a
+ * solving thread (with threads > 1 not always the caller's), never on two at once, and
+ * must not call into this handle except constraint_cancel(). NULL removes it. Unlike
+ * the settings above it keeps the modes of the last solve. */
+constraint_status constraint_set_progress_callback(constraint_assembly* assembly,
+                                                   constraint_progress_callback callback,
+                                                   void* user);
+/* Stops the constraint_solve() or constraint_drag() running on the handle, from any
+ * thread: it returns CONSTRAINT_CANCELLED promptly (its search stops before the next
+ * box) and leaves the modes, the current configuration and the assembly as they were
+ * before it. A cancel is never lost: made while no solve or drag runs (for example just
+ * before one starts), it stops the next one, at once. Each cancel stops one solve or
+ * drag, which lowers the flag as it decides how it ends; so a cancel that races with
+ * the end of a solve may stop the next one instead, which then changes nothing either.
+ * Safe while another thread uses the handle (but not with, or after,
+ * constraint_assembly_destroy). Does not touch constraint_last_error(). Returns
+ * CONSTRAINT_INVALID_ARGUMENT only for a NULL handle. */
+constraint_status constraint_cancel(constraint_assembly* assembly);
 /* The host's current pose of a body (default: identity); the modes are ordered by their
  * distance to these poses at the next solve. The body must have been added (or loaded):
  * CONSTRAINT_NOT_FOUND otherwise, and nothing changes. */
@@ -91,8 +162,10 @@ constraint_status constraint_set_placement(constraint_assembly* assembly, const 
                                            const double pose[16]);
 
 /* Finds every configuration; *mode_count receives the number of modes (isolated modes;
- * 1 for an assembly that moves: the placement projected onto its motion; 0 when nothing
- * assembles, which is then proven). mode_count may be NULL. */
+ * 1 for an assembly that moves: the placement projected onto its motion, or points
+ * along it with CONSTRAINT_MOTION_WHOLE_SET; 0 when nothing assembles, which is then
+ * proven unless the search was cut short). mode_count may be NULL. CONSTRAINT_CANCELLED
+ * after constraint_cancel(): *mode_count is not written and nothing changes. */
 constraint_status constraint_solve(constraint_assembly* assembly, int* mode_count);
 /* -1: nothing assembles; 0: rigid; >= 1: the dimension of the motion. */
 constraint_status constraint_get_dimension(const constraint_assembly* assembly, int* dimension);
@@ -113,7 +186,9 @@ constraint_status constraint_get_certified(const constraint_assembly* assembly, 
  * one full turn: a target more than 2*pi away is taken modulo 2*pi, the same way round,
  * and *reached then differs from `value` by whole turns. A target that is not finite,
  * or one that would take more than 10000 solves (a length about 500 units away or
- * more), is CONSTRAINT_INVALID_ARGUMENT, and the assembly does not move. */
+ * more), is CONSTRAINT_INVALID_ARGUMENT; an unknown variable CONSTRAINT_NOT_FOUND;
+ * before a solve CONSTRAINT_BAD_STATE; after constraint_cancel() CONSTRAINT_CANCELLED.
+ * In each case the assembly does not move. */
 constraint_status constraint_drag(constraint_assembly* assembly, const char* variable,
                                   double value, constraint_drag_outcome* outcome,
                                   double* reached);

@@ -1,11 +1,14 @@
-/* The C interface from a C program: build, solve, read placements, drag, errors,
- * destroy. Plain C99 and assert-free: every check prints what failed and the program
- * exits non-zero, so ctest reports it. Run under AddressSanitizer (CONSTRAINT_SANITIZE),
+/* The C interface from a C program: build, solve, read placements, drag, errors and
+ * their codes, settings, time limit, cancel, progress, the whole motion set, destroy.
+ * Plain C99 and assert-free: every check prints what failed and the program exits
+ * non-zero, so ctest reports it. Run under AddressSanitizer (CONSTRAINT_SANITIZE),
  * it also shows that nothing leaks. */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime, nanosleep */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "constraint_c.h"
 
@@ -197,6 +200,223 @@ static void separate_handles_on_separate_threads(void) {
   }
 }
 
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The planar crank-rocker of data/assemblies/four-bar.json: crank 1, coupler 3, rocker
+ * 2.5, ground 3.5. It moves (one degree of freedom); at sigma 1e-6 its motion would take
+ * tens of seconds to search. */
+static constraint_assembly* four_bar(double sigma) {
+  constraint_assembly* a = constraint_assembly_create();
+  constraint_frame origin = at(0, 0), crank_pin = at(1, 0), coupler_end = at(3, 0);
+  constraint_frame rocker_pin = at(2.5, 0), ground_pivot = at(3.5, 0);
+  CHECK(constraint_add_body(a, "ground", 1) == CONSTRAINT_OK, "add ground");
+  CHECK(constraint_add_body(a, "crank", 0) == CONSTRAINT_OK, "add crank");
+  CHECK(constraint_add_body(a, "coupler", 0) == CONSTRAINT_OK, "add coupler");
+  CHECK(constraint_add_body(a, "rocker", 0) == CONSTRAINT_OK, "add rocker");
+  CHECK(constraint_add_joint(a, "A", "revolute", "ground", &origin, "crank", &origin) == CONSTRAINT_OK, "A");
+  CHECK(constraint_add_joint(a, "B", "revolute", "crank", &crank_pin, "coupler", &origin) == CONSTRAINT_OK, "B");
+  CHECK(constraint_add_joint(a, "C", "revolute", "coupler", &coupler_end, "rocker", &rocker_pin) == CONSTRAINT_OK, "C");
+  CHECK(constraint_add_joint(a, "D", "revolute", "ground", &ground_pivot, "rocker", &origin) == CONSTRAINT_OK, "D");
+  CHECK(constraint_set_sigma(a, sigma) == CONSTRAINT_OK, "sigma");
+  return a;
+}
+
+/* Codes, not messages: a host branches on them. */
+static void maps_each_error_to_its_code(void) {
+  constraint_assembly* a = slider_crank();
+  constraint_drag_outcome outcome;
+  double reached = 0, value = 0, pose[16];
+  int modes = 0, dof = 0;
+  CHECK(constraint_drag(a, "A.theta", 1.0, &outcome, &reached) == CONSTRAINT_BAD_STATE, "drag before solve");
+  CHECK(constraint_diagnose(a, &dof, NULL) == CONSTRAINT_BAD_STATE, "diagnose before solve");
+  CHECK(constraint_get_dimension(a, &modes) == CONSTRAINT_BAD_STATE, "dimension before solve");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2, constraint_last_error(a));
+  CHECK(constraint_get_pose(a, 0, "nobody", pose) == CONSTRAINT_NOT_FOUND, "unknown body");
+  CHECK(constraint_get_joint_value(a, 0, "Z.theta", &value) == CONSTRAINT_NOT_FOUND, "unknown variable");
+  CHECK(constraint_select_mode(a, 2) == CONSTRAINT_NOT_FOUND, "mode 2 of 2");
+  CHECK(constraint_drag(a, "Z.theta", 1.0, &outcome, &reached) == CONSTRAINT_NOT_FOUND, "drag unknown");
+  CHECK(constraint_drag(a, "A.theta", INFINITY, &outcome, &reached) == CONSTRAINT_INVALID_ARGUMENT, "drag to inf");
+  CHECK(constraint_set_rho(a, 2) == CONSTRAINT_INVALID_ARGUMENT, "bad setting");
+  constraint_assembly_destroy(a);
+}
+
+/* Every setter refuses what is out of range or not finite, naming the setting. */
+static void settings_refuse_bad_values(void) {
+  constraint_assembly* a = slider_crank();
+  int modes = 0;
+#define REFUSED(call, name)                                                      \
+  do {                                                                           \
+    CHECK((call) == CONSTRAINT_INVALID_ARGUMENT, #call);                         \
+    CHECK(strstr(constraint_last_error(a), name) != NULL, constraint_last_error(a)); \
+  } while (0)
+  REFUSED(constraint_set_sigma(a, NAN), "sigma");
+  REFUSED(constraint_set_sigma(a, -1e-3), "sigma");
+  REFUSED(constraint_set_sigma(a, INFINITY), "sigma");
+  REFUSED(constraint_set_rho(a, NAN), "rho");
+  REFUSED(constraint_set_rho(a, -0.5), "rho");
+  REFUSED(constraint_set_rho(a, 1.0), "rho");
+  REFUSED(constraint_set_threads(a, 0), "threads");
+  REFUSED(constraint_set_threads(a, -2), "threads");
+  REFUSED(constraint_set_threads(a, 1025), "threads");
+  REFUSED(constraint_set_strategy(a, "fast"), "strategy");
+  REFUSED(constraint_set_strategy(a, NULL), "strategy");
+  REFUSED(constraint_set_max_boxes(a, -1), "max_boxes");
+  REFUSED(constraint_set_max_memory(a, -1), "max_memory");
+  REFUSED(constraint_set_time_limit(a, NAN), "time_limit");
+  REFUSED(constraint_set_time_limit(a, -1), "time_limit");
+  REFUSED(constraint_set_time_limit(a, INFINITY), "time_limit");
+  REFUSED(constraint_set_motion_modes(a, (constraint_motion_modes)7), "motion_modes");
+#undef REFUSED
+  CHECK(constraint_set_rho(NULL, 0.5) == CONSTRAINT_INVALID_ARGUMENT, "null handle");
+  CHECK(constraint_set_time_limit(NULL, 1) == CONSTRAINT_INVALID_ARGUMENT, "null handle");
+  /* In range, each is taken, and the assembly still solves with them. */
+  CHECK(constraint_set_sigma(a, 1e-3) == CONSTRAINT_OK, "sigma");
+  CHECK(constraint_set_rho(a, 0.25) == CONSTRAINT_OK, "rho");
+  CHECK(constraint_set_threads(a, 2) == CONSTRAINT_OK, "threads");
+  CHECK(constraint_set_strategy(a, "plain") == CONSTRAINT_OK, "strategy");
+  CHECK(constraint_set_max_boxes(a, 0) == CONSTRAINT_OK, "max_boxes");
+  CHECK(constraint_set_max_memory(a, (int64_t)1 << 28) == CONSTRAINT_OK, "max_memory");
+  CHECK(constraint_set_time_limit(a, 60) == CONSTRAINT_OK, "time_limit");
+  CHECK(constraint_set_motion_modes(a, CONSTRAINT_MOTION_WHOLE_SET) == CONSTRAINT_OK, "motion_modes");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2, constraint_last_error(a));
+  constraint_assembly_destroy(a);
+}
+
+/* A time limit ends a long solve soon after it, and the message says the search was cut
+ * short at the limit. */
+static void a_time_limit_cuts_a_long_solve_short(void) {
+  constraint_assembly* a = four_bar(1e-6);
+  int modes = -1;
+  double start, seconds;
+  CHECK(constraint_set_time_limit(a, 0.2) == CONSTRAINT_OK, "time limit");
+  start = now_s();
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, constraint_last_error(a));
+  seconds = now_s() - start;
+  CHECK(seconds >= 0.2 && seconds < 5.0, "returned soon after the limit");
+  CHECK(strstr(constraint_last_message(a), "cut short") != NULL, constraint_last_message(a));
+  CHECK(strstr(constraint_last_message(a), "time_limit_s = 0.2") != NULL, constraint_last_message(a));
+  constraint_assembly_destroy(a);
+}
+
+static void* cancel_after_a_while(void* assembly) {
+  struct timespec pause = {0, 100 * 1000 * 1000}; /* 0.1 s */
+  nanosleep(&pause, NULL);
+  constraint_cancel((constraint_assembly*)assembly);
+  return NULL;
+}
+
+/* A cancel from another thread ends a long solve promptly with CONSTRAINT_CANCELLED and
+ * leaves the modes of the solve before. */
+static void a_cancel_from_another_thread_keeps_the_last_modes(void) {
+  constraint_assembly* a = four_bar(1e-6);
+  int modes = -1, again = -1, dimension = -2;
+  double before[16], after[16], start, seconds;
+  pthread_t canceller;
+  CHECK(constraint_set_time_limit(a, 0.5) == CONSTRAINT_OK, "time limit"); /* the first solve */
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 1, constraint_last_error(a));
+  CHECK(constraint_get_pose(a, -1, "rocker", before) == CONSTRAINT_OK, "pose before");
+  CHECK(pthread_create(&canceller, NULL, cancel_after_a_while, a) == 0, "thread");
+  start = now_s();
+  CHECK(constraint_solve(a, &again) == CONSTRAINT_CANCELLED, "cancelled");
+  seconds = now_s() - start;
+  pthread_join(canceller, NULL);
+  CHECK(seconds >= 0.1 && seconds < 0.5, "stopped at the cancel, before the time limit");
+  CHECK(again == -1, "mode count not written");
+  CHECK(constraint_get_dimension(a, &dimension) == CONSTRAINT_OK && dimension == 1, "dimension kept");
+  CHECK(constraint_get_pose(a, -1, "rocker", after) == CONSTRAINT_OK, "pose after");
+  CHECK(memcmp(before, after, sizeof before) == 0, "the current configuration is the one before");
+  constraint_assembly_destroy(a);
+}
+
+/* A cancel before a solve or drag starts is not lost, and is used up by it. */
+static void a_cancel_before_a_solve_stops_that_one(void) {
+  constraint_assembly* a = slider_crank();
+  constraint_drag_outcome outcome = CONSTRAINT_DRAG_INFEASIBLE;
+  double pose[16], value = 0, reached = 0;
+  int modes = -1;
+  CHECK(constraint_cancel(a) == CONSTRAINT_OK, "cancel");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_CANCELLED, "cancelled before it started");
+  CHECK(constraint_get_pose(a, -1, "slider", pose) == CONSTRAINT_BAD_STATE, "still no solve");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2, constraint_last_error(a));
+  CHECK(constraint_cancel(a) == CONSTRAINT_OK, "cancel");
+  CHECK(constraint_drag(a, "A.theta", 1.2, &outcome, &reached) == CONSTRAINT_CANCELLED, "drag cancelled");
+  CHECK(constraint_get_joint_value(a, -1, "A.theta", &value) == CONSTRAINT_OK && value == 0.4, "not moved");
+  CHECK(constraint_drag(a, "A.theta", 1.2, &outcome, &reached) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(outcome == CONSTRAINT_DRAG_REACHED && reached == 1.2, "the next drag runs");
+  /* A cancel leaves the last error alone (another thread may be reading it). */
+  CHECK(constraint_set_rho(a, 7) == CONSTRAINT_INVALID_ARGUMENT, "bad rho");
+  CHECK(constraint_cancel(a) == CONSTRAINT_OK, "cancel");
+  CHECK(strstr(constraint_last_error(a), "rho") != NULL, "the error stays");
+  CHECK(constraint_cancel(NULL) == CONSTRAINT_INVALID_ARGUMENT, "null handle");
+  constraint_assembly_destroy(a);
+}
+
+struct progress_log {
+  int calls, decreased, outside, on_the_way;
+  double last;
+};
+
+static void record_progress(double fraction, void* user) {
+  struct progress_log* log = (struct progress_log*)user;
+  if (log->calls > 0 && fraction < log->last) log->decreased = 1;
+  if (!(fraction >= 0 && fraction <= 1)) log->outside = 1;
+  if (fraction > 0 && fraction < 1) log->on_the_way = 1;
+  log->last = fraction;
+  ++log->calls;
+}
+
+/* Progress through the planner's race (strategy auto, the default) and the plain
+ * search: never decreasing, in [0, 1], some on the way, 1 at the end. */
+static void reports_progress(void) {
+  const char* strategies[2] = {"auto", "plain"};
+  int s;
+  for (s = 0; s < 2; ++s) {
+    constraint_assembly* a = four_bar(1e-2);
+    struct progress_log log = {0, 0, 0, 0, 0.0};
+    int modes = 0;
+    double pose[16];
+    CHECK(constraint_set_strategy(a, strategies[s]) == CONSTRAINT_OK, "strategy");
+    CHECK(constraint_set_progress_callback(a, record_progress, &log) == CONSTRAINT_OK, "callback");
+    CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, constraint_last_error(a));
+    CHECK(log.calls > 0 && !log.decreased && !log.outside, strategies[s]);
+    CHECK(log.on_the_way, "progress on the way");
+    CHECK(log.last == 1.0, "progress reaches 1");
+    /* Removing the callback keeps the modes, and nothing more is reported. */
+    log.calls = 0;
+    CHECK(constraint_set_progress_callback(a, NULL, NULL) == CONSTRAINT_OK, "no callback");
+    CHECK(constraint_get_pose(a, 0, "rocker", pose) == CONSTRAINT_OK, "modes kept");
+    CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && log.calls == 0, "no calls without a callback");
+    constraint_assembly_destroy(a);
+  }
+}
+
+/* The whole motion: many modes, each closing the loop (the coupler, 3 long, joins the
+ * crank pin and the rocker pin). */
+static void answers_the_whole_motion_set(void) {
+  constraint_assembly* a = four_bar(1e-2);
+  int modes = 0, m, closed = 1;
+  CHECK(constraint_set_motion_modes(a, CONSTRAINT_MOTION_WHOLE_SET) == CONSTRAINT_OK, "whole set");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(modes > 100, "points along the whole motion");
+  for (m = 0; m < modes; ++m) {
+    double crank = 0, rocker = 0;
+    CHECK(constraint_get_joint_value(a, m, "A.theta", &crank) == CONSTRAINT_OK, "crank");
+    CHECK(constraint_get_joint_value(a, m, "D.theta", &rocker) == CONSTRAINT_OK, "rocker");
+    {
+      const double dx = 3.5 + 2.5 * cos(rocker) - cos(crank), dy = 2.5 * sin(rocker) - sin(crank);
+      if (fabs(sqrt(dx * dx + dy * dy) - 3) > 1e-8) closed = 0;
+    }
+  }
+  CHECK(closed, "every mode closes the loop");
+  CHECK(constraint_set_motion_modes(a, CONSTRAINT_MOTION_PROJECTION) == CONSTRAINT_OK, "projection");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 1, "one mode again");
+  constraint_assembly_destroy(a);
+}
+
 /* The library's version string agrees with the header's macros. */
 static void reports_its_version(void) {
   char expected[32];
@@ -214,6 +434,13 @@ int main(int argc, char** argv) {
   drags_to_far_targets();
   refuses_a_placement_of_an_unknown_body();
   separate_handles_on_separate_threads();
+  maps_each_error_to_its_code();
+  settings_refuse_bad_values();
+  a_time_limit_cuts_a_long_solve_short();
+  a_cancel_from_another_thread_keeps_the_last_modes();
+  a_cancel_before_a_solve_stops_that_one();
+  reports_progress();
+  answers_the_whole_motion_set();
   if (argc > 1) loads_a_file(argv[1]);
   if (failures == 0) printf("c_api_test: all checks passed\n");
   return failures == 0 ? 0 : 1;
