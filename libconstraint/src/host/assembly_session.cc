@@ -286,12 +286,13 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
     }
     if (part_dimension > 0) {
       const AssemblyFormulation f(*sub, options_.formulation);
-      if (motion == MotionModes::kWholeSet) {
-        for (std::vector<double>& q : MotionSetPoints(f, r.solutions, kMaxModes)) {
-          modes.values.push_back(std::move(q));
-          modes.certified.push_back(false);
-        }
-      } else {
+      std::vector<std::vector<double>> points;
+      if (motion == MotionModes::kWholeSet) points = MotionSetPoints(f, r.solutions, kMaxModes);
+      for (std::vector<double>& q : points) {
+        modes.values.push_back(std::move(q));
+        modes.certified.push_back(false);
+      }
+      if (points.empty()) {  // the projection; also when no box of the set gave a point
         std::vector<double> near;
         for (int j : part) {
           const size_t n = JointVariables(assembly.joints()[j].type).size();
