@@ -481,7 +481,11 @@ TEST(StepAssembly, RealFilesLoadWithTreeAndRigidPlacements) {
     // Inference runs on real geometry and writing back with unchanged placements works.
     (void)InferJoints(*step);
     EXPECT_TRUE(WriteStepAssembly(*step, step->Placements(), TempPath(std::string("copy-") + c.file)).ok());
+    EXPECT_EQ(step->FindPart("no-such-part").status().code(), StatusCode::kNotFound);
   }
+  // Without a document there is nothing to write back into yet.
+  StepAssembly empty;
+  EXPECT_EQ(WriteStepAssembly(empty, {}, TempPath("empty.stp")).code(), StatusCode::kFailedPrecondition);
 }
 
 // AS1's cylinders are exported as rational B-splines: each of the six bolts is found

@@ -305,7 +305,7 @@ StatusOr<int> StepAssembly::FindPart(std::string_view key) const {
   std::string list;
   for (size_t i = 0; i < parts.size() && i < 8; ++i) list += (i ? ", '" : "'") + parts[i].path + "'";
   if (parts.size() > 8) list += ", …";
-  return Status::Error("no part named '" + std::string(key) + "' (parts: " + list + ")");
+  return Status::NotFound("no part named '" + std::string(key) + "' (parts: " + list + ")");
 }
 
 std::vector<Eigen::Matrix4d> StepAssembly::Placements() const {
@@ -393,7 +393,7 @@ StatusOr<StepAssembly> CreateStepAssembly(const std::string& name, std::span<con
 Status WriteStepAssembly(const StepAssembly& assembly, std::span<const Eigen::Matrix4d> placements,
                          const std::string& path) {
   if (!assembly.document || assembly.document->doc.IsNull()) {
-    return Status::Error(path + ": the assembly has no document (read or create it first)");
+    return Status::BadState(path + ": the assembly has no document (read or create it first)");
   }
   if (placements.size() != assembly.parts.size()) {
     return Status::Error(path + ": " + std::to_string(placements.size()) + " placements for " +

@@ -62,7 +62,8 @@ struct StepAssembly {
 
   /// The part named `name_or_path`: an exact path first, else the one part whose name
   /// (or, failing that, product name) it is. An error lists the candidates when the
-  /// name is ambiguous and some part names when nothing matches.
+  /// name is ambiguous (StatusCode::kInvalidArgument) and some part names when nothing
+  /// matches (kNotFound).
   StatusOr<int> FindPart(std::string_view name_or_path) const;
   /// The placements as read, one per part (the argument WriteStepAssembly takes).
   std::vector<Eigen::Matrix4d> Placements() const;
