@@ -309,26 +309,47 @@ static void* cancel_after_a_while(void* assembly) {
   return NULL;
 }
 
-/* A cancel from another thread ends a long solve promptly with CONSTRAINT_CANCELLED and
- * leaves the modes of the solve before. */
-static void a_cancel_from_another_thread_keeps_the_last_modes(void) {
+/* A cancel from another thread ends a long solve promptly with CONSTRAINT_CANCELLED. */
+static void a_cancel_from_another_thread_ends_a_long_solve(void) {
   constraint_assembly* a = four_bar(1e-6);
-  int modes = -1, again = -1, dimension = -2;
-  double before[16], after[16], start, seconds;
+  int modes = -1;
+  double pose[16], start, seconds;
   pthread_t canceller;
-  CHECK(constraint_set_time_limit(a, 0.5) == CONSTRAINT_OK, "time limit"); /* the first solve */
-  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 1, constraint_last_error(a));
-  CHECK(constraint_get_pose(a, -1, "rocker", before) == CONSTRAINT_OK, "pose before");
   CHECK(pthread_create(&canceller, NULL, cancel_after_a_while, a) == 0, "thread");
   start = now_s();
-  CHECK(constraint_solve(a, &again) == CONSTRAINT_CANCELLED, "cancelled");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_CANCELLED, "cancelled");
   seconds = now_s() - start;
   pthread_join(canceller, NULL);
-  CHECK(seconds >= 0.1 && seconds < 0.5, "stopped at the cancel, before the time limit");
+  CHECK(seconds >= 0.1 && seconds < 5.0, "stopped soon after the cancel");
+  CHECK(modes == -1, "mode count not written");
+  CHECK(constraint_get_pose(a, -1, "rocker", pose) == CONSTRAINT_BAD_STATE, "still no solve");
+  constraint_assembly_destroy(a);
+}
+
+static void cancel_from_the_callback(double fraction, void* assembly) {
+  (void)fraction;
+  constraint_cancel((constraint_assembly*)assembly);
+}
+
+/* A cancelled solve leaves the modes and the selected mode of the solve before. (The
+ * cancel comes from the progress callback, so that it always lands inside the solve.) */
+static void a_cancelled_solve_keeps_the_last_modes(void) {
+  constraint_assembly* a = slider_crank();
+  int modes = -1, again = -1, dimension = -2;
+  double before[16], after[16];
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2, constraint_last_error(a));
+  CHECK(constraint_select_mode(a, 1) == CONSTRAINT_OK, "select mode 1");
+  CHECK(constraint_get_pose(a, -1, "slider", before) == CONSTRAINT_OK, "pose before");
+  CHECK(constraint_set_progress_callback(a, cancel_from_the_callback, a) == CONSTRAINT_OK, "callback");
+  CHECK(constraint_solve(a, &again) == CONSTRAINT_CANCELLED, "cancelled");
   CHECK(again == -1, "mode count not written");
-  CHECK(constraint_get_dimension(a, &dimension) == CONSTRAINT_OK && dimension == 1, "dimension kept");
-  CHECK(constraint_get_pose(a, -1, "rocker", after) == CONSTRAINT_OK, "pose after");
-  CHECK(memcmp(before, after, sizeof before) == 0, "the current configuration is the one before");
+  CHECK(constraint_get_dimension(a, &dimension) == CONSTRAINT_OK && dimension == 0, "dimension kept");
+  CHECK(constraint_get_pose(a, -1, "slider", after) == CONSTRAINT_OK, "pose after");
+  CHECK(memcmp(before, after, sizeof before) == 0, "the selected mode is still current");
+  CHECK(constraint_get_pose(a, 1, "slider", after) == CONSTRAINT_OK, "mode 1 kept");
+  CHECK(memcmp(before, after, sizeof before) == 0, "mode 1 as it was");
+  CHECK(constraint_set_progress_callback(a, NULL, NULL) == CONSTRAINT_OK, "no callback");
+  CHECK(constraint_solve(a, &again) == CONSTRAINT_OK && again == 2, "solves again");
   constraint_assembly_destroy(a);
 }
 
@@ -437,7 +458,8 @@ int main(int argc, char** argv) {
   maps_each_error_to_its_code();
   settings_refuse_bad_values();
   a_time_limit_cuts_a_long_solve_short();
-  a_cancel_from_another_thread_keeps_the_last_modes();
+  a_cancel_from_another_thread_ends_a_long_solve();
+  a_cancelled_solve_keeps_the_last_modes();
   a_cancel_before_a_solve_stops_that_one();
   reports_progress();
   answers_the_whole_motion_set();

@@ -437,33 +437,47 @@ TEST(AssemblySessionTest, ATimeLimitCutsTheSolveShortAndSaysSo) {
       << session->last_report().summary.message;
 }
 
-// A cancel from another thread ends a long solve promptly and leaves what the last
-// solve found: modes, current configuration, report.
-TEST(AssemblySessionTest, ACancelFromAnotherThreadLeavesTheLastSolve) {
-  SessionOptions options = LongSolve();
-  options.solver.time_limit_s = 0.5;  // the first solve: cut short, but it finds the mode
-  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), options);
+TEST(AssemblySessionTest, ACancelFromAnotherThreadEndsALongSolvePromptly) {
+  StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), LongSolve());
   ASSERT_TRUE(session.ok()) << session.status().message();
-  ASSERT_TRUE(session->Solve().ok());
-  ASSERT_TRUE(session->current().has_value());
-  const std::vector<AssemblyMode> modes = session->modes();
-  const std::vector<double> current = session->current()->joint_values;
-  const std::int64_t boxes = session->last_report().summary.processed_boxes;
-  const int dimension = session->dimension();
   Status solved = Status::Ok();
   double seconds = 0;
   {
-    const testing::RunLater cancel(0.1, [&] { session->Cancel(); });
+    const testing::RunLater cancel(0.2, [&] { session->Cancel(); });
     seconds = testing::SecondsTaken([&] { solved = session->Solve(); });
   }
   EXPECT_EQ(solved.code(), StatusCode::kCancelled) << solved.message();
-  EXPECT_GE(seconds, 0.1);
-  EXPECT_LT(seconds, 0.5);  // before the time limit would have ended it
+  EXPECT_GE(seconds, 0.2);
+  EXPECT_LT(seconds, 5.0);
+  EXPECT_TRUE(session->modes().empty());
+  EXPECT_FALSE(session->current().has_value());
+}
+
+// A cancelled solve leaves what the last one found: the modes, the mode the host
+// selected, the report. (Cancelled here from the progress callback, on the solving
+// thread, so that it always lands inside the solve.)
+TEST(AssemblySessionTest, ACancelledSolveLeavesTheLastSolve) {
+  StatusOr<AssemblySession> session = AssemblySession::Create(SliderCrank(-5, 5), Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_EQ(session->modes().size(), 2u);
+  ASSERT_TRUE(session->SelectMode(1).ok());
+  const std::vector<AssemblyMode> modes = session->modes();
+  const std::vector<double> current = session->current()->joint_values;
+  const std::int64_t boxes = session->last_report().summary.processed_boxes;
+  int calls = 0;
+  session->SetProgress([&](double) {
+    ++calls;
+    session->Cancel();
+  });
+  EXPECT_EQ(session->Solve().code(), StatusCode::kCancelled);
+  EXPECT_GE(calls, 1);
   ASSERT_EQ(session->modes().size(), modes.size());
   for (size_t k = 0; k < modes.size(); ++k) EXPECT_EQ(session->modes()[k].joint_values, modes[k].joint_values);
-  EXPECT_EQ(session->current()->joint_values, current);
+  EXPECT_EQ(session->current()->joint_values, current);  // still the selected mode
   EXPECT_EQ(session->last_report().summary.processed_boxes, boxes);
-  EXPECT_EQ(session->dimension(), dimension);
+  EXPECT_EQ(session->dimension(), 0);
+  EXPECT_TRUE(session->complete());
 }
 
 // A cancel made before a solve or a drag starts is not lost: that one stops at once and
