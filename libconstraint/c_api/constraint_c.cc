@@ -18,15 +18,15 @@
 #include "constraint/io/mechanism_file.h"
 
 struct constraint_assembly {
-  constraint_assembly() { options.solver.cancel = cancel; }
   std::vector<constraint::Body> bodies;
   std::vector<constraint::Joint> joints;
   std::map<std::string, Eigen::Matrix4d> placement;
-  constraint::SessionOptions options;  // its solver.cancel is `cancel`, in every session
+  constraint::SessionOptions options;
   std::optional<constraint::AssemblySession> session;  // built at solve; reset by edits
   std::string error;
   std::string message;
-  // The one member constraint_cancel touches, from any thread: set once, never assigned.
+  // Every session's cancel token, and the one member constraint_cancel touches, from any
+  // thread: set once, never assigned.
   const constraint::CancelToken cancel;
 };
 
@@ -173,9 +173,8 @@ constraint_status constraint_load_file(constraint_assembly* assembly, const char
     a.bodies = file->assembly->bodies();
     a.joints = file->assembly->joints();
     a.placement.clear();
-    constraint::SolverOptions solver = file->solver;  // the file's settings, the handle's
-    solver.progress = a.options.solver.progress;      // callback and cancel flag
-    solver.cancel = a.cancel;
+    constraint::SolverOptions solver = file->solver;  // the file's settings, the handle's callback
+    solver.progress = a.options.solver.progress;
     a.options.solver = std::move(solver);
     a.options.formulation = file->assembly_formulation;
     a.options.strategy = file->strategy;
@@ -420,7 +419,7 @@ constraint_status constraint_solve(constraint_assembly* assembly, int* mode_coun
         }
       }
       constraint::StatusOr<AssemblySession> session =
-          AssemblySession::Create(std::move(built).value(), a.options);
+          AssemblySession::Create(std::move(built).value(), a.options, a.cancel);
       if (!session.ok()) return FailBeforeSolve(a, ToC(session.status()), session.status().message());
       a.session.emplace(std::move(session).value());
       const constraint::Status set = a.session->SetPlacement(SessionPlacement(a));

@@ -504,6 +504,25 @@ TEST(AssemblySessionTest, ACancelBeforeASolveOrDragStopsThatOneOnly) {
   EXPECT_EQ(session->current()->joint_values[0], 1.2);
 }
 
+// Sessions made from one SessionOptions have flags of their own; a token passed to
+// Create is the session's.
+TEST(AssemblySessionTest, EachSessionHasItsOwnCancelFlag) {
+  const SessionOptions options = Options();
+  StatusOr<AssemblySession> one = AssemblySession::Create(SliderCrank(-5, 5), options);
+  StatusOr<AssemblySession> two = AssemblySession::Create(SliderCrank(-5, 5), options);
+  ASSERT_TRUE(one.ok() && two.ok());
+  one->Cancel();
+  EXPECT_TRUE(two->Solve().ok());
+  EXPECT_EQ(one->Solve().code(), StatusCode::kCancelled);
+  const CancelToken mine;
+  StatusOr<AssemblySession> three = AssemblySession::Create(SliderCrank(-5, 5), options, mine);
+  ASSERT_TRUE(three.ok());
+  mine.Cancel();
+  EXPECT_EQ(three->Solve().code(), StatusCode::kCancelled);
+  EXPECT_FALSE(mine.cancelled());  // used up by that solve
+  EXPECT_TRUE(three->Solve().ok());
+}
+
 TEST(AssemblySessionTest, ProgressOfASolveAndADragNeverDecreasesAndReachesOne) {
   StatusOr<AssemblySession> session = AssemblySession::Create(FourBar(1, 3, 2.5, 3.5), Options());
   ASSERT_TRUE(session.ok()) << session.status().message();

@@ -184,15 +184,17 @@ std::string_view DragOutcomeName(DragOutcome outcome) {
   return "infeasible";
 }
 
-AssemblySession::AssemblySession(Assembly assembly, SessionOptions options)
+AssemblySession::AssemblySession(Assembly assembly, SessionOptions options, CancelToken cancel)
     : assembly_(std::move(assembly)),
       options_(options),
-      cancel_(options_.solver.cancel),
+      cancel_(cancel),
       placement_(assembly_.bodies().size(), Eigen::Matrix4d::Identity()) {
   if (options_.length_scale <= 0) options_.length_scale = CharacteristicLength(assembly_);
+  options_.solver.cancel = cancel_;
 }
 
-StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOptions options) {
+StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOptions options,
+                                                  CancelToken cancel) {
   std::string why;
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
   if (options.strategy != "auto" && options.strategy != "plain") {
@@ -214,7 +216,7 @@ StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOpti
   } catch (const std::invalid_argument& e) {
     return Status::Error(e.what());
   }
-  return AssemblySession(std::move(assembly), options);
+  return AssemblySession(std::move(assembly), options, cancel);
 }
 
 Status AssemblySession::SetPlacement(std::vector<Eigen::Matrix4d> poses) {

@@ -31,8 +31,8 @@ enum class MotionModes {
 struct SessionOptions {
   /// sigma 1e-4 by default: isolated modes. Its rho, threads, max_boxes,
   /// max_memory_bytes and time_limit_s apply to each solve (Solve, and each step of a
-  /// Drag), its progress to Solve and Drag (see AssemblySession::SetProgress), and its
-  /// cancel token is the session's (AssemblySession::Cancel).
+  /// Drag) and its progress to Solve and Drag (see AssemblySession::SetProgress). Its
+  /// cancel token is not used: the session has its own (see AssemblySession::Create).
   SolverOptions solver;
   AssemblyFormulationOptions formulation;
   /// "auto" (the planner chooses what to eliminate) or "plain" (the closure equations
@@ -81,9 +81,13 @@ struct DragResult {
 class AssemblySession {
  public:
   /// An assembly without closed loops is fine: its one mode is the host's placement
-  /// (every joint free). @returns an error (StatusCode::kInvalidArgument) for invalid
-  /// options or too many unknowns.
-  static StatusOr<AssemblySession> Create(Assembly assembly, SessionOptions options = {});
+  /// (every joint free). `cancel` becomes the session's cancel token (Cancel() raises
+  /// it) in place of options.solver.cancel, so that sessions made from one
+  /// SessionOptions never share a flag; a host that cancels from elsewhere may pass a
+  /// token it keeps a copy of. @returns an error (StatusCode::kInvalidArgument) for
+  /// invalid options or too many unknowns.
+  static StatusOr<AssemblySession> Create(Assembly assembly, SessionOptions options = {},
+                                          CancelToken cancel = {});
 
   const Assembly& assembly() const { return assembly_; }
 
@@ -149,7 +153,7 @@ class AssemblySession {
   StatusOr<AssemblyDiagnostics> Diagnose() const;
 
  private:
-  AssemblySession(Assembly assembly, SessionOptions options);
+  AssemblySession(Assembly assembly, SessionOptions options, CancelToken cancel);
   // Every configuration of `assembly`: its independent parts (loops that share no
   // unknown) are solved one by one, only those through `only_joint` when it is ≥ 0
   // (the others keep their values from `near_joint_values`).
@@ -176,7 +180,7 @@ class AssemblySession {
 
   Assembly assembly_;
   SessionOptions options_;
-  CancelToken cancel_;  // options_.solver.cancel, kept apart so that Cancel() reads only it
+  CancelToken cancel_;  // also options_.solver.cancel; kept apart so that Cancel() reads only it
   std::vector<Eigen::Matrix4d> placement_;
   std::vector<AssemblyMode> modes_;
   std::optional<AssemblyMode> current_;
