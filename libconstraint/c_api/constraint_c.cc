@@ -340,14 +340,13 @@ constraint_status constraint_set_time_limit(constraint_assembly* assembly, doubl
   });
 }
 
-constraint_status constraint_set_motion_modes(constraint_assembly* assembly,
-                                              constraint_motion_modes modes) {
+constraint_status constraint_set_motion_modes(constraint_assembly* assembly, int modes) {
   return Guard(assembly, [&](constraint_assembly& a) {
     if (modes != CONSTRAINT_MOTION_PROJECTION && modes != CONSTRAINT_MOTION_WHOLE_SET) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
                   fmt::format("motion_modes: expected CONSTRAINT_MOTION_PROJECTION (0) or "
                               "CONSTRAINT_MOTION_WHOLE_SET (1), got {}",
-                              static_cast<int>(modes)));
+                              modes));
     }
     a.options.motion_modes = modes == CONSTRAINT_MOTION_WHOLE_SET ? constraint::MotionModes::kWholeSet
                                                                    : constraint::MotionModes::kProjection;

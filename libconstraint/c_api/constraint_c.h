@@ -127,13 +127,13 @@ constraint_status constraint_set_time_limit(constraint_assembly* assembly, doubl
  * with the modes it found; constraint_last_message() then says that it was cut short,
  * and "nothing assembles" is no longer a proof. */
 
-/* How an assembly that moves is answered (default CONSTRAINT_MOTION_PROJECTION). With
+/* How an assembly that moves is answered: a constraint_motion_modes value (default
+ * CONSTRAINT_MOTION_PROJECTION; an int, so that any other value can be refused). With
  * CONSTRAINT_MOTION_WHOLE_SET each solution box of the motion is projected onto it, so
  * the modes are points along the whole motion, about sigma apart (a sigma of 1e-2
  * suits it), with any isolated modes beside it: at most 4096 modes, a larger motion
  * being sampled evenly. A drag follows the current branch either way. */
-constraint_status constraint_set_motion_modes(constraint_assembly* assembly,
-                                              constraint_motion_modes modes);
+constraint_status constraint_set_motion_modes(constraint_assembly* assembly, int modes);
 
 /* Calls `callback(fraction, user)` during constraint_solve() and constraint_drag() with
  * the share done: non-decreasing, in [0, 1], and 1 when a solve completes (a search cut

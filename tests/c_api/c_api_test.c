@@ -269,7 +269,8 @@ static void settings_refuse_bad_values(void) {
   REFUSED(constraint_set_time_limit(a, NAN), "time_limit");
   REFUSED(constraint_set_time_limit(a, -1), "time_limit");
   REFUSED(constraint_set_time_limit(a, INFINITY), "time_limit");
-  REFUSED(constraint_set_motion_modes(a, (constraint_motion_modes)7), "motion_modes");
+  REFUSED(constraint_set_motion_modes(a, 7), "motion_modes");
+  REFUSED(constraint_set_motion_modes(a, -1), "motion_modes");
 #undef REFUSED
   CHECK(constraint_set_rho(NULL, 0.5) == CONSTRAINT_INVALID_ARGUMENT, "null handle");
   CHECK(constraint_set_time_limit(NULL, 1) == CONSTRAINT_INVALID_ARGUMENT, "null handle");
