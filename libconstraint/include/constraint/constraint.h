@@ -43,6 +43,7 @@
 #include "constraint/algebra/variable_kind.h"
 #include "constraint/search/pruner_registry.h"
 #include "constraint/system/box.h"
+#include "constraint/search/cancel_token.h"
 #include "constraint/search/branch_and_prune.h"
 #include "constraint/search/corner_tables.h"
 #include "constraint/strategy/elimination_planner.h"

@@ -319,7 +319,7 @@ Problem Parse(const json& root, const std::string& path) {
     if (!o.is_object()) Fail(ow, "expected an object");
     CheckKeys(o, ow, {"sigma", "rho", "redundant_equation", "redundant_loops",
                       "cyclic_permutations", "eliminate", "strategy", "max_boxes",
-                      "max_memory_bytes", "motion_set"});
+                      "max_memory_bytes", "time_limit_s", "motion_set"});
     if (o.contains("motion_set")) {
       if (!o["motion_set"].is_boolean()) Fail(ow + ".motion_set", "expected true or false");
       file.motion_set = o["motion_set"].get<bool>();
@@ -357,6 +357,11 @@ Problem Parse(const json& root, const std::string& path) {
     };
     if (o.contains("max_boxes")) file.solver.max_boxes = count("max_boxes");
     if (o.contains("max_memory_bytes")) file.solver.max_memory_bytes = count("max_memory_bytes");
+    file.solver.time_limit_s = NumberOr(o, "time_limit_s", ow, file.solver.time_limit_s);
+    if (!(file.solver.time_limit_s >= 0)) {
+      Fail(ow + ".time_limit_s", fmt::format("expected a number of seconds >= 0 (0: no limit), got {}",
+                                             file.solver.time_limit_s));
+    }
     if (o.contains("redundant_equation")) {
       file.formulation.redundant_equation = Bool(o["redundant_equation"], ow + ".redundant_equation");
       file.assembly_formulation.redundant_equation = file.formulation.redundant_equation;
