@@ -13,7 +13,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../cases/dh_assembly.h"
 #include "../model/motion_matrices.h"
+#include "test_support.h"
 #include "constraint/pipeline/solve_mechanism.h"
 
 namespace constraint {
@@ -356,6 +358,60 @@ TEST(SolveByPartsTest, CoaxialJointsFarFromTheOriginCloseAtOnePoint) {
     EXPECT_NEAR(report->parts[0].modes[0].values[1], 0.0, 1e-9);  // B.d
     EXPECT_LT(report->summary.processed_boxes, 100);
   }
+}
+
+// A general 6R loop as an assembly, placed at identity: a rigid part whose search (16
+// modes) takes far longer than a millisecond.
+Problem SixRAssembly() {
+  const Problem dh = testing::LoadMechanism("6r-16-solutions");
+  const Assembly a = testing::DhAsAssembly(dh.chain);
+  Problem p;
+  p.name = "6r";
+  p.assembly = a;
+  p.placement.assign(a.bodies().size(), Mat4::Identity());
+  return p;
+}
+
+TEST(SolveByPartsTest, ATimeLimitStopsThePartsSearchAndSaysSo) {
+  const Problem p = SixRAssembly();
+  SolverOptions options = p.solver;
+  options.time_limit_s = 1e-3;
+  const StatusOr<SolveReport> report = SolveMechanism(p, options);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  EXPECT_FALSE(report->summary.complete());
+  EXPECT_EQ(report->summary.termination, Termination::kTimeLimit);
+  ASSERT_EQ(report->parts.size(), 1u);
+  EXPECT_FALSE(report->parts[0].complete());
+}
+
+TEST(SolveByPartsTest, ACancelStopsThePartsSearch) {
+  const Problem p = SixRAssembly();
+  SolverOptions options = p.solver;
+  options.cancel.Cancel();  // before the call: stops it at its first box
+  const StatusOr<SolveReport> report = SolveMechanism(p, options);
+  ASSERT_FALSE(report.ok());
+  EXPECT_EQ(report.status().code(), StatusCode::kCancelled);
+}
+
+TEST(SolveByPartsTest, ProgressOverThePartsRisesToOne) {
+  AssemblyBuilder b;
+  b.AddBody({"ground", true});
+  std::vector<Mat4> placement = {Mat4::Identity()};
+  for (int k = 0; k < 3; ++k) {
+    AddFourBar(&b, "bar" + std::to_string(k) + ".", 10.0 * k, 0, 1, 3, 2.5, 3.5, 0.3 * k);
+    const FourBarPose pose = ClosedFourBar(10.0 * k, 0, 1, 3, 2.5, 3.5, 0.3 * k, 1);
+    placement.insert(placement.end(), {pose.crank, pose.coupler, pose.rocker});
+  }
+  const Problem p = AssemblyProblem(b, placement);
+  SolverOptions options = p.solver;
+  std::vector<double> seen;
+  options.progress = [&](double share) { seen.push_back(share); };
+  const StatusOr<SolveReport> report = SolveMechanism(p, options);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  ASSERT_FALSE(seen.empty());
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i], seen[i - 1]);
+  EXPECT_EQ(seen.back(), 1.0);
+  for (double share : seen) EXPECT_TRUE(share >= 0 && share <= 1) << share;
 }
 
 TEST(SolveByPartsTest, AFourBarThatCannotCloseAtTheDrivenAngleSaysSo) {

@@ -20,6 +20,7 @@
 #include "constraint/graph/constraint_graph.h"
 #include "constraint/graph/loop_set.h"
 #include "constraint/graph/tree_poses.h"
+#include "constraint/search/branch_and_prune.h"
 #include "constraint/search/newton.h"
 
 namespace constraint {
@@ -148,7 +149,7 @@ std::optional<std::vector<int>> MinimalConflict(const PartContext& c, const std:
 
 // Solves one loop part at the placement; fills `part` and the part's entries of `all`
 // (joint-order values of the whole assembly) with its nearest mode.
-void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
+Status SolveLoopPart(const PartContext& c, const SolverOptions& options, const std::vector<int>& joints,
                    std::vector<double>* all, PartReport* part, SolverSummary* total) {
   const Assembly sub = SubAssembly(c.assembly, joints, {}, c.first);
   std::vector<int> sub_bodies;  // sub body → assembly body
@@ -198,7 +199,7 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
                                   fmt::join(joint_names, ", "), residual);
     }
     part->summary.termination = Termination::kComplete;
-    return;
+    return Status::Ok();
   }
 
   std::vector<double> start;
@@ -236,8 +237,8 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
   rigid_problem.assembly_formulation = c.problem.assembly_formulation;
   rigid_problem.strategy = c.problem.strategy;
   rigid_problem.motion_set = true;
-  StatusOr<SolveReport> solved = SolveMechanism(rigid_problem, c.options, c.strategy);
-  if (!solved.ok()) throw std::invalid_argument(solved.status().message());
+  StatusOr<SolveReport> solved = SolveMechanism(rigid_problem, options, c.strategy);
+  if (!solved.ok()) return solved.status();  // cancelled, or an error with its code
   const SolveReport& r = *solved;
   part->summary = r.summary;
   total->AddCounts(r.summary);
@@ -279,7 +280,7 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
                                       "satisfies them all{}; proven): remove or change one of them",
                                       fmt::join(names, ", "),
                                       held.empty() ? "" : fmt::format(" with {} held", fmt::join(part->held, ", ")));
-          return;
+          return Status::Ok();
         }
       }
       part->message = held.empty()
@@ -289,7 +290,7 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
                                         "(proven); the joints: {}",
                                         fmt::join(part->held, ", "), fmt::join(joint_names, ", "));
     }
-    return;
+    return Status::Ok();
   }
   if (part->message.empty()) {
     part->message = fmt::format("{} mode{}{}", part->modes.size(), part->modes.size() == 1 ? "" : "s",
@@ -301,6 +302,7 @@ void SolveLoopPart(const PartContext& c, const std::vector<int>& joints,
   for (size_t i = 0; i < vars.size(); ++i) {
     if (vars[i].role != VariableRole::kDriven) (*all)[static_cast<size_t>(sub_index[i])] = nearest.values[at++];
   }
+  return Status::Ok();
 }
 
 StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& options,
@@ -355,6 +357,8 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
     summary.termination = Termination::kComplete;
     int dimension = 0;
     bool all_certified = true;
+    int loop_parts = 0, solved_parts = 0;
+    for (const AssemblyParts::Part& p : split.parts) loop_parts += p.on_loops;
     for (const AssemblyParts::Part& p : split.parts) {
       PartReport part;
       part.on_loops = p.on_loops;
@@ -379,7 +383,17 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
             !sizes.ok()) {
           return Status::Error(source + ": " + sizes.message());
         }
-        SolveLoopPart(context, p.joints, &all, &part, &summary);
+        if (options.cancel.cancelled()) return Status::Cancelled(source + ": cancelled");
+        // One time limit for every part's search; progress shared out over the parts.
+        SolverOptions part_options = options;
+        part_options.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+        part_options.progress = ProgressStage(options.progress, static_cast<double>(solved_parts) / loop_parts,
+                                              static_cast<double>(solved_parts + 1) / loop_parts);
+        ++solved_parts;
+        if (Status s = SolveLoopPart(context, part_options, p.joints, &all, &part, &summary); !s.ok()) {
+          if (s.code() == StatusCode::kCancelled) return s;
+          return Status::Error(s.code(), source + ": " + s.message());
+        }
       }
       if (!part.complete()) summary.termination = part.summary.termination;
       if (part.dimension < 0 || dimension < 0) {
@@ -392,6 +406,7 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
     }
     summary.resolved_share = summary.complete() ? 1.0 : 0.0;
     report.summary = summary;
+    if (options.progress && summary.complete()) options.progress(1.0);
 
     // The configuration with each part at its nearest mode, and every body's pose.
     AssemblyReport a;
