@@ -342,14 +342,17 @@ constraint_status constraint_set_time_limit(constraint_assembly* assembly, doubl
 
 constraint_status constraint_set_motion_modes(constraint_assembly* assembly, int modes) {
   return Guard(assembly, [&](constraint_assembly& a) {
-    if (modes != CONSTRAINT_MOTION_PROJECTION && modes != CONSTRAINT_MOTION_WHOLE_SET) {
+    if (modes != CONSTRAINT_MOTION_PROJECTION && modes != CONSTRAINT_MOTION_WHOLE_SET &&
+        modes != CONSTRAINT_MOTION_AT_PLACEMENT) {
       return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
-                  fmt::format("motion_modes: expected CONSTRAINT_MOTION_PROJECTION (0) or "
-                              "CONSTRAINT_MOTION_WHOLE_SET (1), got {}",
+                  fmt::format("motion_modes: expected CONSTRAINT_MOTION_PROJECTION (0), "
+                              "CONSTRAINT_MOTION_WHOLE_SET (1) or CONSTRAINT_MOTION_AT_PLACEMENT "
+                              "(2), got {}",
                               modes));
     }
-    a.options.motion_modes = modes == CONSTRAINT_MOTION_WHOLE_SET ? constraint::MotionModes::kWholeSet
-                                                                   : constraint::MotionModes::kProjection;
+    a.options.motion_modes = modes == CONSTRAINT_MOTION_WHOLE_SET   ? constraint::MotionModes::kWholeSet
+                             : modes == CONSTRAINT_MOTION_PROJECTION ? constraint::MotionModes::kProjection
+                                                                     : constraint::MotionModes::kModesAtPlacement;
     a.session.reset();
     return CONSTRAINT_OK;
   });
@@ -455,6 +458,30 @@ constraint_status constraint_get_dimension(const constraint_assembly* assembly, 
   return Guard(assembly, [&](constraint_assembly& a) {
     if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
     if (dimension != nullptr) *dimension = a.session->dimension();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_get_part_count(const constraint_assembly* assembly, int* count) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
+    if (count != nullptr) *count = static_cast<int>(a.session->parts().size());
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_get_part(const constraint_assembly* assembly, int part, int* dimension,
+                                      int* mode_count, int* joint_count) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!a.session) return Fail(a, CONSTRAINT_BAD_STATE, "no solve yet: call constraint_solve first");
+    const std::vector<constraint::PartReport>& parts = a.session->parts();
+    if (part < 0 || static_cast<size_t>(part) >= parts.size()) {
+      return Fail(a, CONSTRAINT_NOT_FOUND, fmt::format("part {}: there are {} parts", part, parts.size()));
+    }
+    const constraint::PartReport& p = parts[static_cast<size_t>(part)];
+    if (dimension != nullptr) *dimension = p.dimension;
+    if (mode_count != nullptr) *mode_count = static_cast<int>(p.modes.size());
+    if (joint_count != nullptr) *joint_count = static_cast<int>(p.joints.size());
     return CONSTRAINT_OK;
   });
 }

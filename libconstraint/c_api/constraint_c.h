@@ -43,7 +43,11 @@ typedef enum constraint_status {
 /* How an assembly that moves is answered (constraint_set_motion_modes). */
 typedef enum constraint_motion_modes {
   CONSTRAINT_MOTION_PROJECTION = 0, /* one mode: the placement projected onto the motion */
-  CONSTRAINT_MOTION_WHOLE_SET = 1   /* a mode at about every sigma along the whole motion */
+  CONSTRAINT_MOTION_WHOLE_SET = 1,  /* a mode at about every sigma along the whole motion */
+  /* The CAD question (the default): part by part, the freedoms the placement shows held
+   * where it shows them, and every mode of the rest, certified where the system is square;
+   * the modes are every part at its nearest, then each other mode of one part. */
+  CONSTRAINT_MOTION_AT_PLACEMENT = 2
 } constraint_motion_modes;
 
 /* Receives the share of a solve or drag done, in [0, 1]: see
@@ -128,12 +132,21 @@ constraint_status constraint_set_time_limit(constraint_assembly* assembly, doubl
  * and "nothing assembles" is no longer a proof. */
 
 /* How an assembly that moves is answered: a constraint_motion_modes value (default
- * CONSTRAINT_MOTION_PROJECTION; an int, so that any other value can be refused). With
+ * CONSTRAINT_MOTION_AT_PLACEMENT; an int, so that any other value can be refused). With
  * CONSTRAINT_MOTION_WHOLE_SET each solution box of the motion is projected onto it, so
  * the modes are points along the whole motion, about sigma apart (a sigma of 1e-2
  * suits it), with any isolated modes beside it: at most 4096 modes, a larger motion
  * being sampled evenly. A drag follows the current branch either way. */
 constraint_status constraint_set_motion_modes(constraint_assembly* assembly, int modes);
+
+/* The independent parts of the last solve with CONSTRAINT_MOTION_AT_PLACEMENT (0 with
+ * the other motion modes): sets of joints whose configurations do not depend on each
+ * other's, each joint on no loop being a part of its own. */
+constraint_status constraint_get_part_count(const constraint_assembly* assembly, int* count);
+/* Part `part`'s degrees of freedom at the placement (-1: it cannot close), its number of
+ * modes, and how many joints it has; any pointer may be NULL. */
+constraint_status constraint_get_part(const constraint_assembly* assembly, int part,
+                                      int* dimension, int* mode_count, int* joint_count);
 
 /* Calls `callback(fraction, user)` during constraint_solve() and constraint_drag() with
  * the share done: non-decreasing, in [0, 1], and 1 when a solve completes (a search cut

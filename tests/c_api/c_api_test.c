@@ -170,7 +170,9 @@ static void loads_a_file(const char* path) {
   CHECK(constraint_load_file(a, path) == CONSTRAINT_OK, constraint_last_error(a));
   CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, constraint_last_error(a));
   CHECK(constraint_get_dimension(a, &dimension) == CONSTRAINT_OK && dimension == 1, "four-bar moves");
-  CHECK(modes == 1, "the placement projected onto the motion");
+  /* At the placement (every body at identity: the crank angle the coarse search's
+   * nearest point shows) the freedom is held: both branches of the four-bar there. */
+  CHECK(modes == 2, "both modes at the held angle");
   constraint_assembly_destroy(a);
 }
 
@@ -222,7 +224,25 @@ static constraint_assembly* four_bar(double sigma) {
   CHECK(constraint_add_joint(a, "C", "revolute", "coupler", &coupler_end, "rocker", &rocker_pin) == CONSTRAINT_OK, "C");
   CHECK(constraint_add_joint(a, "D", "revolute", "ground", &ground_pivot, "rocker", &origin) == CONSTRAINT_OK, "D");
   CHECK(constraint_set_sigma(a, sigma) == CONSTRAINT_OK, "sigma");
+  /* Its whole motion is searched (the long solve of the tests below); at the placement
+   * its freedom would be held and the solve would take milliseconds. */
+  CHECK(constraint_set_motion_modes(a, CONSTRAINT_MOTION_PROJECTION) == CONSTRAINT_OK, "projection");
   return a;
+}
+
+/* The CAD question (the default): parts, each with its dimension and modes. Two
+ * slider-cranks would be two parts; one is one part of two modes, rigid. */
+static void reports_the_parts(void) {
+  constraint_assembly* a = slider_crank();
+  int modes = 0, count = -1, dimension = -2, part_modes = -1, joints = -1;
+  CHECK(constraint_get_part_count(a, &count) == CONSTRAINT_BAD_STATE, "parts before solve");
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK && modes == 2, constraint_last_error(a));
+  CHECK(constraint_get_part_count(a, &count) == CONSTRAINT_OK && count == 1, "one part");
+  CHECK(constraint_get_part(a, 0, &dimension, &part_modes, &joints) == CONSTRAINT_OK, "part 0");
+  CHECK(dimension == 0 && part_modes == 2 && joints == 4, "part 0: rigid, two modes, four joints");
+  CHECK(constraint_get_part(a, 1, NULL, NULL, NULL) == CONSTRAINT_NOT_FOUND, "part 1 of 1");
+  CHECK(constraint_set_motion_modes(a, CONSTRAINT_MOTION_AT_PLACEMENT) == CONSTRAINT_OK, "at placement");
+  constraint_assembly_destroy(a);
 }
 
 /* Codes, not messages: a host branches on them. */
@@ -450,6 +470,7 @@ static void reports_its_version(void) {
 
 int main(int argc, char** argv) {
   reports_its_version();
+  reports_the_parts();
   solves_and_reads_placements();
   drags_and_diagnoses();
   reports_errors();

@@ -247,7 +247,11 @@ TEST(AssemblySessionTest, IndependentPartsAreSolvedSeparately) {
   StatusOr<AssemblySession> session = AssemblySession::Create(*assembly, Options());
   ASSERT_TRUE(session.ok()) << session.status().message();
   ASSERT_TRUE(session->Solve().ok());
-  ASSERT_EQ(session->modes().size(), 4u);
+  // Two parts of two modes each: both at their nearest, then each part's other mode with
+  // the other part at its nearest (no product of the parts' modes).
+  ASSERT_EQ(session->parts().size(), 2u);
+  for (const PartReport& p : session->parts()) EXPECT_EQ(p.modes.size(), 2u);
+  ASSERT_EQ(session->modes().size(), 3u);
   for (const AssemblyMode& m : session->modes()) EXPECT_TRUE(m.certified);
   const std::vector<double> before = session->current()->joint_values;
   StatusOr<DragResult> drag = session->Drag("LA.theta", 0.6);
@@ -407,6 +411,7 @@ TEST(AssemblySessionTest, TheStrategyIsTheSessions) {
   for (const std::string strategy : {"auto", "plain"}) {
     SessionOptions options = Options();
     options.strategy = strategy;
+    options.motion_modes = MotionModes::kProjection;  // one search, whose report names it
     StatusOr<AssemblySession> session = AssemblySession::Create(SliderCrank(-5, 5), options);
     ASSERT_TRUE(session.ok()) << session.status().message();
     ASSERT_TRUE(session->Solve().ok());
@@ -415,10 +420,12 @@ TEST(AssemblySessionTest, TheStrategyIsTheSessions) {
   }
 }
 
-// The four-bar's motion at σ = 1e-6 would take tens of seconds.
+// The four-bar's whole motion at σ = 1e-6 would take tens of seconds (asked as the
+// projection: the modes at the placement hold its freedom and take milliseconds).
 SessionOptions LongSolve() {
   SessionOptions options = Options();
   options.solver.sigma = 1e-6;
+  options.motion_modes = MotionModes::kProjection;
   return options;
 }
 

@@ -41,7 +41,7 @@ run("configure the C consumer (find_package)" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/
     -B ${WORK_DIR}/c ${common} -DCMAKE_C_COMPILER=${C})
 run("build the C consumer (find_package)" ${CMAKE_COMMAND} --build ${WORK_DIR}/c)
 run("run the C consumer (find_package)" ${WORK_DIR}/c/c_consumer
-    ${SOURCE_DIR}/data/assemblies/four-bar.json 1 1)
+    ${SOURCE_DIR}/data/assemblies/four-bar.json 2 1)
 
 # pkg-config from the prefix alone: its own directory, not the system's default path
 # before it.
@@ -50,4 +50,4 @@ run("configure the C consumer (pkg-config)" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/te
     -B ${WORK_DIR}/c-pc ${common} -DCMAKE_C_COMPILER=${C} -DUSE_PKG_CONFIG=ON)
 run("build the C consumer (pkg-config)" ${CMAKE_COMMAND} --build ${WORK_DIR}/c-pc)
 run("run the C consumer (pkg-config)" ${WORK_DIR}/c-pc/c_consumer
-    ${SOURCE_DIR}/data/assemblies/four-bar.json 1 1)
+    ${SOURCE_DIR}/data/assemblies/four-bar.json 2 1)

@@ -13,6 +13,9 @@
 #include "constraint/analyze/placement.h"
 #include "constraint/search/branch_and_prune.h"
 #include "constraint/search/newton.h"
+#include "constraint/graph/loop_set.h"
+#include "constraint/graph/tree_poses.h"
+#include "constraint/pipeline/solve_by_parts.h"
 #include "constraint/pipeline/solve_mechanism.h"
 
 namespace constraint {
@@ -349,9 +352,52 @@ void AssemblySession::SetProgress(std::function<void(double)> progress) {
   options_.solver.progress = std::move(progress);
 }
 
+StatusOr<AssemblySession::Solved> AssemblySession::SolveByParts() const {
+  Problem problem;
+  problem.name = "assembly";
+  problem.assembly = assembly_;
+  problem.assembly_formulation = options_.formulation;
+  problem.strategy = options_.strategy;
+  problem.placement = placement_;
+  problem.motion_set = false;
+  StatusOr<SolveReport> report = SolveAssemblyByParts(problem, options_.solver);
+  if (!report.ok()) return report.status();
+  Solved out;
+  out.dimension = report->solutions.dimension;
+  out.complete = report->summary.complete();
+  if (out.dimension >= 0 && report->assembly && !report->assembly->configurations.empty()) {
+    const AssemblyReport& a = *report->assembly;
+    const std::vector<double>& nearest = a.configurations.front().joint_values;
+    const ConstraintGraph graph(assembly_);
+    const LoopSet loops = FindLoops(assembly_, graph);
+    std::map<std::string, size_t> index;  // joint variable → its place in joint order
+    for (size_t i = 0; i < a.joint_variables.size(); ++i) index[a.joint_variables[i].name] = i;
+    out.modes.push_back({nearest, a.configurations.front().poses, report->solutions.solutions.front().certified, 0.0});
+    // Each other mode of one part, the others at their nearest.
+    constexpr size_t kMaxModes = 4096;
+    for (size_t p = 0; p < report->parts.size(); ++p) {
+      const PartReport& part = report->parts[p];
+      bool others_certified = true;
+      for (size_t o = 0; o < report->parts.size(); ++o) {
+        if (o != p) others_certified = others_certified && report->parts[o].modes.front().certified;
+      }
+      for (size_t k = 1; k < part.modes.size() && out.modes.size() < kMaxModes; ++k) {
+        std::vector<double> values = nearest;
+        for (size_t v = 0; v < part.variables.size(); ++v) values[index.at(part.variables[v])] = part.modes[k].values[v];
+        out.modes.push_back({values, TreePoses(assembly_, loops, values, placement_),
+                             others_certified && part.modes[k].certified, 0.0});
+      }
+    }
+  }
+  out.report = std::move(report).value();
+  return out;
+}
+
 Status AssemblySession::Solve() {
   const std::vector<double> near = JointValuesFromPlacements(assembly_, placement_);
-  StatusOr<Solved> solved = SolveAt(assembly_, near, -1, options_.motion_modes, options_.solver.progress);
+  StatusOr<Solved> solved = options_.motion_modes == MotionModes::kModesAtPlacement
+                                ? SolveByParts()
+                                : SolveAt(assembly_, near, -1, options_.motion_modes, options_.solver.progress);
   // A cancel made before this point stops this solve, whether or not a search saw it,
   // and is used up here; one made later stops the next solve.
   if (cancel_.Clear()) return Status::Cancelled("solve: cancelled; the session is as it was");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,11 @@ namespace {
 // Rank decisions on the Jacobian at the projected placement (relative to its largest
 // pivot), as Newton's own (newton.h).
 constexpr double kRankThreshold = 1e-8;
+// Largest equation residual of a point taken to be on a part's closure.
+constexpr double kOnClosure = 1e-9;
+// The resolution of the coarse search that finds the motion when the placement is far
+// from it (the thesis's σ for motion sets).
+constexpr double kCoarseSigma = 1e-2;
 
 // The assembly of just these joints (in this order) and the bodies they join.
 Assembly SubAssembly(const Assembly& assembly, const std::vector<int>& joints,
@@ -71,7 +77,9 @@ std::optional<Projection> Project(const EquationSystem& system, std::span<const 
   std::vector<DenseMultiAffine> equations;
   for (int e : system.primary_equations()) equations.emplace_back(system.ChartPolynomial(e, far));
   const NewtonResult newton = NewtonSolve(equations, x, {.max_iterations = 50});
-  if (!newton.converged) return std::nullopt;
+  // Converged onto the closure, not to a least-squares point beside it (the equations
+  // are in length units of order 1).
+  if (!newton.converged || !(newton.residual <= kOnClosure)) return std::nullopt;
   Projection p;
   p.unknowns = JointValues(system, far, newton.x);
   Eigen::VectorXd f;
@@ -208,7 +216,38 @@ Status SolveLoopPart(const PartContext& c, const SolverOptions& options, const s
   }
   // Hold the freedoms the projected placement shows; the rest is rigid.
   std::vector<std::pair<int, double>> held;  // sub joint-order index, value
-  if (const std::optional<Projection> p = Project(system, start)) {
+  std::optional<Projection> p = Project(system, start);
+  if (!p) {
+    // The placement is far from the closure: a coarse search of the part's motion, and
+    // the projection from its box nearest the placement.
+    Problem coarse;
+    coarse.name = c.problem.name;
+    coarse.assembly = sub;
+    coarse.assembly_formulation = c.problem.assembly_formulation;
+    coarse.strategy = c.problem.strategy;
+    coarse.motion_set = true;
+    SolverOptions coarse_options = options;
+    coarse_options.sigma = std::max(options.sigma, kCoarseSigma);
+    coarse_options.progress = nullptr;
+    StatusOr<SolveReport> motion = SolveMechanism(coarse, coarse_options, c.strategy);
+    if (!motion.ok()) return motion.status();
+    double best = 1e300;
+    std::vector<double> centre;
+    for (const JointBox& b : motion->solutions.boxes) {
+      double d = 0.0;
+      std::vector<double> mid(b.lo.size());
+      for (size_t i = 0; i < mid.size(); ++i) {
+        mid[i] = (b.lo[i] + b.hi[i]) / 2;
+        const double diff = system.variables()[i].kind == VariableKind::kAngle
+                                ? std::remainder(mid[i] - start[i], 2 * std::numbers::pi)
+                                : mid[i] - start[i];
+        d = std::max(d, std::abs(diff));
+      }
+      if (d < best) best = d, centre = std::move(mid);
+    }
+    if (!centre.empty()) p = Project(system, centre);
+  }
+  if (p) {
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p->jacobian);
     qr.setThreshold(kRankThreshold);
     const Eigen::Index rank = qr.rank();

@@ -19,7 +19,13 @@ namespace constraint {
 
 /// How the session answers an assembly that moves.
 enum class MotionModes {
-  /// One mode: the host's placement projected onto the motion set (the default).
+  /// The CAD question (README, "The CAD path"; the default): part by part, the freedoms
+  /// the placement shows are held where it shows them and every mode of the rest is
+  /// found, each certified where the system is square. The modes listed are the one with
+  /// every part at its nearest mode, then each other mode of one part with the others at
+  /// their nearest (no product of the parts' modes). Floating parts stay where placed.
+  kModesAtPlacement,
+  /// One mode: the host's placement projected onto the motion set.
   kProjection,
   /// The whole solution set: a mode per solution box of the parts of the set that move,
   /// projected onto the set by Newton from the box's centre (so a point along the motion
@@ -38,7 +44,7 @@ struct SessionOptions {
   /// "auto" (the planner chooses what to eliminate) or "plain" (the closure equations
   /// as they are), as Problem::strategy.
   std::string strategy = "auto";
-  MotionModes motion_modes = MotionModes::kProjection;
+  MotionModes motion_modes = MotionModes::kModesAtPlacement;
   /// L of PlacementDistance; 0 means CharacteristicLength of the assembly.
   double length_scale = 0.0;
   /// Largest change of a dragged variable between two solves (radians or length units);
@@ -104,6 +110,9 @@ class AssemblySession {
   /// configuration, last report), when Cancel() was called before Solve decided.
   Status Solve();
   const std::vector<AssemblyMode>& modes() const { return modes_; }
+  /// The independent parts of the last Solve with kModesAtPlacement (README, "The CAD
+  /// path"): each with its joints, dimension, held variables and modes; empty otherwise.
+  const std::vector<PartReport>& parts() const { return report_.parts; }
   /// The configuration the host should show (after Solve, SelectMode or Drag).
   const std::optional<AssemblyMode>& current() const { return current_; }
   Status SelectMode(size_t index);
@@ -164,6 +173,8 @@ class AssemblySession {
     bool complete = true;
     SolveReport report;  // of the last part solved
   };
+  // The CAD question, part by part (MotionModes::kModesAtPlacement).
+  StatusOr<Solved> SolveByParts() const;
   // A drag's outcome, computed before anything changes.
   struct PendingDrag {
     DragResult result;
