@@ -183,6 +183,44 @@ int main(int argc, char** argv) {
     const Generated g = Generate(n, k, h, driven, rng);
     Print(g.label, Measure(g.problem, repeats), baseline);
   }
+  // The host's loop: a session solved once, then drag steps of one linkage's crank.
+  fmt::print("\nA host session (500 bolted, 10 driven four-bars, 20 hinges): solve, then drag steps of "
+             "bar0's crank by 0.01 rad\n");
+  {
+    const Generated g = Generate(500, 10, 20, true, rng);
+    StatusOr<AssemblySession> session = AssemblySession::Create(*g.problem.assembly);
+    if (!session.ok() || !session->SetPlacement(g.problem.placement).ok()) {
+      fmt::print("session: {}\n", session.ok() ? "bad placement" : session.status().message());
+      return 1;
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    const Status solved = session->Solve();
+    const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!solved.ok()) {
+      fmt::print("session solve: {}\n", solved.message());
+      return 1;
+    }
+    const size_t modes = session->modes().size(), parts = session->parts().size();
+    double value = 0.0;
+    for (size_t i = 0; i < session->assembly().joints().size(); ++i) {
+      if (session->assembly().joints()[i].name == "bar0.A") value = *session->assembly().joints()[i].setting(0).value;
+    }
+    std::vector<double> steps;
+    for (int r = 0; r < std::max(repeats, 5); ++r) {
+      value += 0.01;
+      t0 = std::chrono::steady_clock::now();
+      StatusOr<DragResult> drag = session->Drag("bar0.A.theta", value);
+      steps.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (!drag.ok()) {
+        fmt::print("drag: {}\n", drag.status().message());
+        return 1;
+      }
+    }
+    std::sort(steps.begin(), steps.end());
+    fmt::print("  solve {:.4f} s ({} modes, {} parts); drag step median {:.6f} s, slowest {:.6f} s\n", solve_s,
+               modes, parts, steps[steps.size() / 2], steps.back());
+  }
+
   fmt::print("\nThe files of data/asmt (goal: each under 0.1 s):\n");
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(CONSTRAINT_DATA_DIR "/asmt")) {

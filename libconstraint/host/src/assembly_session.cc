@@ -13,6 +13,8 @@
 #include "constraint/analyze/placement.h"
 #include "constraint/search/branch_and_prune.h"
 #include "constraint/search/newton.h"
+#include "constraint/graph/assembly_parts.h"
+#include "constraint/graph/constraint_graph.h"
 #include "constraint/graph/loop_set.h"
 #include "constraint/graph/tree_poses.h"
 #include "constraint/pipeline/solve_by_parts.h"
@@ -26,12 +28,33 @@ constexpr double kPi = std::numbers::pi;
 // steps; faster means a jump to another branch (or a turning point, where the branch ends).
 constexpr double kMaxJointRate = 20.0;
 
+// What the session needs of an assembly without formulating its equations (which a
+// large assembly has more unknowns for than one system may hold): its spanning tree and
+// loops, where each joint's variables start, their kinds and driven values.
+struct AssemblyIndex {
+  explicit AssemblyIndex(const Assembly& assembly)
+      : loops(FindLoops(assembly, ConstraintGraph(assembly))),
+        first(FirstJointVariables(assembly, nullptr)) {
+    for (const Joint& joint : assembly.joints()) {
+      const auto specs = JointVariables(joint.type);
+      for (size_t v = 0; v < specs.size(); ++v) {
+        kinds.push_back(specs[v].kind);
+        driven.push_back(joint.setting(v).value);
+      }
+    }
+  }
+  LoopSet loops;
+  std::vector<int> first;
+  std::vector<VariableKind> kinds;             // per joint variable, in joint order
+  std::vector<std::optional<double>> driven;   // likewise
+};
+
 // Max-norm distance in joint space, angles modulo 2π.
-double JointDistance(const AssemblyFormulation& f, const std::vector<double>& a,
+double JointDistance(const std::vector<VariableKind>& kinds, const std::vector<double>& a,
                      const std::vector<double>& b) {
   double d = 0.0;
   for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
-    const double diff = f.joint_variables()[i].kind == VariableKind::kAngle
+    const double diff = kinds[i] == VariableKind::kAngle
                             ? std::remainder(a[i] - b[i], 2 * kPi)
                             : a[i] - b[i];
     d = std::max(d, std::abs(diff));
@@ -115,41 +138,6 @@ std::vector<std::vector<double>> MotionSetPoints(const AssemblyFormulation& f,
   return points;
 }
 
-// The independent parts of an assembly: its loops grouped by the unknowns they share
-// (a part's configurations do not depend on another's). Each part as its joints, sorted.
-std::vector<std::vector<int>> IndependentParts(const AssemblyFormulation& f) {
-  const LoopSet& loops = f.loops();
-  const int n = loops.independent;
-  std::vector<int> parent(static_cast<size_t>(n));
-  for (int l = 0; l < n; ++l) parent[l] = l;
-  auto root = [&](int l) {
-    while (parent[l] != l) l = parent[l] = parent[parent[l]];
-    return l;
-  };
-  std::vector<int> owner(f.joint_variables().size(), -1);  // a loop using each unknown
-  for (int l = 0; l < n; ++l) {
-    for (const JointStep& s : loops.loops[l].steps) {
-      const size_t count = JointVariables(f.assembly().joints()[s.joint].type).size();
-      for (size_t v = 0; v < count; ++v) {
-        const size_t i = static_cast<size_t>(f.first_variable(s.joint)) + v;
-        if (f.joint_variables()[i].role != VariableRole::kUnknown) continue;
-        if (owner[i] < 0) {
-          owner[i] = l;
-        } else {
-          parent[root(l)] = root(owner[i]);
-        }
-      }
-    }
-  }
-  std::map<int, std::set<int>> parts;
-  for (int l = 0; l < n; ++l) {
-    for (const JointStep& s : loops.loops[l].steps) parts[root(l)].insert(s.joint);
-  }
-  std::vector<std::vector<int>> result;
-  for (const auto& [r, joints] : parts) result.emplace_back(joints.begin(), joints.end());
-  return result;
-}
-
 // The assembly of just these joints and the bodies they join.
 StatusOr<Assembly> SubAssembly(const Assembly& assembly, const std::vector<int>& joints) {
   std::set<int> bodies;
@@ -211,13 +199,9 @@ StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOpti
     return Status::Error(fmt::format("options: max_drag_solves must be >= 1, got {}",
                                      options.max_drag_solves));
   }
-  // Before the formulation expands the loops.
+  // Before the formulation expands the loops. (The whole assembly is never formulated
+  // at once: each part is, so it may have more unknowns than one system holds.)
   if (Status sizes = CheckLoopSizes(assembly, options.formulation); !sizes.ok()) return sizes;
-  try {
-    const AssemblyFormulation f(assembly, options.formulation);  // e.g. more than 64 unknowns
-  } catch (const std::invalid_argument& e) {
-    return Status::Error(e.what());
-  }
   return AssemblySession(std::move(assembly), options, cancel);
 }
 
@@ -239,8 +223,11 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
     const Assembly& assembly, const std::vector<double>& near_joint_values, int only_joint,
     MotionModes motion, const std::function<void(double)>& progress) const {
   const auto start = std::chrono::steady_clock::now();
-  const AssemblyFormulation full(assembly, options_.formulation);
-  std::vector<std::vector<int>> parts = IndependentParts(full);
+  const AssemblyIndex index(assembly);
+  std::vector<std::vector<int>> parts;
+  for (AssemblyParts::Part& part : SplitIntoParts(assembly, index.loops).parts) {
+    if (part.on_loops) parts.push_back(std::move(part.joints));
+  }
   if (only_joint >= 0) {
     std::erase_if(parts, [&](const std::vector<int>& part) {
       return std::find(part.begin(), part.end(), only_joint) == part.end();
@@ -300,7 +287,7 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
         std::vector<double> near;
         for (int j : part) {
           const size_t n = JointVariables(assembly.joints()[j].type).size();
-          for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[full.first_variable(j) + v]);
+          for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[static_cast<size_t>(index.first[static_cast<size_t>(j)]) + v]);
         }
         if (std::optional<std::vector<double>> q = ProjectJointValues(f, r.solutions, near)) {
           modes.values.push_back(*q);
@@ -330,17 +317,16 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
       size_t at = 0;
       for (int j : solved[p].joints) {
         const size_t n = JointVariables(assembly.joints()[j].type).size();
-        for (size_t v = 0; v < n; ++v) all[full.first_variable(j) + v] = q[at++];
+        for (size_t v = 0; v < n; ++v) all[static_cast<size_t>(index.first[static_cast<size_t>(j)]) + v] = q[at++];
       }
       certified = certified && solved[p].certified[pick[p]];
     }
     // Driven variables at their values; free ones (on no loop) stay where the host has
     // them; the parts just solved at their modes.
-    for (size_t i = 0; i < full.joint_variables().size(); ++i) {
-      const JointVariableInfo& v = full.joint_variables()[i];
-      if (v.role == VariableRole::kDriven) all[i] = v.value;
+    for (size_t i = 0; i < index.driven.size(); ++i) {
+      if (index.driven[i]) all[i] = *index.driven[i];
     }
-    modes.push_back({all, full.PosesAtJointValues(all), certified, 0.0});
+    modes.push_back({all, TreePoses(assembly, index.loops, all, placement_), certified, 0.0});
     size_t p = 0;
     while (p < solved.size() && ++pick[p] == solved[p].values.size()) pick[p++] = 0;
     if (p == solved.size()) break;
@@ -548,10 +534,10 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
     // Accept the nearest candidate when it is clearly nearer than any other: the
     // configuration that continues the branch.
     if (!candidates.empty()) {
-      const AssemblyFormulation f(*driven, options_.formulation);
+      const AssemblyIndex index(*driven);
       std::vector<double> d;
       for (const AssemblyMode& m : candidates) {
-        d.push_back(JointDistance(f, m.joint_values, previous.joint_values));
+        d.push_back(JointDistance(index.kinds, m.joint_values, previous.joint_values));
       }
       const size_t best = static_cast<size_t>(std::min_element(d.begin(), d.end()) - d.begin());
       double second = 1e300;
