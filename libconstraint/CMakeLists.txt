@@ -14,7 +14,7 @@ function(constraint_add_stage stage)
     # A fuzzing tree (clang) holds the readers and the formulation, not the search: its
     # corner-table kernels use GCC's __builtin_shuffle, which clang lacks.
     list(FILTER sources EXCLUDE REGEX
-         "/(branch_and_prune|corner_tables|trapezoid_pruner|elimination_planner|two_phase_search|pruner_registry|assembly_session|solve_mechanism)\\.cc$")
+         "/(branch_and_prune|corner_tables|trapezoid_pruner|elimination_planner|two_phase_search|pruner_registry|assembly_session|solve_mechanism|solve_by_parts)\\.cc$")
   endif()
   set(target constraint_stage_${stage})
   add_library(${target} OBJECT ${sources})
