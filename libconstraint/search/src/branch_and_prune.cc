@@ -610,8 +610,8 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   if (parallel) {
     tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, block); });
     RunParallel(ctx, roots, workers);
-    // The largest worker's boxes are adopted whole and the others appended: moving
-    // boxes into a new vector took 0.07 s for the 238k of the C5R.
+    // The largest worker's boxes are adopted whole and the others appended, so that a
+    // large search does not move every box into a new vector.
     Worker* largest = nullptr;
     size_t total = 0;
     for (Worker& w : workers) {

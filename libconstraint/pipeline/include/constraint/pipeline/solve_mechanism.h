@@ -18,10 +18,8 @@ struct SolveStrategy {
 
 /// The most unknown joint variables one loop may have. A loop of n unknowns has closure
 /// equations of 2^n terms and corner tables of 2^n values per equation and box, so
-/// set-up time and memory grow 2 to 2.5 times with every joint. Measured on a random
-/// revolute loop, before the first box with the default strategy: 12 joints 0.3 s and
-/// 21 MB, 14 joints 1.5 s and 67 MB, 16 joints 9 s and 270 MB (20 took 18 s and 1 GB
-/// with the plain system alone).
+/// set-up time and memory grow 2 to 2.5 times with every joint (docs/ARCHITECTURE.md,
+/// "Limits", gives the measured costs).
 inline constexpr int kMaxLoopVariables = 14;
 
 /// An error naming the loop if one has more than kMaxLoopVariables unknowns. Cheap:

@@ -27,7 +27,7 @@ struct SolverOptions {
   /// On a motion set, Newton from a solution box's centre usually lands on the set
   /// beside the box. When set, a second Newton run starts from that point moved along
   /// the set towards the centre: about twice as many boxes of a curve are verified
-  /// (thesis sense, §3.3.2), for 1.3–1.6× the search time on motion sets.
+  /// (thesis sense, §3.3.2), at the cost of the second run on every solution box.
   bool verify_along_solution_set = false;
   /// Stop (incomplete) after this many processed boxes; 0 means no limit.
   std::int64_t max_boxes = 0;
