@@ -157,9 +157,10 @@ std::optional<std::vector<int>> MinimalConflict(const PartContext& c, const std:
 
 // Solves one loop part at the placement; fills `part` and the part's entries of `all`
 // (joint-order values of the whole assembly) with its nearest mode.
+// `sub` is SubAssembly of `joints`.
 Status SolveLoopPart(const PartContext& c, const SolverOptions& options, const std::vector<int>& joints,
-                   std::vector<double>* all, PartReport* part, SolverSummary* total) {
-  const Assembly sub = SubAssembly(c.assembly, joints, {}, c.first);
+                     const Assembly& sub, std::vector<double>* all, PartReport* part,
+                     SolverSummary* total) {
   std::vector<int> sub_bodies;  // sub body → assembly body
   for (const Body& b : sub.bodies()) {
     for (size_t k = 0; k < c.assembly.bodies().size(); ++k) {
@@ -350,12 +351,7 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
   const std::string source = problem.source();
   if (!problem.assembly) return Status::Error(source + ": not an assembly");
   const Assembly& assembly = *problem.assembly;
-  SolveReport report;
-  report.mechanism_path = problem.path;
-  report.name = problem.name;
-  report.warnings = problem.warnings;
-  report.sigma = options.sigma;
-  report.rho = options.rho;
+  SolveReport report = ReportFor(problem, options);
   report.strategy = "parts";
   try {
     const ConstraintGraph graph(assembly);
@@ -418,8 +414,8 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
         part.message = "on no loop: held where the placement shows it";
         part.modes.push_back(std::move(mode));
       } else {
-        if (Status sizes = CheckLoopSizes(SubAssembly(assembly, p.joints, {}, first), problem.assembly_formulation);
-            !sizes.ok()) {
+        const Assembly sub = SubAssembly(assembly, p.joints, {}, first);
+        if (Status sizes = CheckLoopSizes(sub, problem.assembly_formulation); !sizes.ok()) {
           return Status::Error(source + ": " + sizes.message());
         }
         if (options.cancel.cancelled()) return Status::Cancelled(source + ": cancelled");
@@ -429,7 +425,7 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
         part_options.progress = ProgressStage(options.progress, static_cast<double>(solved_parts) / loop_parts,
                                               static_cast<double>(solved_parts + 1) / loop_parts);
         ++solved_parts;
-        if (Status s = SolveLoopPart(context, part_options, p.joints, &all, &part, &summary); !s.ok()) {
+        if (Status s = SolveLoopPart(context, part_options, p.joints, sub, &all, &part, &summary); !s.ok()) {
           if (s.code() == StatusCode::kCancelled) return s;
           return Status::Error(s.code(), source + ": " + s.message());
         }

@@ -97,16 +97,21 @@ Status CheckLoopSizes(const Assembly& assembly, const AssemblyFormulationOptions
   return Status::Ok();
 }
 
+SolveReport ReportFor(const Problem& problem, const SolverOptions& options) {
+  SolveReport report;
+  report.mechanism_path = problem.path;
+  report.name = problem.name;
+  report.warnings = problem.warnings;
+  report.sigma = options.sigma;
+  report.rho = options.rho;
+  return report;
+}
+
 StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptions& options,
                                      const SolveStrategy& strategy) {
   const auto start = std::chrono::steady_clock::now();
   const std::string source = mechanism.source();
-  SolveReport report;
-  report.mechanism_path = mechanism.path;
-  report.name = mechanism.name;
-  report.warnings = mechanism.warnings;
-  report.sigma = options.sigma;
-  report.rho = options.rho;
+  SolveReport report = ReportFor(mechanism, options);
   try {
     // Before anything is expanded: a large loop would take time and memory exponential
     // in its size before the first box.

@@ -27,6 +27,10 @@ inline constexpr int kMaxLoopVariables = 14;
 Status CheckLoopSizes(const DhChain& chain);
 Status CheckLoopSizes(const Assembly& assembly, const AssemblyFormulationOptions& options);
 
+/// A report of `problem` before anything is solved: its path, name, the reader's
+/// warnings and the settings of `options`.
+SolveReport ReportFor(const Problem& problem, const SolverOptions& options);
+
 /// The whole pipeline for a mechanism: formulate its closure equations, search under
 /// `options` (and filter) as `strategy` says, then cluster, refine and certify.
 /// Returns an error (not an exception) for a mechanism that cannot be formulated,
