@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -263,6 +264,61 @@ TEST(AssemblySessionTest, IndependentPartsAreSolvedSeparately) {
   EXPECT_LT(std::min(std::abs(Wrapped(after[3] - RockerAngle(0.6, 1, 3, 2.5, 3.5, 1))),
                      std::abs(Wrapped(after[3] - RockerAngle(0.6, 1, 3, 2.5, 3.5, -1)))),
             1e-8);  // the left rocker on one of its closed-form branches
+}
+
+// Drags that alternate between two linkages: each drag re-solves only its own linkage,
+// the other keeps the value it was dragged to, and a body hanging off a coupler (on no
+// loop) follows it. Checked against planar kinematics written here.
+TEST(AssemblySessionTest, AlternatingDragsKeepEachLinkageWhereItWasLeft) {
+  const double c = 1, l = 3, r = 2.5, g = 3.5;
+  AssemblyBuilder b;
+  b.AddBody({"ground", true});
+  for (const std::string side : {"L", "R"}) {
+    const double y = side == "L" ? 0 : 10;
+    b.AddBody({side + "crank"}).AddBody({side + "coupler"}).AddBody({side + "rocker"});
+    b.AddJoint({side + "A", JointType::kRevolute, "ground", At(0, y), side + "crank", At(0), {}});
+    b.AddJoint({side + "B", JointType::kRevolute, side + "crank", At(c), side + "coupler", At(0), {}});
+    b.AddJoint({side + "C", JointType::kRevolute, side + "coupler", At(l), side + "rocker", At(r), {}});
+    b.AddJoint({side + "D", JointType::kRevolute, "ground", At(g, y), side + "rocker", At(0), {}});
+  }
+  b.AddBody({"flag"});
+  b.AddJoint({"F", JointType::kFixed, "Lcoupler", At(l / 2, 0.5), "flag", At(0), {}});
+  StatusOr<Assembly> assembly = b.Build();
+  ASSERT_TRUE(assembly.ok()) << assembly.status().message();
+  StatusOr<AssemblySession> session = AssemblySession::Create(*assembly, Options());
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->Solve().ok());
+  auto drag = [&](const char* variable, double value) {
+    StatusOr<DragResult> d = session->Drag(variable, value);
+    ASSERT_TRUE(d.ok()) << d.status().message();
+    ASSERT_EQ(d->outcome, DragOutcome::kReached) << d->message;
+  };
+  drag("LA.theta", 0.6);
+  drag("RA.theta", 0.9);
+  drag("LA.theta", 0.2);
+  drag("RA.theta", 1.1);
+  drag("LA.theta", -0.3);
+  const AssemblyMode& m = *session->current();
+  EXPECT_NEAR(m.joint_values[0], -0.3, 1e-12);
+  EXPECT_NEAR(m.joint_values[4], 1.1, 1e-12);
+  // Each crank pin and rocker tip meet (the coupler's length), on a closed-form branch.
+  for (const auto& [first, y, a] : {std::tuple{0, 0.0, -0.3}, std::tuple{4, 10.0, 1.1}}) {
+    const double rocker = m.joint_values[static_cast<size_t>(first) + 3];
+    EXPECT_LT(std::min(std::abs(Wrapped(rocker - RockerAngle(a, c, l, r, g, 1))),
+                       std::abs(Wrapped(rocker - RockerAngle(a, c, l, r, g, -1)))),
+              1e-8);
+    const double px = c * std::cos(a), py = y + c * std::sin(a);
+    const double qx = g + r * std::cos(rocker), qy = y + r * std::sin(rocker);
+    EXPECT_NEAR(std::hypot(qx - px, qy - py), l, 1e-9);
+  }
+  // The flag: on the left coupler, half-way along it and 0.5 to its side.
+  const Eigen::Matrix4d& coupler = m.poses[2];
+  const Eigen::Vector4d flag_at = coupler * Eigen::Vector4d(l / 2, 0.5, 0, 1);
+  const Eigen::Matrix4d& flag = m.poses[7];
+  EXPECT_NEAR((flag.col(3) - flag_at).norm(), 0.0, 1e-9);
+  const double pin_x = c * std::cos(-0.3), pin_y = c * std::sin(-0.3);
+  EXPECT_NEAR(coupler(0, 3), pin_x, 1e-9);
+  EXPECT_NEAR(coupler(1, 3), pin_y, 1e-9);
 }
 
 // A serial arm has no closed loop: its one mode is the host's placement, and dragging

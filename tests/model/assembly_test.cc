@@ -262,6 +262,29 @@ TEST(AssemblyBuilderTest, BuildsAValidFourBar) {
   for (const Joint& j : assembly.joints()) EXPECT_EQ(j.variables.size(), 1u);
 }
 
+TEST(AssemblyTest, DriveChecksTheValueAsBuildDoesAndChangesNothingOnError) {
+  AssemblyBuilder builder = FourBodies();
+  Joint limited = Revolute("A", "ground", "crank");
+  limited.variables = {{.range = Range{-0.5, 0.5}}};
+  builder.AddJoint(limited)
+      .AddJoint(Revolute("B", "crank", "coupler"))
+      .AddJoint(Revolute("C", "rocker", "coupler"))
+      .AddJoint(Revolute("D", "ground", "rocker"));
+  StatusOr<Assembly> built = builder.Build();
+  ASSERT_TRUE(built.ok()) << built.status().message();
+  Assembly& assembly = *built;
+  EXPECT_TRUE(assembly.Drive(0, 0, 0.25).ok());
+  EXPECT_EQ(assembly.joints()[0].setting(0).value, 0.25);
+  EXPECT_TRUE(assembly.Drive(0, 0, 0.25 + 2 * std::numbers::pi).ok());  // modulo a turn
+  const Status outside = assembly.Drive(0, 0, 1.0);
+  EXPECT_EQ(outside.message(), "joint 'A': value: 1 is outside the range [-0.5, 0.5] (modulo one turn)");
+  EXPECT_EQ(assembly.joints()[0].setting(0).value, 0.25 + 2 * std::numbers::pi);
+  EXPECT_EQ(assembly.Drive(1, 0, std::nan("")).message(), "joint 'B': value: expected a finite number");
+  EXPECT_FALSE(assembly.joints()[1].setting(0).value.has_value());
+  EXPECT_FALSE(assembly.Drive(4, 0, 0.0).ok());
+  EXPECT_FALSE(assembly.Drive(1, 1, 0.0).ok());
+}
+
 TEST(AssemblyBuilderTest, StoresFramesNormalized) {
   Joint j = Revolute("pin2", "crank", "coupler");
   j.frame_a = MakeFrame({1, 0, 0}, {0, 4, 0}, {0, 0, 2.5});

@@ -153,17 +153,105 @@ StatusOr<Assembly> SubAssembly(const Assembly& assembly, const std::vector<int>&
 
 // The assembly with variable `index` of joint `joint` driven at `value`.
 StatusOr<Assembly> WithDriven(const Assembly& assembly, int joint, int index, double value) {
-  AssemblyBuilder builder;
-  for (const Body& b : assembly.bodies()) builder.AddBody(b);
-  for (size_t j = 0; j < assembly.joints().size(); ++j) {
-    Joint copy = assembly.joints()[j];
-    if (static_cast<int>(j) == joint) copy.variables[static_cast<size_t>(index)].value = value;
-    builder.AddJoint(std::move(copy));
+  Assembly copy = assembly;
+  if (Status driven = copy.Drive(joint, static_cast<size_t>(index), value); !driven.ok()) return driven;
+  return copy;
+}
+
+// One independent part: its joints, the assembly of just them, and where each of its
+// variables (in the sub-assembly's joint order) sits in the whole assembly's.
+struct PartView {
+  std::vector<int> joints;
+  Assembly sub;
+  std::vector<size_t> flat;
+
+  std::vector<double> Restrict(const std::vector<double>& all) const {
+    std::vector<double> part;
+    for (size_t i : flat) part.push_back(all[i]);
+    return part;
   }
-  return builder.Build();
+  void Scatter(const std::vector<double>& part, std::vector<double>* all) const {
+    for (size_t k = 0; k < flat.size(); ++k) (*all)[flat[k]] = part[k];
+  }
+};
+
+StatusOr<PartView> ViewOfPart(const Assembly& assembly, const std::vector<int>& first,
+                              std::vector<int> joints) {
+  StatusOr<Assembly> sub = SubAssembly(assembly, joints);
+  if (!sub.ok()) return sub.status();
+  PartView view{std::move(joints), std::move(sub).value(), {}};
+  for (int j : view.joints) {
+    const size_t n = JointVariables(assembly.joints()[static_cast<size_t>(j)].type).size();
+    for (size_t v = 0; v < n; ++v) view.flat.push_back(static_cast<size_t>(first[static_cast<size_t>(j)]) + v);
+  }
+  return view;
+}
+
+// What one part's solve found: its modes as the part's joint values (in the order of
+// its sub-assembly), each certified or not, and the part's dimension.
+struct PartModes {
+  std::vector<std::vector<double>> values;
+  std::vector<bool> certified;
+  int dimension = -1;
+  SolveReport report;
+};
+
+// Every isolated mode of the part `sub`; for a part that moves, the values `near`
+// projected onto its motion (kProjection) or points along it (kWholeSet).
+StatusOr<PartModes> SolvePartModes(const Assembly& sub, const std::vector<double>& near,
+                                   MotionModes motion, const SessionOptions& options,
+                                   const SolverOptions& solver) {
+  Problem mechanism;  // as SolveAssembly, with the session's strategy
+  mechanism.path = "assembly";
+  mechanism.assembly = sub;
+  mechanism.assembly_formulation = options.formulation;
+  mechanism.strategy = options.strategy;
+  StatusOr<SolveReport> report = SolveMechanism(mechanism, solver);
+  if (!report.ok()) return report.status();
+  PartModes out;
+  out.report = std::move(report).value();
+  for (SolverSummary* summary : {&out.report.summary, &out.report.reduced_summary}) {
+    if (summary->termination == Termination::kTimeLimit) {  // name the session's limit
+      summary->message = TimeLimitMessage(options.solver.time_limit_s);
+    }
+  }
+  const SolveReport& r = out.report;
+  out.dimension = r.solutions.dimension;
+  if (out.dimension == 0 || (out.dimension > 0 && motion == MotionModes::kWholeSet)) {
+    for (size_t k = 0; k < r.assembly->configurations.size(); ++k) {
+      out.values.push_back(r.assembly->configurations[k].joint_values);
+      out.certified.push_back(r.solutions.solutions[k].certified);
+    }
+  }
+  if (out.dimension > 0) {
+    constexpr size_t kMaxModes = 4096;
+    const AssemblyFormulation f(sub, options.formulation);
+    std::vector<std::vector<double>> points;
+    if (motion == MotionModes::kWholeSet) points = MotionSetPoints(f, r.solutions, kMaxModes);
+    if (points.empty()) {  // the projection; also when no box of the set gave a point
+      if (std::optional<std::vector<double>> q = ProjectJointValues(f, r.solutions, near)) {
+        points.push_back(std::move(*q));
+      }
+    }
+    for (std::vector<double>& q : points) {
+      out.values.push_back(std::move(q));
+      out.certified.push_back(false);
+    }
+  }
+  return out;
 }
 
 }  // namespace
+
+// What a drag of one variable needs of the assembly's structure, which driving it does
+// not change: kept while the host drags the same variable (README, "The CAD path").
+struct AssemblySession::DragPlan {
+  int joint = -1;
+  int index = -1;
+  AssemblyIndex whole;           // of the assembly with the variable driven
+  std::optional<PartView> part;  // the part through the joint; none: on no loop
+  int sub_joint = -1;            // the joint's index in part->sub
+};
 
 std::string_view DragOutcomeName(DragOutcome outcome) {
   switch (outcome) {
@@ -220,90 +308,39 @@ Status AssemblySession::SetPlacement(std::vector<Eigen::Matrix4d> poses) {
 }
 
 StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
-    const Assembly& assembly, const std::vector<double>& near_joint_values, int only_joint,
-    MotionModes motion, const std::function<void(double)>& progress) const {
+    const Assembly& assembly, const std::vector<double>& near_joint_values, MotionModes motion,
+    const std::function<void(double)>& progress) const {
   const auto start = std::chrono::steady_clock::now();
   const AssemblyIndex index(assembly);
   std::vector<std::vector<int>> parts;
   for (AssemblyParts::Part& part : SplitIntoParts(assembly, index.loops).parts) {
     if (part.on_loops) parts.push_back(std::move(part.joints));
   }
-  if (only_joint >= 0) {
-    std::erase_if(parts, [&](const std::vector<int>& part) {
-      return std::find(part.begin(), part.end(), only_joint) == part.end();
-    });
-  }
-  // Each part touched is solved alone; the others keep the values they have.
-  struct PartModes {
-    std::vector<int> joints;
-    std::vector<std::vector<double>> values;  // per mode, the part's joint values in order
-    std::vector<bool> certified;
-  };
   constexpr size_t kMaxModes = 4096;
   Solved out;
-  std::vector<PartModes> solved;
+  std::vector<std::pair<PartView, PartModes>> solved;
   int dimension = -1;
   for (size_t p = 0; p < parts.size(); ++p) {
-    const std::vector<int>& part = parts[p];
-    StatusOr<Assembly> sub = SubAssembly(assembly, part);
-    if (!sub.ok()) return sub.status();
-    Problem mechanism;  // as SolveAssembly, with the session's strategy
-    mechanism.path = "assembly";
-    mechanism.assembly = *sub;
-    mechanism.assembly_formulation = options_.formulation;
-    mechanism.strategy = options_.strategy;
+    StatusOr<PartView> view = ViewOfPart(assembly, index.first, parts[p]);
+    if (!view.ok()) return view.status();
     SolverOptions solver = options_.solver;
     const double parts_count = static_cast<double>(parts.size());
     solver.progress = ProgressStage(progress, static_cast<double>(p) / parts_count,
                                     static_cast<double>(p + 1) / parts_count);
     solver.time_limit_s = RemainingTimeLimit(options_.solver.time_limit_s, start);
-    StatusOr<SolveReport> report = SolveMechanism(mechanism, solver);
-    if (!report.ok()) return report.status();
-    out.report = std::move(report).value();
-    for (SolverSummary* summary : {&out.report.summary, &out.report.reduced_summary}) {
-      if (summary->termination == Termination::kTimeLimit) {  // name the session's limit
-        summary->message = TimeLimitMessage(options_.solver.time_limit_s);
-      }
-    }
-    const SolveReport& r = out.report;
-    out.complete = out.complete && r.summary.complete();
-    const int part_dimension = r.solutions.dimension;
-    PartModes modes{part, {}, {}};
-    if (part_dimension == 0 || (part_dimension > 0 && motion == MotionModes::kWholeSet)) {
-      for (size_t k = 0; k < r.assembly->configurations.size(); ++k) {
-        modes.values.push_back(r.assembly->configurations[k].joint_values);
-        modes.certified.push_back(r.solutions.solutions[k].certified);
-      }
-    }
-    if (part_dimension > 0) {
-      const AssemblyFormulation f(*sub, options_.formulation);
-      std::vector<std::vector<double>> points;
-      if (motion == MotionModes::kWholeSet) points = MotionSetPoints(f, r.solutions, kMaxModes);
-      for (std::vector<double>& q : points) {
-        modes.values.push_back(std::move(q));
-        modes.certified.push_back(false);
-      }
-      if (points.empty()) {  // the projection; also when no box of the set gave a point
-        std::vector<double> near;
-        for (int j : part) {
-          const size_t n = JointVariables(assembly.joints()[j].type).size();
-          for (size_t v = 0; v < n; ++v) near.push_back(near_joint_values[static_cast<size_t>(index.first[static_cast<size_t>(j)]) + v]);
-        }
-        if (std::optional<std::vector<double>> q = ProjectJointValues(f, r.solutions, near)) {
-          modes.values.push_back(*q);
-          modes.certified.push_back(false);
-        }
-      }
-    }
-    if (modes.values.empty()) {  // this part cannot close: nothing assembles
+    StatusOr<PartModes> modes =
+        SolvePartModes(view->sub, view->Restrict(near_joint_values), motion, options_, solver);
+    if (!modes.ok()) return modes.status();
+    out.complete = out.complete && modes->report.summary.complete();
+    out.report = std::move(modes->report);
+    if (modes->values.empty()) {  // this part cannot close: nothing assembles
       out.dimension = -1;
       return out;
     }
-    dimension = std::max(dimension, part_dimension);
-    solved.push_back(std::move(modes));
+    dimension = std::max(dimension, modes->dimension);
+    solved.emplace_back(std::move(view).value(), std::move(modes).value());
   }
-  out.dimension = only_joint >= 0 && dimension_ > dimension ? dimension_ : dimension;
-  if (solved.empty()) out.dimension = std::max(out.dimension, 0);
+  out.dimension = std::max(dimension, 0);
 
   // Every combination of the parts' modes (a rigid assembly of independent parts has the
   // product of their modes), capped so that a host is not flooded.
@@ -313,13 +350,8 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
     std::vector<double> all = near_joint_values;
     bool certified = true;
     for (size_t p = 0; p < solved.size(); ++p) {
-      const std::vector<double>& q = solved[p].values[pick[p]];
-      size_t at = 0;
-      for (int j : solved[p].joints) {
-        const size_t n = JointVariables(assembly.joints()[j].type).size();
-        for (size_t v = 0; v < n; ++v) all[static_cast<size_t>(index.first[static_cast<size_t>(j)]) + v] = q[at++];
-      }
-      certified = certified && solved[p].certified[pick[p]];
+      solved[p].first.Scatter(solved[p].second.values[pick[p]], &all);
+      certified = certified && solved[p].second.certified[pick[p]];
     }
     // Driven variables at their values; free ones (on no loop) stay where the host has
     // them; the parts just solved at their modes.
@@ -328,7 +360,7 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
     }
     modes.push_back({all, TreePoses(assembly, index.loops, all, placement_), certified, 0.0});
     size_t p = 0;
-    while (p < solved.size() && ++pick[p] == solved[p].values.size()) pick[p++] = 0;
+    while (p < solved.size() && ++pick[p] == solved[p].second.values.size()) pick[p++] = 0;
     if (p == solved.size()) break;
   }
   return out;
@@ -383,7 +415,7 @@ Status AssemblySession::Solve() {
   const std::vector<double> near = JointValuesFromPlacements(assembly_, placement_);
   StatusOr<Solved> solved = options_.motion_modes == MotionModes::kModesAtPlacement
                                 ? SolveByParts()
-                                : SolveAt(assembly_, near, -1, options_.motion_modes, options_.solver.progress);
+                                : SolveAt(assembly_, near, options_.motion_modes, options_.solver.progress);
   // A cancel made before this point stops this solve, whether or not a search saw it,
   // and is used up here; one made later stops the next solve.
   if (cancel_.Clear()) return Status::Cancelled("solve: cancelled; the session is as it was");
@@ -479,13 +511,65 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
     return Status::Error(fmt::format("drag: {} = {:g}: a step of {:g} is below the precision of "
                                      "the value", variable, at, options_.max_drag_step));
   }
-  // The requested value first: if nothing assembles there, say so with the proof and
-  // leave the assembly where it is.
+  // Only the part through the dragged joint moves (with the variable driven, it couples
+  // nothing): its sub-assembly is found once for the variable and each step solves it.
   StatusOr<Assembly> target = WithDriven(assembly_, joint, index, value);
   if (!target.ok()) return Status::Error("drag: " + target.status().message());
+  if (!drag_plan_ || drag_plan_->joint != joint || drag_plan_->index != index) {
+    auto plan = std::make_shared<DragPlan>(DragPlan{joint, index, AssemblyIndex(*target), {}, -1});
+    for (AssemblyParts::Part& p : SplitIntoParts(*target, plan->whole.loops).parts) {
+      if (p.on_loops && std::binary_search(p.joints.begin(), p.joints.end(), joint)) {
+        StatusOr<PartView> view = ViewOfPart(*target, plan->whole.first, std::move(p.joints));
+        if (!view.ok()) return Status::Error("drag: " + view.status().message());
+        plan->part = std::move(view).value();
+        plan->sub_joint = static_cast<int>(
+            std::lower_bound(plan->part->joints.begin(), plan->part->joints.end(), joint) -
+            plan->part->joints.begin());
+        break;
+      }
+    }
+    drag_plan_ = std::move(plan);
+  }
+  const AssemblyIndex& whole = drag_plan_->whole;
+  const std::optional<PartView>& part = drag_plan_->part;
+  const int sub_joint = drag_plan_->sub_joint;
+  // The configurations with the variable at `driven_value`, near `near` (joint values of
+  // the whole assembly, without poses); a joint on no loop just takes the value.
+  auto step_at = [&](double driven_value, const std::vector<double>& near) -> StatusOr<Solved> {
+    Solved out;
+    if (!part) {
+      std::vector<double> q = near;
+      q[flat] = driven_value;
+      out.modes.push_back({std::move(q), {}, false, 0.0});
+      out.dimension = std::max(dimension_, 0);
+      return out;
+    }
+    StatusOr<Assembly> sub = WithDriven(part->sub, sub_joint, index, driven_value);
+    if (!sub.ok()) return out;  // outside the joint's range: nothing assembles there
+    SolverOptions solver = options_.solver;
+    solver.progress = nullptr;  // a drag reports the share of the distance it has moved
+    StatusOr<PartModes> modes =
+        SolvePartModes(*sub, part->Restrict(near), MotionModes::kProjection, options_, solver);
+    if (!modes.ok()) return modes.status();
+    out.complete = modes->report.summary.complete();
+    out.dimension = modes->values.empty() ? -1 : std::max(dimension_, modes->dimension);
+    out.report = std::move(modes->report);
+    for (size_t k = 0; k < modes->values.size(); ++k) {
+      std::vector<double> q = near;
+      part->Scatter(modes->values[k], &q);
+      out.modes.push_back({std::move(q), {}, modes->certified[k], 0.0});
+    }
+    return out;
+  };
+  auto with_poses = [&](AssemblyMode* mode) {
+    mode->poses = TreePoses(*target, whole.loops, mode->joint_values, placement_);
+  };
+
+  // The requested value first: if nothing assembles there, say so with the proof and
+  // leave the assembly where it is.
+  std::optional<Solved> at_target;
   {
-    StatusOr<Solved> solved =
-        SolveAt(*target, current_->joint_values, joint, MotionModes::kProjection, nullptr);
+    StatusOr<Solved> solved = step_at(value, current_->joint_values);
     if (!solved.ok()) return solved.status();
     ++result.steps;
     if (solved->modes.empty()) {
@@ -502,6 +586,7 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
       pending.solved = std::move(solved).value();
       return pending;
     }
+    at_target = std::move(solved).value();
   }
 
   const double full_step = options_.max_drag_step;
@@ -509,8 +594,8 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
   double step = full_step;
   AssemblyMode previous = *current_;
   std::vector<AssemblyMode> last_modes = modes_;
-  std::optional<Assembly> last_assembly;
   std::optional<Solved> last_solved;
+  bool moved_any = false;
   std::string stop;
   while (value != at) {
     if (result.steps >= options_.max_drag_solves) {
@@ -520,24 +605,24 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
           variable, options_.max_drag_solves, at, value));
     }
     const double next = std::abs(value - at) <= step ? value : at + std::copysign(step, value - at);
-    StatusOr<Assembly> driven = WithDriven(assembly_, joint, index, next);
-    std::vector<AssemblyMode> candidates;
+    // A first step straight to the value has been solved already, from the same place.
     std::optional<Solved> step_solved;
-    if (driven.ok()) {
-      StatusOr<Solved> solved =
-          SolveAt(*driven, previous.joint_values, joint, MotionModes::kProjection, nullptr);
+    if (next == value && at_target && !moved_any) {
+      step_solved = std::move(at_target);
+    } else {
+      StatusOr<Solved> solved = step_at(next, previous.joint_values);
       if (!solved.ok()) return solved.status();
       ++result.steps;
-      candidates = std::move(solved->modes);
       step_solved = std::move(solved).value();
     }
+    at_target.reset();
+    const std::vector<AssemblyMode>& candidates = step_solved->modes;
     // Accept the nearest candidate when it is clearly nearer than any other: the
     // configuration that continues the branch.
     if (!candidates.empty()) {
-      const AssemblyIndex index(*driven);
       std::vector<double> d;
       for (const AssemblyMode& m : candidates) {
-        d.push_back(JointDistance(index.kinds, m.joint_values, previous.joint_values));
+        d.push_back(JointDistance(whole.kinds, m.joint_values, previous.joint_values));
       }
       const size_t best = static_cast<size_t>(std::min_element(d.begin(), d.end()) - d.begin());
       double second = 1e300;
@@ -549,9 +634,9 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
       const double jump_limit = kMaxJointRate * std::abs(next - at) + 1e-9;
       if (d[best] <= 0.5 * second && d[best] <= jump_limit) {
         previous = candidates[best];
-        last_modes = std::move(candidates);
-        last_assembly = std::move(driven).value();
+        last_modes = std::move(step_solved->modes);
         last_solved = std::move(step_solved);
+        moved_any = true;
         at = next;
         step = std::min(full_step, 2 * step);
         if (options_.solver.progress) options_.solver.progress(std::abs(at - start) / std::abs(value - start));
@@ -559,8 +644,7 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
       }
       stop = "the branch turns back or meets another there";
     } else {
-      stop = driven.ok() ? "nothing assembles just beyond it on this branch"
-                         : "the joint's range ends there";
+      stop = "nothing assembles just beyond it on this branch";
     }
     step /= 2;
     if (step < min_step) {
@@ -572,17 +656,18 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
       break;
     }
   }
-  pending.moved = true;
-  pending.assembly = assembly_;
-  if (last_assembly) {
-    pending.assembly = std::move(*last_assembly);  // the variable stays driven where the drag left it
-  } else if (StatusOr<Assembly> kept = WithDriven(assembly_, joint, index, at); kept.ok()) {
-    pending.assembly = std::move(kept).value();
-  }
   result.reached = at;
   if (result.outcome == DragOutcome::kReached) {
     result.message = fmt::format("{} = {:g} reached in {} solves", variable, at, result.steps);
   }
+  // Poses only for what the host is shown.
+  if (moved_any) {
+    with_poses(&previous);
+    for (AssemblyMode& m : last_modes) with_poses(&m);
+  }
+  pending.moved = true;
+  pending.assembly = std::move(target).value();  // the variable stays driven where the drag left it
+  if (!pending.assembly.Drive(joint, static_cast<size_t>(index), at).ok()) pending.assembly = assembly_;
   pending.current = std::move(previous);
   pending.modes = std::move(last_modes);
   pending.solved = std::move(last_solved);

@@ -27,6 +27,26 @@ bool AngleInRange(double value, const Range& range) {
   return past <= range.width() + slack || kTurn - past <= slack;
 }
 
+// A driven value of variable v of `joint`: finite and within the variable's range.
+Status CheckDrivenValue(const Joint& joint, size_t v, double value) {
+  const std::span<const JointVariableSpec> specs = JointVariables(joint.type);
+  const std::string field = specs.size() == 1 ? std::string("value")
+                                              : fmt::format("value.{}", specs[v].suffix);
+  auto fail = [&](const std::string& what) {
+    return Status::Error(fmt::format("joint '{}': {}: {}", joint.name, field, what));
+  };
+  const std::optional<Range>& range = joint.setting(v).range;
+  if (!std::isfinite(value)) return fail("expected a finite number");
+  if (range && specs[v].kind == VariableKind::kLength && !range->Contains(value)) {
+    return fail(fmt::format("{} is outside the range [{}, {}]", value, range->lo, range->hi));
+  }
+  if (range && specs[v].kind == VariableKind::kAngle && !AngleInRange(value, *range)) {
+    return fail(fmt::format("{} is outside the range [{}, {}] (modulo one turn)", value,
+                            range->lo, range->hi));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 std::optional<int> Assembly::FindBody(std::string_view name) const {
@@ -100,18 +120,8 @@ StatusOr<Assembly> AssemblyBuilder::Build() const {
           return fail(field, fmt::format("lo > hi ({} > {})", s.range->lo, s.range->hi));
         }
       }
-      const std::string value_field = specs.size() == 1 ? std::string("value")
-                                                        : fmt::format("value.{}", specs[v].suffix);
       if (s.value) {
-        if (!std::isfinite(*s.value)) return fail(value_field, "expected a finite number");
-        if (s.range && specs[v].kind == VariableKind::kLength && !s.range->Contains(*s.value)) {
-          return fail(value_field, fmt::format("{} is outside the range [{}, {}]", *s.value,
-                                               s.range->lo, s.range->hi));
-        }
-        if (s.range && specs[v].kind == VariableKind::kAngle && !AngleInRange(*s.value, *s.range)) {
-          return fail(value_field, fmt::format("{} is outside the range [{}, {}] (modulo one turn)",
-                                               *s.value, s.range->lo, s.range->hi));
-        }
+        if (Status ok = CheckDrivenValue(j, v, *s.value); !ok.ok()) return ok;
       }
       if (specs[v].kind == VariableKind::kLength && !s.range && !s.value) {
         return fail(field, fmt::format("missing: the {} variable '{}' needs bounds (the search "
@@ -125,6 +135,19 @@ StatusOr<Assembly> AssemblyBuilder::Build() const {
   }
   assembly.bodies_ = bodies_;
   return assembly;
+}
+
+Status Assembly::Drive(int joint, size_t variable, double value) {
+  if (joint < 0 || static_cast<size_t>(joint) >= joints_.size()) {
+    return Status::Error(fmt::format("joint {}: no such joint", joint));
+  }
+  Joint& j = joints_[static_cast<size_t>(joint)];
+  if (variable >= j.variables.size()) {
+    return Status::Error(fmt::format("joint '{}': no variable {}", j.name, variable));
+  }
+  if (Status ok = CheckDrivenValue(j, variable, value); !ok.ok()) return ok;
+  j.variables[variable].value = value;
+  return Status::Ok();
 }
 
 std::string JointVariableName(const Joint& joint, size_t index) {

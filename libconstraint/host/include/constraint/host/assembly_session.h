@@ -2,6 +2,7 @@
 #define CONSTRAINT_HOST_ASSEMBLY_SESSION_H_
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -163,9 +164,6 @@ class AssemblySession {
 
  private:
   AssemblySession(Assembly assembly, SessionOptions options, CancelToken cancel);
-  // Every configuration of `assembly`: its independent parts (loops that share no
-  // unknown) are solved one by one, only those through `only_joint` when it is ≥ 0
-  // (the others keep their values from `near_joint_values`).
   // What a solve found; the session takes it only when the solve is not cancelled.
   struct Solved {
     std::vector<AssemblyMode> modes;
@@ -184,10 +182,15 @@ class AssemblySession {
     std::vector<AssemblyMode> modes;
     std::optional<Solved> solved;  // the last accepted step's (infeasible: the failed solve's)
   };
+  // Every configuration of `assembly` (kProjection, kWholeSet): its independent parts
+  // (loops that share no unknown) are solved one by one and combined.
   StatusOr<Solved> SolveAt(const Assembly& assembly, const std::vector<double>& near_joint_values,
-                           int only_joint, MotionModes motion,
-                           const std::function<void(double)>& progress) const;
+                           MotionModes motion, const std::function<void(double)>& progress) const;
+  // Solves only the part through the dragged joint, each step from the previous one.
   StatusOr<PendingDrag> DragSteps(std::string_view variable, double value) const;
+  struct DragPlan;
+  // The structure a drag of the last dragged variable needs; rebuilt for another one.
+  mutable std::shared_ptr<const DragPlan> drag_plan_;
 
   Assembly assembly_;
   SessionOptions options_;

@@ -17,7 +17,8 @@ struct Body {
   bool fixed = false;
 };
 
-/// Bodies and the joints between them, validated (AssemblyBuilder) and immutable.
+/// Bodies and the joints between them, validated (AssemblyBuilder) and immutable but for
+/// driven values (Drive), which a host changes as it moves a joint.
 ///
 /// Invariants: names are unique and non-empty; every joint joins two distinct known
 /// bodies; frames are orthonormal (stored normalized); each joint has one setting per
@@ -32,6 +33,9 @@ class Assembly {
   /// Index of body_a and body_b of joint j.
   int BodyA(int j) const { return body_a_[j]; }
   int BodyB(int j) const { return body_b_[j]; }
+  /// Drives variable `variable` of joint `joint` at `value`, checked as Build checks a
+  /// driven value (finite, within the variable's range); on error nothing changes.
+  Status Drive(int joint, size_t variable, double value);
 
  private:
   friend class AssemblyBuilder;
