@@ -1,6 +1,7 @@
 // The OndselSolver (.asmt) reader: every sample loads or is refused by name, the file's
 // placement closes the joints it declares, the mode nearest it reproduces it, the
 // compound joints keep OndselSolver's definitions, and no input crashes the reader.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -408,6 +409,67 @@ TEST(AsmtTest, MotionsDriveTheirJointAtTheStartTime) {
   EXPECT_NE(f.warnings[0].find("motion 'M3': RotationZ: cannot evaluate 'spline(time)'"),
             std::string::npos)
       << f.warnings[0];
+}
+
+// A GeneralMotion fixes marker J at Trans(rIJI)·R(angIJJ) from marker I. Here marker I is
+// the ground's, marker J the part's (both at their body's origin), so the solved part's
+// pose must be that product, written here from plain rotation matrices.
+TEST(AsmtTest, AGeneralMotionHoldsMarkerJAtItsPoseFromMarkerI) {
+  auto general = [](const std::string& r, const std::string& angles, const std::string& order) {
+    std::istringstream a(angles), x(r);
+    std::string text = "\t\t\tGeneralMotion\n\t\t\t\tName\n\t\t\t\t\tG\n\t\t\t\tMarkerI\n"
+                       "\t\t\t\t\t/A/M\n\t\t\t\tMarkerJ\n\t\t\t\t\t/A/P/M\n";
+    std::string e;
+    for (int k = 1; k <= 3 && (x >> e); ++k) text += fmt::format("\t\t\t\trIJI{}\n\t\t\t\t\t{}\n", k, e);
+    for (int k = 1; k <= 3 && (a >> e); ++k) text += fmt::format("\t\t\t\tangIJJ{}\n\t\t\t\t\t{}\n", k, e);
+    return text + "\t\t\t\tRotationOrder\n\t\t\t\t\t" + order + "\n";
+  };
+  auto turn = [](int axis, double angle) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+    const int i = (axis + 1) % 3, j = (axis + 2) % 3;  // the plane the turn acts in
+    m(i, i) = c, m(i, j) = -s, m(j, i) = s, m(j, j) = c;
+    return m;
+  };
+  struct Case {
+    std::string joint, r, angles, order;
+    Eigen::Vector3d position;
+    Eigen::Matrix3d rotation;
+  };
+  const std::vector<Case> cases = {
+      // A spherical joint leaves the orientation to the motion: x, then y, then z turns.
+      {"SphericalJoint", "0 0 0", "0.3 -0.2+0.1*time 0.5", "1 2 3", Eigen::Vector3d::Zero(),
+       turn(0, 0.3) * turn(1, -0.15) * turn(2, 0.5)},
+      // z-x-z Euler angles.
+      {"SphericalJoint", "0 0 0", "1.2 0.7 -2.0", "3 1 3", Eigen::Vector3d::Zero(),
+       turn(2, 1.2) * turn(0, 0.7) * turn(2, -2.0)},
+      // A translational joint along z leaves the slide to it.
+      {"TranslationalJoint", "0 0 1.5e3*(1+time)", "0 0 0", "1 2 3", Eigen::Vector3d(0, 0, 2250),
+       Eigen::Matrix3d::Identity()}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.joint + " " + c.angles + " " + c.order);
+    // The file places the part somewhere else: the solve moves it.
+    const AsmtFile f = ParseMinimal(MinimalFile(c.joint, "0.1\t0.2\t0.3",
+                                                Turn(0.4, Eigen::Vector3d::UnitZ()), "",
+                                                general(c.r, c.angles, c.order)));
+    ASSERT_EQ(f.assembly.joints().size(), 2u);
+    EXPECT_EQ(f.assembly.joints()[1].type, JointType::kFixed);
+    const Problem p = ToProblem(f);
+    const StatusOr<SolveReport> report = SolveMechanism(p, p.solver);
+    ASSERT_TRUE(report.ok()) << report.status().message();
+    ASSERT_TRUE(report->assembly.has_value());
+    ASSERT_FALSE(report->assembly->configurations.empty());
+    const Eigen::Matrix4d& part = report->assembly->configurations.front().poses[1];
+    EXPECT_LT((part.block<3, 3>(0, 0) - c.rotation).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((part.block<3, 1>(0, 3) - c.position).cwiseAbs().maxCoeff(), 1e-9 * 2250);
+  }
+  // A bad rotation order is named.
+  StatusOr<AsmtFile> bad = ParseAsmt(MinimalFile("SphericalJoint", "0\t0\t0", Eigen::Matrix3d::Identity(),
+                                                  "", general("0 0 0", "0 0 0", "1 4 3")),
+                                      "bad.asmt");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("motion 'G': RotationOrder"), std::string::npos)
+      << bad.status().message();
 }
 
 // The .asmt Reader, found by the extension: ReadOptions act as the AsmtReadOptions of

@@ -11,6 +11,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -147,6 +148,7 @@ class Mapper {
                    const std::string& where);
   void ReadJoints(const Node& joints);
   void ReadMotions(const Node& motions, double time);
+  void ReadGeneralMotion(const Node& motion, const std::string& name, double time);
   void ReadLimits(const Node& limits, double time);
   int AddBody(const std::string& name, bool fixed, const Eigen::Matrix4d& pose);
   int AddJoint(const std::string& name, JointType type, int body_a, const Eigen::Matrix4d& frame_a,
@@ -551,6 +553,10 @@ void Mapper::ReadMotions(const Node& motions, double time) {
     const std::string name = TextValue(mn, "Name", fmt::format("Motions: {}", mn.text));
     const std::string where = fmt::format("motion '{}'", name);
     const bool rotation = mn.text == "RotationalMotion";
+    if (mn.text == "GeneralMotion") {
+      ReadGeneralMotion(mn, name, time);
+      continue;
+    }
     if (!rotation && mn.text != "TranslationalMotion") {
       warnings_.push_back(
           fmt::format("{}: {} is not applied (only rotational and translational "
@@ -606,6 +612,57 @@ void Mapper::ReadMotions(const Node& motions, double time) {
     driven_by_[var] = name;
     joints_[static_cast<size_t>(j)].variables[static_cast<size_t>(index)].value = *value;
   }
+}
+
+// OndselSolver's GeneralMotion prescribes the whole pose of marker J relative to marker
+// I: J = I · Trans(rIJI) · R(angIJJ), the rotation a product of turns about the axes
+// RotationOrder names (1 = x, 2 = y, 3 = z), first one outermost. At the start time
+// that is a fixed joint between I, so displaced, and J.
+void Mapper::ReadGeneralMotion(const Node& mn, const std::string& name, double time) {
+  const std::string where = fmt::format("motion '{}'", name);
+  if (!options_.apply_motions) {
+    warnings_.push_back(where + ": GeneralMotion not applied (apply_motions is off)");
+    return;
+  }
+  auto evaluate = [&](const std::string& key) {
+    const std::string expression = TextValue(mn, key, where);
+    std::string why;
+    const std::optional<double> value = EvaluateExpression(expression, time, &why);
+    if (!value) {
+      Fail(where + ": " + key,
+           fmt::format("cannot evaluate '{}' at time {:g} ({})", expression, time, why), mn.line);
+    }
+    return *value;
+  };
+  const Eigen::Matrix4d shift = Trans(evaluate("rIJI1"), evaluate("rIJI2"), evaluate("rIJI3"));
+  const std::string order_text = mn.Child("RotationOrder") ? TextValue(mn, "RotationOrder", where) : "1 2 3";
+  std::istringstream order_in(order_text);
+  Eigen::Matrix4d turn = Eigen::Matrix4d::Identity();
+  for (int k = 0; k < 3; ++k) {
+    int axis = 0;
+    if (!(order_in >> axis) || axis < 1 || axis > 3) {
+      Fail(where + ": RotationOrder",
+           fmt::format("expected three axes 1, 2 or 3, got '{}'", order_text), mn.line);
+    }
+    const double angle = evaluate(fmt::format("angIJJ{}", k + 1));
+    turn = turn * (axis == 1 ? RotX(angle) : axis == 2 ? RotY(angle) : RotZ(angle));
+  }
+  std::string marker_i, marker_j;
+  const Marker mi = FindMarker(mn, "MarkerI", where, &marker_i);
+  const Marker mj = FindMarker(mn, "MarkerJ", where, &marker_j);
+  const Eigen::Matrix4d fi = mi.frame * shift * turn;
+  if (mi.body == mj.body) {
+    const double error = SameBodyJointError(JointType::kFixed, fi, mj.frame, bound_);
+    if (!(error <= 1e-9 * std::max(1.0, bound_))) {
+      Fail(where, fmt::format("MarkerI and MarkerJ are both on '{}' and the GeneralMotion does "
+                              "not hold between them (off by {:.3g}): the assembly is inconsistent",
+                              bodies_[static_cast<size_t>(mi.body)].name, error), mn.line);
+    }
+    return;
+  }
+  AddJoint(name, JointType::kFixed, mi.body, fi, mj.body, mj.frame);
+  warnings_.push_back(fmt::format("{}: a GeneralMotion, held as a fixed joint at its pose at time {:g}",
+                                  where, time));
 }
 
 void Mapper::ReadLimits(const Node& limits, double time) {
@@ -711,6 +768,24 @@ AsmtFile Mapper::Read(const AsmtSyntax& syntax) {
       if (v.size() == 1) size = std::max(size, std::abs(v[0]));
     }
   }
+  double time = 0.0;
+  if (const Node* sim = root.Child("SimulationParameters"); sim && sim->Child("tstart")) {
+    time = NumberValue(*sim, "tstart", "SimulationParameters");
+  }
+  // So do the shifts general motions prescribe (read in full below).
+  if (const Node* motions = sets.Child("Motions")) {
+    for (const Node& mn : motions->children) {
+      if (mn.text != "GeneralMotion") continue;
+      Eigen::Vector3d r = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const Node* f = mn.Child(fmt::format("rIJI{}", k + 1));
+        if (!f || f->children.empty()) continue;
+        std::string why;
+        r[k] = EvaluateExpression(f->children.front().text, time, &why).value_or(0.0);
+      }
+      if (r.allFinite()) size = std::max(size, r.norm());
+    }
+  }
   if (!(size > 0)) size = 1.0;
   if (!(options_.length_range_factor > 0) || !std::isfinite(options_.length_range_factor)) {
     Fail("options", "length_range_factor must be a finite number > 0", 0);
@@ -718,10 +793,6 @@ AsmtFile Mapper::Read(const AsmtSyntax& syntax) {
   bound_ = options_.length_range_factor * size;
 
   ReadJoints(joints);
-  double time = 0.0;
-  if (const Node* sim = root.Child("SimulationParameters"); sim && sim->Child("tstart")) {
-    time = NumberValue(*sim, "tstart", "SimulationParameters");
-  }
   if (const Node* motions = sets.Child("Motions")) ReadMotions(*motions, time);
   if (const Node* limits = sets.Child("Limits")) ReadLimits(*limits, time);
   if (const Node* general = sets.Child("GeneralConstraintSets");
