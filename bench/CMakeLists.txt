@@ -15,3 +15,10 @@ add_executable(cad_assemblies cad_assemblies.cc)
 target_link_libraries(cad_assemblies PRIVATE constraint::constraint constraint::asmt fmt::fmt)
 target_compile_options(cad_assemblies PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(cad_assemblies PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Robot IK in batches: a compiled IkSolver per arm, one thread and two, beside the
+# whole pipeline per target.
+add_executable(ik_batch ik_batch.cc)
+target_link_libraries(ik_batch PRIVATE constraint::constraint fmt::fmt)
+target_compile_options(ik_batch PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+target_compile_definitions(ik_batch PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

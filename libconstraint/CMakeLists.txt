@@ -14,7 +14,7 @@ function(constraint_add_stage stage)
     # A fuzzing tree (clang) holds the readers and the formulation, not the search: its
     # corner-table kernels use GCC's __builtin_shuffle, which clang lacks.
     list(FILTER sources EXCLUDE REGEX
-         "/(branch_and_prune|corner_tables|trapezoid_pruner|elimination_planner|two_phase_search|pruner_registry|assembly_session|solve_mechanism|solve_by_parts)\\.cc$")
+         "/(branch_and_prune|corner_tables|trapezoid_pruner|elimination_planner|two_phase_search|pruner_registry|assembly_session|solve_mechanism|solve_by_parts|ik_solver)\\.cc$")
   endif()
   set(target constraint_stage_${stage})
   add_library(${target} OBJECT ${sources})
@@ -42,7 +42,7 @@ constraint_add_stage(formulate DEPENDS system graph LIBRARIES fmt::fmt)
 constraint_add_stage(search DEPENDS system LIBRARIES fmt::fmt Boost::boost ${tbb})
 constraint_add_stage(strategy DEPENDS search formulate LIBRARIES fmt::fmt)
 constraint_add_stage(analyze DEPENDS search formulate LIBRARIES fmt::fmt CGAL::CGAL)
-constraint_add_stage(pipeline DEPENDS strategy analyze LIBRARIES fmt::fmt)
+constraint_add_stage(pipeline DEPENDS strategy analyze LIBRARIES fmt::fmt ${tbb})
 constraint_add_stage(io DEPENDS pipeline LIBRARIES fmt::fmt nlohmann_json::nlohmann_json)
 constraint_add_stage(host DEPENDS pipeline LIBRARIES fmt::fmt)
 # The JSON field readers of io/internal/ (json_fields.h, json_joint_fields.h), shared by the
@@ -57,6 +57,7 @@ target_link_libraries(constraint_json_fields INTERFACE
 target_link_libraries(constraint_stage_io PRIVATE constraint_json_fields)
 if(CONSTRAINT_WITH_TBB)
   target_compile_definitions(constraint_stage_search PRIVATE CONSTRAINT_HAVE_TBB=1)
+  target_compile_definitions(constraint_stage_pipeline PRIVATE CONSTRAINT_HAVE_TBB=1)
 endif()
 
 add_library(constraint)

@@ -26,7 +26,7 @@ else()
   target_sources(constraint_plot PRIVATE joint_plot_stub.cc)
 endif()
 
-add_executable(constraint_cli constraint_main.cc)
+add_executable(constraint_cli constraint_main.cc ik_command.cc)
 set_target_properties(constraint_cli PROPERTIES OUTPUT_NAME constraint)
 target_link_libraries(constraint_cli PRIVATE constraint::constraint constraint::lp constraint::asmt constraint_plot
                                              CLI11::CLI11 fmt::fmt)

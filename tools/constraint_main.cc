@@ -27,6 +27,7 @@
 #ifdef CONSTRAINT_HAVE_STEP
 #include "constraint/step/step_reader.h"
 #endif
+#include "ik_command.h"
 #include "joint_plot.h"
 #include "joint_plot_options.h"
 #include "output_path.h"
@@ -607,6 +608,19 @@ int main(int argc, char** argv) {
                     "variable, 1200x900) into this .png or .svg file");
   solve->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
 
+  cli::IkArgs ik_args;
+  CLI::App* ik = app.add_subcommand(
+      "ik", "Every inverse-kinematics solution of an arm for each of many targets, certified");
+  ik->add_option("arm", ik_args.arm, "The arm: a mechanism file with a dh_chain (its own target is ignored)")
+      ->required();
+  ik->add_option("--targets", ik_args.targets,
+                 "The targets (JSON, constraint-targets/1): 4x4 poses or {position, quaternion}")
+      ->required();
+  ik->add_option("--threads", ik_args.threads, "Targets solved at once, 1 to 1024 (oneTBB; default 1)");
+  ik->add_option("--json", ik_args.json_out,
+                 "Write the results (JSON, constraint-ik-result/1) here; - writes them to stdout");
+  ik->add_flag("-q,--quiet", ik_args.quiet, "Print nothing but errors");
+
   cli::PlotArgs plot_args;
   CLI::App* plot = app.add_subcommand(
       "plot", "Draw a result file's input-output relations: every joint against an input "
@@ -624,7 +638,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     // `constraint --help` describes the subcommands' options too.
-    if (!app.got_subcommand(solve) && !app.got_subcommand(plot)) {
+    if (!app.got_subcommand(solve) && !app.got_subcommand(plot) && !app.got_subcommand(ik)) {
       fmt::print("{}", app.help("", CLI::AppFormatMode::All));
       return 0;
     }
@@ -639,6 +653,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (app.got_subcommand(ik)) return cli::RunIk(ik_args);
     return app.got_subcommand(plot) ? cli::RunPlot(plot_args) : RunSolve(args, readers);
   } catch (const std::exception& e) {
     fmt::print(stderr, "constraint: internal error: {}\n", e.what());

@@ -2,6 +2,8 @@
 // and stderr, and the result file (README, "Command line" and "Result files").
 #include <cmath>
 #include <filesystem>
+#include <numbers>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -448,6 +450,53 @@ TEST(CliTest, RefusesADirectoryAsJsonPath) {
   const CliRun run = RunCli("solve " + Quote(SixR()) + " -q --json " + Quote(path));
   EXPECT_NE(run.exit_code, 0);
   EXPECT_THAT(run.err, HasSubstr(path));
+}
+
+// `constraint ik`: a batch of targets, each answered in order; the planted joint values
+// of a target made by forward kinematics are among its solutions.
+TEST(CliTest, IkSolvesABatchOfTargetsInOrder) {
+  testing::ScratchDir dir;
+  StatusOr<Problem> arm = ReadMechanismFile(kData + "/mechanisms/puma560-ik.json");
+  ASSERT_TRUE(arm.ok()) << arm.status().message();
+  const std::vector<double> planted = {0.4, -0.9, 0.7, 1.1, -0.6, 2.0};
+  const Eigen::Matrix4d t = ForwardKinematics(arm->chain, planted);
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({t(r, 0), t(r, 1), t(r, 2), t(r, 3)});
+  const json targets = {{"format", "constraint-targets/1"},
+                        {"targets", {rows, {{"position", {9.0, 0.0, 0.0}}, {"quaternion", {1.0, 0.0, 0.0, 0.0}}}}}};
+  const std::string in = dir.Path("targets.json"), out = dir.Path("ik.json");
+  std::ofstream(in) << targets.dump();
+  const CliRun run = RunCli("ik " + Quote(kData + "/mechanisms/puma560-ik.json") + " --targets " + Quote(in) +
+                            " --threads 2 --json " + Quote(out));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("2 targets"));
+  const json result = json::parse(ReadText(out));
+  EXPECT_EQ(result["format"], "constraint-ik-result/1");
+  ASSERT_EQ(result["targets"].size(), 2u);
+  const json& first = result["targets"][0];
+  EXPECT_TRUE(first["reachable"].get<bool>());
+  bool found = false;
+  for (const json& s : first["solutions"]) {
+    double d = 0.0;
+    for (size_t k = 0; k < planted.size(); ++k) {
+      const double v = s["joints"]["theta" + std::to_string(k + 1)].get<double>();
+      d = std::max(d, std::abs(std::remainder(v - planted[k], 2 * std::numbers::pi)));
+    }
+    found = found || (d < 1e-7 && s["certified"].get<bool>());
+  }
+  EXPECT_TRUE(found);
+  EXPECT_FALSE(result["targets"][1]["reachable"].get<bool>());
+  EXPECT_TRUE(result["targets"][1]["unreachable_proven"].get<bool>());
+  EXPECT_GT(result["stats"]["time_s"].get<double>(), 0.0);
+  // Bad targets: one line naming the file, the target and the field.
+  std::ofstream(in) << R"({"format": "constraint-targets/1", "targets": [{"position": [1, 2], "quaternion": [1, 0, 0, 0]}]})";
+  ExpectOneLineError(RunCli("ik " + Quote(kData + "/mechanisms/puma560-ik.json") + " --targets " + Quote(in)),
+                     "targets.json: targets[0].position: expected an array of 3 numbers");
+  std::ofstream(in) << R"({"format": "constraint-targets/1", "targets": [[[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]]})";
+  ExpectOneLineError(RunCli("ik " + Quote(kData + "/mechanisms/puma560-ik.json") + " --targets " + Quote(in)),
+                     "targets.json: targets[0]: the rotation is not orthonormal");
+  ExpectOneLineError(RunCli("ik " + Quote(kData + "/assemblies/four-bar.json") + " --targets " + Quote(in)),
+                     "ik needs an arm given as a dh_chain");
 }
 
 }  // namespace

@@ -1,0 +1,93 @@
+#ifndef CONSTRAINT_PIPELINE_IK_SOLVER_H_
+#define CONSTRAINT_PIPELINE_IK_SOLVER_H_
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/formulate/elimination.h"
+#include "constraint/model/dh_chain.h"
+#include "constraint/search/solver_options.h"
+#include "constraint/search/solver_summary.h"
+#include "constraint/status.h"
+
+namespace constraint {
+
+/// One inverse-kinematics solution: joint values in DhChain::VariableNames order.
+struct IkSolution {
+  std::vector<double> joints;
+  bool certified = false;  ///< A root is proven within the search's rounding accounting.
+  double residual = 0.0;   ///< Closure residual with plain 4×4 matrices (ClosureResidual).
+};
+
+/// Every solution of one target, within the arm's joint limits.
+struct IkResult {
+  std::vector<IkSolution> solutions;
+  /// Whether the search covered the whole joint domain (no limit or cancel cut it).
+  bool complete = true;
+  /// Proven out of reach: the complete search left no box where a solution could be.
+  bool unreachable = false;
+  /// Solution boxes where Newton found no isolated root (a singular target, or a
+  /// self-motion): solutions may be missing there, and `unreachable` is false.
+  int unresolved_clusters = 0;
+  std::int64_t boxes = 0;  ///< Boxes processed (both phases).
+  double time_s = 0.0;
+};
+
+struct IkOptions {
+  /// Its sigma, rho, box, memory and time limits and cancel apply to each target; each
+  /// target is solved on one thread (a batch spreads targets over threads instead).
+  SolverOptions solver;
+  DhFormulationOptions formulation;
+  /// Sample targets the plan is chosen on when the solver is built (reached by random
+  /// joint values, a fixed seed): each of the planner's candidates is searched on each,
+  /// and the one with the fewest boxes in all is used for every target. 0: the plain
+  /// system.
+  int plan_samples = 3;
+};
+
+/// An inverse-kinematics solver compiled once per arm (README, "Robot inverse
+/// kinematics"): the choice of what to eliminate is made when it is built, so a target
+/// costs one formulation and one search, never a race. Copyable; Solve and SolveBatch are
+/// const and may run on several threads at once.
+class IkSolver {
+ public:
+  /// `arm`'s own target, if any, is ignored. @returns an error for an empty chain, a
+  /// length variable without a range, a loop too large, or invalid options.
+  static StatusOr<IkSolver> Create(DhChain arm, IkOptions options = {});
+
+  /// Every solution reaching `target` (a rigid 4×4 transform), each certified where
+  /// proven. @returns an error for a target that is not finite or not rigid.
+  StatusOr<IkResult> Solve(const Eigen::Matrix4d& target) const;
+
+  /// Solve for each target, in order, on up to `threads` threads (oneTBB; 1 without
+  /// it). `progress`, if set, is called with the share done (non-decreasing, 1 at the
+  /// end) from any thread, never two at once.
+  std::vector<StatusOr<IkResult>> SolveBatch(std::span<const Eigen::Matrix4d> targets,
+                                             int threads = 1,
+                                             const std::function<void(double)>& progress = {}) const;
+
+  const DhChain& arm() const { return arm_; }
+  std::vector<std::string> variable_names() const { return arm_.VariableNames(); }
+  /// The formulation chosen when the solver was built ("plain system", "eliminate
+  /// theta4, theta5, theta6"…), and the boxes that chose it.
+  const std::string& plan() const { return plan_; }
+  const std::string& plan_reason() const { return plan_reason_; }
+
+ private:
+  IkSolver() = default;
+  DhChain arm_;
+  IkOptions options_;
+  std::vector<LoopElimination> eliminations_;  // empty: the plain system
+  std::string plan_ = "plain system";
+  std::string plan_reason_;
+};
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_PIPELINE_IK_SOLVER_H_

@@ -1,0 +1,198 @@
+#include "constraint/pipeline/ik_solver.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "constraint/analyze/solution_set.h"
+#include "constraint/pipeline/solve_mechanism.h"
+#include "constraint/search/branch_and_prune.h"
+#include "constraint/strategy/elimination_planner.h"
+#include "constraint/strategy/two_phase_search.h"
+
+#ifdef CONSTRAINT_HAVE_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
+namespace constraint {
+namespace {
+
+// Joint values drawn within the arm's ranges (angles over a turn without one).
+std::vector<double> RandomJoints(const DhChain& arm, std::mt19937* rng) {
+  std::vector<double> q;
+  auto draw = [&](const Range& r) { return std::uniform_real_distribution<double>(r.lo, r.hi)(*rng); };
+  for (const DhLink& link : arm.links) {
+    if (link.theta_varies()) q.push_back(draw(link.theta_range.value_or(Range{-std::numbers::pi, std::numbers::pi})));
+    if (link.d_varies()) q.push_back(draw(*link.d_range));
+  }
+  return q;
+}
+
+Status CheckTarget(const Eigen::Matrix4d& t) {
+  if (!t.allFinite()) return Status::Error("target: not finite");
+  const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
+  const double defect = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (defect > 1e-9 || r.determinant() < 0) {
+    return Status::Error(fmt::format("target: the rotation is not orthonormal (off by {:.3g})", defect));
+  }
+  if (t(3, 0) != 0 || t(3, 1) != 0 || t(3, 2) != 0 || t(3, 3) != 1) {
+    return Status::Error("target: the last row must be 0 0 0 1");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
+  arm.target.reset();
+  if (Status sizes = CheckLoopSizes(arm); !sizes.ok()) return sizes;
+  std::string why;
+  if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
+  options.solver.threads = 1;
+  IkSolver solver;
+  solver.options_ = options;
+  try {
+    (void)BuildDhSystem(arm, options.formulation);  // a chain the formulation refuses
+  } catch (const std::invalid_argument& e) {
+    return Status::Error(e.what());
+  }
+  // The plan, from targets the arm reaches: every candidate of the planner (the plain
+  // system and each set of loop eliminations) searched to the end on each sample, and
+  // the one with the fewest boxes in all kept. Box counts, not times, so the choice is
+  // the same on every machine; a candidate past 4× the best so far on a sample stops
+  // and counts as that many.
+  std::mt19937 rng(20261217);
+  std::vector<EliminationCandidate> candidates;
+  std::vector<std::int64_t> score;
+  for (int s = 0; s < options.plan_samples; ++s) {
+    DhChain sample = arm;
+    sample.target = ForwardKinematics(arm, RandomJoints(arm, &rng));
+    const EquationSystem system = BuildDhSystem(sample, options.formulation);
+    if (s == 0) {
+      std::vector<std::string> rejected;
+      for (EliminationCandidate& c : EliminationCandidates(system, &rejected)) {
+        // The §6.2.1 candidate (pairs from cyclic permutations) is not a list of loop
+        // eliminations to redo per target.
+        if (!c.eliminations.empty()) candidates.push_back(std::move(c));
+      }
+      // Last: the plain system is the slowest on most arms, and is then cut short early.
+      candidates.push_back({{}, "plain system", std::nullopt});
+      score.assign(candidates.size(), 0);
+    }
+    std::int64_t best = 0;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      SolverOptions probe = options.solver;
+      probe.progress = nullptr;
+      probe.max_boxes = best > 0 ? 4 * best : 0;
+      std::int64_t boxes = 0;
+      if (candidates[c].eliminations.empty()) {
+        boxes = constraint::Solve(system, probe).summary.processed_boxes;
+      } else if (StatusOr<EliminatedSystem> reduced = EliminateVariables(system, candidates[c].eliminations);
+                 reduced.ok()) {
+        const TwoPhaseResult phases = SolveTwoPhase(system, *reduced, probe);
+        boxes = phases.reduced.summary.processed_boxes + phases.full.summary.processed_boxes;
+      } else {
+        boxes = probe.max_boxes > 0 ? probe.max_boxes : std::int64_t{1} << 40;
+      }
+      if (probe.max_boxes > 0) boxes = std::min(boxes, probe.max_boxes);
+      score[c] += boxes;
+      if (best == 0 || boxes < best) best = boxes;
+    }
+  }
+  if (!candidates.empty()) {
+    const size_t best = static_cast<size_t>(std::min_element(score.begin(), score.end()) - score.begin());
+    solver.eliminations_ = candidates[best].eliminations;
+    solver.plan_ = candidates[best].description;
+    solver.plan_reason_ = fmt::format("fewest boxes on {} sample targets ({} in all, of {} candidates)",
+                                      options.plan_samples, score[best], candidates.size());
+  } else {
+    solver.plan_reason_ = "no sample targets (plan_samples = 0)";
+  }
+  solver.arm_ = std::move(arm);
+  return solver;
+}
+
+StatusOr<IkResult> IkSolver::Solve(const Eigen::Matrix4d& target) const {
+  if (Status ok = CheckTarget(target); !ok.ok()) return ok;
+  const auto start = std::chrono::steady_clock::now();
+  DhChain chain = arm_;
+  chain.target = target;
+  IkResult result;
+  try {
+    const EquationSystem system = BuildDhSystem(chain, options_.formulation);
+    SearchResult search;
+    if (eliminations_.empty()) {
+      search = constraint::Solve(system, options_.solver);
+      result.complete = search.summary.complete();
+      result.boxes = search.summary.processed_boxes;
+    } else {
+      StatusOr<EliminatedSystem> reduced = EliminateVariables(system, eliminations_);
+      if (!reduced.ok()) return reduced.status();
+      TwoPhaseResult phases = SolveTwoPhase(system, *reduced, options_.solver);
+      result.complete = phases.reduced.summary.complete() && phases.full.summary.complete();
+      result.boxes = phases.reduced.summary.processed_boxes + phases.full.summary.processed_boxes;
+      search = std::move(phases.full);
+    }
+    AnalysisOptions analysis;
+    analysis.closure_residual = [&](std::span<const double> values) {
+      return ClosureResidual(chain, values);
+    };
+    const SolutionSet set = AnalyzeSolutions(system, search, analysis);
+    for (const Solution& s : set.solutions) result.solutions.push_back({s.values, s.certified, s.residual});
+    result.unresolved_clusters = set.unresolved_clusters;
+    result.unreachable = result.complete && search.solution_boxes.empty();
+  } catch (const std::invalid_argument& e) {
+    return Status::Error(e.what());
+  }
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+std::vector<StatusOr<IkResult>> IkSolver::SolveBatch(std::span<const Eigen::Matrix4d> targets,
+                                                     int threads,
+                                                     const std::function<void(double)>& progress) const {
+  std::vector<StatusOr<IkResult>> results(targets.size(), Status::Error("not solved"));
+  std::atomic<size_t> done{0};
+  std::mutex report;
+  double reported = 0.0;
+  auto solve_one = [&](size_t i) {
+    results[i] = Solve(targets[i]);
+    const size_t n = ++done;
+    if (!progress) return;
+    // Every 1/256 of the batch, and at the end.
+    const double share = static_cast<double>(n) / static_cast<double>(targets.size());
+    if (n == targets.size() || share - reported >= 1.0 / 256) {
+      std::lock_guard<std::mutex> lock(report);
+      if (share > reported) {
+        reported = share;
+        progress(share);
+      }
+    }
+  };
+#ifdef CONSTRAINT_HAVE_TBB
+  if (threads > 1) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, targets.size(), 1),
+                        [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i) solve_one(i);
+                        });
+    });
+    return results;
+  }
+#endif
+  (void)threads;
+  for (size_t i = 0; i < targets.size(); ++i) solve_one(i);
+  return results;
+}
+
+}  // namespace constraint

@@ -1,0 +1,140 @@
+// The compiled IK solver: planned once, every solution of each target, checked against
+// Gauss–Newton on plain 4×4 forward kinematics (tests/pipeline/ik_newton.h).
+#include "constraint/pipeline/ik_solver.h"
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "constraint/io/mechanism_file.h"
+#include "pipeline/ik_newton.h"
+#include "test_support.h"
+
+namespace constraint {
+namespace {
+
+DhChain Arm(const std::string& name) {
+  StatusOr<Problem> p = ReadMechanismFile(testing::DataPath("mechanisms/" + name + ".json"));
+  EXPECT_TRUE(p.ok()) << p.status().message();
+  return p.ok() ? p->chain : DhChain{};
+}
+
+std::vector<double> RandomAngles(size_t n, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-3.1, 3.1);
+  std::vector<double> q(n);
+  for (double& v : q) v = u(*rng);
+  return q;
+}
+
+// Every solution: the planted one among them, each certified one the root an independent
+// Newton polishes it to (within 1e-9), and no root Newton finds from random starts missing.
+void ExpectComplete(const DhChain& arm, const IkSolver& solver, int targets, int starts,
+                    std::mt19937* rng) {
+  for (int t = 0; t < targets; ++t) {
+    const std::vector<double> planted = RandomAngles(6, rng);
+    const Eigen::Matrix4d target = ForwardKinematics(arm, planted);
+    StatusOr<IkResult> r = solver.Solve(target);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    ASSERT_TRUE(r->complete);
+    EXPECT_FALSE(r->unreachable);
+    auto found = [&](const std::vector<double>& q, double tol) {
+      for (const IkSolution& s : r->solutions) {
+        if (testing::IkDistance(arm, s.joints, q) < tol) return true;
+      }
+      return false;
+    };
+    EXPECT_TRUE(found(planted, 1e-7)) << "target " << t;
+    for (const IkSolution& s : r->solutions) {
+      EXPECT_LT(s.residual, 1e-9);
+      if (!s.certified) continue;
+      const std::optional<std::vector<double>> polished = testing::NewtonIk(arm, target, s.joints);
+      ASSERT_TRUE(polished.has_value()) << "target " << t;
+      EXPECT_LT(testing::IkDistance(arm, s.joints, *polished), 1e-9) << "target " << t;
+    }
+    for (int s = 0; s < starts; ++s) {
+      const std::optional<std::vector<double>> root = testing::NewtonIk(arm, target, RandomAngles(6, rng));
+      if (root) {
+        EXPECT_TRUE(found(*root, 1e-6)) << "target " << t << ": a root Newton found is missing";
+      }
+    }
+  }
+}
+
+TEST(IkSolverTest, RobotsAndRandomArmsLoseNoSolution) {
+  std::mt19937 rng(17);
+  for (const std::string name : {"puma560-ik", "ur5-ik", "stanford-arm-ik"}) {
+    SCOPED_TRACE(name);
+    const DhChain arm = Arm(name);
+    if (arm.links.size() != 6 || arm.links[2].joint != DhJoint::kRevolute) continue;  // 6R only
+    StatusOr<IkSolver> solver = IkSolver::Create(arm);
+    ASSERT_TRUE(solver.ok()) << solver.status().message();
+    ExpectComplete(arm, *solver, 2, 40, &rng);
+  }
+  for (int a = 0; a < 2; ++a) {
+    const DhChain arm = testing::RandomArm(&rng);
+    StatusOr<IkSolver> solver = IkSolver::Create(arm);
+    ASSERT_TRUE(solver.ok()) << solver.status().message();
+    ExpectComplete(arm, *solver, 2, 40, &rng);
+  }
+}
+
+TEST(IkSolverTest, AFarTargetIsProvenOutOfReach) {
+  const DhChain arm = Arm("ur5-ik");
+  StatusOr<IkSolver> solver = IkSolver::Create(arm);
+  ASSERT_TRUE(solver.ok()) << solver.status().message();
+  Eigen::Matrix4d far = Eigen::Matrix4d::Identity();
+  far(0, 3) = 5.0;  // the UR5 reaches about 0.95 m
+  StatusOr<IkResult> r = solver->Solve(far);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->solutions.empty());
+  EXPECT_TRUE(r->complete);
+  EXPECT_TRUE(r->unreachable);
+}
+
+TEST(IkSolverTest, ABatchOnTwoThreadsEqualsTheTargetsOneByOne) {
+  const DhChain arm = Arm("puma560-ik");
+  StatusOr<IkSolver> solver = IkSolver::Create(arm);
+  ASSERT_TRUE(solver.ok()) << solver.status().message();
+  std::mt19937 rng(5);
+  std::vector<Eigen::Matrix4d> targets;
+  for (int t = 0; t < 8; ++t) targets.push_back(ForwardKinematics(arm, RandomAngles(6, &rng)));
+  Eigen::Matrix4d bad = Eigen::Matrix4d::Identity();
+  bad(0, 0) = 2.0;
+  targets.push_back(bad);
+  std::vector<double> shares;
+  const std::vector<StatusOr<IkResult>> batch =
+      solver->SolveBatch(targets, 2, [&](double s) { shares.push_back(s); });
+  ASSERT_EQ(batch.size(), targets.size());
+  for (size_t t = 0; t + 1 < targets.size(); ++t) {
+    StatusOr<IkResult> one = solver->Solve(targets[t]);
+    ASSERT_TRUE(one.ok() && batch[t].ok());
+    ASSERT_EQ(batch[t]->solutions.size(), one->solutions.size()) << t;
+    for (size_t s = 0; s < one->solutions.size(); ++s) {
+      EXPECT_EQ(batch[t]->solutions[s].joints, one->solutions[s].joints);
+      EXPECT_EQ(batch[t]->solutions[s].certified, one->solutions[s].certified);
+    }
+  }
+  EXPECT_FALSE(batch.back().ok());  // not rigid: named, the others unaffected
+  EXPECT_NE(batch.back().status().message().find("target: the rotation is not orthonormal"),
+            std::string::npos);
+  ASSERT_FALSE(shares.empty());
+  EXPECT_EQ(shares.back(), 1.0);
+  for (size_t i = 1; i < shares.size(); ++i) EXPECT_GE(shares[i], shares[i - 1]);
+}
+
+TEST(IkSolverTest, BadArmsAndOptionsAreRefused) {
+  EXPECT_FALSE(IkSolver::Create(DhChain{}).ok());
+  DhChain prismatic;
+  DhLink p;
+  p.joint = DhJoint::kPrismatic;
+  prismatic.links.push_back(p);  // no range for d
+  EXPECT_FALSE(IkSolver::Create(prismatic).ok());
+  IkOptions bad;
+  bad.solver.sigma = -1;
+  EXPECT_FALSE(IkSolver::Create(Arm("ur5-ik"), bad).ok());
+}
+
+}  // namespace
+}  // namespace constraint
