@@ -1,6 +1,6 @@
 // What an .asmt file's items mean (asmt_mapping.h): bodies and markers, joints (the
-// compound ones through virtual bodies), motions and limits, onto an Assembly with the
-// file's placement.
+// compound ones as the model's chains, compound_joint.h), motions and limits, onto an
+// Assembly with the file's placement.
 #include "asmt_mapping.h"
 
 #include <fmt/format.h>
@@ -19,6 +19,7 @@
 #include "asmt_expression.h"
 #include "constraint/algebra/nearest_rotation.h"
 #include "constraint/analyze/placement.h"
+#include "constraint/model/compound_joint.h"
 
 namespace constraint::asmt_internal {
 namespace {
@@ -80,20 +81,6 @@ Eigen::Matrix4d Placement(const Node& item, const std::string& where, Repairs* r
 // ---------------------------------------------------------------------------------------
 // Geometry helpers.
 
-Eigen::Matrix4d Rot(const Eigen::Matrix3d& r) {
-  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
-  t.block<3, 3>(0, 0) = r;
-  return t;
-}
-Eigen::Matrix4d RotX(double a) {
-  return Rot(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix());
-}
-Eigen::Matrix4d RotY(double a) {
-  return Rot(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix());
-}
-Eigen::Matrix4d RotZ(double a) {
-  return Rot(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix());
-}
 Eigen::Matrix4d Trans(double x, double y, double z) {
   Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
   t.block<3, 1>(0, 3) << x, y, z;
@@ -251,7 +238,12 @@ enum class Kind {
   kCylSph,
   kSphSph,
   kPointInLine,
-  kPointInPlane
+  kPointInPlane,
+  kLineInPlane,
+  kParallelAxes,
+  kPerpendicular,
+  kAngle,
+  kNoRotation
 };
 
 Kind KindOf(std::string_view type) {
@@ -268,7 +260,12 @@ Kind KindOf(std::string_view type) {
       {"CylSphJoint", Kind::kCylSph},
       {"SphSphJoint", Kind::kSphSph},
       {"PointInLineJoint", Kind::kPointInLine},
-      {"PointInPlaneJoint", Kind::kPointInPlane}};
+      {"PointInPlaneJoint", Kind::kPointInPlane},
+      {"LineInPlaneJoint", Kind::kLineInPlane},
+      {"ParallelAxesJoint", Kind::kParallelAxes},
+      {"PerpendicularJoint", Kind::kPerpendicular},
+      {"AngleJoint", Kind::kAngle},
+      {"NoRotationJoint", Kind::kNoRotation}};
   auto it = kKinds.find(type);
   return it == kKinds.end() ? Kind::kUnsupported : it->second;
 }
@@ -276,16 +273,41 @@ Kind KindOf(std::string_view type) {
 bool HasDistance(Kind k) {
   return k == Kind::kRevRev || k == Kind::kRevCyl || k == Kind::kCylSph || k == Kind::kSphSph;
 }
-bool HasOffset(Kind k) { return k == Kind::kPlanar || k == Kind::kPointInPlane; }
+bool HasOffset(Kind k) {
+  return k == Kind::kPlanar || k == Kind::kPointInPlane || k == Kind::kLineInPlane;
+}
+bool HasAngle(Kind k) { return k == Kind::kAngle; }
+
+// The model's compound joint a file kind is (compound_joint.h says what each
+// constrains); none for the lower pairs.
+std::optional<CompoundJointType> CompoundType(Kind kind) {
+  switch (kind) {
+    case Kind::kPlanar: return CompoundJointType::kPlanarOffset;
+    case Kind::kRevRev: return CompoundJointType::kRevRev;
+    case Kind::kRevCyl: return CompoundJointType::kRevCyl;
+    case Kind::kCylSph: return CompoundJointType::kCylSph;
+    case Kind::kSphSph: return CompoundJointType::kSphSph;
+    case Kind::kPointInLine: return CompoundJointType::kPointInLine;
+    case Kind::kPointInPlane: return CompoundJointType::kPointInPlane;
+    case Kind::kLineInPlane: return CompoundJointType::kLineInPlane;
+    case Kind::kParallelAxes: return CompoundJointType::kParallelAxes;
+    case Kind::kPerpendicular: return CompoundJointType::kPerpendicular;
+    case Kind::kAngle: return CompoundJointType::kAngle;
+    case Kind::kNoRotation: return CompoundJointType::kNoRotation;
+    default: return std::nullopt;
+  }
+}
 
 // Why a type is not mapped, for the message.
 std::string UnsupportedWhy(std::string_view type) {
-  static const std::vector<std::string_view> kKnown = {
-      "AngleJoint",         "GearJoint",       "NoRotationJoint", "ParallelAxesJoint",
-      "PerpendicularJoint", "RackPinionJoint", "ScrewJoint",      "ConstantVelocityJoint",
-      "LineInPlaneJoint"};
+  static const std::vector<std::string_view> kKnown = {"GearJoint", "RackPinionJoint", "ScrewJoint",
+                                                       "ConstantVelocityJoint", "BeltJoint"};
   if (std::find(kKnown.begin(), kKnown.end(), type) != kKnown.end()) {
     return fmt::format("{}, not a lower pair", type);
+  }
+  if (type.rfind("CurveCurve", 0) == 0) {
+    return fmt::format("{}, a cam: a contact between two curves is not a lower pair nor a chain "
+                       "of them (only circles and lines would be)", type);
   }
   return fmt::format("unknown joint type '{}'", type);
 }
@@ -378,7 +400,8 @@ void Mapper::ReadJoints(const Node& joints) {
     for (const Node& f : jn.children) {
       const bool known = f.text == "Name" || f.text == "MarkerI" || f.text == "MarkerJ" ||
                          (HasDistance(kind) && f.text == "distanceIJ") ||
-                         (HasOffset(kind) && f.text == "offset");
+                         (HasOffset(kind) && f.text == "offset") ||
+                         (HasAngle(kind) && f.text == "theIzJz");
       if (!known)
         warnings_.push_back(fmt::format("{}: field '{}' ignored (line {})", where, f.text, f.line));
     }
@@ -409,17 +432,47 @@ void Mapper::ReadJoints(const Node& joints) {
       continue;
     }
     Eigen::Matrix4d fi = mi.frame, fj = mj.frame;
-    double distance = 0.0;
-    if (HasDistance(kind)) distance = std::abs(NumberValue(jn, "distanceIJ", where));
-    if (HasOffset(kind)) {
-      const double offset = jn.Child("offset") ? NumberValue(jn, "offset", where) : 0.0;
-      fi = fi * Trans(0, 0, offset);
+    const int bi = mi.body, bj = mj.body;
+    if (const std::optional<CompoundJointType> compound = CompoundType(kind)) {
+      // The chain of lower pairs is the model's (compound_joint.h); the file gives its
+      // frames and its number.
+      CompoundJoint c;
+      c.name = name;
+      c.type = *compound;
+      c.body_a = bodies_[static_cast<size_t>(bi)].name;
+      c.frame_a = Frame::FromTransform(fi);
+      c.body_b = bodies_[static_cast<size_t>(bj)].name;
+      c.frame_b = Frame::FromTransform(fj);
+      if (HasDistance(kind)) c.distance = std::abs(NumberValue(jn, "distanceIJ", where));
+      if (HasOffset(kind) && jn.Child("offset")) c.offset = NumberValue(jn, "offset", where);
+      // OndselSolver holds z_I · z_J = cos(theIzJz): the angle is |θ| reduced to [0, π].
+      if (HasAngle(kind) && jn.Child("theIzJz")) {
+        c.angle = std::abs(std::remainder(NumberValue(jn, "theIzJz", where), 2 * kPi));
+      }
+      StatusOr<CompoundExpansion> e = ExpandCompoundJoint(c, poses_[static_cast<size_t>(bi)],
+                                                          poses_[static_cast<size_t>(bj)]);
+      if (!e.ok()) Fail(where, e.status().message(), jn.line);
+      const int first = static_cast<int>(joints_.size());
+      for (size_t v = 0; v < e->bodies.size(); ++v) AddBody(e->bodies[v].name, false, e->poses[v]);
+      for (const Joint& j : e->joints) joints_.push_back(j);
+      if (e->angle_about_z) {
+        h.angle_joint = first + static_cast<int>(e->angle_about_z->first);
+        h.angle_index = static_cast<int>(e->angle_about_z->second);
+      }
+      if (e->slide_along_z) {
+        h.slide_joint = first + static_cast<int>(e->slide_along_z->first);
+        h.slide_index = static_cast<int>(e->slide_along_z->second);
+      }
+      // A planar joint's turn is not one a file's motion drives (as before the model
+      // held the chains).
+      if (kind == Kind::kPlanar) h.angle_joint = -1, h.angle_index = -1;
+      handles_[name] = h;
+      continue;
     }
     const Eigen::Matrix4d wi = poses_[static_cast<size_t>(mi.body)] * fi;
     const Eigen::Matrix4d wj = poses_[static_cast<size_t>(mj.body)] * fj;
     // Marker J in marker I's frame, in the file's placement.
     const Eigen::Matrix4d rel = Inverse(wi) * wj;
-    const Eigen::Vector3d p = rel.block<3, 1>(0, 3);
     // OndselSolver's axis joints hold z_J = ±z_I: model the branch of the placement.
     auto flip_axis = [&] {
       if (rel(2, 2) < 0) fj = fj * HalfTurn(0);
@@ -436,21 +489,7 @@ void Mapper::ReadJoints(const Node& joints) {
       }
       if (best >= 0) fj = fj * HalfTurn(best);
     };
-    const Eigen::Matrix4d id = Eigen::Matrix4d::Identity();
-    const int bi = mi.body, bj = mj.body;
-    const double azimuth = std::hypot(p.x(), p.y()) > 0 ? std::atan2(p.y(), p.x()) : 0.0;
-    // A virtual body between marker I and marker J.
-    auto link = [&](const std::string& suffix, const Eigen::Matrix4d& pose) {
-      return AddBody(name + "/" + suffix, false, pose);
-    };
-    Kind k = kind;
-    if (distance == 0.0) {  // the compounds degenerate to simple joints
-      if (k == Kind::kRevRev) k = Kind::kRevolute;
-      if (k == Kind::kRevCyl) k = Kind::kCylindrical;
-      if (k == Kind::kSphSph) k = Kind::kSpherical;
-      if (k == Kind::kCylSph) k = Kind::kPointInLine;
-    }
-    switch (k) {
+    switch (kind) {
       case Kind::kFixed:
         snap_orientation();
         AddJoint(name, JointType::kFixed, bi, fi, bj, fj);
@@ -479,67 +518,7 @@ void Mapper::ReadJoints(const Node& joints) {
         AddJoint(name, JointType::kUniversal, bi, fi, bj, fj * perm);
         break;
       }
-      case Kind::kPlanar:
-        flip_axis();
-        AddJoint(name, JointType::kPlanar, bi, fi, bj, fj);
-        break;
-      case Kind::kRevRev:
-      case Kind::kRevCyl: {
-        // Distancexy(I, J) = d with z_J ∥ z_I (and, for RevRev, J in I's xy plane):
-        // a turn (and slide) about z_I, a link of length d along x, a parallel revolute.
-        flip_axis();
-        const bool slides = k == Kind::kRevCyl;
-        const int v = link("link", wi * RotZ(azimuth) * Trans(0, 0, slides ? p.z() : 0.0));
-        const int first = AddJoint(
-            name + "/I", slides ? JointType::kCylindrical : JointType::kRevolute, bi, fi, v, id);
-        if (slides) h.slide_joint = first, h.slide_index = 1;
-        AddJoint(name + "/J", JointType::kRevolute, v, Trans(distance, 0, 0), bj, fj);
-        break;
-      }
-      case Kind::kCylSph: {
-        // Distancexy(I, J) = d: J's origin on a cylinder of radius d about z_I.
-        const int v = link("link", wi * RotZ(azimuth) * Trans(0, 0, p.z()));
-        h.slide_joint = AddJoint(name + "/I", JointType::kCylindrical, bi, fi, v, id),
-        h.slide_index = 1;
-        AddJoint(name + "/J", JointType::kSpherical, v, Trans(distance, 0, 0), bj, fj);
-        break;
-      }
-      case Kind::kSphSph: {
-        // Distance(I, J) = d: a universal pointing a link of length d anywhere, then a
-        // ball. The universal's singular directions (±z of its frame) are put
-        // perpendicular to the placement's I→J direction.
-        Eigen::Vector3d u =
-            p.norm() > 0 ? Eigen::Vector3d(p.normalized()) : Eigen::Vector3d::UnitX();
-        Eigen::Index least;
-        u.cwiseAbs().minCoeff(&least);
-        const Eigen::Vector3d z0 = u.cross(Eigen::Vector3d::Unit(least)).normalized();
-        Eigen::Matrix3d r0;
-        r0.col(0) = u, r0.col(1) = z0.cross(u), r0.col(2) = z0;
-        const int v = link("link", wi * Rot(r0));
-        AddJoint(name + "/I", JointType::kUniversal, bi, fi * Rot(r0), v, id);
-        AddJoint(name + "/J", JointType::kSpherical, v, Trans(distance, 0, 0), bj, fj);
-        break;
-      }
-      case Kind::kPointInLine: {
-        // J's origin on z_I: a slide along z_I, then a ball.
-        const int v = link("link", wi * Trans(0, 0, p.z()));
-        h.slide_joint = AddJoint(name + "/I", JointType::kPrismatic, bi, fi, v, id),
-        h.slide_index = 0;
-        AddJoint(name + "/J", JointType::kSpherical, v, id, bj, fj);
-        break;
-      }
-      case Kind::kPointInPlane: {
-        // J's origin in I's xy plane (at the offset): slides along x_I and y_I, a ball.
-        const Eigen::Matrix4d to_x = RotY(kPi / 2), to_y = RotX(-kPi / 2);
-        const Eigen::Matrix4d v1_pose = wi * Trans(p.x(), 0, 0);
-        const int v1 = link("link1", v1_pose);
-        const int v2 = link("link2", v1_pose * Trans(0, p.y(), 0));
-        AddJoint(name + "/x", JointType::kPrismatic, bi, fi * to_x, v1, to_x);
-        AddJoint(name + "/y", JointType::kPrismatic, v1, to_y, v2, to_y);
-        AddJoint(name + "/J", JointType::kSpherical, v2, id, bj, fj);
-        break;
-      }
-      case Kind::kUnsupported:
+      default:
         break;
     }
     handles_[name] = h;

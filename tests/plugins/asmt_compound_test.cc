@@ -1,0 +1,187 @@
+// The .asmt joints the model's compound chains carry (compound_joint.h; README, "FreeCAD
+// assembly files"): Angle, ParallelAxes, Perpendicular, NoRotation and LineInPlane, each
+// with a ball at the same markers (a loop), solved at the file's placement; the solved
+// poses satisfy OndselSolver's definition computed on plain matrices. The cams are
+// refused by name with the reason.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "constraint/analyze/placement.h"
+#include "constraint/asmt/asmt_file.h"
+#include "constraint/pipeline/solve_mechanism.h"
+
+namespace constraint {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A minimal file: a ground marker at the origin and one part whose marker is its own
+// frame, the part at `position` ("x\ty\tz") turned by `rotation`, joined by one joint of
+// `type` (with `fields`: extra lines under the joint) and `motions` (lines under Motions).
+std::string MinimalFile(const std::string& type, const std::string& position,
+                        const Eigen::Matrix3d& rotation, const std::string& fields = "",
+                        const std::string& motions = "") {
+  std::ostringstream rows;
+  rows.precision(17);
+  for (int i = 0; i < 3; ++i) {
+    rows << "\t\t\t\t" << rotation(i, 0) << "\t" << rotation(i, 1) << "\t" << rotation(i, 2)
+         << "\n";
+  }
+  return "OndselSolver\nAssembly\n\tNotes\n\t\t(Text string: '')\n\tName\n\t\tA\n"
+         "\tPosition3D\n\t\t0\t0\t0\n\tRotationMatrix\n\t\t1\t0\t0\n\t\t0\t1\t0\n\t\t0\t0\t1\n"
+         "\tRefPoints\n\t\tRefPoint\n\t\t\tPosition3D\n\t\t\t\t0\t0\t0\n\t\t\tRotationMatrix\n"
+         "\t\t\t\t1\t0\t0\n\t\t\t\t0\t1\t0\n\t\t\t\t0\t0\t1\n\t\t\tMarkers\n\t\t\t\tMarker\n"
+         "\t\t\t\t\tName\n\t\t\t\t\t\tM\n\t\t\t\t\tPosition3D\n\t\t\t\t\t\t0\t0\t0\n"
+         "\t\t\t\t\tRotationMatrix\n\t\t\t\t\t\t1\t0\t0\n\t\t\t\t\t\t0\t1\t0\n\t\t\t\t\t\t0\t0\t1\n"
+         "\tParts\n\t\tPart\n\t\t\tName\n\t\t\t\tP\n\t\t\tPosition3D\n\t\t\t\t" +
+         position + "\n\t\t\tRotationMatrix\n" + rows.str() +
+         "\t\t\tRefPoints\n\t\t\t\tRefPoint\n\t\t\t\t\tPosition3D\n\t\t\t\t\t\t0\t0\t0\n"
+         "\t\t\t\t\tRotationMatrix\n\t\t\t\t\t\t1\t0\t0\n\t\t\t\t\t\t0\t1\t0\n\t\t\t\t\t\t0\t0\t1\n"
+         "\t\t\t\t\tMarkers\n\t\t\t\t\t\tMarker\n\t\t\t\t\t\t\tName\n\t\t\t\t\t\t\t\tM\n"
+         "\t\t\t\t\t\t\tPosition3D\n\t\t\t\t\t\t\t\t0\t0\t0\n\t\t\t\t\t\t\tRotationMatrix\n"
+         "\t\t\t\t\t\t\t\t1\t0\t0\n\t\t\t\t\t\t\t\t0\t1\t0\n\t\t\t\t\t\t\t\t0\t0\t1\n"
+         "\tKinematicIJs\n\tConstraintSets\n\t\tJoints\n\t\t\t" +
+         type +
+         "\n\t\t\t\tName\n"
+         "\t\t\t\t\tJ\n\t\t\t\tMarkerI\n\t\t\t\t\t/A/M\n\t\t\t\tMarkerJ\n\t\t\t\t\t/A/P/M\n" +
+         fields + "\t\tMotions\n" + motions +
+         "\t\tGeneralConstraintSets\n\tForceTorques\n\tConstantGravity\n\t\t0\t0\t0\n"
+         "\tSimulationParameters\n\t\ttstart\n\t\t\t0."
+         "5\n\tAnimationParameters\n\t\tnframe\n\t\t\t1\n";
+}
+
+Eigen::Matrix3d Turn(double angle, const Eigen::Vector3d& axis) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+// A ball at the same two markers as the file's joint J.
+const char kBall[] =
+    "\t\t\tSphericalJoint\n\t\t\t\tName\n\t\t\t\t\tB\n\t\t\t\tMarkerI\n\t\t\t\t\t/A/M\n"
+    "\t\t\t\tMarkerJ\n\t\t\t\t\t/A/P/M\n";
+
+struct Solved {
+  AsmtFile file;
+  Eigen::Matrix4d part;  // the part's solved pose (the ground marker is the world frame)
+  int dimension = -1;
+};
+
+std::optional<Solved> SolveMinimal(const std::string& type, const Eigen::Matrix3d& rotation,
+                                   const std::string& fields) {
+  StatusOr<AsmtFile> f = ParseAsmt(MinimalFile(type, "0\t0\t0", rotation, fields + kBall), "m.asmt");
+  EXPECT_TRUE(f.ok()) << f.status().message();
+  if (!f.ok()) return std::nullopt;
+  // The placement closes every produced joint (the virtual bodies sit on their chain).
+  const std::vector<double> q = JointValuesFromPlacements(f->assembly, f->placements);
+  size_t k = 0;
+  for (size_t j = 0; j < f->assembly.joints().size(); ++j) {
+    const Joint& joint = f->assembly.joints()[j];
+    const size_t n = JointVariables(joint.type).size();
+    const Eigen::Matrix4d want = f->placements[static_cast<size_t>(f->assembly.BodyA(static_cast<int>(j)))].inverse() *
+                                 f->placements[static_cast<size_t>(f->assembly.BodyB(static_cast<int>(j)))];
+    const Eigen::Matrix4d got = JointTransform(joint, std::span<const double>(q).subspan(k, n));
+    EXPECT_LT((want - got).cwiseAbs().maxCoeff(), 1e-9) << joint.name;
+    k += n;
+  }
+  const Problem p = ToProblem(*f);
+  const StatusOr<SolveReport> report = SolveMechanism(p, p.solver);
+  EXPECT_TRUE(report.ok()) << report.status().message();
+  if (!report.ok() || !report->assembly || report->assembly->configurations.empty()) return std::nullopt;
+  const std::optional<int> part = f->assembly.FindBody("P");
+  EXPECT_TRUE(part.has_value());
+  if (!part) return std::nullopt;
+  return Solved{*f, report->assembly->configurations[0].poses[static_cast<size_t>(*part)],
+                report->solutions.dimension};
+}
+
+TEST(AsmtCompoundTest, AxisJointsHoldOndselSolversDefinitionAtTheSolvedPose) {
+  const Eigen::Vector3d tilt_axis(1, 2, 0.5);
+  struct Case {
+    std::string type, fields;
+    Eigen::Matrix3d rotation;
+    double expected_dot;  // z_I · z_J, NaN for "±1"
+    int dimension;        // the joint's freedoms and the ball's 3 conditions
+  };
+  const double nan = std::nan("");
+  const std::vector<Case> cases = {
+      {"AngleJoint", "\t\t\t\ttheIzJz\n\t\t\t\t\t1.1\n", Turn(1.1, tilt_axis.cross(Eigen::Vector3d::UnitZ())), std::cos(1.1), 2},
+      // OndselSolver holds cos(theIzJz): −1.1 is the same angle.
+      {"AngleJoint", "\t\t\t\ttheIzJz\n\t\t\t\t\t-1.1\n", Turn(1.1, Eigen::Vector3d::UnitX()), std::cos(1.1), 2},
+      {"AngleJoint", "\t\t\t\ttheIzJz\n\t\t\t\t\t0\n", Turn(0.7, Eigen::Vector3d::UnitZ()), 1.0, 1},
+      {"AngleJoint", "\t\t\t\ttheIzJz\n\t\t\t\t\t3.141592653589793\n", Turn(kPi, Eigen::Vector3d::UnitX()), -1.0, 1},
+      {"ParallelAxesJoint", "", Turn(0.4, Eigen::Vector3d::UnitZ()), nan, 1},
+      {"ParallelAxesJoint", "", Turn(kPi, tilt_axis.cross(Eigen::Vector3d::UnitZ())), nan, 1},
+      {"PerpendicularJoint", "", Turn(kPi / 2, tilt_axis.cross(Eigen::Vector3d::UnitZ())), 0.0, 2},
+      {"NoRotationJoint", "", Turn(kPi, Eigen::Vector3d::UnitY()), nan, 0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.type + " " + c.fields);
+    const std::optional<Solved> s = SolveMinimal(c.type, c.rotation, c.fields);
+    ASSERT_TRUE(s.has_value());
+    const double dot = s->part(2, 2);  // z_I is the world z
+    if (std::isnan(c.expected_dot)) {
+      EXPECT_NEAR(std::abs(dot), 1.0, 1e-9);
+    } else {
+      EXPECT_NEAR(dot, c.expected_dot, 1e-9);
+    }
+    if (c.type == "NoRotationJoint") {
+      const Eigen::Matrix3d r = s->part.block<3, 3>(0, 0);
+      EXPECT_LT((r - c.rotation).cwiseAbs().maxCoeff(), 1e-9);  // the placement's half turn
+    }
+    EXPECT_LT((s->part.block<3, 1>(0, 3).norm()), 1e-9);  // the ball
+    EXPECT_EQ(s->dimension, c.dimension);
+    EXPECT_TRUE(s->file.warnings.empty()) << s->file.warnings.front();
+  }
+}
+
+TEST(AsmtCompoundTest, LineInPlaneKeepsTheLineInThePlaneAtTheOffset) {
+  // The part's origin at height 0.25 with its z horizontal; the ball is at another
+  // marker pair here, so the file gets its own placement.
+  const Eigen::Matrix3d r = Turn(kPi / 2, Eigen::Vector3d(1, 1, 0));
+  StatusOr<AsmtFile> f = ParseAsmt(
+      MinimalFile("LineInPlaneJoint", "0.5\t-0.3\t0.25", r, "\t\t\t\toffset\n\t\t\t\t\t0.25\n"), "m.asmt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  const Joint& first = f->assembly.joints()[0];
+  EXPECT_EQ(first.name, "J/I");
+  EXPECT_EQ(first.type, JointType::kPlanar);
+  ASSERT_EQ(f->assembly.joints().size(), 2u);
+  // Through the chain at any values, J's origin stays at height 0.25 with z_J horizontal.
+  const Joint& second = f->assembly.joints()[1];
+  for (const double a : {-2.0, 0.3, 1.7}) {
+    const std::vector<double> q1 = {a, 0.4 * a, -0.2}, q2 = {2 * a};
+    const Eigen::Matrix4d m = JointTransform(first, q1) * JointTransform(second, q2);
+    EXPECT_NEAR(m(2, 3), 0.25, 1e-12);
+    EXPECT_NEAR(m(2, 2), 0.0, 1e-12);
+  }
+}
+
+TEST(AsmtCompoundTest, CamsAreRefusedByNameWithTheReason) {
+  StatusOr<AsmtFile> f = ParseAsmt(MinimalFile("CurveCurveContactJoint", "0\t0\t0", Eigen::Matrix3d::Identity()), "cam.asmt");
+  ASSERT_FALSE(f.ok());
+  const std::string& m = f.status().message();
+  EXPECT_EQ(m.rfind("cam.asmt: ", 0), 0u) << m;
+  EXPECT_NE(m.find("'J' (CurveCurveContactJoint, a cam: a contact between two curves is not a lower pair"),
+            std::string::npos)
+      << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos);
+}
+
+TEST(AsmtCompoundTest, BadAngleOrDistanceNamesFileJointAndField) {
+  StatusOr<AsmtFile> f = ParseAsmt(
+      MinimalFile("AngleJoint", "0\t0\t0", Eigen::Matrix3d::Identity(), "\t\t\t\ttheIzJz\n\t\t\t\t\tx\n"), "bad.asmt");
+  ASSERT_FALSE(f.ok());
+  EXPECT_EQ(f.status().message().rfind("bad.asmt: ", 0), 0u) << f.status().message();
+  EXPECT_NE(f.status().message().find("joint 'J'"), std::string::npos) << f.status().message();
+  EXPECT_NE(f.status().message().find("theIzJz"), std::string::npos) << f.status().message();
+}
+
+}  // namespace
+}  // namespace constraint
