@@ -5,6 +5,8 @@
 #define CONSTRAINT_IO_INTERNAL_JSON_JOINT_FIELDS_H_
 
 #include <cmath>
+#include <numbers>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "constraint/algebra/range.h"
+#include "constraint/model/compound_joint.h"
 #include "constraint/model/frame.h"
 #include "constraint/model/joint.h"
 #include "json_fields.h"
@@ -94,6 +97,84 @@ inline void ReadJointSettings(const Json& j, const std::string& where, JointType
                            JointTypeName(type), specs.size()));
     }
   }
+}
+
+// "distance" and its "between" (README, "Assembly form", compound joints): the compound
+// joint a distance between two kinds of geometry is, and whether its number is the
+// compound's distance or its offset.
+struct DistanceKind {
+  std::string_view between;
+  CompoundJointType type;
+  bool offset;
+};
+inline constexpr DistanceKind kDistanceKinds[] = {
+    {"point-point", CompoundJointType::kSphSph, false},
+    {"point-line", CompoundJointType::kCylSph, false},
+    {"line-line", CompoundJointType::kRevCyl, false},
+    {"point-plane", CompoundJointType::kPointInPlane, true},
+    {"line-plane", CompoundJointType::kLineInPlane, true},
+    {"plane-plane", CompoundJointType::kPlanarOffset, true},
+};
+
+inline bool IsCompoundTypeName(const std::string& name) {
+  return name == "distance" || ParseCompoundJointType(name).has_value();
+}
+
+// The number parameter's key of a compound type name ("distance", "offset", "angle").
+inline std::string CompoundParameterKey(const std::string& type_name) {
+  if (type_name == "distance") return "distance";
+  switch (CompoundJointParameter(*ParseCompoundJointType(type_name))) {
+    case CompoundParameter::kDistance: return "distance";
+    case CompoundParameter::kOffset: return "offset";
+    case CompoundParameter::kAngle: return "angle";
+    case CompoundParameter::kNone: break;
+  }
+  return "";
+}
+
+// A compound joint's own fields (its type, its number, "between" for "distance", and
+// "range": the bounds of every sliding variable of its chain) into `c`; the caller reads
+// the bodies and frames. @pre IsCompoundTypeName(type_name).
+inline void ReadCompoundFields(const Json& j, const std::string& where, const std::string& type_name,
+                               CompoundJoint* c) {
+  const std::string key = CompoundParameterKey(type_name);
+  if (type_name == "distance") {
+    std::string list;
+    for (const DistanceKind& k : kDistanceKinds) list += (list.empty() ? "" : ", ") + std::string(k.between);
+    if (!j.contains("between")) Fail(where + ".between", "missing (one of " + list + ")");
+    const std::string between = String(j["between"], where + ".between");
+    const DistanceKind* kind = nullptr;
+    for (const DistanceKind& k : kDistanceKinds) {
+      if (k.between == between) kind = &k;
+    }
+    if (!kind) Fail(where + ".between", "unknown \"" + between + "\" (expected one of " + list + ")");
+    c->type = kind->type;
+    if (!j.contains("distance")) Fail(where + ".distance", "missing (a length ≥ 0)");
+    const double d = Number(j["distance"], where + ".distance");
+    if (!(d >= 0)) Fail(where + ".distance", fmt::format("must be ≥ 0, got {}", d));
+    (kind->offset ? c->offset : c->distance) = d;
+  } else {
+    c->type = *ParseCompoundJointType(type_name);
+    if (key == "distance" || key == "angle") {
+      if (!j.contains(key)) {
+        Fail(where + "." + key, key == "angle" ? "missing (radians, in [0, π])" : "missing (a length ≥ 0)");
+      }
+      const double v = Number(j[key], where + "." + key);
+      if (key == "distance") {
+        if (!(v >= 0)) Fail(where + ".distance", fmt::format("must be ≥ 0, got {}", v));
+        c->distance = v;
+      } else {
+        if (!(v >= 0 && v <= std::numbers::pi)) {
+          Fail(where + ".angle",
+               fmt::format("must be in [0, π] radians (the angle between the z axes), got {}", v));
+        }
+        c->angle = v;
+      }
+    } else if (key == "offset") {
+      c->offset = NumberOr(j, "offset", where, 0.0);
+    }
+  }
+  if (j.contains("range")) c->length_range = ReadRange(j["range"], where + ".range");
 }
 
 }  // namespace constraint::json_fields

@@ -1,5 +1,6 @@
 #include "constraint/io/mechanism_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -123,7 +124,52 @@ std::vector<Eigen::Matrix4d> ReadPlacement(const json& bodies, const std::string
   return placement;
 }
 
-Assembly ReadAssembly(const json& root, const std::string& path) {
+// A compound joint (README, "Assembly form", compound joints) as the model's chain of
+// lower pairs: its joints go to `builder`, its virtual bodies to `virtual_bodies`, and
+// their poses to `virtual_poses` (where the placement puts them).
+void ReadCompoundJoint(const json& j, const std::string& where, const std::string& path,
+                       const std::string& type_name, const std::vector<std::string>& body_names,
+                       const std::vector<Eigen::Matrix4d>& placement, CompoundJoint c,
+                       AssemblyBuilder* builder, std::vector<Body>* virtual_bodies,
+                       std::vector<Eigen::Matrix4d>* virtual_poses) {
+  std::vector<std::string> keys = {"name", "type", "body_a", "frame_a", "body_b", "frame_b", "range",
+                                   "description"};
+  const std::string parameter = CompoundParameterKey(type_name);
+  if (!parameter.empty()) keys.push_back(parameter);
+  if (type_name == "distance") keys.push_back("between");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (std::find(keys.begin(), keys.end(), it.key()) != keys.end()) continue;
+    std::string list;
+    for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+    Fail(Member(where, it.key()), "unknown field (expected one of: " + list + ")");
+  }
+  ReadCompoundFields(j, where, type_name, &c);
+  auto pose_of = [&](const std::string& body) {
+    for (size_t b = 0; b < body_names.size() && b < placement.size(); ++b) {
+      if (body_names[b] == body) return placement[b];
+    }
+    return Eigen::Matrix4d(Eigen::Matrix4d::Identity());
+  };
+  StatusOr<CompoundExpansion> e = ExpandCompoundJoint(c, pose_of(c.body_a), pose_of(c.body_b));
+  if (!e.ok()) throw FieldError{path + ": " + e.status().message()};
+  for (const Joint& joint : e->joints) {
+    const auto specs = JointVariables(joint.type);
+    for (size_t v = 0; v < specs.size(); ++v) {
+      if (specs[v].kind == VariableKind::kLength && !joint.setting(v).range) {
+        Fail(where + ".range", fmt::format("missing: a {} joint slides ({} of its chain), and a "
+                                           "sliding variable needs bounds [lo, hi] (the search "
+                                           "needs a bounded domain)",
+                                           type_name, joint.name));
+      }
+    }
+    builder->AddJoint(joint);
+  }
+  virtual_bodies->insert(virtual_bodies->end(), e->bodies.begin(), e->bodies.end());
+  virtual_poses->insert(virtual_poses->end(), e->poses.begin(), e->poses.end());
+}
+
+Assembly ReadAssembly(const json& root, const std::string& path,
+                      std::vector<Eigen::Matrix4d>* placement) {
   AssemblyBuilder builder;
   if (!root.contains("bodies")) Fail(path + ": bodies", "missing");
   if (!root.contains("joints")) Fail(path + ": joints", "missing");
@@ -138,6 +184,7 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
     if (name.empty()) Fail(where + ".name", "empty");
     return name;
   };
+  std::vector<std::string> body_names;
   for (size_t i = 0; i < bodies.size(); ++i) {
     const std::string where = fmt::format("{}: bodies[{}]", path, i);
     const json& b = bodies[i];
@@ -145,8 +192,11 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
     CheckKeys(b, where, {"name", "fixed", "description", "pose"});
     Body body{name_of(b, where), false};
     body.fixed = BoolOr(b, "fixed", where, false);
+    body_names.push_back(body.name);
     builder.AddBody(std::move(body));
   }
+  std::vector<Body> virtual_bodies;
+  std::vector<Eigen::Matrix4d> virtual_poses;
   for (size_t i = 0; i < joints.size(); ++i) {
     std::string where = fmt::format("{}: joints[{}]", path, i);
     const json& j = joints[i];
@@ -154,28 +204,45 @@ Assembly ReadAssembly(const json& root, const std::string& path) {
     Joint joint;
     joint.name = name_of(j, where);
     where += " (" + joint.name + ")";
-    CheckKeys(j, where, {"name", "type", "body_a", "frame_a", "body_b", "frame_b", "range",
-                         "value", "description"});
     if (!j.contains("type")) Fail(where + ".type", "missing");
     const std::string type_name = String(j["type"], where + ".type");
     const std::optional<JointType> type = ParseJointType(type_name);
-    if (!type) {
+    if (!type && !IsCompoundTypeName(type_name)) {
+      std::string compounds;
+      for (std::string_view n : CompoundJointTypeNames()) compounds += std::string(n) + ", ";
       Fail(where + ".type", "unknown joint type \"" + type_name +
                                 "\" (expected revolute, prismatic, cylindrical, spherical, "
-                                "universal, planar or fixed)");
+                                "universal, planar, fixed, or a compound: " + compounds + "distance)");
     }
-    joint.type = *type;
     for (const char* key : {"body_a", "body_b"}) {
       if (!j.contains(key)) Fail(where + "." + key, "missing");
       if (!j[key].is_string()) Fail(where + "." + key, "expected a body name, got " + TypeName(j[key]));
     }
     joint.body_a = j["body_a"].get<std::string>();
     joint.body_b = j["body_b"].get<std::string>();
+    if (!type) {
+      CompoundJoint c;
+      c.name = joint.name;
+      c.body_a = joint.body_a;
+      c.body_b = joint.body_b;
+      if (j.contains("frame_a")) c.frame_a = ReadFrame(j["frame_a"], where + ".frame_a");
+      if (j.contains("frame_b")) c.frame_b = ReadFrame(j["frame_b"], where + ".frame_b");
+      ReadCompoundJoint(j, where, path, type_name, body_names, *placement, std::move(c), &builder,
+                        &virtual_bodies, &virtual_poses);
+      continue;
+    }
+    CheckKeys(j, where, {"name", "type", "body_a", "frame_a", "body_b", "frame_b", "range",
+                         "value", "description"});
+    joint.type = *type;
     if (j.contains("frame_a")) joint.frame_a = ReadFrame(j["frame_a"], where + ".frame_a");
     if (j.contains("frame_b")) joint.frame_b = ReadFrame(j["frame_b"], where + ".frame_b");
     ReadJointSettings(j, where, joint.type, &joint.variables);
     builder.AddJoint(std::move(joint));
   }
+  // The compounds' virtual bodies come after the file's, with their poses when the file
+  // has a placement.
+  for (const Body& b : virtual_bodies) builder.AddBody(b);
+  if (!placement->empty()) placement->insert(placement->end(), virtual_poses.begin(), virtual_poses.end());
   StatusOr<Assembly> assembly = builder.Build();
   if (!assembly.ok()) throw FieldError{path + ": " + assembly.status().message()};
   return std::move(assembly).value();
@@ -308,8 +375,10 @@ Problem Parse(const json& root, const std::string& path) {
     Fail(path, "missing \"dh_chain\" or \"bodies\" and \"joints\" (the mechanism)");
   }
   if (assembly) {
-    file.assembly = ReadAssembly(root, path);
-    file.placement = ReadPlacement(root["bodies"], path, &file.warnings);
+    if (root.contains("bodies") && root["bodies"].is_array()) {
+      file.placement = ReadPlacement(root["bodies"], path, &file.warnings);
+    }
+    file.assembly = ReadAssembly(root, path, &file.placement);
   } else {
     ReadChain(root["dh_chain"], path, &file);
   }
