@@ -43,13 +43,7 @@ int main(int argc, char** argv) {
   }
   // The host's placement is the file's: a moving body's pose is its part's placement,
   // the ground is the world frame.
-  std::vector<Eigen::Matrix4d> poses;
-  for (size_t b = 0; b < mechanism->body_parts.size(); ++b) {
-    poses.push_back(mechanism->assembly.bodies()[b].fixed
-                        ? Eigen::Matrix4d::Identity()
-                        : model->parts[mechanism->body_parts[b]].placement);
-  }
-  Status status = session->SetPlacement(poses);
+  Status status = session->SetPlacement(mechanism->poses);
   if (status.ok()) status = session->Solve();
   if (!status.ok()) {
     std::fprintf(stderr, "%s\n", status.message().c_str());

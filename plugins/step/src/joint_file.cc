@@ -2,7 +2,10 @@
 
 #include "constraint/step/joint_file.h"
 
+#include <algorithm>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -49,6 +52,12 @@ JointEnd ReadEnd(const json& j, const std::string& where, const StepAssembly& st
   return end;
 }
 
+std::string CompoundNames() {
+  std::string names;
+  for (std::string_view n : CompoundJointTypeNames()) names += std::string(n) + ", ";
+  return names + "distance";
+}
+
 JointFile Parse(const json& root, const std::string& path, const StepAssembly& step) {
   if (!root.is_object()) Fail(path, "expected a JSON object");
   CheckKeys(root, path + ":", {"format", "name", "description", "fixed", "joints"});
@@ -72,7 +81,24 @@ JointFile Parse(const json& root, const std::string& path, const StepAssembly& s
     std::string where = fmt::format("{}: joints[{}]", path, i);
     if (!j.is_object()) Fail(where, "expected an object");
     if (j.contains("name") && j["name"].is_string()) where += " (" + j["name"].get<std::string>() + ")";
-    CheckKeys(j, where, {"name", "type", "a", "b", "range", "value", "description"});
+    const bool compound = j.contains("type") && j["type"].is_string() &&
+                          IsCompoundTypeName(j["type"].get<std::string>());
+    if (compound) {
+      // A compound joint (README, "Assembly form", compound joints): its number,
+      // "between" for a distance, and "range" for its slides; no "value".
+      const std::string type_name = j["type"].get<std::string>();
+      std::vector<std::string> keys = {"name", "type", "a", "b", "range", "description"};
+      if (const std::string key = CompoundParameterKey(type_name); !key.empty()) keys.push_back(key);
+      if (type_name == "distance") keys.push_back("between");
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        if (std::find(keys.begin(), keys.end(), it.key()) != keys.end()) continue;
+        std::string list;
+        for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+        Fail(Member(where, it.key()), "unknown field (expected one of: " + list + ")");
+      }
+    } else {
+      CheckKeys(j, where, {"name", "type", "a", "b", "range", "value", "description"});
+    }
     StepJoint joint;
     if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty()) {
       Fail(where + ".name", "missing (a non-empty string)");
@@ -80,18 +106,22 @@ JointFile Parse(const json& root, const std::string& path, const StepAssembly& s
     joint.name = j["name"].get<std::string>();
     if (!j.contains("type") || !j["type"].is_string()) Fail(where + ".type", "missing (a string)");
     const auto type = ParseJointType(j["type"].get<std::string>());
-    if (!type) {
+    if (compound) {
+      CompoundJoint c;
+      ReadCompoundFields(j, where, j["type"].get<std::string>(), &c);
+      joint.compound = c;
+    } else if (!type) {
       Fail(where + ".type", "unknown joint type '" + j["type"].get<std::string>() +
                                 "' (revolute, prismatic, cylindrical, spherical, universal, "
-                                "planar, fixed)");
+                                "planar, fixed, or a compound joint: " + CompoundNames() + ")");
     }
-    joint.type = *type;
+    if (type) joint.type = *type;
     for (const char* side : {"a", "b"}) {
       if (!j.contains(side)) Fail(where + "." + side, "missing");
     }
     joint.a = ReadEnd(j["a"], where + ".a", step);
     joint.b = ReadEnd(j["b"], where + ".b", step);
-    ReadJointSettings(j, where, joint.type, &joint.variables);
+    if (!compound) ReadJointSettings(j, where, joint.type, &joint.variables);
     file.joints.push_back(std::move(joint));
   }
   return file;

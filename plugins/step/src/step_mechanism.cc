@@ -153,7 +153,7 @@ StatusOr<StepMechanism> MakeStepMechanism(const StepAssembly& step, std::span<co
                                std::to_string(end.face) + " (it has " +
                                std::to_string(features[end.part].size()) + ", numbered from 1)");
         }
-        if (!AcceptsFace(sj.type, feature[e]->kind)) {
+        if (!sj.compound && !AcceptsFace(sj.type, feature[e]->kind)) {
           const std::string_view kind = FaceKindName(feature[e]->kind);
           return Status::Error(where + ": " + side + ".face: face " + std::to_string(end.face) +
                                " of part '" + part.path + "' is " + Article(kind) + std::string(kind) +
@@ -204,11 +204,14 @@ StatusOr<StepMechanism> MakeStepMechanism(const StepAssembly& step, std::span<co
   for (const StepPart& part : step.parts) ++name_count[part.name];
   std::map<int, std::string> body_name;
   AssemblyBuilder builder;
+  std::map<int, Eigen::Matrix4d> body_pose;
   for (int p : used) {
     const StepPart& part = step.parts[p];
     body_name[p] = name_count[part.name] == 1 ? part.name : part.path;
     builder.AddBody({body_name[p], fixed.count(p) > 0});
     mechanism.body_parts.push_back(p);
+    body_pose[p] = fixed.count(p) ? Eigen::Matrix4d::Identity() : part.placement;
+    mechanism.poses.push_back(body_pose[p]);
   }
   // A fixed part's frames are expressed in the world: the ground is the world frame.
   auto on_body = [&](int part, const Frame& f) {
@@ -222,6 +225,21 @@ StatusOr<StepMechanism> MakeStepMechanism(const StepAssembly& step, std::span<co
     joint.frame_b = on_body(pb, joint.frame_b);
     joint.body_a = body_name[pa];
     joint.body_b = body_name[pb];
+    if (const std::optional<CompoundJoint>& spec = joints[j].compound) {
+      CompoundJoint c = *spec;
+      c.name = joint.name;
+      c.body_a = joint.body_a, c.frame_a = joint.frame_a;
+      c.body_b = joint.body_b, c.frame_b = joint.frame_b;
+      StatusOr<CompoundExpansion> e = ExpandCompoundJoint(c, body_pose[pa], body_pose[pb]);
+      if (!e.ok()) return e.status();
+      for (size_t v = 0; v < e->bodies.size(); ++v) {
+        builder.AddBody(e->bodies[v]);
+        mechanism.body_parts.push_back(-1);
+        mechanism.poses.push_back(e->poses[v]);
+      }
+      for (const Joint& link : e->joints) builder.AddJoint(link);
+      continue;
+    }
     builder.AddJoint(std::move(joint));
   }
   StatusOr<Assembly> assembly = builder.Build();
@@ -236,11 +254,11 @@ std::vector<Eigen::Matrix4d> PartPlacements(const StepAssembly& step, const Step
   std::vector<Eigen::Matrix4d> placements = step.Placements();
   const auto& bodies = mechanism.assembly.bodies();
   for (size_t b = 0; b < bodies.size() && b < poses.size(); ++b) {
-    if (bodies[b].fixed) continue;
+    if (bodies[b].fixed || mechanism.body_parts[b] < 0) continue;  // a virtual body has no part
     Eigen::Matrix4d placement = poses[b];
     if (b < pose_reference.size() && pose_reference[b] != bodies[b].name) {
       const std::optional<int> ref = mechanism.assembly.FindBody(pose_reference[b]);
-      if (ref && !bodies[*ref].fixed) {
+      if (ref && !bodies[*ref].fixed && mechanism.body_parts[*ref] >= 0) {
         placement = step.parts[mechanism.body_parts[*ref]].placement * placement;
       }
     }

@@ -19,11 +19,7 @@ Problem ToProblem(const StepAssembly& step, const StepMechanism& mechanism) {
                      ? roots[0]
                      : std::filesystem::path(step.source).stem().string();
   problem.assembly = mechanism.assembly;
-  const auto& bodies = mechanism.assembly.bodies();
-  for (size_t b = 0; b < bodies.size(); ++b) {
-    problem.placement.push_back(bodies[b].fixed ? Eigen::Matrix4d::Identity()
-                                                : step.parts[mechanism.body_parts[b]].placement);
-  }
+  problem.placement = mechanism.poses;
   return problem;
 }
 

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "constraint/model/assembly.h"
+#include "constraint/model/compound_joint.h"
 #include "constraint/model/frame.h"
 #include "constraint/model/joint.h"
 #include "constraint/status.h"
@@ -43,6 +44,10 @@ struct StepJoint {
   JointEnd a, b;
   /// One per variable of JointVariables(type), or empty.
   std::vector<JointVariableSetting> variables;
+  /// A compound joint (compound_joint.h) instead of the lower pair `type`: its type,
+  /// number and slide bounds; its bodies and frames come from the ends. A face of any
+  /// kind gives it its frame (a cylinder's axis, a plane's normal, a sphere's centre).
+  std::optional<CompoundJoint> compound = std::nullopt;
 };
 
 /// An Assembly built from STEP parts: one body per part occurrence that is fixed or has
@@ -52,7 +57,12 @@ struct StepJoint {
 /// pose is its part's world placement.
 struct StepMechanism {
   Assembly assembly;
-  std::vector<int> body_parts;  ///< Per body: its index in StepAssembly::parts.
+  /// Per body: its index in StepAssembly::parts; −1 for the virtual bodies of a
+  /// compound joint.
+  std::vector<int> body_parts;
+  /// Per body: its world pose in the file's placement (a part's placement, the ground's
+  /// identity, a virtual body where its chain meets the placement).
+  std::vector<Eigen::Matrix4d> poses;
 };
 
 /// Builds the mechanism. `fixed_parts` are indices in step.parts (at least one is
