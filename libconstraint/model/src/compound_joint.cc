@@ -151,14 +151,17 @@ CompoundParameter CompoundJointParameter(CompoundJointType type) {
 StatusOr<CompoundExpansion> ExpandCompoundJoint(const CompoundJoint& joint, const Mat4& pose_a,
                                                 const Mat4& pose_b) {
   const std::string where = fmt::format("joint '{}'", joint.name);
-  for (const auto& [field, frame] : {std::pair{"frame_a", &joint.frame_a}, std::pair{"frame_b", &joint.frame_b}}) {
+  for (const auto& [field, frame] :
+       {std::pair{"frame_a", &joint.frame_a}, std::pair{"frame_b", &joint.frame_b}}) {
     if (auto defect = FrameDefect(*frame)) {
       return Status::Error(fmt::format("{}: {}.{}", where, field, *defect));
     }
   }
   const CompoundParameter parameter = CompoundJointParameter(joint.type);
-  if (parameter == CompoundParameter::kDistance && !(joint.distance >= 0 && std::isfinite(joint.distance))) {
-    return Status::Error(fmt::format("{}: distance: must be a finite length ≥ 0, got {}", where, joint.distance));
+  if (parameter == CompoundParameter::kDistance &&
+      !(joint.distance >= 0 && std::isfinite(joint.distance))) {
+    return Status::Error(
+        fmt::format("{}: distance: must be a finite length ≥ 0, got {}", where, joint.distance));
   }
   if (parameter == CompoundParameter::kOffset && !std::isfinite(joint.offset)) {
     return Status::Error(fmt::format("{}: offset: must be finite, got {}", where, joint.offset));
