@@ -216,7 +216,8 @@ StatusOr<CompoundExpansion> ExpandCompoundJoint(const CompoundJoint& joint, cons
     const Mat4 v1_pose = wi * RotZ(alpha) * Trans(q.x(), q.y(), 0);
     const std::string v1 = chain.Link("link1", v1_pose);
     const std::string v2 = chain.Link("link2", v1_pose * Trans(0, 0, q.z()));
-    set_angle(chain.Add("I", JointType::kPlanar, a, fi, v1, id), 0);
+    // The planar's turn is the azimuth of z_J, not a turn of J about z_I: no angle handle.
+    chain.Add("I", JointType::kPlanar, a, fi, v1, id);
     set_slide(chain.Add("z", JointType::kPrismatic, v1, id, v2, id), 0);
     chain.Add("J", JointType::kRevolute, v2, RotX(phi), b, fj);
   };
@@ -294,7 +295,7 @@ StatusOr<CompoundExpansion> ExpandCompoundJoint(const CompoundJoint& joint, cons
       const double alpha = twist_azimuth();
       const Eigen::Vector3d q = RotZ(-alpha).block<3, 3>(0, 0) * p;
       const std::string v = chain.Link("link", wi * RotZ(alpha) * Trans(q.x(), q.y(), 0));
-      set_angle(chain.Add("I", JointType::kPlanar, a, fi, v, id), 0);
+      chain.Add("I", JointType::kPlanar, a, fi, v, id);  // its turn: the azimuth of z_J
       chain.Add("J", JointType::kRevolute, v, RotX(kPi / 2), b, fj);
       break;
     }

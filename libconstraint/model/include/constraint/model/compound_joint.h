@@ -77,8 +77,10 @@ struct CompoundExpansion {
   /// World pose of each virtual body where the placement (pose_a, pose_b) puts it.
   std::vector<Eigen::Matrix4d> poses;
   std::vector<Joint> joints;
-  /// (index into `joints`, variable index) of the rotation about z_I and of the slide
-  /// along z_I, where the chain has one (what an .asmt motion or limit acts on).
+  /// (index into `joints`, variable index) of J's turn about z_I and of its slide along
+  /// z_I, where one variable of the chain is exactly that (what an .asmt motion or limit
+  /// acts on): the turn for the revolute and cylindrical degenerate cases, parallel axes
+  /// and a planar offset; the slide for the sliding chains except the in-plane ones.
   std::optional<std::pair<size_t, size_t>> angle_about_z, slide_along_z;
   /// The degrees of freedom the joint leaves body_b relative to body_a: the chain's
   /// variables (none redundant).
