@@ -163,6 +163,33 @@ TEST(AsmtCompoundTest, LineInPlaneKeepsTheLineInThePlaneAtTheOffset) {
   }
 }
 
+TEST(AsmtCompoundTest, MotionsDriveTheVariableThatIsTheirMotionOrAreNotApplied) {
+  const std::string slide =
+      "\t\t\tTranslationalMotion\n\t\t\t\tName\n\t\t\t\t\tM\n\t\t\t\tMotionJoint\n"
+      "\t\t\t\t\t/A/J\n\t\t\t\tTranslationZ\n\t\t\t\t\t0.75\n";
+  const std::string turn =
+      "\t\t\tRotationalMotion\n\t\t\t\tName\n\t\t\t\t\tM\n\t\t\t\tMotionJoint\n"
+      "\t\t\t\t\t/A/J\n\t\t\t\tRotationZ\n\t\t\t\t\t0.25\n";
+  // Parallel axes: the slide along z_I is the chain's prismatic, the turn about z_I its
+  // planar's angle.
+  StatusOr<AsmtFile> f = ParseAsmt(MinimalFile("ParallelAxesJoint", "0\t0\t0", Eigen::Matrix3d::Identity(), "", slide), "m.asmt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  const std::optional<int> j = f->assembly.FindJoint("J/J");
+  ASSERT_TRUE(j.has_value());
+  EXPECT_EQ(f->assembly.joints()[static_cast<size_t>(*j)].setting(0).value, 0.75);
+  f = ParseAsmt(MinimalFile("ParallelAxesJoint", "0\t0\t0", Eigen::Matrix3d::Identity(), "", turn), "m.asmt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  EXPECT_EQ(f->assembly.joints()[static_cast<size_t>(*f->assembly.FindJoint("J/I"))].setting(0).value, 0.25);
+  // An angle joint's chain has no variable that is J's turn about z_I: not applied, said.
+  f = ParseAsmt(MinimalFile("AngleJoint", "0\t0\t0", Eigen::Matrix3d::Identity(), "\t\t\t\ttheIzJz\n\t\t\t\t\t0.5\n", turn), "m.asmt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  for (const Joint& joint : f->assembly.joints()) {
+    for (size_t v = 0; v < joint.variables.size(); ++v) EXPECT_FALSE(joint.setting(v).value.has_value()) << joint.name;
+  }
+  ASSERT_EQ(f->warnings.size(), 1u);
+  EXPECT_NE(f->warnings[0].find("cannot drive joint 'J' (AngleJoint)"), std::string::npos) << f->warnings[0];
+}
+
 TEST(AsmtCompoundTest, CamsAreRefusedByNameWithTheReason) {
   StatusOr<AsmtFile> f = ParseAsmt(MinimalFile("CurveCurveContactJoint", "0\t0\t0", Eigen::Matrix3d::Identity()), "cam.asmt");
   ASSERT_FALSE(f.ok());
