@@ -93,6 +93,12 @@ Eigen::Matrix4d Inverse(const Eigen::Matrix4d& t) {
   inv.block<3, 1>(0, 3) = -inv.block<3, 3>(0, 0) * t.block<3, 1>(0, 3);
   return inv;
 }
+// A turn by `angle` about coordinate axis `axis` (0 = x, 1 = y, 2 = z).
+Eigen::Matrix4d AxisTurn(int axis, double angle) {
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  t.block<3, 3>(0, 0) = Eigen::AngleAxisd(angle, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+  return t;
+}
 // Exact rotations by π (and identity) as matrices, so snapped frames stay orthonormal.
 Eigen::Matrix4d HalfTurn(int axis) {
   Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
@@ -624,7 +630,7 @@ void Mapper::ReadGeneralMotion(const Node& mn, const std::string& name, double t
            fmt::format("expected three axes 1, 2 or 3, got '{}'", order_text), mn.line);
     }
     const double angle = evaluate(fmt::format("angIJJ{}", k + 1));
-    turn = turn * (axis == 1 ? RotX(angle) : axis == 2 ? RotY(angle) : RotZ(angle));
+    turn = turn * AxisTurn(axis - 1, angle);
   }
   std::string marker_i, marker_j;
   const Marker mi = FindMarker(mn, "MarkerI", where, &marker_i);
