@@ -7,6 +7,7 @@
 
 #include "constraint/algebra/interval.h"
 #include "constraint/algebra/system_jacobian.h"
+#include "constraint/search/krawczyk.h"
 
 namespace constraint {
 
@@ -14,6 +15,25 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
                         const std::vector<double>& x) {
   Certificate certificate;
   const int n = system.num_variables();
+  if (!system.couplings().empty()) {
+    // The couplings are not multi-affine, so G = A F has no extremes at the corners:
+    // the Krawczyk test on boxes of growing radius instead (ARCHITECTURE "Couplings").
+    if (system.num_certified_equations() != n || static_cast<int>(x.size()) != n) return certificate;
+    for (double radius = 1e-12; radius <= 1e-4; radius *= 10) {
+      Box box;
+      box.far_charts = far_charts;
+      for (int i = 0; i < n; ++i) {
+        box.lo.push_back(x[i] - radius * (1 + std::abs(x[i])));
+        box.hi.push_back(x[i] + radius * (1 + std::abs(x[i])));
+      }
+      if (KrawczykProves(system, box)) {
+        certificate.proven = true;
+        certificate.box = std::move(box);
+        return certificate;
+      }
+    }
+    return certificate;
+  }
   const std::vector<int>& primary = system.primary_equations();
   if (static_cast<int>(primary.size()) != n || n == 0 || n > 20) return certificate;
   // An equation that is not one component of its loop (a combination left by variable

@@ -163,7 +163,7 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     if (b.refined) ranks.push_back(b.jacobian_rank);
   }
   if (ranks.empty()) {  // Newton converged nowhere: what the equation count suggests
-    set.dimension = std::max(0, n - static_cast<int>(system.primary_equations().size()));
+    set.dimension = std::max(0, n - system.num_certified_equations());
   } else {
     std::nth_element(ranks.begin(), ranks.begin() + ranks.size() / 2, ranks.end());
     set.dimension = n - ranks[ranks.size() / 2];

@@ -53,6 +53,86 @@ AssemblyBuilder& AssemblyBuilder::AddJoint(Joint joint) {
   return *this;
 }
 
+AssemblyBuilder& AssemblyBuilder::AddCoupling(Coupling coupling) {
+  couplings_.push_back(std::move(coupling));
+  return *this;
+}
+
+std::string_view CouplingKindName(CouplingKind kind) {
+  switch (kind) {
+    case CouplingKind::kGear: return "gear";
+    case CouplingKind::kBelt: return "belt";
+    case CouplingKind::kRackPinion: return "rack_pinion";
+    case CouplingKind::kScrew: return "screw";
+  }
+  return "unknown";
+}
+
+std::optional<CouplingKind> ParseCouplingKind(std::string_view name) {
+  for (CouplingKind k : {CouplingKind::kGear, CouplingKind::kBelt, CouplingKind::kRackPinion,
+                         CouplingKind::kScrew}) {
+    if (CouplingKindName(k) == name) return k;
+  }
+  return std::nullopt;
+}
+
+double CouplingDriverValue(const Joint& joint, int index, double value) {
+  const JointVariableSpec& spec = JointVariables(joint.type)[static_cast<size_t>(index)];
+  if (spec.kind != VariableKind::kAngle) return value;
+  constexpr double kTurn = 2 * std::numbers::pi;
+  const Range range = joint.setting(static_cast<size_t>(index)).range.value_or(
+      DefaultJointRange(joint.type, static_cast<size_t>(index)));
+  double v = value - kTurn * std::floor((value - range.lo) / kTurn);
+  if (v >= range.lo + kTurn) v -= kTurn;  // rounding of the floor
+  if (v < range.lo) v += kTurn;
+  // A value at the range's hi end of a full turn stays there rather than wrap to lo.
+  if (range.width() >= kTurn && std::abs(value - range.hi) <= 1e-12 * (1 + std::abs(value))) {
+    return value;
+  }
+  return v;
+}
+
+namespace {
+
+double CouplingValue(const Assembly& assembly, int c, const std::vector<double>& values,
+                     const std::vector<int>& first, bool side_a) {
+  const Coupling& k = assembly.couplings()[static_cast<size_t>(c)];
+  const int j = side_a ? assembly.CouplingJointA(c) : assembly.CouplingJointB(c);
+  const int v = side_a ? k.variable_a : k.variable_b;
+  const double q = values[static_cast<size_t>(first[static_cast<size_t>(j)] + v)];
+  return side_a ? CouplingDriverValue(assembly.joints()[static_cast<size_t>(j)], v, q) : q;
+}
+
+bool CoupledAngle(const Assembly& assembly, int c) {
+  const Coupling& k = assembly.couplings()[static_cast<size_t>(c)];
+  const Joint& b = assembly.joints()[static_cast<size_t>(assembly.CouplingJointB(c))];
+  return JointVariables(b.type)[static_cast<size_t>(k.variable_b)].kind == VariableKind::kAngle;
+}
+
+}  // namespace
+
+Assembly WithCouplingOffsets(Assembly assembly, const std::vector<double>& joint_values,
+                             const std::vector<int>& first_variable) {
+  for (size_t c = 0; c < assembly.couplings_.size(); ++c) {
+    Coupling& k = assembly.couplings_[c];
+    if (k.offset) continue;
+    const int ci = static_cast<int>(c);
+    const double qa = CouplingValue(assembly, ci, joint_values, first_variable, true);
+    const double qb = CouplingValue(assembly, ci, joint_values, first_variable, false);
+    k.offset = qb - k.ratio * qa;
+  }
+  return assembly;
+}
+
+double CouplingResidual(const Assembly& assembly, int c, const std::vector<double>& joint_values,
+                        const std::vector<int>& first_variable) {
+  const Coupling& k = assembly.couplings()[static_cast<size_t>(c)];
+  const double qa = CouplingValue(assembly, c, joint_values, first_variable, true);
+  const double qb = CouplingValue(assembly, c, joint_values, first_variable, false);
+  const double r = qb - k.ratio * qa - k.offset.value_or(0.0);
+  return CoupledAngle(assembly, c) ? std::remainder(r, 2 * std::numbers::pi) : r;
+}
+
 StatusOr<Assembly> AssemblyBuilder::Build() const {
   Assembly assembly;
   std::map<std::string, int, std::less<>> bodies, joints;
@@ -124,6 +204,54 @@ StatusOr<Assembly> AssemblyBuilder::Build() const {
     assembly.joints_.push_back(std::move(j));
   }
   assembly.bodies_ = bodies_;
+  std::map<std::string, int, std::less<>> couplings;
+  for (size_t i = 0; i < couplings_.size(); ++i) {
+    const Coupling& k = couplings_[i];
+    if (k.name.empty()) return Status::Error(fmt::format("coupling {}: name: empty", i + 1));
+    const std::string where = fmt::format("coupling '{}'", k.name);
+    auto fail = [&](const std::string& field, const std::string& what) {
+      return Status::Error(where + ": " + field + ": " + what);
+    };
+    if (!couplings.emplace(k.name, static_cast<int>(i)).second) {
+      return fail("name", "a second coupling has this name");
+    }
+    const std::optional<int> a = Find(joints, k.joint_a), b = Find(joints, k.joint_b);
+    if (!a) return fail("joint_a", fmt::format("no joint named '{}'", k.joint_a));
+    if (!b) return fail("joint_b", fmt::format("no joint named '{}'", k.joint_b));
+    const bool rotary_b = k.kind == CouplingKind::kGear || k.kind == CouplingKind::kBelt;
+    auto check = [&](const std::string& field, int joint, int index, VariableKind want) -> Status {
+      const Joint& j = assembly.joints_[static_cast<size_t>(joint)];
+      const std::span<const JointVariableSpec> specs = JointVariables(j.type);
+      if (index < 0 || index >= static_cast<int>(specs.size())) {
+        return fail(field, fmt::format("{} is not a variable of the {} joint '{}' ({} variables)",
+                                       index, JointTypeName(j.type), j.name, specs.size()));
+      }
+      if (specs[static_cast<size_t>(index)].kind != want) {
+        return fail(field, fmt::format("a {} coupling needs {} here, and '{}' is {}",
+                                       CouplingKindName(k.kind),
+                                       want == VariableKind::kAngle ? "an angle" : "a length",
+                                       JointVariableName(j, static_cast<size_t>(index)),
+                                       want == VariableKind::kAngle ? "a length" : "an angle"));
+      }
+      return Status::Ok();
+    };
+    if (Status s = check("variable_a", *a, k.variable_a, VariableKind::kAngle); !s.ok()) return s;
+    if (Status s = check("variable_b", *b, k.variable_b,
+                         rotary_b ? VariableKind::kAngle : VariableKind::kLength);
+        !s.ok()) {
+      return s;
+    }
+    if (*a == *b && k.variable_a == k.variable_b) {
+      return fail("variable_b", "the coupling joins a variable to itself");
+    }
+    if (!std::isfinite(k.ratio) || k.ratio == 0.0) {
+      return fail("ratio", fmt::format("expected a finite non-zero number, got {}", k.ratio));
+    }
+    if (k.offset && !std::isfinite(*k.offset)) return fail("offset", "expected a finite number");
+    assembly.couplings_.push_back(k);
+    assembly.coupling_a_.push_back(*a);
+    assembly.coupling_b_.push_back(*b);
+  }
   return assembly;
 }
 

@@ -23,7 +23,10 @@
 #include <fmt/format.h>
 
 #include "constraint/system/angle_chart.h"
+#include "constraint/search/composed_pruner.h"
 #include "constraint/search/corner_tables.h"
+#include "constraint/search/coupling_contractor.h"
+#include "constraint/search/krawczyk.h"
 #include "constraint/search/miranda.h"
 #include "constraint/search/newton.h"
 #include "constraint/search/trapezoid_pruner.h"
@@ -109,8 +112,24 @@ double VolumeRatio(const double* lo, const double* hi, const std::vector<double>
 // Miranda's test on the box's current corner tables (thesis §3.3.1), with each
 // sign decided only beyond the table's error bound. Run on every solution box, so it
 // shares the vectorised kernels of the pruner.
+Box ToBox(const BoxView& view);
+
+// The caller's pruner, borrowed for a ComposedPruner (which owns its parts).
+class BorrowedPruner final : public Pruner {
+ public:
+  explicit BorrowedPruner(const Pruner& pruner) : pruner_(pruner) {}
+  std::string name() const override { return pruner_.name(); }
+
+ private:
+  PruneOutcome DoPrune(BoxView box) const override { return pruner_.Prune(box); }
+  const Pruner& pruner_;
+};
+
 CONSTRAINT_HOT_CLONES
 bool MirandaHolds(const EquationSystem& system, BoxView box) {
+  // The couplings are not multi-affine: their rows have no corner tables, and the
+  // square system with them is certified by the Krawczyk test instead.
+  if (!system.couplings().empty()) return KrawczykProves(system, ToBox(box));
   const std::vector<int>& primary = system.primary_equations();
   const int n = system.num_variables();
   if (static_cast<int>(primary.size()) != n) return false;
@@ -378,14 +397,15 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
     newton_options.max_distance = 8 * solution.box.MaxWidth() + 1e-9;
     const std::vector<DenseMultiAffine>& primary = w.primary.Get(solution.box.far_charts);
     const std::vector<double> centre = solution.box.Center();
-    NewtonResult newton = NewtonSolve(primary, centre, newton_options);
+    NewtonResult newton =
+        NewtonSolve(primary, ctx.system, solution.box.far_charts, centre, newton_options);
     solution.verified = solution.miranda || (newton.converged && solution.box.Contains(newton.x));
     if (ctx.options.verify_along_solution_set && !solution.verified && newton.converged &&
         newton.jacobian_rank < n) {
       // On a motion set, Newton lands on the set beside the box: slide along the set
       // towards the centre and try once more from there (the test of §3.3.2).
-      NewtonResult again =
-          NewtonSolve(primary, StepAlongSolutionSet(primary, newton.x, centre), newton_options);
+      NewtonResult again = NewtonSolve(primary, ctx.system, solution.box.far_charts,
+                                       StepAlongSolutionSet(primary, newton.x, centre), newton_options);
       if (again.converged && solution.box.Contains(again.x)) {
         solution.verified = true;
         newton = std::move(again);
@@ -583,6 +603,13 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   const auto start = std::chrono::steady_clock::now();
   const TrapezoidPruner default_pruner;
   if (!pruner) pruner = &default_pruner;
+  // The couplings are contracted beside the pruner (docs/ARCHITECTURE.md, "Couplings").
+  std::unique_ptr<ComposedPruner> with_couplings;
+  if (!system.couplings().empty()) {
+    with_couplings = std::make_unique<ComposedPruner>(std::make_unique<BorrowedPruner>(*pruner),
+                                                      CouplingContractors(system));
+    pruner = with_couplings.get();
+  }
 
   const int n = system.num_variables();
   const CornerTableLayout layout(system);

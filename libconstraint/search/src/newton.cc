@@ -70,6 +70,61 @@ NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::
   return NewtonSolve(dense, std::move(x0), options);
 }
 
+NewtonResult NewtonSolve(std::span<const DenseMultiAffine> equations, const EquationSystem& system,
+                         Monomial far_charts, std::vector<double> x0, const NewtonOptions& options) {
+  const std::vector<CouplingEquation>& couplings = system.couplings();
+  if (couplings.empty()) return NewtonSolve(equations, std::move(x0), options);
+  const int n = static_cast<int>(x0.size());
+  const int m0 = static_cast<int>(equations.size());
+  const int m = m0 + static_cast<int>(couplings.size());
+  NewtonResult result;
+  const Eigen::VectorXd start = Eigen::Map<const Eigen::VectorXd>(x0.data(), n);
+  Eigen::VectorXd x = start, f0, f(m), step(n);
+  Eigen::MatrixXd j0, jacobian(m, n);
+  auto evaluate = [&] {
+    EvaluateWithJacobian(equations, x, &f0, &j0);
+    jacobian.setZero();
+    f.head(m0) = f0;
+    jacobian.topRows(m0) = j0;
+    for (size_t c = 0; c < couplings.size(); ++c) {
+      const CouplingEquation& e = couplings[c];
+      double da = 0.0, db = 0.0;
+      const int row = m0 + static_cast<int>(c);
+      f(row) = CouplingResidualAt(e, system.variables(), far_charts,
+                                  std::span<const double>(x.data(), static_cast<size_t>(n)), &da, &db);
+      if (e.a >= 0) jacobian(row, e.a) += da;
+      if (e.b >= 0) jacobian(row, e.b) += db;
+    }
+  };
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(m, n);
+  cod.setThreshold(1e-8);
+  for (int it = 0; it < options.max_iterations; ++it) {
+    evaluate();
+    cod.compute(jacobian);
+    step = cod.solve(Eigen::VectorXd(-f));
+    if (!step.allFinite()) break;
+    x += step;
+    result.iterations = it + 1;
+    result.jacobian_rank = static_cast<int>(cod.rank());
+    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > options.divergence_bound ||
+        (x - start).cwiseAbs().maxCoeff() > options.max_distance) {
+      break;
+    }
+    if (step.cwiseAbs().maxCoeff() <= options.step_tolerance * (1 + x.cwiseAbs().maxCoeff())) {
+      result.converged = true;
+      break;
+    }
+  }
+  if (x.allFinite()) {
+    evaluate();
+    result.residual = f.cwiseAbs().maxCoeff();
+  } else {
+    result.converged = false;
+  }
+  result.x.assign(x.data(), x.data() + n);
+  return result;
+}
+
 std::vector<double> StepAlongSolutionSet(std::span<const DenseMultiAffine> equations,
                                          std::span<const double> x, std::span<const double> target) {
   const int n = static_cast<int>(x.size());

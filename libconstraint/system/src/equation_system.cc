@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace constraint {
 namespace {
@@ -137,6 +138,28 @@ EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<L
     if (with_redundant_equation) add(kRedundantComponent, true);
   }
   return EquationSystem(std::move(variables), std::move(loops), std::move(equations), length);
+}
+
+EquationSystem WithCouplings(EquationSystem system, std::vector<CouplingEquation> couplings) {
+  const int n = system.num_variables();
+  for (size_t c = 0; c < couplings.size(); ++c) {
+    const CouplingEquation& e = couplings[c];
+    const std::string where = "WithCouplings: coupling " + std::to_string(c) + ": ";
+    if (e.a >= n || e.b >= n || (e.a < 0 && e.b < 0)) {
+      throw std::invalid_argument(where + "a variable the system does not have, or no variable");
+    }
+    if (e.a >= 0 && system.variables()[static_cast<size_t>(e.a)].kind != VariableKind::kAngle) {
+      throw std::invalid_argument(where + "its driving side must be an angle");
+    }
+    if (e.b >= 0 && (system.variables()[static_cast<size_t>(e.b)].kind == VariableKind::kAngle) != e.b_is_angle) {
+      throw std::invalid_argument(where + "b_is_angle disagrees with the variable's kind");
+    }
+    if (!std::isfinite(e.ratio) || e.ratio == 0.0 || !std::isfinite(e.offset)) {
+      throw std::invalid_argument(where + "ratio must be finite and non-zero, offset finite");
+    }
+  }
+  system.couplings_ = std::move(couplings);
+  return system;
 }
 
 }  // namespace constraint

@@ -21,7 +21,8 @@ struct Certificate {
 /// corner values are enclosed by evaluating the loop products in outward-rounded
 /// interval arithmetic. A success is therefore a proof for the system whose
 /// constants are the loop factors as stored (double precision).
-/// Only square systems (as many primary equations as variables) can be certified.
+/// Only square systems (as many primary equations as variables) can be certified. With
+/// couplings the square system counts them too, and the proof is KrawczykProves's.
 Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
                         const std::vector<double>& x);
 

@@ -6,6 +6,7 @@
 
 #include "constraint/algebra/dense_multi_affine.h"
 #include "constraint/algebra/multi_affine_polynomial.h"
+#include "constraint/system/equation_system.h"
 
 namespace constraint {
 
@@ -36,6 +37,12 @@ NewtonResult NewtonSolve(std::span<const DenseMultiAffine> equations, std::vecto
 /// The same on polynomials kept as terms (converted to dense once per call).
 NewtonResult NewtonSolve(std::span<const MultiAffinePolynomial> equations, std::vector<double> x0,
                          const NewtonOptions& options = {});
+
+/// The same on `equations` (in the charts `far_charts`) and the couplings of `system`
+/// (CouplingResidualAt: g = q_b − ratio·q_a − offset, dθ/dt = 2/(1+t²)); the residual is
+/// the largest of both. Without couplings it is the one above.
+NewtonResult NewtonSolve(std::span<const DenseMultiAffine> equations, const EquationSystem& system,
+                         Monomial far_charts, std::vector<double> x0, const NewtonOptions& options = {});
 
 /// From a point x of a positive-dimensional solution set, the point x + P (target − x)
 /// with P the projection onto the null space of the Jacobian at x (singular values

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "constraint/algebra/multi_affine_polynomial.h"
+#include "constraint/system/coupling_equation.h"
 #include "constraint/system/loop_closure.h"
 #include "constraint/system/variable.h"
 
@@ -44,6 +45,13 @@ class EquationSystem {
   /// The loops' translations are the mechanism's divided by this (a power of two).
   double length_unit() const { return length_unit_; }
   int num_equations() const { return static_cast<int>(equations_.size()); }
+  /// Equations that are not multi-affine (couplings, ARCHITECTURE "Couplings"): the
+  /// search contracts them and certification includes them.
+  const std::vector<CouplingEquation>& couplings() const { return couplings_; }
+  /// Primary equations and couplings: the count a square system has n of.
+  int num_certified_equations() const {
+    return static_cast<int>(primary_.size() + couplings_.size());
+  }
   /// Indices of the non-redundant equations, the ones certification uses.
   const std::vector<int>& primary_equations() const { return primary_; }
   /// Mask of the angle variables.
@@ -61,10 +69,18 @@ class EquationSystem {
   std::vector<Variable> variables_;
   std::vector<LoopClosure> loops_;
   std::vector<Equation> equations_;
+  friend EquationSystem WithCouplings(EquationSystem system,
+                                      std::vector<CouplingEquation> couplings);
   std::vector<int> primary_;
+  std::vector<CouplingEquation> couplings_;
   Monomial angles_ = 0;
   double length_unit_ = 1.0;
 };
+
+/// `system` with `couplings` added to its equations.
+/// @throws std::invalid_argument if a coupling names an unknown variable, its a side is
+/// not an angle, its b side's kind differs from b_is_angle, or ratio is zero or not finite.
+EquationSystem WithCouplings(EquationSystem system, std::vector<CouplingEquation> couplings);
 
 /// The most variables one loop of BuildClosureSystem may have (the corner tables' limit).
 inline constexpr int kMaxClosureVariables = 20;

@@ -1,0 +1,149 @@
+#include "constraint/search/krawczyk.h"
+
+#include <bit>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "constraint/algebra/interval.h"
+#include "constraint/system/coupling_equation.h"
+
+namespace constraint {
+namespace {
+
+AngleChart ChartOf(Monomial far_charts, int v) {
+  return ((far_charts >> v) & 1) ? AngleChart::kFar : AngleChart::kNear;
+}
+
+Interval Hull(Interval a, Interval b) {
+  return {std::min(a.lo(), b.lo()), std::max(a.hi(), b.hi())};
+}
+
+// dθ/dt = 2 / (1 + t²) over t ∈ [lo, hi].
+Interval AngleDerivative(double lo, double hi) {
+  const double near = (lo <= 0 && hi >= 0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
+  const double far = std::max(std::abs(lo), std::abs(hi));
+  const Interval square((Interval(near) * Interval(near)).lo(), (Interval(far) * Interval(far)).hi());
+  return Interval(2.0) / (Interval(1.0) + Interval(std::max(0.0, square.lo()), square.hi()));
+}
+
+// The values of one coupling side at [lo, hi] (a point when lo = hi).
+Interval SideValues(const CouplingEquation& e, bool side_a, const std::vector<Variable>& variables,
+                    Monomial far, double lo, double hi, int turns) {
+  const int v = side_a ? e.a : e.b;
+  if (v < 0) return Interval(side_a ? e.a_value : e.b_value);
+  if (side_a || e.b_is_angle) {
+    const Interval q = ChartAngleEnclosure(ChartOf(far, v), lo, hi);
+    return q + Interval(static_cast<double>(turns)) * TwoPiInterval();
+  }
+  const double s = variables[static_cast<size_t>(v)].scale;
+  return {(Interval(lo) * Interval(s)).lo(), (Interval(hi) * Interval(s)).hi()};
+}
+
+}  // namespace
+
+bool KrawczykProves(const EquationSystem& system, const Box& box) {
+  const int n = system.num_variables();
+  const std::vector<int>& primary = system.primary_equations();
+  const std::vector<CouplingEquation>& couplings = system.couplings();
+  if (system.num_certified_equations() != n || n == 0 || n > 20 || box.size() != n) return false;
+  for (int j : primary) {
+    if (system.equations()[static_cast<size_t>(j)].component < 0) return false;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(box.hi[i] > box.lo[i]) || !std::isfinite(box.hi[i] - box.lo[i])) return false;
+  }
+  const Monomial far = box.far_charts;
+  const std::vector<double> centre = box.Center();
+  std::vector<Interval> f(static_cast<size_t>(n));
+  std::vector<Interval> jac(static_cast<size_t>(n * n), Interval(0.0));
+  auto J = [&](int r, int k) -> Interval& { return jac[static_cast<size_t>(r * n + k)]; };
+
+  // Loop rows: the products at the box's corners and at its centre.
+  std::vector<std::vector<DualQuaternion<Interval>>> corners(system.loops().size());
+  std::vector<std::vector<DualQuaternion<Interval>>> at_centre(system.loops().size());
+  std::vector<Interval> lo(box.lo.begin(), box.lo.end()), hi(box.hi.begin(), box.hi.end());
+  std::vector<Interval> mid(centre.begin(), centre.end());
+  int r = 0;
+  for (int j : primary) {
+    const Equation& eq = system.equations()[static_cast<size_t>(j)];
+    const LoopClosure& loop = system.loops()[static_cast<size_t>(eq.loop)];
+    if (corners[eq.loop].empty()) {
+      corners[eq.loop] = loop.EvaluateCorners<Interval>(lo, hi, far);
+      at_centre[eq.loop] = loop.EvaluateCorners<Interval>(mid, mid, far);
+    }
+    f[r] = at_centre[eq.loop][0].component(eq.component);
+    std::vector<int> vars;
+    for (Monomial m = loop.variables(); m != 0; m &= m - 1) vars.push_back(std::countr_zero(m));
+    const int corners_count = 1 << vars.size();
+    for (size_t p = 0; p < vars.size(); ++p) {
+      const int k = vars[p];
+      const Interval width = Interval(box.hi[k]) - Interval(box.lo[k]);
+      Interval range;
+      bool first = true;
+      for (int c = 0; c < corners_count; ++c) {
+        if ((c >> p) & 1) continue;
+        const Interval diff = corners[eq.loop][static_cast<size_t>(c | (1 << p))].component(eq.component) -
+                              corners[eq.loop][static_cast<size_t>(c)].component(eq.component);
+        range = first ? diff : Hull(range, diff);
+        first = false;
+      }
+      // f is affine in x_k: the difference quotient is its derivative exactly, and the
+      // derivative is multi-affine in the others, so its extremes are at the corners.
+      J(r, k) = range / width;
+    }
+    ++r;
+  }
+  // Coupling rows: g = q_b − ratio · q_a − offset − turns_b · 2π.
+  for (const CouplingEquation& e : couplings) {
+    int turns_a = 0;
+    if (e.a >= 0) {
+      const std::vector<TurnPiece> pieces =
+          WithinTurn(ChartAngleEnclosure(ChartOf(far, e.a), box.lo[e.a], box.hi[e.a]), e.a_turn_start);
+      if (pieces.size() != 1) return false;  // the driving angle's turn splits the box
+      turns_a = pieces[0].turns;
+    }
+    const Interval ratio(e.ratio), offset(e.offset);
+    auto side = [&](bool a, bool point) {
+      const int v = a ? e.a : e.b;
+      const double l = v < 0 ? 0.0 : (point ? centre[v] : box.lo[v]);
+      const double h = v < 0 ? 0.0 : (point ? centre[v] : box.hi[v]);
+      return SideValues(e, a, system.variables(), far, l, h, a ? turns_a : 0);
+    };
+    Interval g = side(false, true) - ratio * side(true, true) - offset;
+    if (e.b_is_angle) {
+      const double turns_b = std::round(g.mid() / (2 * std::numbers::pi));
+      g = g - Interval(turns_b) * TwoPiInterval();
+    }
+    f[r] = g;
+    if (e.a >= 0) J(r, e.a) = -ratio * AngleDerivative(box.lo[e.a], box.hi[e.a]);
+    if (e.b >= 0) {
+      J(r, e.b) = e.b_is_angle ? AngleDerivative(box.lo[e.b], box.hi[e.b])
+                               : Interval(system.variables()[static_cast<size_t>(e.b)].scale);
+    }
+    ++r;
+  }
+  Eigen::MatrixXd middle(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) middle(i, k) = J(i, k).mid();
+  }
+  if (!middle.allFinite()) return false;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(middle);
+  if (!lu.isInvertible()) return false;
+  const Eigen::MatrixXd a = lu.inverse();
+  if (!a.allFinite()) return false;
+  for (int i = 0; i < n; ++i) {
+    Interval k = Interval(centre[i]);
+    for (int q = 0; q < n; ++q) k -= Interval(a(i, q)) * f[q];
+    for (int j = 0; j < n; ++j) {
+      Interval m = Interval(i == j ? 1.0 : 0.0);
+      for (int q = 0; q < n; ++q) m -= Interval(a(i, q)) * J(q, j);
+      k += m * (Interval(box.lo[j], box.hi[j]) - Interval(centre[j]));
+    }
+    if (!(k.lo() > box.lo[i] && k.hi() < box.hi[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace constraint
