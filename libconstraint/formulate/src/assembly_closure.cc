@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "constraint/graph/tree_poses.h"
 #include "constraint/model/rigid_transform.h"
 
 #include "constraint/algebra/dual_quaternion.h"
@@ -139,6 +140,76 @@ void AppendStep(const Assembly& assembly, const std::vector<JointVariableInfo>& 
   out->Constant((step.forward ? fb : fa).Conjugate(), step.forward ? rb : ra);
 }
 
+// Couplings without an offset take it from the current values (driven ones, 0 else; a
+// caller with a placement resolves them from it first), and driven sides are
+// substituted away (ARCHITECTURE "Couplings").
+Assembly PrepareCouplings(Assembly assembly) {
+  if (assembly.couplings().empty()) return assembly;
+  int total = 0;
+  const std::vector<int> first = FirstJointVariables(assembly, &total);
+  std::vector<double> values(static_cast<size_t>(total), 0.0);
+  for (size_t j = 0; j < assembly.joints().size(); ++j) {
+    const Joint& joint = assembly.joints()[j];
+    for (size_t v = 0; v < JointVariables(joint.type).size(); ++v) {
+      values[static_cast<size_t>(first[j]) + v] = joint.setting(v).value.value_or(0.0);
+    }
+  }
+  return SubstituteDrivenCouplings(WithCouplingOffsets(std::move(assembly), values, first));
+}
+
+// Joint-order values with each coupling that has a free side (on no loop) applied to it:
+// a free q_b follows q_a, else a free q_a follows q_b.
+void ApplyFreeCouplings(const Assembly& assembly, const std::vector<JointVariableInfo>& variables,
+                        const std::vector<int>& first, std::vector<double>* values) {
+  for (size_t c = 0; c < assembly.couplings().size(); ++c) {
+    const Coupling& k = assembly.couplings()[c];
+    const int ja = assembly.CouplingJointA(static_cast<int>(c)), jb = assembly.CouplingJointB(static_cast<int>(c));
+    const size_t ia = static_cast<size_t>(first[static_cast<size_t>(ja)] + k.variable_a);
+    const size_t ib = static_cast<size_t>(first[static_cast<size_t>(jb)] + k.variable_b);
+    const double offset = k.offset.value_or(0.0);
+    if (variables[ib].role == VariableRole::kFree) {
+      double qb = k.ratio * CouplingDriverValue(assembly.joints()[static_cast<size_t>(ja)], k.variable_a, (*values)[ia]) + offset;
+      if (variables[ib].kind == VariableKind::kAngle) {
+        qb = CouplingDriverValue(assembly.joints()[static_cast<size_t>(jb)], k.variable_b, qb);
+      }
+      (*values)[ib] = qb;
+    } else if (variables[ia].role == VariableRole::kFree) {
+      (*values)[ia] = ((*values)[ib] - offset) / k.ratio;
+    }
+  }
+}
+
+// The couplings between two variables of which neither is free, as equations of the
+// system (a driven side a constant).
+std::vector<CouplingEquation> CouplingEquations(const Assembly& assembly,
+                                                const std::vector<JointVariableInfo>& variables,
+                                                const std::vector<int>& first) {
+  std::vector<CouplingEquation> equations;
+  for (size_t c = 0; c < assembly.couplings().size(); ++c) {
+    const Coupling& k = assembly.couplings()[c];
+    const Joint& ja = assembly.joints()[static_cast<size_t>(assembly.CouplingJointA(static_cast<int>(c)))];
+    const JointVariableInfo& a =
+        variables[static_cast<size_t>(first[static_cast<size_t>(assembly.CouplingJointA(static_cast<int>(c)))] + k.variable_a)];
+    const JointVariableInfo& b =
+        variables[static_cast<size_t>(first[static_cast<size_t>(assembly.CouplingJointB(static_cast<int>(c)))] + k.variable_b)];
+    if (a.role == VariableRole::kFree || b.role == VariableRole::kFree) continue;
+    if (a.role != VariableRole::kUnknown && b.role != VariableRole::kUnknown) continue;
+    CouplingEquation e;
+    e.a = a.role == VariableRole::kUnknown ? a.unknown : -1;
+    e.b = b.role == VariableRole::kUnknown ? b.unknown : -1;
+    e.a_value = CouplingDriverValue(ja, k.variable_a, a.value);
+    e.b_value = b.value;
+    e.b_is_angle = b.kind == VariableKind::kAngle;
+    e.ratio = k.ratio;
+    e.offset = k.offset.value_or(0.0);
+    e.a_turn_start = ja.setting(static_cast<size_t>(k.variable_a))
+                         .range.value_or(DefaultJointRange(ja.type, static_cast<size_t>(k.variable_a)))
+                         .lo;
+    equations.push_back(e);
+  }
+  return equations;
+}
+
 EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,
                            const std::vector<JointVariableInfo>& variables,
                            const std::vector<int>& first_variable,
@@ -175,19 +246,30 @@ EquationSystem BuildSystem(const Assembly& assembly, const LoopSet& loops,
     closures.push_back(std::move(closure));
   }
   for (LoopClosure& p : permuted) closures.push_back(std::move(p));
-  return BuildClosureSystem(std::move(unknowns), std::move(closures), options.redundant_equation,
-                            loops.independent);
+  EquationSystem system = BuildClosureSystem(std::move(unknowns), std::move(closures),
+                                             options.redundant_equation, loops.independent);
+  std::vector<CouplingEquation> couplings = CouplingEquations(assembly, variables, first_variable);
+  if (couplings.empty()) return system;
+  return WithCouplings(std::move(system), std::move(couplings));
 }
 
 }  // namespace
 
 AssemblyFormulation::AssemblyFormulation(Assembly assembly,
                                          const AssemblyFormulationOptions& options)
-    : assembly_(std::move(assembly)),
+    : assembly_(PrepareCouplings(std::move(assembly))),
       graph_(assembly_),
       loops_(FindLoops(assembly_, graph_, {.redundant_loops = options.redundant_loops})),
       variables_(ClassifyVariables(assembly_, loops_, &first_variable_)),
-      system_(BuildSystem(assembly_, loops_, variables_, first_variable_, options)) {}
+      system_(BuildSystem(assembly_, loops_, variables_, first_variable_, options)) {
+  // A free variable that a coupling ties to a constant one rests where the coupling says.
+  std::vector<double> values;
+  for (const JointVariableInfo& info : variables_) values.push_back(info.value);
+  ApplyFreeCouplings(assembly_, variables_, first_variable_, &values);
+  for (size_t i = 0; i < variables_.size(); ++i) {
+    if (variables_[i].role == VariableRole::kFree) variables_[i].value = values[i];
+  }
+}
 
 std::vector<double> AssemblyFormulation::JointValues(std::span<const double> unknowns) const {
   if (unknowns.size() != static_cast<size_t>(system_.num_variables())) {
@@ -197,6 +279,7 @@ std::vector<double> AssemblyFormulation::JointValues(std::span<const double> unk
   for (const JointVariableInfo& info : variables_) {
     values.push_back(info.role == VariableRole::kUnknown ? unknowns[info.unknown] : info.value);
   }
+  ApplyFreeCouplings(assembly_, variables_, first_variable_, &values);
   return values;
 }
 

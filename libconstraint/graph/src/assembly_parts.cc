@@ -15,6 +15,60 @@ bool HasUnknown(const Joint& joint) {
   return false;
 }
 
+// Merges the parts that couplings join, loop parts first, in order of their first part.
+AssemblyParts JoinCoupledParts(const Assembly& assembly, AssemblyParts split) {
+  const int count = static_cast<int>(split.parts.size());
+  std::vector<int> parent(static_cast<size_t>(count));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int p) {
+    while (parent[p] != p) p = parent[p] = parent[parent[p]];
+    return p;
+  };
+  const int num_couplings = static_cast<int>(assembly.couplings().size());
+  for (int c = 0; c < num_couplings; ++c) {
+    const int a = split.part_of_joint[assembly.CouplingJointA(c)];
+    const int b = split.part_of_joint[assembly.CouplingJointB(c)];
+    if (a >= 0 && b >= 0) {
+      const int ra = root(a), rb = root(b);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  }
+  std::vector<AssemblyParts::Part> merged(static_cast<size_t>(count));
+  for (int p = 0; p < count; ++p) {
+    AssemblyParts::Part& into = merged[root(p)];
+    const AssemblyParts::Part& from = split.parts[p];
+    into.joints.insert(into.joints.end(), from.joints.begin(), from.joints.end());
+    into.on_loops = into.on_loops || from.on_loops;
+  }
+  for (int c = 0; c < num_couplings; ++c) {
+    int p = split.part_of_joint[assembly.CouplingJointA(c)];
+    if (p < 0) p = split.part_of_joint[assembly.CouplingJointB(c)];
+    if (p < 0) continue;
+    // A joint of no part (all driven) comes along: its values are the coupling's constant.
+    merged[root(p)].couplings.push_back(c);
+    merged[root(p)].joints.push_back(assembly.CouplingJointA(c));
+    merged[root(p)].joints.push_back(assembly.CouplingJointB(c));
+  }
+  AssemblyParts result;
+  result.part_of_joint.assign(split.part_of_joint.size(), -1);
+  std::vector<int> new_index(static_cast<size_t>(count), -1);
+  for (bool loops_first : {true, false}) {
+    for (int p = 0; p < count; ++p) {
+      if (root(p) != p || merged[p].on_loops != loops_first) continue;
+      AssemblyParts::Part part = std::move(merged[p]);
+      std::sort(part.joints.begin(), part.joints.end());
+      part.joints.erase(std::unique(part.joints.begin(), part.joints.end()), part.joints.end());
+      new_index[p] = static_cast<int>(result.parts.size());
+      result.parts.push_back(std::move(part));
+    }
+  }
+  for (size_t j = 0; j < split.part_of_joint.size(); ++j) {
+    const int p = split.part_of_joint[j];
+    if (p >= 0) result.part_of_joint[j] = new_index[root(p)];
+  }
+  return result;
+}
+
 }  // namespace
 
 AssemblyParts SplitIntoParts(const Assembly& assembly, const LoopSet& loops) {
@@ -46,7 +100,7 @@ AssemblyParts SplitIntoParts(const Assembly& assembly, const LoopSet& loops) {
     int& part = part_of_root[root(l)];
     if (part < 0) {
       part = static_cast<int>(result.parts.size());
-      result.parts.push_back({{}, true});
+      result.parts.push_back({{}, true, {}});
     }
     for (const JointStep& s : loops.loops[l].steps) {
       // A constant joint may close loops of two parts: each part holds it, and it counts
@@ -62,9 +116,10 @@ AssemblyParts SplitIntoParts(const Assembly& assembly, const LoopSet& loops) {
   for (int j = 0; j < num_joints; ++j) {
     if (loops.in_loop[j] || !HasUnknown(assembly.joints()[j])) continue;
     result.part_of_joint[j] = static_cast<int>(result.parts.size());
-    result.parts.push_back({{j}, false});
+    result.parts.push_back({{j}, false, {}});
   }
-  return result;
+  if (assembly.couplings().empty()) return result;
+  return JoinCoupledParts(assembly, std::move(result));
 }
 
 }  // namespace constraint

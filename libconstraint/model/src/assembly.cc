@@ -124,6 +124,55 @@ Assembly WithCouplingOffsets(Assembly assembly, const std::vector<double>& joint
   return assembly;
 }
 
+Assembly SubstituteDrivenCouplings(Assembly assembly) {
+  std::vector<bool> done(assembly.couplings_.size(), false);
+  auto within = [](const Joint& joint, int index, double value) {
+    const JointVariableSpec& spec = JointVariables(joint.type)[static_cast<size_t>(index)];
+    const std::optional<Range> range = joint.setting(static_cast<size_t>(index)).range;
+    if (!range) return true;
+    return spec.kind == VariableKind::kAngle ? AngleInRange(value, *range) : range->Contains(value);
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t c = 0; c < done.size(); ++c) {
+      const Coupling& k = assembly.couplings_[c];
+      if (done[c] || !k.offset) continue;
+      Joint& ja = assembly.joints_[static_cast<size_t>(assembly.coupling_a_[c])];
+      Joint& jb = assembly.joints_[static_cast<size_t>(assembly.coupling_b_[c])];
+      const std::optional<double> va = ja.setting(static_cast<size_t>(k.variable_a)).value;
+      const std::optional<double> vb = jb.setting(static_cast<size_t>(k.variable_b)).value;
+      const bool b_angle =
+          JointVariables(jb.type)[static_cast<size_t>(k.variable_b)].kind == VariableKind::kAngle;
+      if (va && !vb) {
+        double qb = k.ratio * CouplingDriverValue(ja, k.variable_a, *va) + *k.offset;
+        if (b_angle) qb = CouplingDriverValue(jb, k.variable_b, qb);
+        if (!within(jb, k.variable_b, qb)) continue;
+        jb.variables[static_cast<size_t>(k.variable_b)].value = qb;
+      } else if (vb && !va && !b_angle) {
+        const double qa = (*vb - *k.offset) / k.ratio;
+        if (!within(ja, k.variable_a, qa)) continue;
+        ja.variables[static_cast<size_t>(k.variable_a)].value = qa;
+      } else {
+        continue;
+      }
+      done[c] = true;
+      changed = true;
+    }
+  }
+  std::vector<Coupling> kept;
+  std::vector<int> kept_a, kept_b;
+  for (size_t c = 0; c < done.size(); ++c) {
+    if (done[c]) continue;
+    kept.push_back(assembly.couplings_[c]);
+    kept_a.push_back(assembly.coupling_a_[c]);
+    kept_b.push_back(assembly.coupling_b_[c]);
+  }
+  assembly.couplings_ = std::move(kept);
+  assembly.coupling_a_ = std::move(kept_a);
+  assembly.coupling_b_ = std::move(kept_b);
+  return assembly;
+}
+
 double CouplingResidual(const Assembly& assembly, int c, const std::vector<double>& joint_values,
                         const std::vector<int>& first_variable) {
   const Coupling& k = assembly.couplings()[static_cast<size_t>(c)];

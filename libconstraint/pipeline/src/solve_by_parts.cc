@@ -59,6 +59,13 @@ Assembly SubAssembly(const Assembly& assembly, const std::vector<int>& joints,
     }
     builder.AddJoint(std::move(copy));
   }
+  for (size_t c = 0; c < assembly.couplings().size(); ++c) {
+    const int ci = static_cast<int>(c);
+    if (std::find(joints.begin(), joints.end(), assembly.CouplingJointA(ci)) != joints.end() &&
+        std::find(joints.begin(), joints.end(), assembly.CouplingJointB(ci)) != joints.end()) {
+      builder.AddCoupling(assembly.couplings()[c]);
+    }
+  }
   StatusOr<Assembly> built = builder.Build();
   if (!built.ok()) throw std::invalid_argument(built.status().message());
   return std::move(built).value();
@@ -76,7 +83,7 @@ std::optional<Projection> Project(const EquationSystem& system, std::span<const 
   const std::vector<double> x = SearchCoordinates(system, start, &far);
   std::vector<DenseMultiAffine> equations;
   for (int e : system.primary_equations()) equations.emplace_back(system.ChartPolynomial(e, far));
-  const NewtonResult newton = NewtonSolve(equations, x, {.max_iterations = 50});
+  const NewtonResult newton = NewtonSolve(equations, system, far, x, {.max_iterations = 50});
   // Converged onto the closure, not to a least-squares point beside it (the equations
   // are in length units of order 1).
   if (!newton.converged || !(newton.residual <= kOnClosure)) return std::nullopt;
@@ -84,7 +91,19 @@ std::optional<Projection> Project(const EquationSystem& system, std::span<const 
   p.unknowns = JointValues(system, far, newton.x);
   Eigen::VectorXd f;
   const Eigen::VectorXd at = Eigen::Map<const Eigen::VectorXd>(newton.x.data(), static_cast<Eigen::Index>(newton.x.size()));
-  EvaluateWithJacobian(equations, at, &f, &p.jacobian);
+  Eigen::MatrixXd loops;
+  EvaluateWithJacobian(equations, at, &f, &loops);
+  // A coupling is one equation more: its row joins the rank decision of what to hold.
+  const Eigen::Index m = loops.rows(), k = static_cast<Eigen::Index>(system.couplings().size());
+  p.jacobian = Eigen::MatrixXd::Zero(m + k, loops.cols());
+  p.jacobian.topRows(m) = loops;
+  for (Eigen::Index c = 0; c < k; ++c) {
+    const CouplingEquation& e = system.couplings()[static_cast<size_t>(c)];
+    double da = 0.0, db = 0.0;
+    CouplingResidualAt(e, system.variables(), far, newton.x, &da, &db);
+    if (e.a >= 0) p.jacobian(m + c, e.a) += da;
+    if (e.b >= 0) p.jacobian(m + c, e.b) += db;
+  }
   return p;
 }
 
@@ -386,7 +405,9 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
         info.push_back(std::move(item));
       }
     }
-    const PartContext context{diagnose, problem, options, strategy, assembly, loops, first,
+    // Couplings without an offset take the one the placement (and the driven values) shows.
+    const Assembly coupled = assembly.couplings().empty() ? assembly : WithCouplingOffsets(assembly, all, first);
+    const PartContext context{diagnose, problem, options, strategy, coupled, loops, first,
                               placement, CharacteristicLength(assembly)};
     SolverSummary summary;
     summary.termination = Termination::kComplete;
@@ -398,23 +419,50 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
       PartReport part;
       part.on_loops = p.on_loops;
       for (int j : p.joints) part.joints.push_back(assembly.joints()[static_cast<size_t>(j)].name);
-      if (!p.on_loops) {  // one joint on no loop: held where the placement shows it
-        const int j = p.joints.front();
+      if (!p.on_loops) {  // joints on no loop: held where the placement shows them
         PartReport::Mode mode;
         mode.certified = true;
-        for (size_t v = 0; v < JointVariables(assembly.joints()[static_cast<size_t>(j)].type).size(); ++v) {
-          const size_t i = static_cast<size_t>(first[j]) + v;
-          if (info[i].role == VariableRole::kDriven) continue;
-          part.variables.push_back(info[i].name);
-          part.held.push_back(info[i].name);
-          mode.values.push_back(all[i]);
+        std::vector<size_t> indices;  // joint-order index of each value of the part
+        for (int j : p.joints) {
+          for (size_t v = 0; v < JointVariables(assembly.joints()[static_cast<size_t>(j)].type).size(); ++v) {
+            const size_t i = static_cast<size_t>(first[j]) + v;
+            if (info[i].role == VariableRole::kDriven) continue;
+            part.variables.push_back(info[i].name);
+            indices.push_back(i);
+          }
+        }
+        // A coupled variable follows its coupling (substitution, no search); the rest
+        // are held.
+        std::vector<bool> follows(indices.size(), false);
+        for (int c : p.couplings) {
+          const Coupling& k = coupled.couplings()[static_cast<size_t>(c)];
+          const int ja = coupled.CouplingJointA(c), jb = coupled.CouplingJointB(c);
+          const size_t ia = static_cast<size_t>(first[ja] + k.variable_a);
+          const size_t ib = static_cast<size_t>(first[jb] + k.variable_b);
+          const auto at_b = std::find(indices.begin(), indices.end(), ib);
+          if (at_b == indices.end() || follows[static_cast<size_t>(at_b - indices.begin())]) continue;
+          double qb = k.ratio * CouplingDriverValue(assembly.joints()[static_cast<size_t>(ja)], k.variable_a, all[ia]) +
+                      k.offset.value_or(0.0);
+          if (info[ib].kind == VariableKind::kAngle) {
+            qb = CouplingDriverValue(assembly.joints()[static_cast<size_t>(jb)], k.variable_b, qb);
+          }
+          all[ib] = qb;
+          follows[static_cast<size_t>(at_b - indices.begin())] = true;
+        }
+        for (size_t s = 0; s < indices.size(); ++s) {
+          mode.values.push_back(all[indices[s]]);
+          if (!follows[s]) part.held.push_back(info[indices[s]].name);
         }
         part.dimension = static_cast<int>(part.held.size());
         part.summary.termination = Termination::kComplete;
-        part.message = "on no loop: held where the placement shows it";
+        part.message = p.couplings.empty()
+                           ? "on no loop: held where the placement shows it"
+                           : fmt::format("on no loop: {} held where the placement shows {}, the "
+                                         "coupled variables follow by substitution",
+                                         fmt::join(part.held, ", "), part.held.size() == 1 ? "it" : "them");
         part.modes.push_back(std::move(mode));
       } else {
-        const Assembly sub = SubAssembly(assembly, p.joints, {}, first);
+        const Assembly sub = SubAssembly(coupled, p.joints, {}, first);
         if (Status sizes = CheckLoopSizes(sub, problem.assembly_formulation); !sizes.ok()) {
           return Status::Error(source + ": " + sizes.message());
         }

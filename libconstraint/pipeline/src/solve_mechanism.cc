@@ -17,6 +17,7 @@
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/graph/constraint_graph.h"
 #include "constraint/graph/loop_set.h"
+#include "constraint/graph/tree_poses.h"
 #include "constraint/analyze/placement.h"
 #include "constraint/pipeline/solve_by_parts.h"
 #include "constraint/search/branch_and_prune.h"
@@ -129,7 +130,25 @@ StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptio
     }
     // The assembly form keeps its formulation to map solutions back to joints and poses.
     std::optional<AssemblyFormulation> formulation;
-    if (mechanism.is_assembly()) formulation.emplace(*mechanism.assembly, mechanism.assembly_formulation);
+    if (mechanism.is_assembly()) {
+      const Assembly& given = *mechanism.assembly;
+      if (!given.couplings().empty() && mechanism.placement.size() == given.bodies().size()) {
+        // Couplings without an offset take the one the placement shows.
+        int total = 0;
+        const std::vector<int> first = FirstJointVariables(given, &total);
+        std::vector<double> values = JointValuesFromPlacements(given, mechanism.placement);
+        for (size_t j = 0; j < given.joints().size(); ++j) {
+          for (size_t v = 0; v < JointVariables(given.joints()[j].type).size(); ++v) {
+            if (const std::optional<double> d = given.joints()[j].setting(v).value) {
+              values[static_cast<size_t>(first[j]) + v] = *d;
+            }
+          }
+        }
+        formulation.emplace(WithCouplingOffsets(given, values, first), mechanism.assembly_formulation);
+      } else {
+        formulation.emplace(given, mechanism.assembly_formulation);
+      }
+    }
     const EquationSystem system =
         formulation ? formulation->system() : BuildDhSystem(mechanism.chain, mechanism.formulation);
     if (options.cancel.cancelled()) return Cancelled(mechanism);
@@ -147,7 +166,14 @@ StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptio
     // The planner races trapezoid searches; with another pruner (LP), or when told,
     // the closure equations are searched as they are.
     const bool trapezoid = !strategy.pruner || strategy.pruner->name() == "trapezoid";
-    if (mechanism.eliminate.empty() && (mechanism.strategy == "plain" || !trapezoid)) {
+    // Couplings are searched with the closure equations as they are: elimination would
+    // renumber the variables they join.
+    const bool coupled = !system.couplings().empty();
+    if (coupled && !mechanism.eliminate.empty()) {
+      return Status::Error(source + ": eliminate: variables cannot be eliminated from a system "
+                           "with couplings (gears, racks, screws); leave 'eliminate' out");
+    }
+    if (mechanism.eliminate.empty() && (mechanism.strategy == "plain" || !trapezoid || coupled)) {
       search = Solve(system, stage(0, 1), strategy.pruner);
     } else if (mechanism.eliminate.empty()) {
       EliminationPlan plan = PlanElimination(system, stage(0, kFirstStageProgress), strategy.pruner);

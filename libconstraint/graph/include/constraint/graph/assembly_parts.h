@@ -17,12 +17,16 @@ namespace constraint {
 /// fixed joint or a driven variable is a constant and couples nothing), with every joint
 /// on them. A tree part is one joint on no loop with a variable that is not driven: it
 /// closes nothing, so any value of it is a configuration and no search is needed.
+/// A coupling joins the parts of its two joints into one (a joint of no part, every
+/// variable driven, joins none): parts of loops and their coupling equations, or tree
+/// joints whose coupled values follow by substitution.
 struct AssemblyParts {
   struct Part {
     std::vector<int> joints;  ///< Sorted joint indices.
-    bool on_loops = false;    ///< A loop part (else a single joint on no loop).
+    bool on_loops = false;    ///< A loop part (else joints on no loop: one, or coupled ones).
+    std::vector<int> couplings;  ///< Indices of the couplings within the part, sorted.
   };
-  std::vector<Part> parts;         ///< Loop parts first (in order of their first loop).
+  std::vector<Part> parts;         ///< Loop parts first (in order of their first loop or joint).
   /// Per joint: its part, or -1 (on no loop, nothing to find). A constant joint on loops
   /// of several parts is in each part's `joints`, and here the first one's.
   std::vector<int> part_of_joint;

@@ -42,6 +42,7 @@ class Assembly {
 
  private:
   friend class AssemblyBuilder;
+  friend Assembly SubstituteDrivenCouplings(Assembly assembly);
   friend Assembly WithCouplingOffsets(Assembly assembly, const std::vector<double>& joint_values,
                                       const std::vector<int>& first_variable);
   std::vector<Body> bodies_;
@@ -78,6 +79,14 @@ double CouplingDriverValue(const Joint& joint, int index, double value);
 /// keep it.
 Assembly WithCouplingOffsets(Assembly assembly, const std::vector<double>& joint_values,
                              const std::vector<int>& first_variable);
+
+/// `assembly` with each coupling whose driving side is driven substituted away: its
+/// driven side becomes driven at ratio · q_a + offset (an angle moved by whole turns into
+/// its range). A driven length q_b drives q_a = (q_b − offset) / ratio the same way (a
+/// driven angle q_b does not: q_a would have a value per turn of q_b). Repeated through
+/// chains of couplings; a coupling without an offset, or whose value would leave the
+/// range, stays. The substituted couplings are dropped.
+Assembly SubstituteDrivenCouplings(Assembly assembly);
 
 /// The residual of coupling c at joint values `joint_values` (as WithCouplingOffsets):
 /// q_b − ratio · q_a − offset, an angle q_b's reduced into (−π, π]; 0 offset when absent.
