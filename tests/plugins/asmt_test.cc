@@ -75,32 +75,87 @@ TEST(AsmtTest, EverySampleLoadsOrIsRefusedNamingTheUnsupportedJoint) {
   for (const char* name : kSamples) {
     SCOPED_TRACE(name);
     StatusOr<AsmtFile> file = ReadAsmtFile(Sample(name));
-    if (std::string(name) == "rackPinion.asmt") {
-      ASSERT_FALSE(file.ok());
-      const std::string& m = file.status().message();
-      EXPECT_NE(m.find(Sample(name) + ": "), std::string::npos) << m;
-      EXPECT_NE(m.find("'rackPinion#RackPinion' (RackPinionJoint, not a lower pair)"),
-                std::string::npos)
-          << m;
-      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-      continue;
-    }
     ASSERT_TRUE(file.ok()) << file.status().message();
     EXPECT_EQ(file->placements.size(), file->assembly.bodies().size());
     EXPECT_TRUE(file->assembly.bodies()[0].fixed);
   }
 }
 
+// rackPinion.asmt with its coupling turned into a joint type that is not mapped (the
+// constant-velocity joint), for the refusal and skip tests.
+std::string WithUnsupportedJoint(const testing::ScratchDir& dir) {
+  std::ifstream in(Sample("rackPinion.asmt"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string from = "\t\t\tRackPinionJoint\n";
+  s.replace(s.find(from), from.size(), "\t\t\tConstantVelocityJoint\n");
+  return dir.Write("unsupported.asmt", s);
+}
+
+TEST(AsmtTest, AnUnsupportedJointIsRefusedByNameOnOneLine) {
+  testing::ScratchDir dir;
+  const std::string path = WithUnsupportedJoint(dir);
+  StatusOr<AsmtFile> file = ReadAsmtFile(path);
+  ASSERT_FALSE(file.ok());
+  const std::string& m = file.status().message();
+  EXPECT_NE(m.find(path + ": "), std::string::npos) << m;
+  EXPECT_NE(m.find("'rackPinion#RackPinion' (ConstantVelocityJoint, not a lower pair)"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
 TEST(AsmtTest, SkippingUnsupportedJointsWarnsForEachByName) {
+  testing::ScratchDir dir;
   AsmtReadOptions options;
   options.skip_unsupported_joints = true;
-  const AsmtFile f = Load("rackPinion.asmt", options);
+  StatusOr<AsmtFile> read = ReadAsmtFile(WithUnsupportedJoint(dir), options);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  const AsmtFile& f = *read;
   EXPECT_EQ(f.assembly.joints().size(), 5u);  // the grounding, three revolutes, the slider
   bool named = false;
   for (const std::string& w : f.warnings)
     named |= w.find("'rackPinion#RackPinion'") != std::string::npos;
   EXPECT_TRUE(named);
   EXPECT_FALSE(f.assembly.FindJoint("rackPinion#RackPinion").has_value());
+  EXPECT_TRUE(f.assembly.couplings().empty());
+}
+
+TEST(AsmtTest, RackPinionCouplesThePinionsRevoluteToTheRacksSlider) {
+  const AsmtFile f = Load("rackPinion.asmt");
+  ASSERT_EQ(f.assembly.couplings().size(), 1u);
+  const Coupling& c = f.assembly.couplings()[0];
+  EXPECT_EQ(c.name, "rackPinion#RackPinion");
+  EXPECT_EQ(c.kind, CouplingKind::kRackPinion);
+  EXPECT_EQ(c.joint_a, "rackPinion#Revolute");
+  EXPECT_EQ(c.joint_b, "rackPinion#Slider");
+  EXPECT_FALSE(c.offset.has_value());  // taken from the placement
+  // pitchRadius 1, the slide along x of the pinion's marker: |ratio| = 1.
+  EXPECT_NEAR(std::abs(c.ratio), 1.0, 1e-9);
+}
+
+TEST(AsmtTest, RackPinionAssemblesToItsPlacementWithEveryModeListed) {
+  const AsmtFile f = Load("rackPinion.asmt");
+  Problem p;
+  p.name = "rackPinion";
+  p.assembly = f.assembly;
+  p.placement = f.placements;
+  const StatusOr<SolveReport> r = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_TRUE(r->summary.complete());
+  EXPECT_EQ(r->solutions.dimension, 3);  // pinion (the rack follows), two free wheels
+  ASSERT_EQ(r->parts.size(), 3u);
+  EXPECT_EQ(r->parts[0].joints, (std::vector<std::string>{"rackPinion#Revolute", "rackPinion#Slider"}));
+  EXPECT_EQ(r->parts[0].held, (std::vector<std::string>{"rackPinion#Revolute.theta"}));
+  for (const PartReport& part : r->parts) {
+    ASSERT_EQ(part.modes.size(), 1u);
+    EXPECT_TRUE(part.modes[0].certified);
+  }
+  ASSERT_EQ(r->assembly->configurations.size(), 1u);
+  EXPECT_LT(r->assembly->configurations[0].distance, 1e-9);
+  const std::vector<Eigen::Matrix4d>& poses = r->assembly->configurations[0].poses;
+  for (size_t b = 0; b < poses.size(); ++b) {
+    EXPECT_LT((poses[b] - f.placements[b]).cwiseAbs().maxCoeff(), 1e-9) << f.assembly.bodies()[b].name;
+  }
 }
 
 TEST(AsmtTest, FourBarReadsPartsMarkersAndTheMotion) {
@@ -415,14 +470,16 @@ TEST(AsmtTest, MotionsDriveTheirJointAtTheStartTime) {
 TEST(AsmtTest, TheReaderTakesTheReadOptions) {
   ReaderRegistry readers;
   RegisterAsmtReader(&readers);
-  StatusOr<Problem> refused = readers.Read(Sample("rackPinion.asmt"), {});
+  testing::ScratchDir dir;
+  const std::string unsupported = WithUnsupportedJoint(dir);
+  StatusOr<Problem> refused = readers.Read(unsupported, {});
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().message().find("'rackPinion#RackPinion' (RackPinionJoint, not a lower pair)"),
+  EXPECT_NE(refused.status().message().find("'rackPinion#RackPinion' (ConstantVelocityJoint, not a lower pair)"),
             std::string::npos)
       << refused.status().message();
   ReadOptions skip;
   skip.skip_unsupported_joints = true;
-  StatusOr<Problem> skipped = readers.Read(Sample("rackPinion.asmt"), skip);
+  StatusOr<Problem> skipped = readers.Read(unsupported, skip);
   ASSERT_TRUE(skipped.ok()) << skipped.status().message();
   ASSERT_TRUE(skipped->is_assembly());
   EXPECT_EQ(skipped->assembly->joints().size(), 5u);  // the grounding, three revolutes, the slider

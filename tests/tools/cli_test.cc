@@ -140,9 +140,10 @@ TEST(CliTest, SolvesAFreeCadAssemblyFileNearestModeFirst) {
   const CliRun moving = RunCli("solve " + Quote(kData + "/asmt/dragCrankSlider.asmt") + " --motion-set --sigma 1e-2");
   ASSERT_EQ(moving.exit_code, 0) << moving.err;
   EXPECT_THAT(moving.out, HasSubstr("motion set of dimension 1"));
-  const CliRun refused = RunCli("solve " + Quote(kData + "/asmt/rackPinion.asmt"));
-  EXPECT_EQ(refused.exit_code, 2);
-  ExpectOneLineError(refused, "RackPinion");
+  // A rack and pinion: the pinion held, the rack follows by substitution.
+  const CliRun rack = RunCli("solve " + Quote(kData + "/asmt/rackPinion.asmt"));
+  ASSERT_EQ(rack.exit_code, 0) << rack.err;
+  EXPECT_THAT(rack.out, HasSubstr("the coupled variables follow by substitution"));
 }
 
 // A STEP file of data/step with its joints file: AS1's rod turns in the two fixed

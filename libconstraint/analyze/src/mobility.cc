@@ -18,7 +18,9 @@ MobilityReport AssessMobility(const AssemblyFormulation& formulation, int dimens
     m.joint_freedoms += f;
     constrained += 6 - f;
   }
-  m.grubler = 6 * (m.bodies - formulation.graph().num_components()) - constrained;
+  // Each coupling takes one freedom (those substituted away drove a variable instead).
+  m.grubler = 6 * (m.bodies - formulation.graph().num_components()) - constrained -
+              static_cast<int>(assembly.couplings().size());
   for (const JointVariableInfo& v : formulation.joint_variables()) {
     m.driven += v.role == VariableRole::kDriven;
     m.unknowns += v.role == VariableRole::kUnknown;

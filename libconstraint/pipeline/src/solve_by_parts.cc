@@ -516,7 +516,9 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
       m.unknowns += v.role == VariableRole::kUnknown;
       m.free_variables += v.role == VariableRole::kFree;
     }
-    m.grubler = 6 * (graph.num_vertices() - graph.num_components()) - (6 * m.joints - m.joint_freedoms);
+    // Each coupling takes one freedom.
+    m.grubler = 6 * (graph.num_vertices() - graph.num_components()) - (6 * m.joints - m.joint_freedoms) -
+                static_cast<int>(assembly.couplings().size());
     m.loops = loops.independent;
     m.dimension = dimension;
     m.found = dimension;

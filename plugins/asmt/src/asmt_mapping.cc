@@ -146,6 +146,7 @@ class Mapper {
   void ReadMarkers(const Node& container, const std::string& prefix, int body,
                    const std::string& where);
   void ReadJoints(const Node& joints);
+  void ReadCouplings(const Node& joints);
   void ReadMotions(const Node& motions, double time);
   void ReadLimits(const Node& limits, double time);
   int AddBody(const std::string& name, bool fixed, const Eigen::Matrix4d& pose);
@@ -170,6 +171,7 @@ class Mapper {
   std::map<std::string, JointHandle> handles_;    // by file joint name
   std::map<std::pair<int, int>, Bounds> limits_;  // by (joint, variable)
   std::map<std::pair<int, int>, std::string> driven_by_;
+  std::vector<Coupling> couplings_;  // gears, belts, racks and screws (ReadCouplings)
   double bound_ = 1.0;
 };
 
@@ -290,6 +292,11 @@ std::string UnsupportedWhy(std::string_view type) {
   return fmt::format("unknown joint type '{}'", type);
 }
 
+// The couplings OndselSolver writes as joints (ReadCouplings maps them).
+bool IsCouplingType(std::string_view type) {
+  return type == "GearJoint" || type == "BeltJoint" || type == "RackPinionJoint" || type == "ScrewJoint";
+}
+
 // A joint's name; FreeCAD writes joints with an empty one, which get "<type>@line<N>".
 std::string JointNameOf(const Node& jn) {
   if (const Node* f = jn.Child("Name"); f && f->children.empty()) {
@@ -347,7 +354,7 @@ void Mapper::ReadJoints(const Node& joints) {
   std::vector<std::string> unsupported;
   for (const Node& jn : joints.children) {
     const std::string name = JointNameOf(jn);
-    if (KindOf(jn.text) == Kind::kUnsupported) {
+    if (KindOf(jn.text) == Kind::kUnsupported && !IsCouplingType(jn.text)) {
       unsupported.push_back(fmt::format("'{}' ({})", name, UnsupportedWhy(jn.text)));
       if (options_.skip_unsupported_joints) {
         warnings_.push_back(fmt::format("joint '{}': {}: left out (skip_unsupported_joints)", name,
@@ -546,6 +553,160 @@ void Mapper::ReadJoints(const Node& joints) {
   }
 }
 
+// Gears, belts, racks and screws (README, "Couplings"; OndselSolver's GearConstraintIJ,
+// RackPinConstraintIJ, ScrewConstraintIJ): each relates a variable of the joint that
+// carries marker I's body to one of the joint that carries marker J's body, the two
+// joints to a common body (a screw: the one cylindrical joint between the two bodies).
+// The offset is left to the placement (OndselSolver's aConstant is its value there).
+void Mapper::ReadCouplings(const Node& joints) {
+  auto body_index = [&](const std::string& name) {
+    for (size_t b = 0; b < bodies_.size(); ++b) {
+      if (bodies_[b].name == name) return static_cast<int>(b);
+    }
+    return -1;
+  };
+  auto world_axis = [&](const Joint& j) -> Eigen::Vector3d {
+    return (poses_[static_cast<size_t>(body_index(j.body_a))] * j.frame_a.Transform()).block<3, 1>(0, 2);
+  };
+  for (const Node& jn : joints.children) {
+    if (!IsCouplingType(jn.text)) continue;
+    const std::string name = JointNameOf(jn);
+    const std::string where = fmt::format("joint '{}'", name);
+    std::string full_i, full_j;
+    const Marker mi = FindMarker(jn, "MarkerI", where, &full_i);
+    const Marker mj = FindMarker(jn, "MarkerJ", where, &full_j);
+    const bool gear = jn.text == "GearJoint" || jn.text == "BeltJoint";
+    const bool rack = jn.text == "RackPinionJoint";
+    for (const Node& f : jn.children) {
+      const bool known = f.text == "Name" || f.text == "MarkerI" || f.text == "MarkerJ" ||
+                         (gear && (f.text == "radiusI" || f.text == "radiusJ")) ||
+                         (rack && f.text == "pitchRadius") || (jn.text == "ScrewJoint" && f.text == "pitch");
+      if (!known) warnings_.push_back(fmt::format("{}: field '{}' ignored (line {})", where, f.text, f.line));
+    }
+    // The joints on a body (by index), other than those the file's virtual links add.
+    auto joints_on = [&](int body) {
+      std::vector<int> on;
+      for (size_t k = 0; k < joints_.size(); ++k) {
+        if (joints_[k].type == JointType::kFixed) continue;
+        if (body_index(joints_[k].body_a) == body || body_index(joints_[k].body_b) == body) {
+          on.push_back(static_cast<int>(k));
+        }
+      }
+      return on;
+    };
+    const std::string& body_i = bodies_[static_cast<size_t>(mi.body)].name;
+    const std::string& body_j = bodies_[static_cast<size_t>(mj.body)].name;
+    Coupling c;
+    c.name = name;
+    const Eigen::Matrix4d wi = World(mi), wj = World(mj);
+    const Eigen::Vector3d zi = wi.block<3, 1>(0, 2), zj = wj.block<3, 1>(0, 2);
+    if (jn.text == "ScrewJoint") {
+      // 2π z_IJ − pitch θ_IJ = constant: d = pitch / 2π · θ along and about the joint's
+      // axis, whichever way the joint runs (both change sign together).
+      int found = -1;
+      for (int k : joints_on(mi.body)) {
+        const int a = body_index(joints_[static_cast<size_t>(k)].body_a);
+        const int b = body_index(joints_[static_cast<size_t>(k)].body_b);
+        if (joints_[static_cast<size_t>(k)].type == JointType::kCylindrical &&
+            ((a == mi.body && b == mj.body) || (a == mj.body && b == mi.body))) {
+          found = k;
+        }
+      }
+      if (found < 0) {
+        Fail(where, fmt::format("a ScrewJoint is mapped onto the cylindrical joint between '{}' and "
+                                "'{}', and there is none", body_i, body_j), jn.line);
+      }
+      const double pitch = NumberValue(jn, "pitch", where);
+      c.kind = CouplingKind::kScrew;
+      c.joint_a = c.joint_b = joints_[static_cast<size_t>(found)].name;
+      c.variable_a = 0;
+      c.variable_b = 1;
+      c.ratio = pitch / (2 * kPi);
+      if (!(std::abs(std::abs(world_axis(joints_[static_cast<size_t>(found)]).dot(zi)) - 1) < 1e-9)) {
+        Fail(where, "the screw's axis (z of MarkerI) is not the cylindrical joint's axis", jn.line);
+      }
+    } else {
+      // Each marker's body on one revolute (gear, pinion), prismatic (rack) or cylindrical
+      // joint to a common body.
+      auto single = [&](int body, const std::string& marker, bool angle) {
+        const std::vector<int> on = joints_on(body);
+        const std::string& bname = bodies_[static_cast<size_t>(body)].name;
+        if (on.size() != 1) {
+          Fail(where, fmt::format("{}'s body '{}' is on {} joints; a {} is mapped only when each "
+                                  "coupled body is on a single revolute, prismatic or cylindrical "
+                                  "joint to a common body", marker, bname, on.size(), jn.text), jn.line);
+        }
+        const Joint& j = joints_[static_cast<size_t>(on[0])];
+        const bool fits = angle ? (j.type == JointType::kRevolute || j.type == JointType::kCylindrical)
+                                : (j.type == JointType::kPrismatic || j.type == JointType::kCylindrical);
+        if (!fits) {
+          Fail(where, fmt::format("{}'s body '{}' is on the {} joint '{}', which has no {} to couple",
+                                  marker, bname, JointTypeName(j.type), j.name, angle ? "rotation" : "slide"),
+               jn.line);
+        }
+        return on[0];
+      };
+      const int ki = single(mi.body, "MarkerI", true);
+      const int kj = single(mj.body, "MarkerJ", !rack);
+      const Joint& ji = joints_[static_cast<size_t>(ki)];
+      const Joint& jj = joints_[static_cast<size_t>(kj)];
+      const int other_i = body_index(ji.body_a) == mi.body ? body_index(ji.body_b) : body_index(ji.body_a);
+      const int other_j = body_index(jj.body_a) == mj.body ? body_index(jj.body_b) : body_index(jj.body_a);
+      if (other_i != other_j) {
+        Fail(where, fmt::format("the joints '{}' and '{}' of the coupled bodies join them to different "
+                                "bodies ('{}', '{}'); a {} is mapped only between joints to a common body",
+                                ji.name, jj.name, bodies_[static_cast<size_t>(other_i)].name,
+                                bodies_[static_cast<size_t>(other_j)].name, jn.text), jn.line);
+      }
+      // The turn of marker I's body about z_I per unit of its joint's angle: ±1 by the
+      // joint's direction (body_b turns by +θ about z_a) and its axis against z_I.
+      auto turn_sign = [&](const Joint& j, int body, const Eigen::Vector3d& z) {
+        const double along = world_axis(j).dot(z);
+        if (!(std::abs(std::abs(along) - 1) < 1e-9)) {
+          Fail(where, fmt::format("the axis of '{}' is not z of the marker on '{}'", j.name,
+                                  bodies_[static_cast<size_t>(body)].name), jn.line);
+        }
+        return (body_index(j.body_b) == body ? 1.0 : -1.0) * (along > 0 ? 1.0 : -1.0);
+      };
+      const double si = turn_sign(ji, mi.body, zi);
+      c.joint_a = ji.name;
+      c.variable_a = 0;
+      c.joint_b = jj.name;
+      if (gear) {
+        // orbit_JI + (r_I / r_J) orbit_IJ = constant; each orbit angle falls as its own
+        // body turns: φ_J = ∓(r_I / r_J) φ_I (a belt turns both the same way).
+        const double ri = NumberValue(jn, "radiusI", where), rj = NumberValue(jn, "radiusJ", where);
+        if (!(rj != 0) || !std::isfinite(ri / rj) || ri == 0) {
+          Fail(where, fmt::format("radiusI and radiusJ must be non-zero (got {} and {})", ri, rj), jn.line);
+        }
+        const double sj = turn_sign(jj, mj.body, zj);
+        c.kind = jn.text == "BeltJoint" ? CouplingKind::kBelt : CouplingKind::kGear;
+        c.variable_b = 0;
+        c.ratio = (jn.text == "BeltJoint" ? 1.0 : -1.0) * ri / rj * si * sj;
+      } else {
+        // x_IJ + r θ_IJ = constant: the rack moves r per radian of the pinion, the way
+        // x_I points along its slide.
+        // OndselSolver measures x_IJ in the pinion marker's turning frame, which adds
+        // y_IJ · θ when the rack's marker is off that x axis; the mapping is the ideal
+        // rack d = r θ (README, "Couplings"), the same at the placement.
+        const double r = NumberValue(jn, "pitchRadius", where);
+        const Eigen::Vector3d xi = wi.block<3, 1>(0, 0);
+        const Eigen::Vector3d u = (body_index(jj.body_b) == mj.body ? 1.0 : -1.0) * world_axis(jj);
+        if (!(std::abs(u.dot(xi)) > 1e-9)) {
+          Fail(where, fmt::format("the rack's slide '{}' is not along x of MarkerI", jj.name), jn.line);
+        }
+        c.kind = CouplingKind::kRackPinion;
+        c.variable_b = jj.type == JointType::kCylindrical ? 1 : 0;
+        c.ratio = r * si * (u.dot(xi) > 0 ? 1.0 : -1.0);
+        if (!(c.ratio != 0) || !std::isfinite(c.ratio)) {
+          Fail(where, fmt::format("pitchRadius {} gives no coupling at the placement", r), jn.line);
+        }
+      }
+    }
+    couplings_.push_back(std::move(c));
+  }
+}
+
 void Mapper::ReadMotions(const Node& motions, double time) {
   for (const Node& mn : motions.children) {
     const std::string name = TextValue(mn, "Name", fmt::format("Motions: {}", mn.text));
@@ -718,6 +879,7 @@ AsmtFile Mapper::Read(const AsmtSyntax& syntax) {
   bound_ = options_.length_range_factor * size;
 
   ReadJoints(joints);
+  ReadCouplings(joints);
   double time = 0.0;
   if (const Node* sim = root.Child("SimulationParameters"); sim && sim->Child("tstart")) {
     time = NumberValue(*sim, "tstart", "SimulationParameters");
@@ -774,6 +936,7 @@ AsmtFile Mapper::Read(const AsmtSyntax& syntax) {
   AssemblyBuilder builder;
   for (const Body& b : bodies_) builder.AddBody(b);
   for (const Joint& j : joints_) builder.AddJoint(j);
+  for (const Coupling& c : couplings_) builder.AddCoupling(c);
   StatusOr<Assembly> assembly = builder.Build();
   if (!assembly.ok()) throw AsmtError(assembly.status().message());
   AsmtFile file;
