@@ -167,6 +167,43 @@ TEST(CouplingsTest, ACoupledFourBarIsRigidAndItsModeIsTheConfigurationThatSatisf
   for (const PartReport::Mode& m : part.modes) EXPECT_LT(m.residual, 1e-9);
 }
 
+TEST(CouplingsTest, AGearTrainFromCrankToRockerClosesTheFourBar) {
+  // Two idler gears on the ground between the crank and the rocker: their revolutes are
+  // on no loop, but the couplings make them close it (searched with it, not set after).
+  const double c = 1.0, l = 3.0, r = 2.5, g = 3.5, phi = 0.9;
+  const Eigen::Vector2d a(0, 0), d(g, 0);
+  const Eigen::Vector2d bp = a + c * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+  const double dist = (d - bp).norm();
+  const double along = (l * l - r * r + dist * dist) / (2 * dist);
+  const double h = std::sqrt(l * l - along * along);
+  const Eigen::Vector2d u = (d - bp) / dist, n(-u.y(), u.x());
+  const Eigen::Vector2d p = bp + along * u + h * n;
+  const double coupler = std::atan2((p - bp).y(), (p - bp).x()), rocker = std::atan2((p - d).y(), (p - d).x());
+  AssemblyBuilder b;
+  b.AddBody({"ground", true}).AddBody({"crank"}).AddBody({"coupler"}).AddBody({"rocker"});
+  b.AddBody({"idler1"}).AddBody({"idler2"});
+  b.AddJoint({"A", JointType::kRevolute, "ground", At(0), "crank", At(0), {}});
+  b.AddJoint({"B", JointType::kRevolute, "crank", At(c), "coupler", At(0), {}});
+  b.AddJoint({"C", JointType::kRevolute, "coupler", At(l), "rocker", At(r), {}});
+  b.AddJoint({"D", JointType::kRevolute, "ground", At(g), "rocker", At(0), {}});
+  b.AddJoint({"I1", JointType::kRevolute, "ground", At(1, -2), "idler1", At(0), {}});
+  b.AddJoint({"I2", JointType::kRevolute, "ground", At(2.5, -2), "idler2", At(0), {}});
+  b.AddCoupling({"m1", CouplingKind::kGear, "A", 0, "I1", 0, -2.0, std::nullopt});
+  b.AddCoupling({"m2", CouplingKind::kGear, "I1", 0, "I2", 0, -1.0, std::nullopt});
+  b.AddCoupling({"m3", CouplingKind::kGear, "I2", 0, "D", 0, -0.25, std::nullopt});
+  const std::vector<Mat4> placement = {Mat4::Identity(), RotZ(phi), Trans(bp.x(), bp.y(), 0) * RotZ(coupler),
+                                       Trans(g, 0, 0) * RotZ(rocker), Trans(1, -2, 0) * RotZ(0.3),
+                                       Trans(2.5, -2, 0) * RotZ(-1.2)};
+  const StatusOr<SolveReport> rep = SolveAt(b, placement);
+  ASSERT_TRUE(rep.ok()) << rep.status().message();
+  ASSERT_EQ(rep->parts.size(), 1u);
+  EXPECT_EQ(rep->parts[0].dimension, 0) << rep->parts[0].message;
+  ASSERT_GE(rep->parts[0].modes.size(), 1u);
+  EXPECT_TRUE(rep->parts[0].modes[0].certified);
+  const std::vector<Mat4>& poses = rep->assembly->configurations[0].poses;
+  for (size_t k = 0; k < placement.size(); ++k) EXPECT_LT(MaxDifference(poses[k], placement[k]), 1e-9) << k;
+}
+
 TEST(CouplingsTest, CouplingsAreValidatedWithOneLineErrors) {
   auto build = [](Coupling c) {
     AssemblyBuilder b;

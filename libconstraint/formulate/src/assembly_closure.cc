@@ -77,13 +77,37 @@ std::vector<JointVariableInfo> ClassifyVariables(const Assembly& assembly, const
         info.value = *s.value;
       } else if (loops.in_loop[j]) {
         info.role = VariableRole::kUnknown;
-        info.unknown = unknowns++;
       } else {
         info.role = VariableRole::kFree;
         info.value = s.range ? RestValue(*s.range, info.kind) : 0.0;
       }
       result.push_back(std::move(info));
     }
+  }
+  // A variable on no loop that a coupling ties to an unknown is an unknown too: through
+  // the coupling it closes the loop (a gear train from a crank to a rocker), so it is
+  // searched with the coupling equations rather than set after.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t c = 0; c < assembly.couplings().size(); ++c) {
+      const Coupling& k = assembly.couplings()[c];
+      JointVariableInfo& a = result[static_cast<size_t>((*first_variable)[static_cast<size_t>(
+                                                             assembly.CouplingJointA(static_cast<int>(c)))] +
+                                                         k.variable_a)];
+      JointVariableInfo& b = result[static_cast<size_t>((*first_variable)[static_cast<size_t>(
+                                                             assembly.CouplingJointB(static_cast<int>(c)))] +
+                                                         k.variable_b)];
+      for (auto [from, to] : {std::pair{&a, &b}, std::pair{&b, &a}}) {
+        if (from->role == VariableRole::kUnknown && to->role == VariableRole::kFree) {
+          to->role = VariableRole::kUnknown;
+          to->value = 0.0;
+          changed = true;
+        }
+      }
+    }
+  }
+  for (JointVariableInfo& info : result) {  // numbered in joint order
+    if (info.role == VariableRole::kUnknown) info.unknown = unknowns++;
   }
   if (unknowns > kMaxVariables) {
     throw std::invalid_argument(
