@@ -15,3 +15,10 @@ add_executable(cad_assemblies cad_assemblies.cc)
 target_link_libraries(cad_assemblies PRIVATE constraint::constraint constraint::asmt fmt::fmt)
 target_compile_options(cad_assemblies PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(cad_assemblies PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Gears, a rack and pinion and a screw press through the CAD path, beside the same
+# assemblies with their couplings dropped.
+add_executable(couplings_bench couplings.cc)
+set_target_properties(couplings_bench PROPERTIES OUTPUT_NAME couplings)
+target_link_libraries(couplings_bench PRIVATE constraint::constraint fmt::fmt)
+target_compile_options(couplings_bench PRIVATE ${CONSTRAINT_WARNING_FLAGS})
