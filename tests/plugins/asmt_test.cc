@@ -133,6 +133,60 @@ TEST(AsmtTest, RackPinionCouplesThePinionsRevoluteToTheRacksSlider) {
   EXPECT_NEAR(std::abs(c.ratio), 1.0, 1e-9);
 }
 
+// rackPinion.asmt with its RackPinionJoint replaced by `joint` (the text of one joint).
+std::string WithCoupling(const testing::ScratchDir& dir, const std::string& joint) {
+  std::ifstream in(Sample("rackPinion.asmt"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const size_t from = s.find("\t\t\tRackPinionJoint\n");
+  const size_t to = s.find("\t\tMotions\n");
+  s.replace(from, to - from, joint);
+  return dir.Write("coupled.asmt", s);
+}
+
+TEST(AsmtTest, AGearJointCouplesTwoRevolutesToACommonBody) {
+  // The two free wheels of rackPinion.asmt geared, markers on their revolutes' axes.
+  testing::ScratchDir dir;
+  const std::string path = WithCoupling(dir,
+      "\t\t\tGearJoint\n\t\t\t\tName\n\t\t\t\t\tgear\n"
+      "\t\t\t\tMarkerI\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder001/rackPinion#Revolute001\n"
+      "\t\t\t\tMarkerJ\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder002/rackPinion#Revolute002\n"
+      "\t\t\t\tradiusI\n\t\t\t\t\t1\n\t\t\t\tradiusJ\n\t\t\t\t\t2\n");
+  StatusOr<AsmtFile> f = ReadAsmtFile(path);
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  ASSERT_EQ(f->assembly.couplings().size(), 1u);
+  const Coupling& c = f->assembly.couplings()[0];
+  EXPECT_EQ(c.kind, CouplingKind::kGear);
+  EXPECT_EQ(c.joint_a, "rackPinion#Revolute001");
+  EXPECT_EQ(c.joint_b, "rackPinion#Revolute002");
+  EXPECT_NEAR(std::abs(c.ratio), 0.5, 1e-15);
+  Problem p;
+  p.name = "geared";
+  p.assembly = f->assembly;
+  p.placement = f->placements;
+  const StatusOr<SolveReport> r = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->solutions.dimension, 3);  // the pinion, the rack (uncoupled here), the geared pair
+  EXPECT_EQ(r->parts.size(), 3u);
+  EXPECT_LT(r->assembly->configurations[0].distance, 1e-9);
+}
+
+TEST(AsmtTest, AGearOnABodyThatSlidesIsRefusedByNameWithTheReason) {
+  testing::ScratchDir dir;
+  const std::string path = WithCoupling(dir,
+      "\t\t\tGearJoint\n\t\t\t\tName\n\t\t\t\t\tgear\n"
+      "\t\t\t\tMarkerI\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder/rackPinion#RackPinion\n"
+      "\t\t\t\tMarkerJ\n\t\t\t\t\t/OndselAssembly/rackPinion#Box/rackPinion#RackPinion\n"
+      "\t\t\t\tradiusI\n\t\t\t\t\t1\n\t\t\t\tradiusJ\n\t\t\t\t\t2\n");
+  StatusOr<AsmtFile> f = ReadAsmtFile(path);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.status().message().find("joint 'gear'"), std::string::npos) << f.status().message();
+  EXPECT_NE(f.status().message().find("is on the prismatic joint 'rackPinion#Slider', which has no rotation to couple"),
+            std::string::npos)
+      << f.status().message();
+}
+
 TEST(AsmtTest, RackPinionAssemblesToItsPlacementWithEveryModeListed) {
   const AsmtFile f = Load("rackPinion.asmt");
   Problem p;
