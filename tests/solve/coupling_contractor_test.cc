@@ -278,6 +278,34 @@ TEST(CouplingCertificationTest, APlantedRootOfACoupledFourBarIsCertifiedAndFound
   }
 }
 
+TEST(CouplingCertificationTest, RandomPlantedRootsAreProvenAndPointsBesideThemAreNot) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> phi_u(-3.0, 3.0), ratio_u(-2.0, 2.0);
+  int proven = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    double ratio = ratio_u(rng);
+    if (std::abs(ratio) < 0.1) ratio = 0.7;
+    const double phi = phi_u(rng);
+    CoupledFourBar bar = MakeCoupledFourBar(ratio, phi);
+    const EquationSystem& system = bar.formulation->system();
+    Monomial far = 0;
+    const std::vector<double> x = SearchCoordinates(system, bar.values, &far);
+    const Certificate c = CertifyRoot(system, far, x);
+    if (c.proven) {
+      ++proven;
+      EXPECT_TRUE(c.box.Contains(x)) << "trial " << trial;
+    }
+    // Along the loop's motion, 1e-3 away: the loops hold, the coupling does not.
+    CoupledFourBar moved = MakeCoupledFourBar(ratio, phi + 1e-3);
+    Monomial far_moved = 0;
+    const std::vector<double> beside = SearchCoordinates(system, moved.values, &far_moved);
+    EXPECT_FALSE(CertifyRoot(system, far_moved, beside).proven) << "trial " << trial;
+  }
+  // Regular roots are proven (a root may be singular where the coupling is tangent to
+  // the motion, or straddle the driving angle's turn, and then is not).
+  EXPECT_GE(proven, 36);
+}
+
 TEST(CouplingCertificationTest, KrawczykRefusesWhatItCannotProve) {
   CoupledFourBar bar = MakeCoupledFourBar(-0.5, 0.4);
   const EquationSystem& system = bar.formulation->system();
