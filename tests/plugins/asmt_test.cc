@@ -172,6 +172,44 @@ TEST(AsmtTest, AGearJointCouplesTwoRevolutesToACommonBody) {
   EXPECT_LT(r->assembly->configurations[0].distance, 1e-9);
 }
 
+TEST(AsmtTest, AScrewJointCouplesTheSlideOfTheCylindricalJointBetweenItsBodies) {
+  // rackPinion.asmt with one wheel's revolute made cylindrical and screwed (pitch 0.5).
+  testing::ScratchDir dir;
+  std::ifstream in(WithCoupling(dir,
+      "\t\t\tScrewJoint\n\t\t\t\tName\n\t\t\t\t\tscrew\n"
+      "\t\t\t\tMarkerI\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder001/rackPinion#Revolute001\n"
+      "\t\t\t\tMarkerJ\n\t\t\t\t\t/OndselAssembly/rackPinion#Box001/rackPinion#Revolute001\n"
+      "\t\t\t\tpitch\n\t\t\t\t\t0.5\n"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string from = "\t\t\tRevoluteJoint\n\t\t\t\tName\n\t\t\t\t\trackPinion#Revolute001\n";
+  s.replace(s.find(from), from.size(), "\t\t\tCylindricalJoint\n\t\t\t\tName\n\t\t\t\t\trackPinion#Revolute001\n");
+  StatusOr<AsmtFile> f = ReadAsmtFile(dir.Write("screw.asmt", s));
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  ASSERT_EQ(f->assembly.couplings().size(), 1u);
+  const Coupling& c = f->assembly.couplings()[0];
+  EXPECT_EQ(c.kind, CouplingKind::kScrew);
+  EXPECT_EQ(c.joint_a, "rackPinion#Revolute001");
+  EXPECT_EQ(c.joint_b, "rackPinion#Revolute001");
+  EXPECT_EQ(c.variable_a, 0);
+  EXPECT_EQ(c.variable_b, 1);
+  EXPECT_NEAR(c.ratio, 0.5 / (2 * std::numbers::pi), 1e-15);
+  Problem p;
+  p.name = "screwed";
+  p.assembly = f->assembly;
+  p.placement = f->placements;
+  const StatusOr<SolveReport> r = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->solutions.dimension, 4);  // pinion, rack (uncoupled here), the screw, the wheel
+  for (const PartReport& part : r->parts) {
+    if (part.joints == std::vector<std::string>{"rackPinion#Revolute001"}) {
+      EXPECT_EQ(part.held, std::vector<std::string>{"rackPinion#Revolute001.theta"});
+    }
+  }
+  EXPECT_LT(r->assembly->configurations[0].distance, 1e-9);
+}
+
 TEST(AsmtTest, AGearOnABodyThatSlidesIsRefusedByNameWithTheReason) {
   testing::ScratchDir dir;
   const std::string path = WithCoupling(dir,
