@@ -185,6 +185,14 @@ AssemblySession::AssemblySession(Assembly assembly, SessionOptions options, Canc
 
 StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOptions options,
                                                   CancelToken cancel) {
+  // Its index, parts and drag steps do not carry couplings yet: refused rather than
+  // solved without them (README, "Couplings").
+  if (!assembly.couplings().empty()) {
+    return Status::Error(fmt::format("coupling '{}': an assembly session does not take couplings "
+                                     "(gears, racks, screws) yet; solve the assembly with "
+                                     "SolveAssemblyByParts instead",
+                                     assembly.couplings().front().name));
+  }
   std::string why;
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
   if (options.strategy != "auto" && options.strategy != "plain") {
