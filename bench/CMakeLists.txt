@@ -22,3 +22,10 @@ add_executable(ik_batch ik_batch.cc)
 target_link_libraries(ik_batch PRIVATE constraint::constraint fmt::fmt)
 target_compile_options(ik_batch PRIVATE ${CONSTRAINT_WARNING_FLAGS})
 target_compile_definitions(ik_batch PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Gears, a rack and pinion and a screw press through the CAD path, beside the same
+# assemblies with their couplings dropped.
+add_executable(couplings_bench couplings.cc)
+set_target_properties(couplings_bench PROPERTIES OUTPUT_NAME couplings)
+target_link_libraries(couplings_bench PRIVATE constraint::constraint fmt::fmt)
+target_compile_options(couplings_bench PRIVATE ${CONSTRAINT_WARNING_FLAGS})

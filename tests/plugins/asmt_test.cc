@@ -76,32 +76,179 @@ TEST(AsmtTest, EverySampleLoadsOrIsRefusedNamingTheUnsupportedJoint) {
   for (const char* name : kSamples) {
     SCOPED_TRACE(name);
     StatusOr<AsmtFile> file = ReadAsmtFile(Sample(name));
-    if (std::string(name) == "rackPinion.asmt") {
-      ASSERT_FALSE(file.ok());
-      const std::string& m = file.status().message();
-      EXPECT_NE(m.find(Sample(name) + ": "), std::string::npos) << m;
-      EXPECT_NE(m.find("'rackPinion#RackPinion' (RackPinionJoint, not a lower pair)"),
-                std::string::npos)
-          << m;
-      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-      continue;
-    }
     ASSERT_TRUE(file.ok()) << file.status().message();
     EXPECT_EQ(file->placements.size(), file->assembly.bodies().size());
     EXPECT_TRUE(file->assembly.bodies()[0].fixed);
   }
 }
 
+// rackPinion.asmt with its coupling turned into a joint type that is not mapped (the
+// constant-velocity joint), for the refusal and skip tests.
+std::string WithUnsupportedJoint(const testing::ScratchDir& dir) {
+  std::ifstream in(Sample("rackPinion.asmt"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string from = "\t\t\tRackPinionJoint\n";
+  s.replace(s.find(from), from.size(), "\t\t\tConstantVelocityJoint\n");
+  return dir.Write("unsupported.asmt", s);
+}
+
+TEST(AsmtTest, AnUnsupportedJointIsRefusedByNameOnOneLine) {
+  testing::ScratchDir dir;
+  const std::string path = WithUnsupportedJoint(dir);
+  StatusOr<AsmtFile> file = ReadAsmtFile(path);
+  ASSERT_FALSE(file.ok());
+  const std::string& m = file.status().message();
+  EXPECT_NE(m.find(path + ": "), std::string::npos) << m;
+  EXPECT_NE(m.find("'rackPinion#RackPinion' (ConstantVelocityJoint, not a lower pair)"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
 TEST(AsmtTest, SkippingUnsupportedJointsWarnsForEachByName) {
+  testing::ScratchDir dir;
   AsmtReadOptions options;
   options.skip_unsupported_joints = true;
-  const AsmtFile f = Load("rackPinion.asmt", options);
+  StatusOr<AsmtFile> read = ReadAsmtFile(WithUnsupportedJoint(dir), options);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  const AsmtFile& f = *read;
   EXPECT_EQ(f.assembly.joints().size(), 5u);  // the grounding, three revolutes, the slider
   bool named = false;
   for (const std::string& w : f.warnings)
     named |= w.find("'rackPinion#RackPinion'") != std::string::npos;
   EXPECT_TRUE(named);
   EXPECT_FALSE(f.assembly.FindJoint("rackPinion#RackPinion").has_value());
+  EXPECT_TRUE(f.assembly.couplings().empty());
+}
+
+TEST(AsmtTest, RackPinionCouplesThePinionsRevoluteToTheRacksSlider) {
+  const AsmtFile f = Load("rackPinion.asmt");
+  ASSERT_EQ(f.assembly.couplings().size(), 1u);
+  const Coupling& c = f.assembly.couplings()[0];
+  EXPECT_EQ(c.name, "rackPinion#RackPinion");
+  EXPECT_EQ(c.kind, CouplingKind::kRackPinion);
+  EXPECT_EQ(c.joint_a, "rackPinion#Revolute");
+  EXPECT_EQ(c.joint_b, "rackPinion#Slider");
+  EXPECT_FALSE(c.offset.has_value());  // taken from the placement
+  // pitchRadius 1, the slide along x of the pinion's marker: |ratio| = 1.
+  EXPECT_NEAR(std::abs(c.ratio), 1.0, 1e-9);
+}
+
+// rackPinion.asmt with its RackPinionJoint replaced by `joint` (the text of one joint).
+std::string WithCoupling(const testing::ScratchDir& dir, const std::string& joint) {
+  std::ifstream in(Sample("rackPinion.asmt"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const size_t from = s.find("\t\t\tRackPinionJoint\n");
+  const size_t to = s.find("\t\tMotions\n");
+  s.replace(from, to - from, joint);
+  return dir.Write("coupled.asmt", s);
+}
+
+TEST(AsmtTest, AGearJointCouplesTwoRevolutesToACommonBody) {
+  // The two free wheels of rackPinion.asmt geared, markers on their revolutes' axes.
+  testing::ScratchDir dir;
+  const std::string path = WithCoupling(dir,
+      "\t\t\tGearJoint\n\t\t\t\tName\n\t\t\t\t\tgear\n"
+      "\t\t\t\tMarkerI\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder001/rackPinion#Revolute001\n"
+      "\t\t\t\tMarkerJ\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder002/rackPinion#Revolute002\n"
+      "\t\t\t\tradiusI\n\t\t\t\t\t1\n\t\t\t\tradiusJ\n\t\t\t\t\t2\n");
+  StatusOr<AsmtFile> f = ReadAsmtFile(path);
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  ASSERT_EQ(f->assembly.couplings().size(), 1u);
+  const Coupling& c = f->assembly.couplings()[0];
+  EXPECT_EQ(c.kind, CouplingKind::kGear);
+  EXPECT_EQ(c.joint_a, "rackPinion#Revolute001");
+  EXPECT_EQ(c.joint_b, "rackPinion#Revolute002");
+  EXPECT_NEAR(std::abs(c.ratio), 0.5, 1e-15);
+  Problem p;
+  p.name = "geared";
+  p.assembly = f->assembly;
+  p.placement = f->placements;
+  const StatusOr<SolveReport> r = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->solutions.dimension, 3);  // the pinion, the rack (uncoupled here), the geared pair
+  EXPECT_EQ(r->parts.size(), 3u);
+  EXPECT_LT(r->assembly->configurations[0].distance, 1e-9);
+}
+
+TEST(AsmtTest, AScrewJointCouplesTheSlideOfTheCylindricalJointBetweenItsBodies) {
+  // rackPinion.asmt with one wheel's revolute made cylindrical and screwed (pitch 0.5).
+  testing::ScratchDir dir;
+  std::ifstream in(WithCoupling(dir,
+      "\t\t\tScrewJoint\n\t\t\t\tName\n\t\t\t\t\tscrew\n"
+      "\t\t\t\tMarkerI\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder001/rackPinion#Revolute001\n"
+      "\t\t\t\tMarkerJ\n\t\t\t\t\t/OndselAssembly/rackPinion#Box001/rackPinion#Revolute001\n"
+      "\t\t\t\tpitch\n\t\t\t\t\t0.5\n"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string from = "\t\t\tRevoluteJoint\n\t\t\t\tName\n\t\t\t\t\trackPinion#Revolute001\n";
+  s.replace(s.find(from), from.size(), "\t\t\tCylindricalJoint\n\t\t\t\tName\n\t\t\t\t\trackPinion#Revolute001\n");
+  StatusOr<AsmtFile> f = ReadAsmtFile(dir.Write("screw.asmt", s));
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  ASSERT_EQ(f->assembly.couplings().size(), 1u);
+  const Coupling& c = f->assembly.couplings()[0];
+  EXPECT_EQ(c.kind, CouplingKind::kScrew);
+  EXPECT_EQ(c.joint_a, "rackPinion#Revolute001");
+  EXPECT_EQ(c.joint_b, "rackPinion#Revolute001");
+  EXPECT_EQ(c.variable_a, 0);
+  EXPECT_EQ(c.variable_b, 1);
+  EXPECT_NEAR(c.ratio, 0.5 / (2 * std::numbers::pi), 1e-15);
+  Problem p;
+  p.name = "screwed";
+  p.assembly = f->assembly;
+  p.placement = f->placements;
+  const StatusOr<SolveReport> r = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->solutions.dimension, 4);  // pinion, rack (uncoupled here), the screw, the wheel
+  for (const PartReport& part : r->parts) {
+    if (part.joints == std::vector<std::string>{"rackPinion#Revolute001"}) {
+      EXPECT_EQ(part.held, std::vector<std::string>{"rackPinion#Revolute001.theta"});
+    }
+  }
+  EXPECT_LT(r->assembly->configurations[0].distance, 1e-9);
+}
+
+TEST(AsmtTest, AGearOnABodyThatSlidesIsRefusedByNameWithTheReason) {
+  testing::ScratchDir dir;
+  const std::string path = WithCoupling(dir,
+      "\t\t\tGearJoint\n\t\t\t\tName\n\t\t\t\t\tgear\n"
+      "\t\t\t\tMarkerI\n\t\t\t\t\t/OndselAssembly/rackPinion#Cylinder/rackPinion#RackPinion\n"
+      "\t\t\t\tMarkerJ\n\t\t\t\t\t/OndselAssembly/rackPinion#Box/rackPinion#RackPinion\n"
+      "\t\t\t\tradiusI\n\t\t\t\t\t1\n\t\t\t\tradiusJ\n\t\t\t\t\t2\n");
+  StatusOr<AsmtFile> f = ReadAsmtFile(path);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.status().message().find("joint 'gear'"), std::string::npos) << f.status().message();
+  EXPECT_NE(f.status().message().find("is on the prismatic joint 'rackPinion#Slider', which has no rotation to couple"),
+            std::string::npos)
+      << f.status().message();
+}
+
+TEST(AsmtTest, RackPinionAssemblesToItsPlacementWithEveryModeListed) {
+  const AsmtFile f = Load("rackPinion.asmt");
+  Problem p;
+  p.name = "rackPinion";
+  p.assembly = f.assembly;
+  p.placement = f.placements;
+  const StatusOr<SolveReport> r = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_TRUE(r->summary.complete());
+  EXPECT_EQ(r->solutions.dimension, 3);  // pinion (the rack follows), two free wheels
+  ASSERT_EQ(r->parts.size(), 3u);
+  EXPECT_EQ(r->parts[0].joints, (std::vector<std::string>{"rackPinion#Revolute", "rackPinion#Slider"}));
+  EXPECT_EQ(r->parts[0].held, (std::vector<std::string>{"rackPinion#Revolute.theta"}));
+  for (const PartReport& part : r->parts) {
+    ASSERT_EQ(part.modes.size(), 1u);
+    EXPECT_TRUE(part.modes[0].certified);
+  }
+  ASSERT_EQ(r->assembly->configurations.size(), 1u);
+  EXPECT_LT(r->assembly->configurations[0].distance, 1e-9);
+  const std::vector<Eigen::Matrix4d>& poses = r->assembly->configurations[0].poses;
+  for (size_t b = 0; b < poses.size(); ++b) {
+    EXPECT_LT((poses[b] - f.placements[b]).cwiseAbs().maxCoeff(), 1e-9) << f.assembly.bodies()[b].name;
+  }
 }
 
 TEST(AsmtTest, FourBarReadsPartsMarkersAndTheMotion) {
@@ -477,14 +624,16 @@ TEST(AsmtTest, AGeneralMotionHoldsMarkerJAtItsPoseFromMarkerI) {
 TEST(AsmtTest, TheReaderTakesTheReadOptions) {
   ReaderRegistry readers;
   RegisterAsmtReader(&readers);
-  StatusOr<Problem> refused = readers.Read(Sample("rackPinion.asmt"), {});
+  testing::ScratchDir dir;
+  const std::string unsupported = WithUnsupportedJoint(dir);
+  StatusOr<Problem> refused = readers.Read(unsupported, {});
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().message().find("'rackPinion#RackPinion' (RackPinionJoint, not a lower pair)"),
+  EXPECT_NE(refused.status().message().find("'rackPinion#RackPinion' (ConstantVelocityJoint, not a lower pair)"),
             std::string::npos)
       << refused.status().message();
   ReadOptions skip;
   skip.skip_unsupported_joints = true;
-  StatusOr<Problem> skipped = readers.Read(Sample("rackPinion.asmt"), skip);
+  StatusOr<Problem> skipped = readers.Read(unsupported, skip);
   ASSERT_TRUE(skipped.ok()) << skipped.status().message();
   ASSERT_TRUE(skipped->is_assembly());
   EXPECT_EQ(skipped->assembly->joints().size(), 5u);  // the grounding, three revolutes, the slider
