@@ -53,7 +53,8 @@ set_target_properties(c_api_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
 target_compile_options(c_api_test PRIVATE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
 add_test(NAME CApi.FromAPlainCProgram
-         COMMAND c_api_test ${PROJECT_SOURCE_DIR}/data/assemblies/four-bar.json)
+         COMMAND c_api_test ${PROJECT_SOURCE_DIR}/data/assemblies/four-bar.json
+                 ${PROJECT_SOURCE_DIR}/data/mechanisms/ur5-ik.json)
 set_tests_properties(CApi.FromAPlainCProgram PROPERTIES TIMEOUT 120 LABELS fast
                      ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
 

@@ -1,5 +1,5 @@
 # The stable C interface for CAD hosts (README, "Embedding in a CAD host").
-add_library(constraint_c constraint_c.cc)
+add_library(constraint_c constraint_c.cc constraint_c_ik.cc)
 add_library(constraint::c ALIAS constraint_c)
 target_include_directories(constraint_c PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -211,6 +211,40 @@ constraint_status constraint_drag(constraint_assembly* assembly, const char* var
 constraint_status constraint_diagnose(constraint_assembly* assembly, int* degrees_of_freedom,
                                       int* redundant_joints);
 
+/* ---- Robot inverse kinematics (README, "Robot inverse kinematics") ----------------
+ * An IK solver is planned once for an arm and then solves targets: every solution,
+ * certified, within the arm's joint limits. A handle is not thread-safe; a batch runs
+ * on its own threads. Targets are 4x4 rigid transforms, row-major (16 doubles each). */
+typedef struct constraint_ik constraint_ik;
+
+/* A solver for the arm of a mechanism file (a dh_chain; its own target is ignored).
+ * Returns NULL only when out of memory; otherwise check constraint_ik_last_error(),
+ * which is "" when the arm was read and planned (and every other call then fails with
+ * CONSTRAINT_BAD_STATE if it was not). */
+constraint_ik* constraint_ik_create(const char* path);
+/* Frees the handle; NULL is allowed. Once per handle. */
+void constraint_ik_destroy(constraint_ik* ik);
+/* The message of the last call that failed, or "" after a success. */
+const char* constraint_ik_last_error(const constraint_ik* ik);
+/* Joint variables per solution (6 for a 6R arm), in the order of the arm's links. */
+constraint_status constraint_ik_get_variable_count(const constraint_ik* ik, int* count);
+/* Solves `count` targets (count >= 1) on `threads` threads (1 to 1024) and keeps their
+ * results until the next solve; solution_counts[i] (an array of `count`, or NULL) gets
+ * target i's number of solutions. A target that is not a rigid transform is
+ * CONSTRAINT_INVALID_ARGUMENT naming it, and nothing is kept. */
+constraint_status constraint_ik_solve(constraint_ik* ik, const double* targets, int count,
+                                      int threads, int* solution_counts);
+/* Of target `target` of the last solve: unreachable = 1 when it is proven out of reach
+ * (the complete search left no box where a solution could be), complete = 1 when no
+ * limit cut its search short; either may be NULL. */
+constraint_status constraint_ik_get_reach(const constraint_ik* ik, int target, int* unreachable,
+                                          int* complete);
+/* Solution `solution` of target `target`: its joint values (an array of the variable
+ * count), whether it is certified and its closure residual (4x4 products); any output
+ * may be NULL. */
+constraint_status constraint_ik_get_solution(const constraint_ik* ik, int target, int solution,
+                                             double* joints, int* certified, double* residual);
+
 #ifdef __cplusplus
 }
 #endif

@@ -468,6 +468,73 @@ static void reports_its_version(void) {
         "constraint_version() matches CONSTRAINT_VERSION_MAJOR/MINOR/PATCH");
 }
 
+/* Inverse kinematics of the UR5 (its file's arm): the target is the forward kinematics
+ * of planted joint values, written here with plain 4x4 products of its DH parameters. */
+static void ur5_forward(const double q[6], double t[16]) {
+  static const double d[6] = {0.089459, 0, 0, 0.10915, 0.09465, 0.0823};
+  static const double a[6] = {0, -0.425, -0.39225, 0, 0, 0};
+  static const double alpha[6] = {1.5707963267948966, 0, 0, 1.5707963267948966, -1.5707963267948966, 0};
+  double m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  for (int i = 0; i < 6; ++i) {
+    const double ct = cos(q[i]), st = sin(q[i]), ca = cos(alpha[i]), sa = sin(alpha[i]);
+    /* Rz(theta) Tz(d) Rx(alpha) Tx(a) */
+    const double link[16] = {ct, -st * ca, st * sa, a[i] * ct, st, ct * ca, -ct * sa, a[i] * st,
+                             0, sa, ca, d[i], 0, 0, 0, 1};
+    double out[16];
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) {
+        out[4 * r + c] = 0;
+        for (int k = 0; k < 4; ++k) out[4 * r + c] += m[4 * r + k] * link[4 * k + c];
+      }
+    for (int k = 0; k < 16; ++k) m[k] = out[k];
+  }
+  for (int k = 0; k < 16; ++k) t[k] = m[k];
+}
+
+static void solves_inverse_kinematics(const char* arm) {
+  constraint_ik* ik = constraint_ik_create(arm);
+  CHECK(ik != NULL && constraint_ik_last_error(ik)[0] == '\0', constraint_ik_last_error(ik));
+  int n = 0;
+  CHECK(constraint_ik_get_variable_count(ik, &n) == CONSTRAINT_OK && n == 6, "six variables");
+  const double planted[6] = {0.3, -1.2, 1.5, -0.8, 1.1, 0.4};
+  double targets[32];
+  ur5_forward(planted, targets);
+  for (int k = 0; k < 16; ++k) targets[16 + k] = (k % 5 == 0) ? 1.0 : 0.0;
+  targets[16 + 3] = 5.0; /* 5 m away: out of the UR5's reach */
+  int counts[2] = {-1, -1};
+  CHECK(constraint_ik_solve(ik, targets, 2, 2, counts) == CONSTRAINT_OK, constraint_ik_last_error(ik));
+  CHECK(counts[0] == 8, "eight solutions");
+  int found = 0;
+  for (int s = 0; s < counts[0]; ++s) {
+    double q[6];
+    int certified = 0;
+    double residual = 1;
+    CHECK(constraint_ik_get_solution(ik, 0, s, q, &certified, &residual) == CONSTRAINT_OK, "solution");
+    CHECK(certified == 1 && residual < 1e-9, "certified, closing");
+    double d = 0;
+    for (int k = 0; k < 6; ++k) {
+      const double diff = fabs(remainder(q[k] - planted[k], 2 * 3.141592653589793));
+      if (diff > d) d = diff;
+    }
+    if (d < 1e-7) found = 1;
+  }
+  CHECK(found, "the planted joint values are a solution");
+  int unreachable = 0, complete = 0;
+  CHECK(constraint_ik_get_reach(ik, 1, &unreachable, &complete) == CONSTRAINT_OK, "reach");
+  CHECK(counts[1] == 0 && unreachable == 1 && complete == 1, "proven out of reach");
+  CHECK(constraint_ik_get_solution(ik, 1, 0, NULL, NULL, NULL) == CONSTRAINT_NOT_FOUND, "no solution 0");
+  targets[0] = 2.0; /* not a rotation */
+  CHECK(constraint_ik_solve(ik, targets, 1, 1, NULL) == CONSTRAINT_INVALID_ARGUMENT, "bad target");
+  CHECK(strstr(constraint_ik_last_error(ik), "targets[0]") != NULL, constraint_ik_last_error(ik));
+  constraint_ik_destroy(ik);
+  constraint_ik* missing = constraint_ik_create("/nonexistent/arm.json");
+  CHECK(missing != NULL && strstr(constraint_ik_last_error(missing), "/nonexistent/arm.json") != NULL,
+        "a missing file is named");
+  CHECK(constraint_ik_get_variable_count(missing, &n) == CONSTRAINT_BAD_STATE, "unusable handle");
+  constraint_ik_destroy(missing);
+  constraint_ik_destroy(NULL);
+}
+
 int main(int argc, char** argv) {
   reports_its_version();
   reports_the_parts();
@@ -486,6 +553,7 @@ int main(int argc, char** argv) {
   reports_progress();
   answers_the_whole_motion_set();
   if (argc > 1) loads_a_file(argv[1]);
+  if (argc > 2) solves_inverse_kinematics(argv[2]);
   if (failures == 0) printf("c_api_test: all checks passed\n");
   return failures == 0 ? 0 : 1;
 }
