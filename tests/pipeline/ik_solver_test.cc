@@ -124,6 +124,50 @@ TEST(IkSolverTest, ABatchOnTwoThreadsEqualsTheTargetsOneByOne) {
   for (size_t i = 1; i < shares.size(); ++i) EXPECT_GE(shares[i], shares[i - 1]);
 }
 
+// A smooth joint path's targets: tracking from its start follows it exactly; a path that
+// leaves the workspace ends the branch at its first target out of reach.
+TEST(IkSolverTest, TrackingFollowsTheBranchAndSaysWhereItEnds) {
+  const DhChain arm = Arm("ur5-ik");
+  StatusOr<IkSolver> solver = IkSolver::Create(arm);
+  ASSERT_TRUE(solver.ok()) << solver.status().message();
+  const std::vector<double> q0 = {0.3, -1.2, 1.5, -0.8, 1.1, 0.4}, dq = {0.4, 0.3, -0.5, 0.6, 0.2, -0.7};
+  std::vector<Eigen::Matrix4d> path;
+  std::vector<std::vector<double>> along;
+  for (int k = 0; k <= 20; ++k) {
+    std::vector<double> q = q0;
+    for (size_t i = 0; i < q.size(); ++i) q[i] += 0.02 * k * dq[i];
+    along.push_back(q);
+    path.push_back(ForwardKinematics(arm, q));
+  }
+  StatusOr<std::vector<IkTrackStep>> steps = solver->Track(path, q0);
+  ASSERT_TRUE(steps.ok()) << steps.status().message();
+  ASSERT_EQ(steps->size(), path.size());
+  for (size_t k = 0; k < path.size(); ++k) {
+    ASSERT_TRUE((*steps)[k].solution.has_value()) << k << ": " << (*steps)[k].why;
+    EXPECT_LT(testing::IkDistance(arm, (*steps)[k].solution->joints, along[k]), 1e-7) << k;
+  }
+  // Out along x: the UR5 reaches about 0.95 m.
+  std::vector<Eigen::Matrix4d> outward;
+  for (int k = 0; k < 8; ++k) {
+    Eigen::Matrix4d t = path.front();
+    t(0, 3) += 0.2 * k;
+    outward.push_back(t);
+  }
+  steps = solver->Track(outward, q0);
+  ASSERT_TRUE(steps.ok()) << steps.status().message();
+  size_t ends = outward.size();
+  for (size_t k = 0; k < steps->size(); ++k) {
+    if ((*steps)[k].branch_ends) {
+      ends = k;
+      break;
+    }
+  }
+  ASSERT_LT(ends, outward.size());
+  EXPECT_GT(ends, 0u);
+  for (size_t k = ends; k < steps->size(); ++k) EXPECT_FALSE((*steps)[k].solution.has_value());
+  EXPECT_FALSE(solver->Track(outward, {0.1}).ok());
+}
+
 TEST(IkSolverTest, BadArmsAndOptionsAreRefused) {
   EXPECT_FALSE(IkSolver::Create(DhChain{}).ok());
   DhChain prismatic;

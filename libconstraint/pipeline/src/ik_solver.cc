@@ -50,6 +50,23 @@ Status CheckTarget(const Eigen::Matrix4d& t) {
   return Status::Ok();
 }
 
+// Max-norm distance in joint space, angles modulo 2π.
+double JointDistance(const DhChain& arm, const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  size_t i = 0;
+  for (const DhLink& link : arm.links) {
+    if (link.theta_varies()) {
+      d = std::max(d, std::abs(std::remainder(a[i] - b[i], 2 * std::numbers::pi)));
+      ++i;
+    }
+    if (link.d_varies()) {
+      d = std::max(d, std::abs(a[i] - b[i]));
+      ++i;
+    }
+  }
+  return d;
+}
+
 }  // namespace
 
 StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
@@ -155,6 +172,49 @@ StatusOr<IkResult> IkSolver::Solve(const Eigen::Matrix4d& target) const {
   }
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+StatusOr<std::vector<IkTrackStep>> IkSolver::Track(std::span<const Eigen::Matrix4d> path,
+                                                   const std::vector<double>& start) const {
+  if (start.size() != arm_.VariableNames().size()) {
+    return Status::Error(fmt::format("track: start has {} values for {} joint variables", start.size(),
+                                     arm_.VariableNames().size()));
+  }
+  std::vector<IkTrackStep> steps;
+  std::vector<double> previous = start;
+  bool ended = false;
+  for (size_t t = 0; t < path.size(); ++t) {
+    IkTrackStep step;
+    if (ended) {
+      steps.push_back(std::move(step));
+      continue;
+    }
+    StatusOr<IkResult> r = Solve(path[t]);
+    if (!r.ok()) return Status::Error(fmt::format("track: target {}: {}", t, r.status().message()));
+    std::vector<double> d;
+    for (const IkSolution& s : r->solutions) d.push_back(JointDistance(arm_, s.joints, previous));
+    if (d.empty()) {
+      step.why = r->unreachable ? "out of reach (proven)" : "no solution found";
+    } else {
+      const size_t best = static_cast<size_t>(std::min_element(d.begin(), d.end()) - d.begin());
+      double second = 1e300;
+      for (size_t k = 0; k < d.size(); ++k) {
+        if (k != best) second = std::min(second, d[k]);
+      }
+      if (d[best] > options_.max_track_jump) {
+        step.why = fmt::format("the nearest solution is {:.3g} away (more than max_track_jump {:g})", d[best],
+                               options_.max_track_jump);
+      } else if (d[best] > 0.5 * second) {
+        step.why = fmt::format("two solutions are about as near ({:.3g} and {:.3g}): branches meet", d[best], second);
+      } else {
+        step.solution = r->solutions[best];
+        previous = r->solutions[best].joints;
+      }
+    }
+    if (!step.solution) step.branch_ends = ended = true;
+    steps.push_back(std::move(step));
+  }
+  return steps;
 }
 
 std::vector<StatusOr<IkResult>> IkSolver::SolveBatch(std::span<const Eigen::Matrix4d> targets,

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -39,6 +40,17 @@ struct IkResult {
   double time_s = 0.0;
 };
 
+/// One target of a tracked path (IkSolver::Track).
+struct IkTrackStep {
+  /// On the branch: the solution nearest the previous step's (empty once it has ended).
+  std::optional<IkSolution> solution;
+  /// The branch ends at this target: no solution, or none clearly nearer than the rest
+  /// (two branches meet: a singular target), or the nearest jumped more than
+  /// IkOptions::max_track_jump. Every later step has no solution either.
+  bool branch_ends = false;
+  std::string why;  ///< Why it ended, one line; empty while on the branch.
+};
+
 struct IkOptions {
   /// Its sigma, rho, box, memory and time limits and cancel apply to each target; each
   /// target is solved on one thread (a batch spreads targets over threads instead).
@@ -49,6 +61,9 @@ struct IkOptions {
   /// and the one with the fewest boxes in all is used for every target. 0: the plain
   /// system.
   int plan_samples = 3;
+  /// Track: the largest change of a joint (radians or length units) between two targets
+  /// of a path that still counts as the same branch.
+  double max_track_jump = 0.5;
 };
 
 /// An inverse-kinematics solver compiled once per arm (README, "Robot inverse
@@ -71,6 +86,14 @@ class IkSolver {
   std::vector<StatusOr<IkResult>> SolveBatch(std::span<const Eigen::Matrix4d> targets,
                                              int threads = 1,
                                              const std::function<void(double)>& progress = {}) const;
+
+  /// Follows one branch along `path` from the joint values `start` (a solution of the
+  /// first target or near one): at each target, the solution nearest the previous one,
+  /// kept while it is clearly nearer than any other and moved by at most
+  /// IkOptions::max_track_jump; otherwise the branch ends there. One step per target.
+  /// @returns an error for a target that is not rigid, or `start` of the wrong size.
+  StatusOr<std::vector<IkTrackStep>> Track(std::span<const Eigen::Matrix4d> path,
+                                           const std::vector<double>& start) const;
 
   const DhChain& arm() const { return arm_; }
   std::vector<std::string> variable_names() const { return arm_.VariableNames(); }
