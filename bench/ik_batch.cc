@@ -2,7 +2,9 @@
 // IkSolver built once, then random reachable targets (forward kinematics of random joint
 // values) solved on one thread and on two, beside the whole pipeline (planner included)
 // on the same targets. Prints microseconds per target, solutions per target, how many
-// were certified and whether the planted joint values were among them.
+// were certified, whether the planted joint values were among them, and the targets
+// with unresolved clusters (near a singularity: a solution may be missing there, and
+// the result says so).
 //
 //   ik_batch [--targets N] [--seed S]
 #include <algorithm>
@@ -72,8 +74,8 @@ int main(int argc, char** argv) {
   fmt::print("{} random reachable targets per arm; microseconds per target: the batch's mean on one\n"
              "thread and two, the median target, and the median of the whole pipeline (planner\n"
              "included) on the first 50 targets\n", count);
-  fmt::print("{:<18} {:>9} {:>10} {:>10} {:>7} {:>10} {:>10} {:>8} {:>8} {:>8}  {}\n", "arm", "build ms",
-             "1 thread", "2 threads", "speedup", "median", "pipeline", "sol/tgt", "cert %", "planted", "plan");
+  fmt::print("{:<18} {:>9} {:>10} {:>10} {:>7} {:>10} {:>10} {:>8} {:>8} {:>9} {:>5}  {}\n", "arm", "build ms",
+             "1 thread", "2 threads", "speedup", "median", "pipeline", "sol/tgt", "cert %", "planted", "unres", "plan");
   for (const auto& [name, arm] : arms) {
     auto t0 = std::chrono::steady_clock::now();
     StatusOr<IkSolver> solver = IkSolver::Create(arm);
@@ -100,9 +102,10 @@ int main(int argc, char** argv) {
     t0 = std::chrono::steady_clock::now();
     const std::vector<StatusOr<IkResult>> two = solver->SolveBatch(targets, 2);
     const double two_s = Seconds(t0);
-    size_t solutions = 0, certified = 0, found = 0;
+    size_t solutions = 0, certified = 0, found = 0, unresolved = 0;
     for (size_t t = 0; t < one.size(); ++t) {
       if (!one[t].ok()) continue;
+      unresolved += one[t]->unresolved_clusters > 0;
       bool hit = false;
       for (const IkSolution& s : one[t]->solutions) {
         ++solutions;
@@ -128,11 +131,11 @@ int main(int argc, char** argv) {
     }
     std::sort(pipeline.begin(), pipeline.end());
     const double pipeline_s = pipeline[pipeline.size() / 2];
-    fmt::print("{:<18} {:>9.1f} {:>10.1f} {:>10.1f} {:>6.2f}x {:>10.1f} {:>10.1f} {:>8.2f} {:>8.1f} {:>8}  {}\n",
+    fmt::print("{:<18} {:>9.1f} {:>10.1f} {:>10.1f} {:>6.2f}x {:>10.1f} {:>10.1f} {:>8.2f} {:>8.1f} {:>9} {:>5}  {}\n",
                name, build_s * 1e3, one_s / count * 1e6, two_s / count * 1e6, one_s / two_s, median_s * 1e6,
                pipeline_s * 1e6,
                static_cast<double>(solutions) / count, solutions ? 100.0 * certified / solutions : 0.0,
-               fmt::format("{}/{}", found, count), solver->plan());
+               fmt::format("{}/{}", found, count), unresolved, solver->plan());
   }
   return 0;
 }
