@@ -5,7 +5,8 @@ packages=(build-essential cmake libeigen3-dev libboost-dev libboost-graph-dev li
           nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev coinor-libclp-dev
           libplplot-dev plplot-driver-cairo
           libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
-          libocct-visualization-dev libocct-ocaf-dev libocct-data-exchange-dev)
+          libocct-visualization-dev libocct-ocaf-dev libocct-data-exchange-dev
+          pybind11-dev python3-dev python3-numpy python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
