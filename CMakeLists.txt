@@ -23,6 +23,7 @@ option(CONSTRAINT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(CONSTRAINT_WITH_TBB "Parallel branch and prune on oneTBB (--threads)" ON)
 option(CONSTRAINT_WITH_CLP "The LP pruner plugin on CoinOR Clp (plugins/lp)" ON)
 option(CONSTRAINT_WITH_OCCT "The STEP assembly plugin on OpenCASCADE (plugins/step)" ON)
+option(CONSTRAINT_BUILD_PYTHON "The Python module on pybind11 (python/), when Python 3 and pybind11 are found" ON)
 
 set(CONSTRAINT_WARNING_FLAGS -Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -67,6 +68,35 @@ if(CONSTRAINT_WITH_TBB)
   if(NOT TBB_FOUND)
     message(WARNING "oneTBB not found: building without parallel search (CONSTRAINT_WITH_TBB=OFF)")
     set(CONSTRAINT_WITH_TBB OFF)
+  endif()
+endif()
+
+if(CONSTRAINT_BUILD_PYTHON AND (CONSTRAINT_SANITIZE OR CONSTRAINT_BUILD_FUZZERS))
+  # A sanitized module would need the sanitizer runtime preloaded into the interpreter.
+  message(STATUS "Python module not built in a sanitized build (CONSTRAINT_BUILD_PYTHON=OFF)")
+  set(CONSTRAINT_BUILD_PYTHON OFF)
+endif()
+if(CONSTRAINT_BUILD_PYTHON AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  # The interpreter scripts/deps.sh's packages (python3-numpy, python3-pytest) serve is
+  # taken over a python3 earlier on PATH that lacks them (pyenv, a bare venv);
+  # -DPython3_EXECUTABLE=... chooses another.
+  find_program(CONSTRAINT_PYTHON_ON_PATH python3)
+  mark_as_advanced(CONSTRAINT_PYTHON_ON_PATH)
+  execute_process(COMMAND ${CONSTRAINT_PYTHON_ON_PATH} -c "import numpy, pytest"
+                  RESULT_VARIABLE constraint_python_on_path_lacks OUTPUT_QUIET ERROR_QUIET)
+  if(NOT constraint_python_on_path_lacks EQUAL 0)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the module")
+  endif()
+endif()
+if(CONSTRAINT_BUILD_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(WARNING "Python 3 (python3-dev) or pybind11 (pybind11-dev) not found: the Python "
+                    "module is not built (CONSTRAINT_BUILD_PYTHON=OFF; scripts/deps.sh installs them)")
+    set(CONSTRAINT_BUILD_PYTHON OFF)
   endif()
 endif()
 
@@ -136,4 +166,7 @@ endif()
 if(CONSTRAINT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CONSTRAINT_BUILD_PYTHON)  # after enable_testing(): python/ adds its pytest files to ctest
+  add_subdirectory(python)
 endif()
