@@ -169,6 +169,7 @@ Args:
 Raises:
     ValueError: an invalid assembly (the message names the item and the field) or a
         bad option value.
+    TypeError: an option of the wrong type or an unknown option.
     RuntimeError: any other failure of the solve.)doc")
       .def_property_readonly("bodies", &PyAssembly::body_names, "The bodies' names, in order.")
       .def_property_readonly("joints", &PyAssembly::joint_names, "The joints' names, in order.")
