@@ -133,7 +133,7 @@ void BindAssembly(py::module_& m) {
 A joint's motion M(q) relates its two frames, X_b = X_a . F_a . M(q) . F_b^-1, so the
 frames coincide at q = 0; a joint acts about or along the z axis of its frames. The
 assembly is validated when it is solved (names, bodies, frames, ranges), so that it
-stays editable; copies are independent.)doc")
+stays editable; copy.copy and copy.deepcopy give an independent assembly.)doc")
       .def(py::init<>(), "An empty assembly.")
       .def("add_body", &PyAssembly::AddBody, py::arg("name"), py::arg("fixed") = false,
            R"doc(Add a rigid body; fixed bodies together are the ground.)doc")
@@ -173,10 +173,13 @@ Raises:
     RuntimeError: any other failure of the solve.)doc")
       .def_property_readonly("bodies", &PyAssembly::body_names, "The bodies' names, in order.")
       .def_property_readonly("joints", &PyAssembly::joint_names, "The joints' names, in order.")
+      .def("__copy__", [](const PyAssembly& a) { return PyAssembly(a); }, "An independent copy.")
+      .def("__deepcopy__", [](const PyAssembly& a, const py::dict&) { return PyAssembly(a); }, py::arg("memo"),
+           "An independent copy (the same as __copy__: nothing is shared).")
       .def("__repr__", [](const PyAssembly& a) {
         return "<constraint.Assembly: " + std::to_string(a.body_names().size()) + " bodies, " +
                std::to_string(a.joint_names().size()) + " joints>";
-      });
+      }, "The numbers of bodies and joints.");
 }
 
 }  // namespace constraint::python

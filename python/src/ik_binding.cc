@@ -191,8 +191,9 @@ void BindIk(py::module_& m) {
 
 What to eliminate is chosen when it is built (by searching a few sample targets), so each
 target then costs one formulation and one search. Every solution within the joint
-limits is returned, certified where a root is proven. Copies are independent; solve and
-solve_batch may run from several threads.)doc")
+limits is returned, certified where a root is proven. copy.copy and copy.deepcopy give an
+independent solver of the same arm and plan; solve and solve_batch may run from several
+threads.)doc")
       .def(py::init(&MakeSolver), py::arg("arm"), py::arg("plan_samples") = 3, py::arg("sigma") = py::none(),
            R"doc(Build the solver of an arm.
 
@@ -232,6 +233,9 @@ Returns:
 Raises:
     ValueError: Ts is not (N, 4, 4), threads is out of [1, 1024], or a target is not a
         finite rigid transform (the message names its index).)doc")
+      .def("__copy__", [](const IkSolver& s) { return IkSolver(s); }, "An independent copy.")
+      .def("__deepcopy__", [](const IkSolver& s, const py::dict&) { return IkSolver(s); }, py::arg("memo"),
+           "An independent copy (the same as __copy__: nothing is shared).")
       .def_property_readonly("variable_names", &IkSolver::variable_names,
                              "The joint variables (theta1, d2...), the order of each solution's joints.")
       .def_property_readonly("plan", &IkSolver::plan,

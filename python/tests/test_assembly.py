@@ -106,3 +106,13 @@ def test_invalid_assembly_raises_value_error():
         a.add_joint("x", "spherical", "ground", np.eye(4), "ground", np.eye(4), range=(0, 1))
     with pytest.raises(ValueError, match="placement"):
         four_bar().solve(placement=[np.eye(4)])
+
+
+def test_copies_are_independent():
+    import copy
+    a = four_bar()
+    b = copy.deepcopy(a)
+    b.add_body("extra")
+    assert a.bodies == ["ground", "crank", "coupler", "rocker"]
+    assert copy.copy(a).joints == a.joints
+    assert len(b.solve()["solutions"]) == 2

@@ -112,3 +112,13 @@ def test_bad_input_raises_value_error(puma, data_dir, tmp_path):
         constraint.IkSolver([{"joint": "X"}])
     with pytest.raises(ValueError, match=r"links\[0\]: unknown field 'alpah'"):
         constraint.IkSolver([{"joint": "R", "alpah": 1.0}])
+
+
+def test_copy_solves_the_same(puma):
+    import copy
+    _, links, solver = puma
+    twin = copy.deepcopy(solver)
+    assert twin.plan == solver.plan
+    _, targets = planted_targets(links, 1, seed=23)
+    a, b = twin.solve(targets[0]), solver.solve(targets[0])
+    assert [s["joints"].tolist() for s in a["solutions"]] == [s["joints"].tolist() for s in b["solutions"]]
