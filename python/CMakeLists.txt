@@ -35,17 +35,20 @@ if(BUILD_SHARED_LIBS)
 endif()
 install(TARGETS constraint_python LIBRARY DESTINATION ${CONSTRAINT_PYTHON_INSTALL_DIR})
 
-# One ctest test per file of python/tests (label "fast"), on the module of this build.
+# One ctest test per file of python/tests (label "fast"), on the module of this build;
+# nothing is written into the source tree (no pytest cache, no bytecode).
+set(constraint_python_tests_run OFF)
 if(CONSTRAINT_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
                   RESULT_VARIABLE constraint_python_test_deps OUTPUT_QUIET ERROR_QUIET)
-  if(NOT constraint_python_test_deps EQUAL 0)
+  if(constraint_python_test_deps EQUAL 0)
+    set(constraint_python_tests_run ON)
+  else()
     message(WARNING "numpy or pytest missing for ${Python3_EXECUTABLE} (python3-numpy, "
                     "python3-pytest; scripts/deps.sh installs them): the Python tests are not added")
-    set(constraint_python_test_deps OFF)
   endif()
 endif()
-if(CONSTRAINT_BUILD_TESTS AND NOT constraint_python_test_deps STREQUAL "OFF")
+if(constraint_python_tests_run)
   file(GLOB constraint_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test_file ${constraint_python_tests})
     get_filename_component(test_name ${test_file} NAME_WE)
@@ -53,6 +56,6 @@ if(CONSTRAINT_BUILD_TESTS AND NOT constraint_python_test_deps STREQUAL "OFF")
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(Python.${test_name} PROPERTIES TIMEOUT 600 LABELS fast
-      ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:constraint_python>;CONSTRAINT_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+      ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:constraint_python>;CONSTRAINT_DATA_DIR=${PROJECT_SOURCE_DIR}/data;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
