@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
     const std::vector<StatusOr<IkResult>> two = solver->SolveBatch(targets, 2);
     const double two_s = Seconds(t0);
     size_t solutions = 0, certified = 0, found = 0, unresolved = 0;
+    std::vector<std::string> missed;  // targets whose planted joint values were not found
     for (size_t t = 0; t < one.size(); ++t) {
       if (!one[t].ok()) continue;
       unresolved += one[t]->unresolved_clusters > 0;
@@ -117,6 +118,9 @@ int main(int argc, char** argv) {
         hit = hit || d < 1e-6;
       }
       found += hit;
+      if (!hit) missed.push_back(fmt::format("target {}: {} solutions, {} unresolved clusters, {}", t,
+                                             one[t]->solutions.size(), one[t]->unresolved_clusters,
+                                             one[t]->complete ? "complete" : "incomplete"));
     }
     // The whole pipeline per target (formulation, the planner's race, the search).
     const int pipeline_targets = std::min(count, 50);
@@ -136,6 +140,7 @@ int main(int argc, char** argv) {
                pipeline_s * 1e6,
                static_cast<double>(solutions) / count, solutions ? 100.0 * certified / solutions : 0.0,
                fmt::format("{}/{}", found, count), unresolved, solver->plan());
+    for (const std::string& m : missed) fmt::print("    planted values not found: {}\n", m);
   }
   return 0;
 }
