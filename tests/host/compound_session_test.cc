@@ -42,7 +42,11 @@ TEST(CompoundSessionTest, AHostAddsAnAngleJointThroughItsChain) {
   builder.AddJoint({"ball", JointType::kSpherical, "ground", on_ground, "arm", on_arm, {}});
   StatusOr<Assembly> assembly = builder.Build();
   ASSERT_TRUE(assembly.ok()) << assembly.status().message();
-  StatusOr<AssemblySession> session = AssemblySession::Create(std::move(assembly).value());
+  // σ = 1e-2: the drag follows a part that moves, each step projected from its motion
+  // set; the modes are refined by Newton beyond σ either way.
+  SessionOptions options;
+  options.solver.sigma = 1e-2;
+  StatusOr<AssemblySession> session = AssemblySession::Create(std::move(assembly).value(), options);
   ASSERT_TRUE(session.ok()) << session.status().message();
   std::vector<Mat4> placement = {Mat4::Identity(), arm};
   placement.insert(placement.end(), e->poses.begin(), e->poses.end());
