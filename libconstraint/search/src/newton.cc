@@ -9,15 +9,15 @@
 namespace constraint {
 namespace {
 
-// Matrix and Vector are Eigen types, fixed-capacity for small systems so that no
-// iteration allocates (WithSystemTypes).
-template <typename Matrix, typename Vector>
-NewtonResult Newton(std::span<const DenseMultiAffine> equations, std::vector<double> x0,
-                    const NewtonOptions& options) {
-  const int n = static_cast<int>(x0.size());
-  const int m = static_cast<int>(equations.size());
+// The iteration every form shares: minimum-norm Newton steps from `start` on m residuals.
+// `linearize(x, f, J)` fills the residuals and the Jacobian at x, `residuals(x, f)` the
+// residuals alone (for the final one). Matrix and Vector are Eigen types, fixed-capacity
+// for small systems so that no iteration allocates (WithSystemTypes).
+template <typename Matrix, typename Vector, typename Linearize, typename Residuals>
+NewtonResult Iterate(const Vector& start, int m, Linearize&& linearize, Residuals&& residuals,
+                     const NewtonOptions& options) {
+  const int n = static_cast<int>(start.size());
   NewtonResult result;
-  const Vector start = Eigen::Map<const Eigen::VectorXd>(x0.data(), n);
   Vector x = start;
   Vector f(m);
   Matrix jacobian(m, n);
@@ -25,7 +25,7 @@ NewtonResult Newton(std::span<const DenseMultiAffine> equations, std::vector<dou
   cod.setThreshold(1e-8);
   Vector step(n);
   for (int it = 0; it < options.max_iterations; ++it) {
-    EvaluateWithJacobian(equations, x, &f, &jacobian);
+    linearize(x, &f, &jacobian);
     cod.compute(jacobian);
     f = -f;
     step = cod.solve(f);
@@ -43,15 +43,28 @@ NewtonResult Newton(std::span<const DenseMultiAffine> equations, std::vector<dou
     }
   }
   if (x.allFinite()) {
-    for (int j = 0; j < m; ++j) {
-      f(j) = equations[j].Evaluate(std::span<const double>(x.data(), n));
-    }
+    residuals(x, &f);
     result.residual = m ? f.cwiseAbs().maxCoeff() : 0.0;
   } else {
     result.converged = false;
   }
   result.x.assign(x.data(), x.data() + n);
   return result;
+}
+
+template <typename Matrix, typename Vector>
+NewtonResult Newton(std::span<const DenseMultiAffine> equations, std::vector<double> x0,
+                    const NewtonOptions& options) {
+  const int n = static_cast<int>(x0.size());
+  const int m = static_cast<int>(equations.size());
+  const Vector start = Eigen::Map<const Eigen::VectorXd>(x0.data(), n);
+  return Iterate<Matrix, Vector>(
+      start, m,
+      [&](const Vector& x, Vector* f, Matrix* jacobian) { EvaluateWithJacobian(equations, x, f, jacobian); },
+      [&](const Vector& x, Vector* f) {
+        for (int j = 0; j < m; ++j) (*f)(j) = equations[j].Evaluate(std::span<const double>(x.data(), n));
+      },
+      options);
 }
 
 }  // namespace
@@ -77,52 +90,28 @@ NewtonResult NewtonSolve(std::span<const DenseMultiAffine> equations, const Equa
   const int n = static_cast<int>(x0.size());
   const int m0 = static_cast<int>(equations.size());
   const int m = m0 + static_cast<int>(couplings.size());
-  NewtonResult result;
   const Eigen::VectorXd start = Eigen::Map<const Eigen::VectorXd>(x0.data(), n);
-  Eigen::VectorXd x = start, f0, f(m), step(n);
-  Eigen::MatrixXd j0, jacobian(m, n);
-  auto evaluate = [&] {
+  Eigen::VectorXd f0;
+  Eigen::MatrixXd j0;
+  auto linearize = [&](const Eigen::VectorXd& x, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
     EvaluateWithJacobian(equations, x, &f0, &j0);
-    jacobian.setZero();
-    f.head(m0) = f0;
-    jacobian.topRows(m0) = j0;
+    jacobian->setZero();
+    f->head(m0) = f0;
+    jacobian->topRows(m0) = j0;
     for (size_t c = 0; c < couplings.size(); ++c) {
       const CouplingEquation& e = couplings[c];
       double da = 0.0, db = 0.0;
       const int row = m0 + static_cast<int>(c);
-      f(row) = CouplingResidualAt(e, system.variables(), far_charts,
-                                  std::span<const double>(x.data(), static_cast<size_t>(n)), &da, &db);
-      if (e.a >= 0) jacobian(row, e.a) += da;
-      if (e.b >= 0) jacobian(row, e.b) += db;
+      (*f)(row) = CouplingResidualAt(e, system.variables(), far_charts,
+                                     std::span<const double>(x.data(), static_cast<size_t>(n)), &da, &db);
+      if (e.a >= 0) (*jacobian)(row, e.a) += da;
+      if (e.b >= 0) (*jacobian)(row, e.b) += db;
     }
   };
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(m, n);
-  cod.setThreshold(1e-8);
-  for (int it = 0; it < options.max_iterations; ++it) {
-    evaluate();
-    cod.compute(jacobian);
-    step = cod.solve(Eigen::VectorXd(-f));
-    if (!step.allFinite()) break;
-    x += step;
-    result.iterations = it + 1;
-    result.jacobian_rank = static_cast<int>(cod.rank());
-    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > options.divergence_bound ||
-        (x - start).cwiseAbs().maxCoeff() > options.max_distance) {
-      break;
-    }
-    if (step.cwiseAbs().maxCoeff() <= options.step_tolerance * (1 + x.cwiseAbs().maxCoeff())) {
-      result.converged = true;
-      break;
-    }
-  }
-  if (x.allFinite()) {
-    evaluate();
-    result.residual = f.cwiseAbs().maxCoeff();
-  } else {
-    result.converged = false;
-  }
-  result.x.assign(x.data(), x.data() + n);
-  return result;
+  Eigen::MatrixXd unused(m, n);
+  return Iterate<Eigen::MatrixXd, Eigen::VectorXd>(
+      start, m, linearize, [&](const Eigen::VectorXd& x, Eigen::VectorXd* f) { linearize(x, f, &unused); },
+      options);
 }
 
 std::vector<double> StepAlongSolutionSet(std::span<const DenseMultiAffine> equations,
