@@ -29,3 +29,10 @@ add_executable(couplings_bench couplings.cc)
 set_target_properties(couplings_bench PROPERTIES OUTPUT_NAME couplings)
 target_link_libraries(couplings_bench PRIVATE constraint::constraint fmt::fmt)
 target_compile_options(couplings_bench PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+
+# The elimination planner beside every candidate it chooses from, searched to the end.
+add_executable(planner_bench planner.cc)
+set_target_properties(planner_bench PROPERTIES OUTPUT_NAME planner)
+target_link_libraries(planner_bench PRIVATE constraint::constraint fmt::fmt)
+target_compile_options(planner_bench PRIVATE ${CONSTRAINT_WARNING_FLAGS})
+target_compile_definitions(planner_bench PRIVATE CONSTRAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

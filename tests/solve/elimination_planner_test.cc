@@ -125,6 +125,33 @@ TEST(EliminationPlannerTest, AgreesWithThePlainSearchOnTheRobots) {
   }
 }
 
+// The structure decides, and the race against it costs a fifth of the search: the
+// challengers (the next candidate and the plain system) process at most a fifth of the
+// favourite's boxes, plus one minimum slice each. Before, every candidate raced to the
+// winner's cost (6r-16: 5,582 boxes for a 278-box search). The choices are the thesis's
+// (Tables 6.1, 6.2) and §6.2.1's pairs at once where the pairs are alike (Dietmaier).
+TEST(EliminationPlannerTest, TheRaceCostsAFifthOfTheSearch) {
+  struct Case {
+    const char* name;
+    const char* chosen;
+  };
+  for (const Case& c : {Case{"6r-16-solutions", "eliminate theta1, theta6"},
+                        Case{"6r-bad-eg0", "eliminate theta4, theta5, theta6"},
+                        Case{"puma560-ik", "eliminate theta4, theta5, theta6"},
+                        Case{"dietmaier-6r", "the 6 pairs at once"},
+                        Case{"bricard-trihedral-6r", "plain system"}}) {
+    SCOPED_TRACE(c.name);
+    const Problem m = testing::LoadMechanism(c.name);
+    const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+    const EliminationPlan plan = PlanElimination(system, m.solver);
+    ASSERT_TRUE(plan.search.summary.complete()) << plan.reason;
+    EXPECT_EQ(plan.chosen.description.rfind(c.chosen, 0), 0u) << plan.reason;
+    const std::int64_t search = plan.search.summary.processed_boxes;
+    const std::int64_t challengers = plan.probe_boxes - search;
+    EXPECT_LE(challengers, search / 5 + 2 * 7) << plan.reason;  // 7: a challenger's minimum slice
+  }
+}
+
 // The race reports progress (the candidate furthest ahead), never backwards, up to 1
 // when the winner completes: 6r-16 races six formulations and eliminates theta1, theta6.
 TEST(EliminationPlannerTest, TheRaceReportsProgressUpToOne) {

@@ -157,23 +157,71 @@ std::string MultiAffinePolynomial::ToString(const std::vector<std::string>& name
   return out.str();
 }
 
+namespace {
+
+using Term = MultiAffinePolynomial::Term;
+
+// The sum of two sorted term lists (b's coefficients times `sign`), merged in one pass:
+// the formulation adds and multiplies thousands of these, and sorting the concatenation
+// each time was most of its cost. Each coefficient is the one sum a + (±b), as before.
+std::vector<Term> MergedSum(const std::vector<Term>& a, const std::vector<Term>& b, double sign) {
+  std::vector<Term> out;
+  out.reserve(a.size() + b.size());
+  size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].monomial < b[j].monomial)) {
+      out.push_back(a[i++]);
+    } else if (i == a.size() || b[j].monomial < a[i].monomial) {
+      out.push_back({b[j].monomial, sign * b[j].coefficient});
+      ++j;
+    } else {
+      const double sum = a[i].coefficient + sign * b[j].coefficient;
+      if (sum != 0.0) out.push_back({a[i].monomial, sum});
+      ++i, ++j;
+    }
+  }
+  return out;
+}
+
+bool IsConstant(const std::vector<Term>& terms) {
+  return terms.size() == 1 && terms[0].monomial == 0;
+}
+
+}  // namespace
+
 MultiAffinePolynomial operator+(const MultiAffinePolynomial& a, const MultiAffinePolynomial& b) {
-  std::vector<MultiAffinePolynomial::Term> terms = a.terms_;
-  terms.insert(terms.end(), b.terms_.begin(), b.terms_.end());
-  return MultiAffinePolynomial(std::move(terms));
+  MultiAffinePolynomial sum;
+  sum.terms_ = MergedSum(a.terms_, b.terms_, 1.0);
+  return sum;
 }
 
 MultiAffinePolynomial operator-(const MultiAffinePolynomial& a) {
-  std::vector<MultiAffinePolynomial::Term> terms = a.terms_;
-  for (auto& t : terms) t.coefficient = -t.coefficient;
-  return MultiAffinePolynomial(std::move(terms));
+  MultiAffinePolynomial negated = a;
+  for (auto& t : negated.terms_) t.coefficient = -t.coefficient;
+  return negated;
 }
 
 MultiAffinePolynomial operator-(const MultiAffinePolynomial& a, const MultiAffinePolynomial& b) {
-  return a + (-b);
+  MultiAffinePolynomial difference;
+  difference.terms_ = MergedSum(a.terms_, b.terms_, -1.0);
+  return difference;
 }
 
 MultiAffinePolynomial operator*(const MultiAffinePolynomial& a, const MultiAffinePolynomial& b) {
+  // A constant factor keeps the other's order: scaled in place (a product that
+  // underflows to zero is dropped, as the general case drops it).
+  if (IsConstant(a.terms_) || IsConstant(b.terms_)) {
+    const bool a_constant = IsConstant(a.terms_);
+    const double scale = a_constant ? a.terms_[0].coefficient : b.terms_[0].coefficient;
+    MultiAffinePolynomial product;
+    const std::vector<Term>& other = a_constant ? b.terms_ : a.terms_;
+    product.terms_.reserve(other.size());
+    for (const Term& t : other) {
+      const double c = a_constant ? scale * t.coefficient : t.coefficient * scale;
+      if (c != 0.0) product.terms_.push_back({t.monomial, c});
+    }
+    return product;
+  }
   if (a.variables() & b.variables()) {
     throw std::invalid_argument(
         "MultiAffinePolynomial: the product of two polynomials sharing a variable is not "

@@ -133,8 +133,6 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
   }
 
   ReducedLoop result{LoopClosure(left), {}, std::nullopt};
-  const DualQuaternion<MultiAffinePolynomial> l = result.left.Expand();
-  const DualQuaternion<MultiAffinePolynomial> l_mag = result.left.ExpandMagnitudes();
 
   // The right side's constants are known within their radii, so the exact C_r lies
   // within δC_r of the computed one (the growth of its magnitudes when each constant is
@@ -176,6 +174,10 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
   qr.setThreshold(1e-12);
   const int rank = static_cast<int>(qr.rank());
   if (rank >= 8) return Status::Error("elimination: the right side spans every component");
+  // The left side is expanded only now: a right side that spans every component (three
+  // axes that do not meet) is refused before the larger expansion.
+  const DualQuaternion<MultiAffinePolynomial> l = result.left.Expand();
+  const DualQuaternion<MultiAffinePolynomial> l_mag = result.left.ExpandMagnitudes();
   if (std::popcount(right_vars) == 2 && next == 4 && rank == 4) {
     // Eq. 6.20 with C_r⁺ for R⁻¹Q₁ᵀ; the columns are the monomials 1, t_a, t_b, t_a t_b.
     const Eigen::MatrixXd pinv = cr.completeOrthogonalDecomposition().pseudoInverse();

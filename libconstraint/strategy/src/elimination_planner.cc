@@ -13,9 +13,14 @@
 namespace constraint {
 namespace {
 
-constexpr std::int64_t kMinimumRootBudget = 128;
-constexpr std::int64_t kDecisionBoxes = 5000;
+// The challengers' share of the race: together they process at most this many boxes
+// per box of the favourite (docs/ARCHITECTURE.md, "The elimination planner").
+constexpr double kChallengerShare = 0.2;
+// A slice of a search between two turns of the race, in boxes of the favourite.
+constexpr std::int64_t kMinimumSlice = 64;
 constexpr double kPhaseTwoBoxesPerRoot = 3.0;
+// A pair's separation this many times the next one's: the structure decides for it.
+constexpr double kClearSeparation = 2.0;
 
 struct Line {
   double p[3];  // a point
@@ -40,17 +45,26 @@ Line AxisAfter(const DualQuaternion<double>& constant) {
   return line;
 }
 
-// Whether the local z axis and `other` intersect or are parallel.
-bool MeetsZAxis(const Line& other, double length_scale) {
+// How far the local z axis and `other` are from meeting: the sine of their angle times
+// their distance over the loop's size, 0 when they intersect or are parallel.
+double SeparationFromZAxis(const Line& other, double length_scale) {
   const double cross[3] = {-other.d[1], other.d[0], 0.0};  // e_z × d
   const double s = std::hypot(cross[0], cross[1]);
-  if (s < 1e-9) return true;  // parallel
+  if (s < 1e-9) return 0.0;  // parallel
   const double distance = std::abs(other.p[0] * cross[0] + other.p[1] * cross[1]) / s;
-  return distance < 1e-9 * length_scale;
+  if (distance < 1e-9 * length_scale) return 0.0;
+  return s * distance / length_scale;
 }
 
-std::vector<LoopElimination> LoopOptions(const EquationSystem& full, int l,
-                                         std::vector<std::string>* rejected) {
+// One elimination a loop allows.
+struct LoopOption {
+  LoopElimination elimination;
+  double separation = 1.0;  // of a pair's axes (SeparationFromZAxis); 1 for a triple
+};
+
+// The loop's runs of `length` consecutive angles that no other loop shares.
+std::vector<LoopOption> LoopOptions(const EquationSystem& full, int l, int length,
+                                    std::vector<std::string>* rejected) {
   const std::vector<LoopFactor>& factors = full.loops()[l].factors();
   Monomial shared = 0;
   for (size_t o = 0; o < full.loops().size(); ++o) {
@@ -68,9 +82,8 @@ std::vector<LoopElimination> LoopOptions(const EquationSystem& full, int l,
   const int m = static_cast<int>(positions.size());
   const int n = static_cast<int>(factors.size());
   const std::vector<std::string> names = full.VariableNames();
-  std::vector<LoopElimination> options;
-  for (int length = 3; length >= 2; --length) {
-    if (m <= length) continue;
+  std::vector<LoopOption> options;
+  if (m > length) {
     for (int s = 0; s < m; ++s) {
       Monomial mask = 0;
       bool ok = true;
@@ -82,19 +95,21 @@ std::vector<LoopElimination> LoopOptions(const EquationSystem& full, int l,
         label += (k ? ", " : "") + names[f.variable];
       }
       if (!ok) continue;
+      LoopOption option{{l, mask, EliminationSplit::kWithTrailingConstant}, 1.0};
       if (length == 2) {
         // The constants between the two joints place the second axis in the first's frame.
         DualQuaternion<double> between{{1, 0, 0, 0}, {0, 0, 0, 0}};
         for (int i = positions[s] + 1; i != positions[(s + 1) % m]; i = (i + 1) % n) {
           between = between * factors[static_cast<size_t>(i)].constant;
         }
-        if (MeetsZAxis(AxisAfter(between), scale)) {
+        option.separation = SeparationFromZAxis(AxisAfter(between), scale);
+        if (option.separation == 0.0) {
           rejected->push_back(label + ": the axes intersect or are parallel, so eliminating "
                                       "them leaves a larger solution set (thesis §6.2.1)");
           continue;
         }
       }
-      options.push_back({l, mask, EliminationSplit::kWithTrailingConstant});
+      options.push_back(option);
     }
   }
   return options;
@@ -124,36 +139,33 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
   if (!rejected) rejected = &ignored;
   // Per loop, its options of the most variables (a triple beats a pair: fewer
   // variables in phase 1, and the loops' phase-2 searches are independent anyway).
-  std::vector<std::vector<LoopElimination>> per_loop;
+  std::vector<std::vector<LoopOption>> per_loop;
   std::vector<EliminatedSystem> single;  // the options' own reduced systems, in order
   for (size_t l = 0; l < full.loops().size(); ++l) {
     if (full.loops()[l].variables() == 0) continue;
     bool has_equation = false;
     for (const Equation& e : full.equations()) has_equation = has_equation || e.loop == static_cast<int>(l);
     if (!has_equation) continue;  // an implied loop (redundant, cyclic permutation)
-    std::vector<LoopElimination> options;
-    std::vector<EliminatedSystem> alone;  // each option's reduced system on its own
-    for (const LoopElimination& o : LoopOptions(full, static_cast<int>(l), rejected)) {
-      StatusOr<EliminatedSystem> reduced = EliminateVariables(full, {o});
-      if (!reduced.ok()) continue;  // e.g. three axes that do not meet
-      options.push_back(o);
-      alone.push_back(std::move(reduced).value());
-    }
-    int most = 0;
-    for (const LoopElimination& o : options) most = std::max(most, std::popcount(o.variables));
-    std::vector<LoopElimination> kept;
-    for (size_t k = 0; k < options.size(); ++k) {
-      if (std::popcount(options[k].variables) < most) continue;
-      kept.push_back(options[k]);
-      single.push_back(std::move(alone[k]));
+    // Pairs only where no triple is left: the triples' reduced systems are smaller.
+    std::vector<LoopOption> kept;
+    for (int length = 3; length >= 2 && kept.empty(); --length) {
+      for (const LoopOption& o : LoopOptions(full, static_cast<int>(l), length, rejected)) {
+        StatusOr<EliminatedSystem> reduced = EliminateVariables(full, {o.elimination});
+        if (!reduced.ok()) continue;  // e.g. three axes that do not meet
+        kept.push_back(o);
+        single.push_back(std::move(reduced).value());
+      }
     }
     if (!kept.empty()) per_loop.push_back(std::move(kept));
   }
   std::vector<EliminationCandidate> candidates;
   // §6.2.1: a loop's pairs all at once, as redundant reduced equations (no phase 2
   // search; every variable stays), for a single loop whose options are pairs.
-  if (per_loop.size() == 1 && per_loop[0].size() >= 2 && std::popcount(per_loop[0][0].variables) == 2) {
-    StatusOr<EliminatedSystem> reduced = EliminatePairsRedundantly(full, per_loop[0]);
+  if (per_loop.size() == 1 && per_loop[0].size() >= 2 &&
+      std::popcount(per_loop[0][0].elimination.variables) == 2) {
+    std::vector<LoopElimination> pairs;
+    for (const LoopOption& o : per_loop[0]) pairs.push_back(o.elimination);
+    StatusOr<EliminatedSystem> reduced = EliminatePairsRedundantly(full, pairs);
     if (reduced.ok()) {
       EliminationCandidate c;
       c.reduced = std::move(reduced).value();
@@ -169,7 +181,10 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
   constexpr size_t kMaxCandidates = 16;
   while (candidates.size() < kMaxCandidates) {
     EliminationCandidate c;
-    for (size_t g = 0; g < per_loop.size(); ++g) c.eliminations.push_back(per_loop[g][pick[g]]);
+    for (size_t g = 0; g < per_loop.size(); ++g) {
+      c.eliminations.push_back(per_loop[g][pick[g]].elimination);
+      c.separation = std::min(c.separation, per_loop[g][pick[g]].separation);
+    }
     if (per_loop.size() == 1) {
       c.reduced = std::move(single[pick[0]]);  // one loop: its option's system as it is
     } else if (StatusOr<EliminatedSystem> reduced = EliminateVariables(full, c.eliminations); reduced.ok()) {
@@ -186,6 +201,61 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
   return candidates;
 }
 
+namespace {
+
+// Equations a system has per unknown fewer than one: a reduced system with fewer
+// equations than unknowns has a solution set of positive dimension in phase 1, whose
+// boxes each start a phase-2 search (the triples of the Bricard loops).
+bool Underdetermined(const EquationSystem& system) {
+  return static_cast<int>(system.equations().size()) < system.num_variables();
+}
+
+// The candidates in the order the structure predicts them fastest (index into
+// `candidates`, whose first is the plain system): eliminations whose reduced systems are
+// not underdetermined, the most variables first (a triple per loop beats pairs); a
+// single loop's pairs all at once (§6.2.1) before its pairs one at a time, unless one
+// pair's axes are clearly the best separated; the plain system; the underdetermined.
+std::vector<size_t> PredictedOrder(const std::vector<EliminationCandidate>& candidates) {
+  struct Key {
+    int group;        // 0 reductions, 1 the plain system, 2 underdetermined reductions
+    int eliminated;   // variables eliminated (more first)
+    int pairs_first;  // 0 for the §6.2.1 candidate unless a pair is clearly best
+    double separation;
+  };
+  double best = 0.0, second = 0.0;  // the pairs' separations (single-pair candidates)
+  for (const EliminationCandidate& c : candidates) {
+    if (c.eliminations.size() != 1 || std::popcount(c.eliminations[0].variables) != 2) continue;
+    if (c.separation > best) second = best, best = c.separation;
+    else second = std::max(second, c.separation);
+  }
+  const bool clear_pair = best > 0 && best >= kClearSeparation * second;
+  std::vector<Key> keys;
+  for (const EliminationCandidate& c : candidates) {
+    Key k{1, 0, 1, c.separation};
+    if (c.reduced) {
+      k.group = Underdetermined(c.reduced->reduced) ? 2 : 0;
+      k.eliminated = std::popcount(c.reduced->eliminated);
+      const bool pairs_at_once = c.eliminations.empty();
+      if (pairs_at_once) k.eliminated = 2;  // it stands for the loop's pairs
+      k.pairs_first = pairs_at_once ? (clear_pair ? 1 : 0) : (clear_pair && c.separation == best ? 0 : 1);
+    }
+    keys.push_back(k);
+  }
+  std::vector<size_t> order(candidates.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const Key& x = keys[a];
+    const Key& y = keys[b];
+    if (x.group != y.group) return x.group < y.group;
+    if (x.eliminated != y.eliminated) return x.eliminated > y.eliminated;
+    if (x.pairs_first != y.pairs_first) return x.pairs_first < y.pairs_first;
+    return x.separation > y.separation;
+  });
+  return order;
+}
+
+}  // namespace
+
 EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions& options,
                                 const Pruner* pruner) {
   const auto start = std::chrono::steady_clock::now();
@@ -194,20 +264,30 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   EliminationCandidate plain;
   plain.description = "plain system";
   candidates.insert(candidates.begin(), plain);
-  // Without eliminated variables phase 2 starts one root per phase-1 box.
+  const std::vector<size_t> order = PredictedOrder(candidates);
 
-  // A fair race at the granularity of root boxes: the candidate with the fewest boxes
-  // so far takes its next root, so the first to finish has (about) the fewest boxes of
-  // all. A root may take at most four times the leader's count (at least 1024); one
-  // that needs more (the plain 3-RPS's need ~10⁵ each) is retried later with twice the
-  // budget, its spent boxes counted, so no candidate is ever dropped for good.
+  // The favourite, the structure's first choice, races the next one and the plain
+  // system (the challengers), which may process kChallengerShare boxes per box of the
+  // favourite between them. Each search goes on where its last slice stopped (the
+  // search's unfinished boxes), so the race wastes nothing but the losers' slices. A
+  // challenger wins only by finishing first (its phase 2 estimated), i.e. by needing at
+  // most a tenth of the favourite's phase-1 boxes: it then saves the favourite's search.
+  // So the race costs at most a fifth of the favourite's boxes when the structure is
+  // right, and bounds the loss to about ten times the best challenger's boxes when it
+  // is wrong.
+  std::vector<size_t> racing = {order[0]};
+  if (order.size() > 1) racing.push_back(order[1]);
+  if (std::find(racing.begin(), racing.end(), size_t{0}) == racing.end()) racing.push_back(0);
   struct Runner {
+    size_t candidate = 0;
+    double weight = 1.0;  // the share of the race's boxes it may process
     std::optional<EliminatedSystem> reduced;
     std::vector<Box> roots;
-    size_t next = 0;
+    size_t next = 0;              // the root being searched
+    std::vector<Box> pending;     // its unfinished boxes, when a slice stopped inside it
+    bool resuming = false;
     SearchResult result;
-    std::int64_t cost = 0;      // boxes processed, wasted ones included, plus phase 2's estimate
-    std::int64_t budget = 0;    // per root; 0 until a root has overflowed
+    std::int64_t cost = 0;  // boxes processed, plus phase 2's estimate once phase 1 is done
     bool phase2_counted = false;
     std::int64_t phase2_pieces = 0;  // chart combinations of the eliminated variables
     // Phase 2 of an elimination: a few boxes per root (3 on the thesis's cases), one
@@ -216,12 +296,14 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       return kPhaseTwoBoxesPerRoot * static_cast<double>(phase2_pieces) *
              static_cast<double>(result.solution_boxes.size());
     }
-    bool alive = true;
+    double Normalized() const { return static_cast<double>(cost) / weight; }
   };
-  std::vector<Runner> runners(candidates.size());
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    Runner& r = runners[c];
-    r.reduced = candidates[c].reduced;
+  std::vector<Runner> runners(racing.size());
+  for (size_t k = 0; k < racing.size(); ++k) {
+    Runner& r = runners[k];
+    r.candidate = racing[k];
+    r.weight = k == 0 ? 1.0 : kChallengerShare / static_cast<double>(racing.size() - 1);
+    r.reduced = candidates[r.candidate].reduced;
     r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
     if (r.reduced) {
       r.phase2_pieces = 1;  // 1 for redundant pairs: phase 2 checks the same boxes
@@ -233,8 +315,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
     r.result.summary.termination = Termination::kComplete;
   }
-  // The race reports the share of its roots done by the candidate furthest ahead (the
-  // winner reaches 1), never less than it reported before.
+  // The race reports the share of the favourite's roots done (1 when the winner
+  // completes), never less than it reported before.
   double reported = 0.0;
   auto report = [&](double share) {
     if (options.progress && share > reported) {
@@ -243,102 +325,76 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
   };
   int winner = -1;
-  bool decided_early = false;
   while (winner < 0) {
-    int c = -1;
-    for (size_t i = 0; i < runners.size(); ++i) {
-      if (!runners[i].alive) continue;
-      if (c < 0 || runners[i].cost < runners[c].cost) {
-        c = static_cast<int>(i);
-      }
-    }
-    if (c < 0) break;  // every candidate dropped
-    // A long race is decided early: once every candidate has spent kDecisionBoxes, the
-    // one whose count projects (by the share of its roots done) to the fewest boxes
-    // goes on alone, so racing costs about kDecisionBoxes per candidate, not a multiple
-    // of the winner's search (the C5R loop: 0.9M boxes).
-    if (runners[c].cost >= kDecisionBoxes) {
-      int best = -1;
-      double best_projection = 0.0;
-      int alive = 0;
-      for (size_t i = 0; i < runners.size(); ++i) {
-        const Runner& q = runners[i];
-        if (!q.alive) continue;
-        ++alive;
-        if (q.cost < kDecisionBoxes) {  // not every candidate has had its share yet
-          best = -1;
-          break;
-        }
-        // A candidate that has finished no root yet cannot be projected: not chosen.
-        if (q.next == 0) continue;
-        const double projection = (static_cast<double>(q.cost) + q.PhaseTwoEstimate()) *
-                                  static_cast<double>(q.roots.size()) / static_cast<double>(q.next);
-        if (best < 0 || projection < best_projection) best = static_cast<int>(i), best_projection = projection;
-      }
-      if (alive > 1 && best >= 0) {
-        for (size_t i = 0; i < runners.size(); ++i) runners[i].alive = static_cast<int>(i) == best;
-        decided_early = true;
-        continue;
-      }
+    // The runner furthest behind its share goes next (the favourite on ties).
+    size_t c = 0;
+    for (size_t i = 1; i < runners.size(); ++i) {
+      if (runners[i].Normalized() < runners[c].Normalized()) c = i;
     }
     Runner& r = runners[c];
     if (r.next == r.roots.size()) {
       // Phase 1 done: phase 2 starts one root per phase-1 box and chart piece of the
-      // eliminated variables. Counted before the win, so that a reduced system whose
-      // many solution boxes make phase 2 dear does not beat the plain one.
-      if (r.reduced && !r.phase2_counted) {
+      // eliminated variables. A challenger's is counted before its win, so that a
+      // reduced system whose many solution boxes make phase 2 dear does not beat the
+      // favourite; the favourite's phase 2 is the search's own cost, not the race's.
+      if (c != 0 && r.reduced && !r.phase2_counted) {
         r.cost += static_cast<std::int64_t>(r.PhaseTwoEstimate());
         r.phase2_counted = true;
         continue;
       }
-      winner = c;
+      winner = static_cast<int>(c);
       break;
     }
-    std::int64_t leader = -1;
+    // Its slice: the favourite's doubles its lead over the runner next behind it; a
+    // challenger's only catches up, so that it never spends more than its share.
+    double others = -1;
     for (size_t i = 0; i < runners.size(); ++i) {
-      if (static_cast<int>(i) != c && runners[i].alive) {
-        leader = leader < 0 ? runners[i].cost : std::min(leader, runners[i].cost);
-      }
+      if (i != c) others = others < 0 ? runners[i].Normalized() : std::min(others, runners[i].Normalized());
     }
-    SolverOptions root_options = options;  // its cancel token too
-    root_options.progress = nullptr;
-    if (options.progress) {
+    const double goal = others < 0 ? 0.0 : (c == 0 ? 2 * others : others) - r.Normalized();
+    std::int64_t slice = std::max<std::int64_t>(
+        static_cast<std::int64_t>(std::ceil(kMinimumSlice * r.weight)),
+        static_cast<std::int64_t>(goal * r.weight));
+    if (runners.size() == 1) slice = 0;  // alone: no slices
+    SolverOptions slice_options = options;  // its cancel token too
+    slice_options.progress = nullptr;
+    if (options.progress && c == 0) {
       const double done = static_cast<double>(r.next), roots = static_cast<double>(r.roots.size());
-      root_options.progress = [&report, done, roots](double share) { report((done + share) / roots); };
+      slice_options.progress = [&report, done, roots](double share) { report((done + share) / roots); };
     }
-    root_options.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
-    if (leader >= 0) {
-      root_options.max_boxes = std::max({kMinimumRootBudget, 2 * leader, r.budget});
-    }
+    slice_options.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+    slice_options.max_boxes = slice;
+    bool caller_limit = false;
     if (options.max_boxes > 0) {
       const std::int64_t left = options.max_boxes - r.result.summary.processed_boxes;
-      root_options.max_boxes = root_options.max_boxes > 0 ? std::min(root_options.max_boxes, left) : left;
+      if (slice == 0 || left <= slice) slice_options.max_boxes = left, caller_limit = true;
     }
-    const bool caller_limit =
-        options.max_boxes > 0 && root_options.max_boxes == options.max_boxes - r.result.summary.processed_boxes;
     // The memory limit covers the solution boxes the race keeps, too.
     if (options.max_memory_bytes > 0) {
       std::int64_t kept = 0;
       for (const Runner& q : runners) {
         kept += SolutionBoxesBytes(q.result.solution_boxes.size(), full.num_variables());
       }
-      root_options.max_memory_bytes = std::max<std::int64_t>(1, options.max_memory_bytes - kept);
+      slice_options.max_memory_bytes = std::max<std::int64_t>(1, options.max_memory_bytes - kept);
     }
-    SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, {r.roots[r.next]},
-                                 root_options, pruner);
+    const std::vector<Box> from = r.resuming ? std::move(r.pending) : std::vector<Box>{r.roots[r.next]};
+    SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, from, slice_options, pruner);
+    one.summary.initial_boxes = r.resuming ? 0 : 1;
     plan.probe_boxes += one.summary.processed_boxes;
     r.cost += one.summary.processed_boxes;
-    if (one.summary.termination == Termination::kBoxLimit && !caller_limit) {
-      // Over the race's budget: the boxes count as spent, and the root is searched
-      // again from scratch with twice the budget when this candidate is behind again.
-      r.budget = 2 * root_options.max_boxes;
-      continue;
-    }
-    ++r.next;
     SolverSummary& s = r.result.summary;
     s.AddCounts(one.summary);
     s.time_s += one.summary.time_s;
     for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
+    if (one.summary.termination == Termination::kBoxLimit && !caller_limit) {
+      // The slice is over: the root goes on from its unfinished boxes next turn.
+      r.pending = std::move(one.unfinished);
+      r.resuming = true;
+      continue;
+    }
+    r.resuming = false;
+    r.pending.clear();
+    ++r.next;
     if (!one.summary.complete()) {  // the caller's limit or cancel: return what it allowed
       s.termination = one.summary.termination;
       // A stop under the share of a limit the race left: report the caller's limit.
@@ -347,22 +403,25 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
                   : one.summary.termination == Termination::kTimeLimit
                       ? TimeLimitMessage(options.time_limit_s)
                       : one.summary.message;
-      winner = c;
+      r.result.unfinished = std::move(one.unfinished);
+      for (size_t i = r.next; i < r.roots.size(); ++i) r.result.unfinished.push_back(r.roots[i]);
+      winner = static_cast<int>(c);
     }
   }
-  if (winner < 0) winner = 0;
-  plan.chosen = candidates[static_cast<size_t>(winner)];
-  plan.search = std::move(runners[static_cast<size_t>(winner)].result);
+  Runner& won = runners[static_cast<size_t>(winner)];
+  plan.chosen = candidates[won.candidate];
+  plan.search = std::move(won.result);
+  plan.search.summary.initial_boxes = static_cast<std::int64_t>(won.roots.size());
   plan.search.summary.resolved_share = plan.search.summary.complete() ? 1.0 : 0.0;
   if (plan.search.summary.complete()) report(1.0);
   if (candidates.size() == 1) {
     plan.reason = "plain system: no loop has consecutive axes to eliminate";
   } else {
-    plan.reason = fmt::format("{}: {} of {} formulations raced ({} boxes; {} in the race)",
-                              plan.chosen.description,
-                              decided_early ? "projected to need the fewest boxes" : "finished first",
-                              candidates.size(), plan.search.summary.processed_boxes,
-                              plan.probe_boxes);
+    const std::string favourite = candidates[runners[0].candidate].description;
+    plan.reason = fmt::format(
+        "{}: {} ({} boxes; {} in the race of {} of {} formulations)", plan.chosen.description,
+        winner == 0 ? "the structure's choice" : "won the race against the structure's choice, " + favourite,
+        plan.search.summary.processed_boxes, plan.probe_boxes, runners.size(), candidates.size());
   }
   plan.probe_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

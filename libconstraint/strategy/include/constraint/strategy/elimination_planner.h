@@ -17,6 +17,11 @@ struct EliminationCandidate {
   std::vector<LoopElimination> eliminations;
   std::string description;  ///< "plain system" or e.g. "eliminate theta1, theta6".
   std::optional<EliminatedSystem> reduced;  ///< The reduced system, when eliminating.
+  /// The least separation of its eliminated pairs' axes: the sine of their angle times
+  /// their distance over the loop's size (1 without pairs). Axes near meeting leave
+  /// reduced equations near the degenerate case of thesis §6.2.1, whose searches keep
+  /// many more solution boxes: the planner tries well-separated pairs first.
+  double separation = 1.0;
 };
 
 /// The eliminations a planner may consider, from the loops' structure: runs of two
@@ -41,16 +46,19 @@ struct EliminationPlan {
   std::vector<std::string> rejected;
 };
 
-/// Races the plain system against every candidate of EliminationCandidates: each is
-/// searched under a box budget that doubles (from 256) until one completes; the first
-/// to complete, with the fewest boxes, wins. Every candidate is a correct formulation
-/// (the reduced systems are necessary conditions, and the chosen one is followed by
-/// phase 2 on the full system), so the race only decides speed, never the answer.
-/// A plan depends only on the system: a caller solving it again may keep it.
+/// Chooses by structure and races where structure may be wrong (README, "Method"): the
+/// candidates and the plain system are ordered by what their structure predicts; the
+/// first (the favourite) races the second and the plain system, which together may
+/// process a fifth of the favourite's boxes; the first to complete wins. Each search
+/// resumes where its slice stopped, so the winner's search is never repeated. Every
+/// candidate is a correct formulation (the reduced systems are necessary conditions,
+/// and the chosen one is followed by phase 2 on the full system), so the race only
+/// decides speed, never the answer. A plan depends only on the system: a caller
+/// solving it again may keep it.
 /// The race honours options.cancel, max_boxes, max_memory_bytes and time_limit_s (from
 /// the planner's start) as one search would: stopped, `search` is the candidate's
-/// incomplete search so far, with the reason. options.progress gets the share of its
-/// root boxes done by the candidate furthest ahead, 1 when the winner completes.
+/// incomplete search so far, with the reason. options.progress gets the share of the
+/// favourite's root boxes done, 1 when the winner completes.
 EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions& options,
                                 const Pruner* pruner = nullptr);
 
