@@ -61,6 +61,10 @@ inline double ConstraintResidual(const CompoundCase& c, const Mat4& wi, const Ma
       ang(r3.determinant() - 1.0);
       break;
     }
+    case CompoundJointType::kConstantVelocity:  // OndselSolver's ConstantVelocityJoint
+      len((oj - oi).norm());
+      ang(wi.block<3, 1>(0, 0).dot(wj.block<3, 1>(0, 1)) + wi.block<3, 1>(0, 1).dot(wj.block<3, 1>(0, 0)));
+      break;
   }
   return e;
 }
@@ -69,6 +73,12 @@ inline Mat4 RandomRotation(std::mt19937& rng) {
   Mat4 m = RandomRigid(rng);
   m.topRightCorner<3, 1>().setZero();
   return m;
+}
+
+/// Frame J in frame I on the constant-velocity set: Rz(α)·Rx(β)·Rz(γ) with γ = α, or
+/// γ = α + π (the other sheet). β = π is the straight position (z_J = −z_I).
+inline Mat4 ConstantVelocityRelative(double alpha, double beta, bool other_sheet) {
+  return RotZ(alpha) * RotX(beta) * RotZ(alpha + (other_sheet ? std::numbers::pi : 0.0));
 }
 
 /// A placement of frame J in frame I (without the offset) that satisfies the
@@ -103,6 +113,9 @@ inline Mat4 SatisfyingRelative(const CompoundCase& c, std::mt19937& rng, double 
                                                                  : RotZ(std::numbers::pi);
       return Trans(x, y, z) * half;
     }
+    case CompoundJointType::kConstantVelocity:
+      // A01 + A10 of Rz(α)·Rx(β)·Rz(γ) is (1 − cos β)·sin(α − γ): γ = α or α + π.
+      return ConstantVelocityRelative(turn(rng), turn(rng), u(rng) < 0);
   }
   return Mat4::Identity();
 }
@@ -123,6 +136,7 @@ inline int ExpectedFreedoms(const CompoundCase& c) {
     case CompoundJointType::kPerpendicular: return 5;
     case CompoundJointType::kAngle: return c.angle == 0 || c.angle == std::numbers::pi ? 4 : 5;
     case CompoundJointType::kNoRotation: return 3;
+    case CompoundJointType::kConstantVelocity: return 2;  // 3 at a point + 1 on the axes
   }
   return -1;
 }

@@ -186,5 +186,145 @@ TEST(CompoundJointTest, TheAxisBranchIsThePlacements) {
   EXPECT_NEAR(ChainPose(*pi, "a", id, {0.3, 0.1, 0.2, 0.5})(2, 2), -1.0, 1e-12);
 }
 
+// The coupled chain's variables: each coupling's q_b set from its q_a (ratio, offset).
+std::vector<double> Coupled(const CompoundExpansion& e, std::vector<double> q) {
+  auto index = [&](const std::string& name) {
+    size_t at = 0;
+    for (const Joint& j : e.joints) {
+      if (j.name == name) return at;
+      at += static_cast<size_t>(testing::VariableCount(j.type));
+    }
+    ADD_FAILURE() << "no chain joint " << name;
+    return size_t{0};
+  };
+  for (const Coupling& c : e.couplings) {
+    q[index(c.joint_b) + static_cast<size_t>(c.variable_b)] =
+        c.ratio * q[index(c.joint_a) + static_cast<size_t>(c.variable_a)] + c.offset.value_or(0.0);
+  }
+  return q;
+}
+
+// cos(α − γ)·sin²β of A = Rz(α)·Rx(β)·Rz(γ), from its entries: which sheet of the
+// constant-velocity set A is on (+ for γ = α, − for γ = α + π).
+double SheetSign(const Mat4& a) { return a(0, 2) * a(2, 0) - a(1, 2) * a(2, 1); }
+
+TEST(CompoundJointTest, ConstantVelocityChainStaysOnThePlacementsSheetWithTwoFreedoms) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> turn(-3.0, 3.0), bend(0.2, 2.9);
+  const testing::CompoundCase cv{CompoundJointType::kConstantVelocity};
+  for (const double size : {1e-3, 1.0, 1e3}) {
+    // β = π is straight (z_J = −z_I), π/2 a right-angle bend, and a random β.
+    for (const double beta : {std::numbers::pi, std::numbers::pi / 2, bend(rng)}) {
+      for (const bool other_sheet : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << "size=" << size << " beta=" << beta << " sheet " << other_sheet);
+        CompoundJoint joint;
+        joint.name = "cv";
+        joint.type = CompoundJointType::kConstantVelocity;
+        joint.body_a = "a", joint.body_b = "b";
+        joint.frame_a = RandomFrame(rng, size);
+        joint.frame_b = RandomFrame(rng, size);
+        const Mat4 pose_a = Scaled(testing::RandomRigid(rng), 10 * size);
+        const Mat4 rel = testing::ConstantVelocityRelative(turn(rng), beta, other_sheet);
+        const Mat4 wi = pose_a * joint.frame_a.Transform();
+        const Mat4 pose_b = wi * rel * testing::RigidInverse(joint.frame_b.Transform());
+        ASSERT_LT(testing::ConstraintResidual(cv, wi, pose_b * joint.frame_b.Transform(), size), 1e-12);
+
+        const StatusOr<CompoundExpansion> e = ExpandCompoundJoint(joint, pose_a, pose_b);
+        ASSERT_TRUE(e.ok()) << e.status().message();
+        EXPECT_EQ(e->freedoms, 2);
+        ASSERT_EQ(e->couplings.size(), 1u);
+        EXPECT_EQ(e->couplings[0].ratio, 1.0);
+        int variables = 0;
+        for (const Joint& j : e->joints) variables += testing::VariableCount(j.type);
+        EXPECT_EQ(variables - static_cast<int>(e->couplings.size()), e->freedoms);
+
+        // The virtual bodies are where the chain meets the placement: each revolute of
+        // the chain holds between the poses, and the coupled turns agree.
+        std::map<std::string, Mat4> pose = {{"a", pose_a}, {"b", pose_b}};
+        for (size_t v = 0; v < e->bodies.size(); ++v) pose[e->bodies[v].name] = e->poses[v];
+        std::map<std::string, double> turn_of;
+        for (const Joint& j : e->joints) {
+          ASSERT_EQ(j.type, JointType::kRevolute);
+          const Mat4 m = testing::RigidInverse(pose.at(j.body_a) * j.frame_a.Transform()) * pose.at(j.body_b) *
+                         j.frame_b.Transform();
+          EXPECT_LT(testing::MaxAbsDifference(m, testing::RotZ(std::atan2(m(1, 0), m(0, 0)))), 1e-9 * std::max(1.0, size))
+              << j.name;
+          turn_of[j.name] = std::atan2(m(1, 0), m(0, 0));
+        }
+        const Coupling& k = e->couplings[0];
+        EXPECT_NEAR(std::remainder(turn_of.at(k.joint_b) - k.ratio * turn_of.at(k.joint_a) - k.offset.value_or(0), 2 * std::numbers::pi), 0.0, 1e-9);
+
+        const double sheet = SheetSign(rel);
+        for (int trial = 0; trial < 6; ++trial) {
+          const std::vector<double> q = Coupled(*e, {turn(rng) / 2, turn(rng), 0.0});
+          const Mat4 wj = ChainPose(*e, "a", pose_a, q) * joint.frame_b.Transform();
+          EXPECT_LT(testing::ConstraintResidual(cv, wi, wj, size), 1e-9);
+          // The chain keeps to the placement's sheet (where the bend is not zero).
+          const double s = SheetSign(testing::RigidInverse(wi) * wj);
+          if (std::abs(sheet) > 1e-6 && std::abs(s) > 1e-6) {
+            EXPECT_GT(s * sheet, 0) << s << " " << sheet;
+          }
+          // Two independent freedoms: the 12 entries of J in I have a Jacobian of rank
+          // 2 in the two free turns (the third follows by the coupling).
+          Eigen::MatrixXd jac(12, 2);
+          auto entries = [&](const std::vector<double>& v) {
+            const Mat4 r = testing::RigidInverse(wi) * ChainPose(*e, "a", pose_a, Coupled(*e, v)) *
+                           joint.frame_b.Transform();
+            Eigen::VectorXd out(12);
+            for (int i = 0; i < 12; ++i) out(i) = r(i % 3, i / 3) / (i >= 9 ? size : 1.0);
+            return out;
+          };
+          for (int c = 0; c < 2; ++c) {
+            std::vector<double> plus = q, minus = q;
+            plus[static_cast<size_t>(c)] += 1e-6, minus[static_cast<size_t>(c)] -= 1e-6;
+            jac.col(c) = (entries(plus) - entries(minus)) / 2e-6;
+          }
+          const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jac);
+          EXPECT_GT(svd.singularValues().minCoeff(), 1e-4) << svd.singularValues().transpose();
+        }
+      }
+    }
+  }
+}
+
+TEST(CompoundJointTest, ConstantVelocityIsRegularWhereTheShaftsAreStraight) {
+  // The straight position (z_J = −z_I) is the joint's working point: the chain passes
+  // through it with both freedoms (a z-x-z chain would lose one there).
+  CompoundJoint joint;
+  joint.name = "cv";
+  joint.type = CompoundJointType::kConstantVelocity;
+  joint.body_a = "a", joint.body_b = "b";
+  const Mat4 id = Mat4::Identity();
+  // Straight, OndselSolver's set has no turn of J about its axis left: R_IᵀR_J = Rx(π).
+  const Mat4 straight = testing::Trans(0.5, -1, 2) * testing::RotZ(0.7) * testing::RotX(std::numbers::pi) *
+                        testing::RotZ(0.7);
+  joint.frame_b.origin = (testing::RigidInverse(straight) * Eigen::Vector4d(0, 0, 0, 1)).head<3>();
+  ASSERT_LT(testing::ConstraintResidual({CompoundJointType::kConstantVelocity}, id,
+                                        straight * joint.frame_b.Transform(), 1.0), 1e-12);
+  const StatusOr<CompoundExpansion> e = ExpandCompoundJoint(joint, id, straight);
+  ASSERT_TRUE(e.ok()) << e.status().message();
+  // Find the chain's values at the placement by Newton on the 9 rotation entries.
+  std::vector<double> q = {0.1, 0.1, 0.0};
+  auto residual = [&](const std::vector<double>& v) {
+    const Mat4 r = ChainPose(*e, "a", id, Coupled(*e, v)) * joint.frame_b.Transform() - straight * joint.frame_b.Transform();
+    Eigen::VectorXd out(12);
+    for (int i = 0; i < 12; ++i) out(i) = r(i % 3, i / 3);
+    return out;
+  };
+  Eigen::MatrixXd jac(12, 2);
+  for (int it = 0; it < 30; ++it) {
+    for (int c = 0; c < 2; ++c) {
+      std::vector<double> plus = q, minus = q;
+      plus[static_cast<size_t>(c)] += 1e-7, minus[static_cast<size_t>(c)] -= 1e-7;
+      jac.col(c) = (residual(plus) - residual(minus)) / 2e-7;
+    }
+    const Eigen::Vector2d step = jac.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(-residual(q));
+    q[0] += step(0), q[1] += step(1);
+  }
+  EXPECT_LT(residual(q).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jac);
+  EXPECT_GT(svd.singularValues().minCoeff(), 0.5) << svd.singularValues().transpose();
+}
+
 }  // namespace
 }  // namespace constraint

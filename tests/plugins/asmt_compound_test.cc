@@ -1,8 +1,9 @@
 // The .asmt joints the model's compound chains carry (compound_joint.h; README, "FreeCAD
 // assembly files"): Angle, ParallelAxes, Perpendicular, NoRotation and LineInPlane, each
 // with a ball at the same markers (a loop), solved at the file's placement; the solved
-// poses satisfy OndselSolver's definition computed on plain matrices. The cams are
-// refused by name with the reason.
+// poses satisfy OndselSolver's definition computed on plain matrices; the
+// constant-velocity joint as its chain and coupling. The cams are refused by name with
+// the reason.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -152,6 +153,50 @@ TEST(AsmtCompoundTest, MotionsDriveTheVariableThatIsTheirMotionOrAreNotApplied) 
   }
   ASSERT_EQ(f->warnings.size(), 1u);
   EXPECT_NE(f->warnings[0].find("cannot drive joint 'J' (AngleJoint)"), std::string::npos) << f->warnings[0];
+}
+
+// OndselSolver's ConstantVelocityJoint: J's origin at I's, x_I·y_J + y_I·x_J = 0.
+double ConstantVelocityResidual(const Eigen::Matrix4d& wi, const Eigen::Matrix4d& wj) {
+  const double apart = (wj.block<3, 1>(0, 3) - wi.block<3, 1>(0, 3)).norm();
+  const double axes = wi.block<3, 1>(0, 0).dot(wj.block<3, 1>(0, 1)) + wi.block<3, 1>(0, 1).dot(wj.block<3, 1>(0, 0));
+  return std::max(apart, std::abs(axes));
+}
+
+TEST(AsmtCompoundTest, ConstantVelocityJointAssemblesAsItsChainAndCoupling) {
+  // Straight (z_J = −z_I) with parallel axes at the same markers: rigid, one mode, a
+  // square system (7 unknowns: 6 closure conditions and the coupling), certified.
+  const std::string parallel =
+      "\t\t\tParallelAxesJoint\n\t\t\t\tName\n\t\t\t\t\tQ\n\t\t\t\tMarkerI\n\t\t\t\t\t/A/M\n"
+      "\t\t\t\tMarkerJ\n\t\t\t\t\t/A/P/M\n";
+  const Eigen::Matrix3d straight = Turn(kPi, Eigen::Vector3d::UnitX()) * Turn(0.4, Eigen::Vector3d::UnitZ());
+  StatusOr<AsmtFile> f =
+      ParseAsmt(MinimalFile("ConstantVelocityJoint", "0\t0\t0", straight, parallel), "cv.asmt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  ASSERT_EQ(f->assembly.couplings().size(), 1u);
+  EXPECT_EQ(f->assembly.couplings()[0].name, "J/coupling");
+  EXPECT_TRUE(f->assembly.FindJoint("J/I").has_value());
+  Problem p = ToProblem(*f);
+  StatusOr<SolveReport> report = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  ASSERT_EQ(report->parts.size(), 1u);
+  ASSERT_EQ(report->parts[0].modes.size(), 1u);
+  EXPECT_TRUE(report->parts[0].modes[0].certified);
+  Eigen::Matrix4d part = report->assembly->configurations[0].poses[1];
+  EXPECT_LT(ConstantVelocityResidual(Eigen::Matrix4d::Identity(), part), 1e-9);
+  EXPECT_NEAR(part(2, 2), -1.0, 1e-9);
+
+  // Bent by 1.1 rad and shown a little off the joint's set: on no loop, so held where
+  // the placement shows it, with the coupled turn following; the pose is on the set.
+  const Eigen::Matrix3d bent = Turn(0.3, Eigen::Vector3d::UnitZ()) * Turn(kPi - 1.1, Eigen::Vector3d::UnitX()) *
+                               Turn(0.3 + 1e-3, Eigen::Vector3d::UnitZ());
+  f = ParseAsmt(MinimalFile("ConstantVelocityJoint", "0\t0\t0", bent), "cv.asmt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  p = ToProblem(*f);
+  report = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  part = report->assembly->configurations[0].poses[1];
+  EXPECT_LT(ConstantVelocityResidual(Eigen::Matrix4d::Identity(), part), 1e-9);
+  EXPECT_LT((part.block<3, 3>(0, 0) - bent).cwiseAbs().maxCoeff(), 1e-2);  // near where it was shown
 }
 
 TEST(AsmtCompoundTest, CamsAreRefusedByNameWithTheReason) {

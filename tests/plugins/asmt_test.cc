@@ -85,15 +85,15 @@ TEST(AsmtTest, EverySampleLoadsOrIsRefusedNamingTheUnsupportedJoint) {
   }
 }
 
-// rackPinion.asmt with its coupling turned into a joint type that is not mapped (the
-// constant-velocity joint), for the refusal and skip tests.
+// rackPinion.asmt with its coupling turned into a joint type that is not mapped (a cam,
+// CurveCurveContactJoint), for the refusal and skip tests.
 std::string WithUnsupportedJoint(const testing::ScratchDir& dir) {
   std::ifstream in(Sample("rackPinion.asmt"));
   std::stringstream text;
   text << in.rdbuf();
   std::string s = text.str();
   const std::string from = "\t\t\tRackPinionJoint\n";
-  s.replace(s.find(from), from.size(), "\t\t\tConstantVelocityJoint\n");
+  s.replace(s.find(from), from.size(), "\t\t\tCurveCurveContactJoint\n");
   return dir.Write("unsupported.asmt", s);
 }
 
@@ -104,7 +104,7 @@ TEST(AsmtTest, AnUnsupportedJointIsRefusedByNameOnOneLine) {
   ASSERT_FALSE(file.ok());
   const std::string& m = file.status().message();
   EXPECT_NE(m.find(path + ": "), std::string::npos) << m;
-  EXPECT_NE(m.find("'rackPinion#RackPinion' (ConstantVelocityJoint, not a lower pair)"), std::string::npos) << m;
+  EXPECT_NE(m.find("'rackPinion#RackPinion' (CurveCurveContactJoint, a cam"), std::string::npos) << m;
   EXPECT_EQ(m.find('\n'), std::string::npos) << m;
 }
 
@@ -592,7 +592,7 @@ TEST(AsmtTest, TheReaderTakesTheReadOptions) {
   const std::string unsupported = WithUnsupportedJoint(dir);
   StatusOr<Problem> refused = readers.Read(unsupported, {});
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().message().find("'rackPinion#RackPinion' (ConstantVelocityJoint, not a lower pair)"),
+  EXPECT_NE(refused.status().message().find("'rackPinion#RackPinion' (CurveCurveContactJoint, a cam"),
             std::string::npos)
       << refused.status().message();
   ReadOptions skip;

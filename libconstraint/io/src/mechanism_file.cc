@@ -129,8 +129,8 @@ std::vector<Eigen::Matrix4d> ReadPlacement(const json& bodies, const std::string
 }
 
 // A compound joint (README, "Assembly form", compound joints) as the model's chain of
-// lower pairs: its joints go to `builder`, its virtual bodies to `virtual_bodies`, and
-// their poses to `virtual_poses` (where the placement puts them).
+// lower pairs: its joints and couplings go to `builder`, its virtual bodies to
+// `virtual_bodies`, and their poses to `virtual_poses` (where the placement puts them).
 void ReadCompoundJoint(const json& j, const std::string& where, const std::string& path,
                        const std::string& type_name, const std::vector<std::string>& body_names,
                        const std::vector<Eigen::Matrix4d>& placement, CompoundJoint c,
@@ -168,6 +168,7 @@ void ReadCompoundJoint(const json& j, const std::string& where, const std::strin
     }
     builder->AddJoint(joint);
   }
+  for (const Coupling& k : e->couplings) builder->AddCoupling(k);  // its chain's own relations
   virtual_bodies->insert(virtual_bodies->end(), e->bodies.begin(), e->bodies.end());
   virtual_poses->insert(virtual_poses->end(), e->poses.begin(), e->poses.end());
 }

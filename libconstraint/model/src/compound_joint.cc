@@ -36,6 +36,7 @@ constexpr NameOf kNames[] = {
     {CompoundJointType::kPerpendicular, "perpendicular"},
     {CompoundJointType::kAngle, "angle"},
     {CompoundJointType::kNoRotation, "no_rotation"},
+    {CompoundJointType::kConstantVelocity, "constant_velocity"},
 };
 
 Mat4 RotZ(double a) {
@@ -51,6 +52,12 @@ Mat4 RotX(double a) {
   const double c = quarter ? 0.0 : std::cos(a), s = quarter ? 1.0 : std::sin(a);
   m(1, 1) = c, m(1, 2) = -s;
   m(2, 1) = s, m(2, 2) = c;
+  return m;
+}
+Mat4 RotY(double a) {
+  Mat4 m = Mat4::Identity();
+  m(0, 0) = std::cos(a), m(0, 2) = std::sin(a);
+  m(2, 0) = -std::sin(a), m(2, 2) = std::cos(a);
   return m;
 }
 Mat4 Trans(double x, double y, double z) {
@@ -331,6 +338,48 @@ StatusOr<CompoundExpansion> ExpandCompoundJoint(const CompoundJoint& joint, cons
       chain.Add("x", JointType::kPrismatic, a, fi * ZToX(), v1, ZToX());
       chain.Add("y", JointType::kPrismatic, v1, ZToY(), v2, ZToY());
       set_slide(chain.Add("J", JointType::kPrismatic, v2, id, b, fj), 0);
+      break;
+    }
+    case CompoundJointType::kConstantVelocity: {
+      // x_I·y_J + y_I·x_J = 0 holds on two sheets, R_IᵀR_J = T·Rx(π) and T·Ry(π), T a
+      // turn about an axis in I's xy plane (J is I reflected across the bisecting
+      // plane); they meet only folded back (z_J = z_I). Take the placement's sheet, and
+      // write T = Rx(u)·Ry(w)·Rx(u): a double Cardan joint with no middle shaft, three
+      // turns through one point and the coupling u₃ = u₁. It is regular for every bend
+      // short of folded, also straight (T = I), where a z-x-z chain would lose its
+      // azimuth (README, "Assembly form", compound joints).
+      // T is on the sheet exactly when its unit quaternion has no z part (the turn's
+      // axis lies in I's xy plane): take the flip that leaves the least.
+      const Eigen::Matrix3d r = rel.block<3, 3>(0, 0);
+      auto turn_of = [&](int flip) {
+        return Eigen::Quaterniond(Eigen::Matrix3d(r * HalfTurn(flip).block<3, 3>(0, 0))).normalized();
+      };
+      const int flip = std::abs(turn_of(1).z()) < std::abs(turn_of(0).z()) ? 1 : 0;
+      fj = fj * HalfTurn(flip);
+      // Rx(u)·Ry(w)·Rx(u) is the quaternion (cos(w/2) cos u, cos(w/2) sin u, sin(w/2), 0);
+      // with its w part ≥ 0, u is in [−π/2, π/2] and w in [−π, π].
+      Eigen::Quaterniond q = turn_of(flip);
+      if (q.w() < 0) q.coeffs() = -q.coeffs();
+      const double u = std::atan2(q.x(), q.w());
+      const double w = 2 * std::atan2(q.y(), std::hypot(q.w(), q.x()));
+      const Mat4 v1_pose = wi * RotX(u);
+      const std::string v1 = chain.Link("link1", v1_pose);
+      const std::string v2 = chain.Link("link2", v1_pose * RotY(w));
+      const size_t first = chain.Add("I", JointType::kRevolute, a, fi * ZToX(), v1, ZToX());
+      chain.Add("y", JointType::kRevolute, v1, ZToY(), v2, ZToY());
+      const size_t last = chain.Add("J", JointType::kRevolute, v2, ZToX(), b, fj * ZToX());
+      // (u, w) and (u + π, −w) are one turn: the outer turns keep to a half turn, whose
+      // ends are the folded positions only.
+      for (const size_t k : {first, last}) out.joints[k].variables[0].range = Range{-kPi / 2, kPi / 2};
+      Coupling equal;
+      equal.name = joint.name + "/coupling";
+      equal.kind = CouplingKind::kBelt;  // an angle to an angle turning the same way
+      equal.joint_a = out.joints[first].name;
+      equal.joint_b = out.joints[last].name;
+      equal.ratio = 1.0;
+      equal.offset = 0.0;
+      out.couplings.push_back(std::move(equal));
+      out.freedoms -= 1;
       break;
     }
   }

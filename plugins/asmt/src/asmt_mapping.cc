@@ -253,7 +253,8 @@ enum class Kind {
   kParallelAxes,
   kPerpendicular,
   kAngle,
-  kNoRotation
+  kNoRotation,
+  kConstantVelocity
 };
 
 Kind KindOf(std::string_view type) {
@@ -275,7 +276,8 @@ Kind KindOf(std::string_view type) {
       {"ParallelAxesJoint", Kind::kParallelAxes},
       {"PerpendicularJoint", Kind::kPerpendicular},
       {"AngleJoint", Kind::kAngle},
-      {"NoRotationJoint", Kind::kNoRotation}};
+      {"NoRotationJoint", Kind::kNoRotation},
+      {"ConstantVelocityJoint", Kind::kConstantVelocity}};
   auto it = kKinds.find(type);
   return it == kKinds.end() ? Kind::kUnsupported : it->second;
 }
@@ -304,6 +306,7 @@ std::optional<CompoundJointType> CompoundType(Kind kind) {
     case Kind::kPerpendicular: return CompoundJointType::kPerpendicular;
     case Kind::kAngle: return CompoundJointType::kAngle;
     case Kind::kNoRotation: return CompoundJointType::kNoRotation;
+    case Kind::kConstantVelocity: return CompoundJointType::kConstantVelocity;
     default: return std::nullopt;
   }
 }
@@ -311,7 +314,7 @@ std::optional<CompoundJointType> CompoundType(Kind kind) {
 // Why a type is not mapped, for the message.
 std::string UnsupportedWhy(std::string_view type) {
   static const std::vector<std::string_view> kKnown = {"GearJoint", "RackPinionJoint", "ScrewJoint",
-                                                       "ConstantVelocityJoint", "BeltJoint"};
+                                                       "BeltJoint"};
   if (std::find(kKnown.begin(), kKnown.end(), type) != kKnown.end()) {
     return fmt::format("{}, not a lower pair", type);
   }
@@ -470,6 +473,8 @@ void Mapper::ReadJoints(const Node& joints) {
       const int first = static_cast<int>(joints_.size());
       for (size_t v = 0; v < e->bodies.size(); ++v) AddBody(e->bodies[v].name, false, e->poses[v]);
       for (const Joint& j : e->joints) joints_.push_back(j);
+      // The chain's own relations (a constant-velocity joint's equal turns).
+      couplings_.insert(couplings_.end(), e->couplings.begin(), e->couplings.end());
       if (e->angle_about_z) {
         h.angle_joint = first + static_cast<int>(e->angle_about_z->first);
         h.angle_index = static_cast<int>(e->angle_about_z->second);

@@ -238,6 +238,7 @@ StatusOr<StepMechanism> MakeStepMechanism(const StepAssembly& step, std::span<co
         mechanism.poses.push_back(e->poses[v]);
       }
       for (const Joint& link : e->joints) builder.AddJoint(link);
+      for (const Coupling& k : e->couplings) builder.AddCoupling(k);  // its chain's own relations
       continue;
     }
     builder.AddJoint(std::move(joint));

@@ -10,6 +10,7 @@
 
 #include "constraint/algebra/range.h"
 #include "constraint/model/assembly.h"
+#include "constraint/model/coupling.h"
 #include "constraint/model/frame.h"
 #include "constraint/model/joint.h"
 #include "constraint/status.h"
@@ -35,6 +36,9 @@ enum class CompoundJointType {
   kPerpendicular,  ///< z_J ⊥ z_I: 5
   kAngle,          ///< z_I · z_J = cos(angle), angle in [0, π]: 5 (angle 0 or π: 4)
   kNoRotation,     ///< R_J = R_I up to the half turns about I's axes: 3
+  /// J's origin = I's origin and x_I·y_J + y_I·x_J = 0 (OndselSolver's homokinetic joint;
+  /// the shafts are straight where z_J = −z_I, folded back where z_J = z_I): 2
+  kConstantVelocity,
 };
 
 /// Which number a compound joint takes besides its frames.
@@ -67,7 +71,8 @@ struct CompoundJoint {
   std::optional<Range> length_range = std::nullopt;
 };
 
-/// The lower pairs a compound joint is, with the virtual bodies between them.
+/// The lower pairs a compound joint is, with the virtual bodies between them and the
+/// couplings between its own joints.
 /// Joints run from body_a to body_b through the virtual bodies in order; the virtual
 /// bodies are named "<joint>/link" (one) or "<joint>/link1", "<joint>/link2"…, the
 /// joints "<joint>/I" (from body_a) … "<joint>/J" (to body_b), or "<joint>" when the
@@ -82,17 +87,22 @@ struct CompoundExpansion {
   /// acts on): the turn for the revolute and cylindrical degenerate cases, parallel axes
   /// and a planar offset; the slide for the sliding chains except the in-plane ones.
   std::optional<std::pair<size_t, size_t>> angle_about_z, slide_along_z;
+  /// Relations between the chain's own variables that a chain of lower pairs cannot
+  /// hold (the constant-velocity joint's equal turns); a consumer adds them with
+  /// AssemblyBuilder::AddCoupling beside the joints. Their offsets are set.
+  std::vector<Coupling> couplings;
   /// The degrees of freedom the joint leaves body_b relative to body_a: the chain's
-  /// variables (none redundant).
+  /// variables (none redundant) less its couplings.
   int freedoms = 0;
 };
 
 /// Writes `joint` as lower pairs. Where the constraint allows discrete branches that no
 /// variable connects (z_J = +z_I or −z_I for the axis joints; the half turns of
-/// kNoRotation; the side of the axis for a general angle is a variable), the branch of
-/// the placement is taken: pose_a and pose_b are the two bodies' world poses (identity
-/// for both when there is no placement: then the frames as given decide). The virtual
-/// bodies' poses follow the placement as closely as the chain allows.
+/// kNoRotation; the side of the axis for a general angle is a variable; the two sheets
+/// of kConstantVelocity, which meet only folded back), the branch of the placement is
+/// taken: pose_a and pose_b are the two bodies' world poses (identity for both when
+/// there is no placement: then the frames as given decide). The virtual bodies' poses
+/// follow the placement as closely as the chain allows.
 /// Errors (one line, naming the joint and the field): a distance < 0, an angle outside
 /// [0, π], a number not finite, a frame that is not orthonormal.
 StatusOr<CompoundExpansion> ExpandCompoundJoint(const CompoundJoint& joint,
