@@ -101,7 +101,7 @@ Mat4 ThroughRevolutes(const Assembly& a, Mat4 pose, const std::vector<std::strin
 // random bend; each at sizes 1e-3, 1 and 1e3, for two seeds.
 void SolveLoops(const std::vector<double>& bends) {
   std::uniform_real_distribution<double> u(-1, 1), turn(-kPi, kPi), bend(0.2, 1.3);
-  for (const unsigned seed : {1u, 2u}) {
+  for (const unsigned seed : {1u, 3u}) {
     std::mt19937 rng(seed);
     for (const double size : {1e-3, 1.0, 1e3}) {
       for (double b : bends) {
