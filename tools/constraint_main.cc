@@ -591,8 +591,9 @@ int main(int argc, char** argv) {
                     "Prune the solution boxes again with this pruner (e.g. lp: the thesis's "
                     "hybrid strategy, which removes most of the clustering)");
   solve->add_flag("--skip-unsupported", args.skip_unsupported,
-                  ".asmt: leave out joints that are neither lower pairs nor couplings (angle, "
-                  "parallel, constant velocity...), each with a warning, instead of refusing the file");
+                  ".asmt: leave out joints that are neither lower pairs, chains of them nor "
+                  "couplings (cams: CurveCurveContact...), each with a warning, instead of "
+                  "refusing the file");
   solve->add_flag("--motion-set", args.motion_set,
                   "an assembly that moves: find its whole motion set instead of every mode at "
                   "the placement with its freedoms held there");

@@ -1,7 +1,8 @@
 // Compound joints in the assembly form (README, "Assembly form", compound joints): a file
 // with an angle joint or a distance and a ball at the body's placement reads into the
 // model's chain, solves, and the solved pose holds the joint (plain matrices); each bad
-// number is refused with one line naming the file, the joint and the field.
+// number is refused with one line naming the file, the joint and the field. A
+// constant-velocity joint brings its coupling.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -94,6 +95,29 @@ TEST(CompoundJointFileTest, DistancesHoldAtTheSolvedPose) {
   EXPECT_NEAR(arm(2, 3), 0.5, 1e-9);
   EXPECT_NEAR(arm(2, 2), 1.0, 1e-9);
   EXPECT_EQ(dimension, 1);  // 3 freedoms less the ball's 3, but the turn about the vertical through the ball stays
+}
+
+TEST(CompoundJointFileTest, AConstantVelocityJointCarriesItsCouplingAndHoldsAtTheSolvedPose) {
+  // The arm on the joint's set (Rz(α)·Rx(β)·Rz(α), OndselSolver's x_I·y_J + y_I·x_J = 0),
+  // bent by π − β = 0.8 from straight; the ball at (1, 0, 0) leaves it no freedom.
+  auto turn_z = [](double a) {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m(0, 0) = std::cos(a), m(0, 1) = -std::sin(a), m(1, 0) = std::sin(a), m(1, 1) = std::cos(a);
+    return m;
+  };
+  const Eigen::Matrix4d placed = turn_z(0.5) * RotX(3.141592653589793 - 0.8) * turn_z(0.5);
+  const json doc = Document(Joint("constant_velocity", json::object()), placed);
+  const StatusOr<Problem> p = ParseMechanism(doc.dump(1), kFile);
+  ASSERT_TRUE(p.ok()) << p.status().message();
+  ASSERT_EQ(p->assembly->couplings().size(), 1u);
+  EXPECT_EQ(p->assembly->couplings()[0].name, "tilt/coupling");
+  int dimension = -1;
+  const Eigen::Matrix4d arm = SolvedArm(doc, &dimension);
+  EXPECT_EQ(dimension, 0);
+  const double apart = arm.block<3, 1>(0, 3).norm();
+  EXPECT_LT(apart, 1e-9);                                 // J's origin at I's
+  EXPECT_NEAR(arm(0, 1) + arm(1, 0), 0.0, 1e-9);          // x_I·y_J + y_I·x_J
+  EXPECT_LT((arm - placed).cwiseAbs().maxCoeff(), 1e-9);  // where it was placed
 }
 
 TEST(CompoundJointFileTest, ChainsAddTheirVirtualBodiesAfterTheFilesWithPoses) {

@@ -1,7 +1,7 @@
 // The compound joints as chains of lower pairs (compound_joint.h; README, "Assembly
-// form"). Each chain has exactly as many variables as the joint leaves freedoms, so no
-// variable of the search is redundant; constant twists are exact where they are
-// quarter or half turns.
+// form"). Each chain has exactly as many variables as the joint leaves freedoms (less
+// the couplings it carries), so no variable of the search is redundant; constant twists
+// are exact where they are quarter or half turns.
 #include "constraint/model/compound_joint.h"
 
 #include <cmath>
@@ -345,11 +345,10 @@ StatusOr<CompoundExpansion> ExpandCompoundJoint(const CompoundJoint& joint, cons
       // turn about an axis in I's xy plane (J is I reflected across the bisecting
       // plane); they meet only folded back (z_J = z_I). Take the placement's sheet, and
       // write T = Rx(u)·Ry(w)·Rx(u): a double Cardan joint with no middle shaft, three
-      // turns through one point and the coupling u₃ = u₁. It is regular for every bend
-      // short of folded, also straight (T = I), where a z-x-z chain would lose its
-      // azimuth (README, "Assembly form", compound joints).
-      // T is on the sheet exactly when its unit quaternion has no z part (the turn's
-      // axis lies in I's xy plane): take the flip that leaves the least.
+      // turns through one point and the coupling u₃ = u₁, regular at every bend short
+      // of folded, straight (T = I) too, where a z-x-z chain would lose its azimuth
+      // (README, "Assembly form", the constant-velocity joint). T is on the sheet
+      // exactly when its unit quaternion has no z part: take the flip that leaves least.
       const Eigen::Matrix3d r = rel.block<3, 3>(0, 0);
       auto turn_of = [&](int flip) {
         return Eigen::Quaterniond(Eigen::Matrix3d(r * HalfTurn(flip).block<3, 3>(0, 0))).normalized();

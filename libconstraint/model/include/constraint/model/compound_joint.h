@@ -37,7 +37,8 @@ enum class CompoundJointType {
   kAngle,          ///< z_I · z_J = cos(angle), angle in [0, π]: 5 (angle 0 or π: 4)
   kNoRotation,     ///< R_J = R_I up to the half turns about I's axes: 3
   /// J's origin = I's origin and x_I·y_J + y_I·x_J = 0 (OndselSolver's homokinetic joint;
-  /// the shafts are straight where z_J = −z_I, folded back where z_J = z_I): 2
+  /// the shafts are straight where z_J = −z_I, folded back where z_J = z_I; README,
+  /// "Assembly form", the constant-velocity joint): 2
   kConstantVelocity,
 };
 
