@@ -1,10 +1,12 @@
 // Compound joints in the STEP joints file (README, "STEP assemblies"; "Assembly form",
 // compound joints): parts in memory, a perpendicular joint and a ball by frames, solved
 // at the parts' placement; the solved pose holds the joint (plain matrices), and the
-// virtual bodies have no part.
+// virtual bodies have no part. A constant-velocity joint brings its coupling.
 #include <gtest/gtest.h>
 
 #ifdef CONSTRAINT_HAVE_STEP
+
+#include <fmt/format.h>
 
 #include <cmath>
 #include <numbers>
@@ -64,6 +66,47 @@ TEST(StepCompoundTest, APerpendicularJointByFramesHoldsAtTheSolvedPose) {
       PartPlacements(step, *m, report->assembly->configurations[0].poses, {});
   ASSERT_EQ(placements.size(), 2u);
   EXPECT_LT((placements[1] - solved).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+std::string Digits(double v) { return fmt::format("{:.17g}", v); }
+
+TEST(StepCompoundTest, AConstantVelocityJointBringsItsCouplingAndHoldsAtTheSolvedPose) {
+  // The arm on the joint's set, R = Rz(0.5)·Rx(π − 0.8)·Rz(0.5) (OndselSolver's
+  // x_I·y_J + y_I·x_J = 0), each side's frame its part's own; the ball at the arm's
+  // (1, 0, 0) leaves it no freedom.
+  auto turn_z = [](double a) {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m(0, 0) = std::cos(a), m(0, 1) = -std::sin(a), m(1, 0) = std::sin(a), m(1, 1) = std::cos(a);
+    return m;
+  };
+  Eigen::Matrix4d tilt = Eigen::Matrix4d::Identity();
+  const double b = std::numbers::pi - 0.8;
+  tilt(1, 1) = std::cos(b), tilt(1, 2) = -std::sin(b), tilt(2, 1) = std::sin(b), tilt(2, 2) = std::cos(b);
+  const Eigen::Matrix4d arm = turn_z(0.5) * tilt * turn_z(0.5);
+  const StepAssembly step = TwoParts(arm);
+  const Eigen::Vector4d ball = arm * Eigen::Vector4d(1, 0, 0, 1);
+  const std::string text = R"({"format": "constraint-step-joints/1", "fixed": ["base"], "joints": [
+      {"name": "cv", "type": "constant_velocity", "a": {"part": "base", "frame": {}},
+       "b": {"part": "arm", "frame": {}}},
+      {"name": "ball", "type": "spherical", "a": {"part": "base", "frame": {"origin": [)" +
+                           Digits(ball.x()) + ", " + Digits(ball.y()) + ", " + Digits(ball.z()) + R"(]}},
+       "b": {"part": "arm", "frame": {"origin": [1, 0, 0]}}}]})";
+  const StatusOr<JointFile> file = ParseJointFile(text, "j.json", step);
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  const StatusOr<StepMechanism> m = MakeStepMechanism(step, file->joints, file->fixed_parts);
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  ASSERT_EQ(m->assembly.couplings().size(), 1u);
+  EXPECT_EQ(m->assembly.couplings()[0].name, "cv/coupling");
+  const Problem p = ToProblem(step, *m);
+  const StatusOr<SolveReport> report = SolveMechanism(p, p.solver);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  ASSERT_TRUE(report->assembly.has_value());
+  ASSERT_FALSE(report->assembly->configurations.empty()) << (report->parts.empty() ? "" : report->parts[0].message);
+  const Eigen::Matrix4d solved = report->assembly->configurations[0].poses[1];
+  const double apart = solved.block<3, 1>(0, 3).norm();
+  EXPECT_LT(apart, 1e-9);                                 // J's origin at I's
+  EXPECT_NEAR(solved(0, 1) + solved(1, 0), 0.0, 1e-9);    // x_I·y_J + y_I·x_J
+  EXPECT_LT((solved * Eigen::Vector4d(1, 0, 0, 1) - ball).norm(), 1e-9);  // the ball
 }
 
 TEST(StepCompoundTest, BadNumbersNameTheFileTheJointAndTheField) {
