@@ -158,9 +158,9 @@ void SolveLoops(const std::vector<double>& bends) {
   }
 }
 
-TEST(SolveConstantVelocityTest, ALoopHoldsTheJointStraightAndAtARightAngleEveryModeCertified) {
-  SolveLoops({0.0, kPi / 2});
-}
+TEST(SolveConstantVelocityTest, ALoopHoldsTheJointStraightEveryModeCertified) { SolveLoops({0.0}); }
+
+TEST(SolveConstantVelocityTest, ALoopHoldsTheJointAtARightAngleEveryModeCertified) { SolveLoops({kPi / 2}); }
 
 TEST(SolveConstantVelocityTest, ALoopHoldsTheJointAtRandomBendsEveryModeCertified) { SolveLoops({-1.0}); }
 
