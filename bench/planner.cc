@@ -71,7 +71,9 @@ int main(int argc, char** argv) {
                name, system.num_variables());
     std::vector<std::string> rejected;
     std::vector<EliminationCandidate> candidates = EliminationCandidates(system, &rejected);
-    candidates.push_back({{}, "plain system", std::nullopt});
+    EliminationCandidate plain;
+    plain.description = "plain system";
+    candidates.push_back(std::move(plain));
     for (const EliminationCandidate& c : candidates) {
       SolverOptions options = problem->solver;
       options.max_boxes = cap;

@@ -50,6 +50,14 @@ Status CheckTarget(const Eigen::Matrix4d& t) {
   return Status::Ok();
 }
 
+// A candidate's reduced system for one target: its loop eliminations, or its pairs at
+// once (§6.2.1).
+StatusOr<EliminatedSystem> Reduce(const EquationSystem& system, const std::vector<LoopElimination>& eliminations,
+                                  const std::vector<LoopElimination>& redundant_pairs) {
+  return redundant_pairs.empty() ? EliminateVariables(system, eliminations)
+                                 : EliminatePairsRedundantly(system, redundant_pairs);
+}
+
 // Max-norm distance in joint space, angles modulo 2π.
 double JointDistance(const DhChain& arm, const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0.0;
@@ -97,12 +105,12 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
     if (s == 0) {
       std::vector<std::string> rejected;
       for (EliminationCandidate& c : EliminationCandidates(system, &rejected)) {
-        // The §6.2.1 candidate (pairs from cyclic permutations) is not a list of loop
-        // eliminations to redo per target.
-        if (!c.eliminations.empty()) candidates.push_back(std::move(c));
+        if (!c.eliminations.empty() || !c.redundant_pairs.empty()) candidates.push_back(std::move(c));
       }
       // Last: the plain system is the slowest on most arms, and is then cut short early.
-      candidates.push_back({{}, "plain system", std::nullopt});
+      EliminationCandidate plain;
+      plain.description = "plain system";
+      candidates.push_back(std::move(plain));
       score.assign(candidates.size(), 0);
     }
     std::int64_t best = 0;
@@ -111,10 +119,9 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
       probe.progress = nullptr;
       probe.max_boxes = best > 0 ? 4 * best : 0;
       std::int64_t boxes = 0;
-      if (candidates[c].eliminations.empty()) {
+      if (candidates[c].eliminations.empty() && candidates[c].redundant_pairs.empty()) {
         boxes = constraint::Solve(system, probe).summary.processed_boxes;
-      } else if (StatusOr<EliminatedSystem> reduced = EliminateVariables(system, candidates[c].eliminations);
-                 reduced.ok()) {
+      } else if (StatusOr<EliminatedSystem> reduced = Reduce(system, candidates[c].eliminations, candidates[c].redundant_pairs); reduced.ok()) {
         const TwoPhaseResult phases = SolveTwoPhase(system, *reduced, probe);
         boxes = phases.reduced.summary.processed_boxes + phases.full.summary.processed_boxes;
       } else {
@@ -128,6 +135,7 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   if (!candidates.empty()) {
     const size_t best = static_cast<size_t>(std::min_element(score.begin(), score.end()) - score.begin());
     solver.eliminations_ = candidates[best].eliminations;
+    solver.redundant_pairs_ = candidates[best].redundant_pairs;
     solver.plan_ = candidates[best].description;
     solver.plan_reason_ = fmt::format("fewest boxes on {} sample targets ({} in all, of {} candidates)",
                                       options.plan_samples, score[best], candidates.size());
@@ -147,12 +155,12 @@ StatusOr<IkResult> IkSolver::Solve(const Eigen::Matrix4d& target) const {
   try {
     const EquationSystem system = BuildDhSystem(chain, options_.formulation);
     SearchResult search;
-    if (eliminations_.empty()) {
+    if (eliminations_.empty() && redundant_pairs_.empty()) {
       search = constraint::Solve(system, options_.solver);
       result.complete = search.summary.complete();
       result.boxes = search.summary.processed_boxes;
     } else {
-      StatusOr<EliminatedSystem> reduced = EliminateVariables(system, eliminations_);
+      StatusOr<EliminatedSystem> reduced = Reduce(system, eliminations_, redundant_pairs_);
       if (!reduced.ok()) return reduced.status();
       TwoPhaseResult phases = SolveTwoPhase(system, *reduced, options_.solver);
       result.complete = phases.reduced.summary.complete() && phases.full.summary.complete();

@@ -169,8 +169,9 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
     if (reduced.ok()) {
       EliminationCandidate c;
       c.reduced = std::move(reduced).value();
+      c.redundant_pairs = std::move(pairs);
       c.description = fmt::format("the {} pairs at once, from cyclic permutations (§6.2.1)",
-                                  per_loop[0].size());
+                                  c.redundant_pairs.size());
       candidates.push_back(std::move(c));
     }
   }

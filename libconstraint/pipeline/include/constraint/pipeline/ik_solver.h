@@ -107,6 +107,7 @@ class IkSolver {
   DhChain arm_;
   IkOptions options_;
   std::vector<LoopElimination> eliminations_;  // empty: the plain system
+  std::vector<LoopElimination> redundant_pairs_;  // the §6.2.1 pairs at once, when chosen
   std::string plan_ = "plain system";
   std::string plan_reason_;
 };

@@ -17,6 +17,9 @@ struct EliminationCandidate {
   std::vector<LoopElimination> eliminations;
   std::string description;  ///< "plain system" or e.g. "eliminate theta1, theta6".
   std::optional<EliminatedSystem> reduced;  ///< The reduced system, when eliminating.
+  /// The §6.2.1 candidate (`eliminations` empty, `reduced` set): the pairs formulated at
+  /// once, each from its own cyclic permutation (EliminatePairsRedundantly).
+  std::vector<LoopElimination> redundant_pairs;
   /// The least separation of its eliminated pairs' axes: the sine of their angle times
   /// their distance over the loop's size (1 without pairs). Axes near meeting leave
   /// reduced equations near the degenerate case of thesis §6.2.1, whose searches keep
