@@ -14,7 +14,7 @@ namespace constraint {
 namespace {
 
 // The challengers' share of the race: together they process at most this many boxes
-// per box of the favourite (docs/ARCHITECTURE.md, "The elimination planner").
+// per box of the favourite (README, "Method": the planner).
 constexpr double kChallengerShare = 0.2;
 // A slice of a search between two turns of the race, in boxes of the favourite.
 constexpr std::int64_t kMinimumSlice = 64;
