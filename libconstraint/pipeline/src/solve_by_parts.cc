@@ -21,6 +21,7 @@
 #include "constraint/graph/constraint_graph.h"
 #include "constraint/graph/loop_set.h"
 #include "constraint/graph/tree_poses.h"
+#include "constraint/model/coupled_values.h"
 #include "constraint/search/branch_and_prune.h"
 #include "constraint/search/newton.h"
 
@@ -434,20 +435,40 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
         // A coupled variable follows its coupling (substitution, no search); the rest
         // are held.
         std::vector<bool> follows(indices.size(), false);
-        for (int c : p.couplings) {
-          const Coupling& k = coupled.couplings()[static_cast<size_t>(c)];
-          const int ja = coupled.CouplingJointA(c), jb = coupled.CouplingJointB(c);
-          const size_t ia = static_cast<size_t>(first[ja] + k.variable_a);
-          const size_t ib = static_cast<size_t>(first[jb] + k.variable_b);
-          const auto at_b = std::find(indices.begin(), indices.end(), ib);
-          if (at_b == indices.end() || follows[static_cast<size_t>(at_b - indices.begin())]) continue;
-          double qb = k.ratio * CouplingDriverValue(assembly.joints()[static_cast<size_t>(ja)], k.variable_a, all[ia]) +
-                      k.offset.value_or(0.0);
-          if (info[ib].kind == VariableKind::kAngle) {
-            qb = CouplingDriverValue(assembly.joints()[static_cast<size_t>(jb)], k.variable_b, qb);
+        bool consistent = true;
+        if (!p.couplings.empty()) {
+          const Assembly sub = SubAssembly(coupled, p.joints, {}, first);
+          std::vector<size_t> whole;  // sub joint-order index → the assembly's
+          for (int j : p.joints) {
+            for (size_t v = 0; v < JointVariables(assembly.joints()[static_cast<size_t>(j)].type).size(); ++v) {
+              whole.push_back(static_cast<size_t>(first[j]) + v);
+            }
           }
-          all[ib] = qb;
-          follows[static_cast<size_t>(at_b - indices.begin())] = true;
+          std::vector<double> near;
+          for (size_t i : whole) near.push_back(all[i]);
+          if (const std::optional<CoupledValues> q = FollowCouplings(sub, near)) {
+            for (size_t k = 0; k < whole.size(); ++k) {
+              all[whole[k]] = q->values[k];
+              const auto at = std::find(indices.begin(), indices.end(), whole[k]);
+              if (q->follows[k] && at != indices.end()) follows[static_cast<size_t>(at - indices.begin())] = true;
+            }
+          } else {
+            consistent = false;
+          }
+        }
+        if (!consistent) {
+          std::vector<std::string> names;
+          for (int c : p.couplings) names.push_back(coupled.couplings()[static_cast<size_t>(c)].name);
+          part.dimension = -1;
+          part.summary.termination = Termination::kComplete;
+          part.message = fmt::format("inconsistent: the couplings {} cannot hold as driven (or a coupled "
+                                     "value leaves its range); change a driven value or a range",
+                                     fmt::join(names, ", "));
+          if (!part.complete()) summary.termination = part.summary.termination;
+          dimension = -1;
+          all_certified = false;
+          report.parts.push_back(std::move(part));
+          continue;
         }
         for (size_t s = 0; s < indices.size(); ++s) {
           mode.values.push_back(all[indices[s]]);
