@@ -11,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include "../model/motion_matrices.h"
-#include "constraint/host/assembly_session.h"
 #include "constraint/pipeline/solve_mechanism.h"
 
 namespace constraint {
@@ -203,20 +202,6 @@ TEST(CouplingsTest, AGearTrainFromCrankToRockerClosesTheFourBar) {
   EXPECT_TRUE(rep->parts[0].modes[0].certified);
   const std::vector<Mat4>& poses = rep->assembly->configurations[0].poses;
   for (size_t k = 0; k < placement.size(); ++k) EXPECT_LT(MaxDifference(poses[k], placement[k]), 1e-9) << k;
-}
-
-TEST(CouplingsTest, AnAssemblySessionRefusesCouplingsByName) {
-  AssemblyBuilder b;
-  b.AddBody({"ground", true}).AddBody({"x"}).AddBody({"y"});
-  b.AddJoint({"p", JointType::kRevolute, "ground", At(0), "x", At(0), {}});
-  b.AddJoint({"q", JointType::kRevolute, "ground", At(2), "y", At(0), {}});
-  b.AddCoupling({"mesh", CouplingKind::kGear, "p", 0, "q", 0, -1.0, 0.0});
-  StatusOr<Assembly> a = b.Build();
-  ASSERT_TRUE(a.ok());
-  const StatusOr<AssemblySession> session = AssemblySession::Create(*a, {});
-  ASSERT_FALSE(session.ok());
-  EXPECT_EQ(session.status().message().rfind("coupling 'mesh': an assembly session does not take couplings", 0), 0u)
-      << session.status().message();
 }
 
 TEST(CouplingsTest, CouplingsAreValidatedWithOneLineErrors) {

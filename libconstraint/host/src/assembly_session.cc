@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "constraint/algebra/dense_multi_affine.h"
 #include "constraint/system/angle_chart.h"
 #include "constraint/analyze/placement.h"
 #include "constraint/search/branch_and_prune.h"
@@ -17,6 +18,7 @@
 #include "constraint/graph/constraint_graph.h"
 #include "constraint/graph/loop_set.h"
 #include "constraint/graph/tree_poses.h"
+#include "constraint/model/coupled_values.h"
 #include "constraint/pipeline/solve_by_parts.h"
 #include "constraint/pipeline/solve_mechanism.h"
 
@@ -62,14 +64,15 @@ double JointDistance(const std::vector<VariableKind>& kinds, const std::vector<d
   return d;
 }
 
-// Newton (minimum-norm steps) on the primary equations from the unknowns `start`.
+// Newton (minimum-norm steps) on the primary equations and the couplings from the
+// unknowns `start`.
 std::optional<std::vector<double>> NewtonFrom(const EquationSystem& system,
                                               std::span<const double> start) {
   Monomial far = 0;
   const std::vector<double> x = SearchCoordinates(system, start, &far);
-  std::vector<MultiAffinePolynomial> equations;
-  for (int e : system.primary_equations()) equations.push_back(system.ChartPolynomial(e, far));
-  const NewtonResult newton = NewtonSolve(equations, x, {.max_iterations = 50});
+  std::vector<DenseMultiAffine> equations;
+  for (int e : system.primary_equations()) equations.emplace_back(system.ChartPolynomial(e, far));
+  const NewtonResult newton = NewtonSolve(equations, system, far, x, {.max_iterations = 50});
   if (!newton.converged) return std::nullopt;
   return JointValues(system, far, newton.x);
 }
@@ -138,7 +141,8 @@ std::vector<std::vector<double>> MotionSetPoints(const AssemblyFormulation& f,
   return points;
 }
 
-// The assembly of just these joints and the bodies they join.
+// The assembly of just these joints, the bodies they join and the couplings between them
+// (SplitIntoParts puts both joints of a coupling into its part).
 StatusOr<Assembly> SubAssembly(const Assembly& assembly, const std::vector<int>& joints) {
   std::set<int> bodies;
   for (int j : joints) {
@@ -148,7 +152,23 @@ StatusOr<Assembly> SubAssembly(const Assembly& assembly, const std::vector<int>&
   AssemblyBuilder builder;
   for (int b : bodies) builder.AddBody(assembly.bodies()[static_cast<size_t>(b)]);
   for (int j : joints) builder.AddJoint(assembly.joints()[static_cast<size_t>(j)]);
+  const std::set<int> in_part(joints.begin(), joints.end());
+  for (size_t c = 0; c < assembly.couplings().size(); ++c) {
+    const int ci = static_cast<int>(c);
+    if (in_part.count(assembly.CouplingJointA(ci)) && in_part.count(assembly.CouplingJointB(ci))) {
+      builder.AddCoupling(assembly.couplings()[c]);
+    }
+  }
   return builder.Build();
+}
+
+// `assembly` with each coupling that has no offset given the one that `joint_values`
+// (every joint variable, driven ones at their values) show (docs/ARCHITECTURE.md,
+// "Couplings"): a session's configurations satisfy its couplings, so the offsets read
+// from its current one stay what the placement set.
+Assembly WithOffsetsAt(const Assembly& assembly, const std::vector<double>& joint_values) {
+  if (assembly.couplings().empty()) return assembly;
+  return WithCouplingOffsets(assembly, joint_values, FirstJointVariables(assembly, nullptr));
 }
 
 // The assembly with variable `index` of joint `joint` driven at `value`.
@@ -248,9 +268,20 @@ StatusOr<PartModes> SolvePartModes(const Assembly& sub, const std::vector<double
 struct AssemblySession::DragPlan {
   int joint = -1;
   int index = -1;
-  AssemblyIndex whole;           // of the assembly with the variable driven
-  std::optional<PartView> part;  // the part through the joint; none: on no loop
-  int sub_joint = -1;            // the joint's index in part->sub
+  std::vector<std::optional<double>> offsets;  // the couplings' offsets it was made with
+  AssemblyIndex whole;  // of the assembly with the variable driven
+  // Every part through the joint: its loops' part, and each part a coupling of it
+  // reaches (a coupling takes its driven joint into the part of its other side). None:
+  // the joint is on no loop and coupled to nothing, and just takes the value.
+  struct Moving {
+    PartView view;
+    int sub_joint = -1;  // the joint's index in view.sub
+    bool on_loops = false;  // else joints on no loop whose coupled values follow
+  };
+  std::vector<Moving> parts;
+  // Couplings whose sides are both driven: an equation of no part, which holds or leaves
+  // nothing that assembles.
+  std::vector<int> both_driven;
 };
 
 std::string_view DragOutcomeName(DragOutcome outcome) {
@@ -273,14 +304,6 @@ AssemblySession::AssemblySession(Assembly assembly, SessionOptions options, Canc
 
 StatusOr<AssemblySession> AssemblySession::Create(Assembly assembly, SessionOptions options,
                                                   CancelToken cancel) {
-  // Its index, parts and drag steps do not carry couplings yet: refused rather than
-  // solved without them (README, "Couplings").
-  if (!assembly.couplings().empty()) {
-    return Status::Error(fmt::format("coupling '{}': an assembly session does not take couplings "
-                                     "(gears, racks, screws) yet; solve the assembly with "
-                                     "SolveAssemblyByParts instead",
-                                     assembly.couplings().front().name));
-  }
   std::string why;
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
   if (options.strategy != "auto" && options.strategy != "plain") {
@@ -320,24 +343,44 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
     const std::function<void(double)>& progress) const {
   const auto start = std::chrono::steady_clock::now();
   const AssemblyIndex index(assembly);
-  std::vector<std::vector<int>> parts;
-  for (AssemblyParts::Part& part : SplitIntoParts(assembly, index.loops).parts) {
-    if (part.on_loops) parts.push_back(std::move(part.joints));
+  // The host's values with the driven ones at their values: what couplings without an
+  // offset take theirs from.
+  std::vector<double> near = near_joint_values;
+  for (size_t i = 0; i < index.driven.size() && i < near.size(); ++i) {
+    if (index.driven[i]) near[i] = *index.driven[i];
+  }
+  const Assembly coupled = WithOffsetsAt(assembly, near);
+  // Loop parts, and joints on no loop that couplings join (the rest keep the host's values).
+  std::vector<AssemblyParts::Part> parts;
+  for (AssemblyParts::Part& part : SplitIntoParts(coupled, index.loops).parts) {
+    if (part.on_loops || !part.couplings.empty()) parts.push_back(std::move(part));
   }
   constexpr size_t kMaxModes = 4096;
   Solved out;
   std::vector<std::pair<PartView, PartModes>> solved;
   int dimension = -1;
   for (size_t p = 0; p < parts.size(); ++p) {
-    StatusOr<PartView> view = ViewOfPart(assembly, index.first, parts[p]);
+    StatusOr<PartView> view = ViewOfPart(coupled, index.first, parts[p].joints);
     if (!view.ok()) return view.status();
+    if (!parts[p].on_loops) {  // coupled values follow by substitution, no search
+      std::optional<CoupledValues> q = FollowCouplings(view->sub, view->Restrict(near));
+      if (!q) {
+        out.dimension = -1;
+        return out;
+      }
+      PartModes follows;
+      follows.values.push_back(std::move(q->values));
+      follows.certified.push_back(true);
+      follows.dimension = 0;
+      solved.emplace_back(std::move(view).value(), std::move(follows));
+      continue;
+    }
     SolverOptions solver = options_.solver;
     const double parts_count = static_cast<double>(parts.size());
     solver.progress = ProgressStage(progress, static_cast<double>(p) / parts_count,
                                     static_cast<double>(p + 1) / parts_count);
     solver.time_limit_s = RemainingTimeLimit(options_.solver.time_limit_s, start);
-    StatusOr<PartModes> modes =
-        SolvePartModes(view->sub, view->Restrict(near_joint_values), motion, options_, solver);
+    StatusOr<PartModes> modes = SolvePartModes(view->sub, view->Restrict(near), motion, options_, solver);
     if (!modes.ok()) return modes.status();
     out.complete = out.complete && modes->report.summary.complete();
     out.report = std::move(modes->report);
@@ -355,7 +398,7 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
   std::vector<AssemblyMode>& modes = out.modes;
   std::vector<size_t> pick(solved.size(), 0);
   while (modes.size() < kMaxModes) {
-    std::vector<double> all = near_joint_values;
+    std::vector<double> all = near;
     bool certified = true;
     for (size_t p = 0; p < solved.size(); ++p) {
       solved[p].first.Scatter(solved[p].second.values[pick[p]], &all);
@@ -366,7 +409,7 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
     for (size_t i = 0; i < index.driven.size(); ++i) {
       if (index.driven[i]) all[i] = *index.driven[i];
     }
-    modes.push_back({all, TreePoses(assembly, index.loops, all, placement_), certified, 0.0});
+    modes.push_back({all, TreePoses(coupled, index.loops, all, placement_), certified, 0.0});
     size_t p = 0;
     while (p < solved.size() && ++pick[p] == solved[p].second.values.size()) pick[p++] = 0;
     if (p == solved.size()) break;
@@ -519,53 +562,97 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
     return Status::Error(fmt::format("drag: {} = {:g}: a step of {:g} is below the precision of "
                                      "the value", variable, at, options_.max_drag_step));
   }
-  // Only the part through the dragged joint moves (with the variable driven, it couples
-  // nothing): its sub-assembly is found once for the variable and each step solves it.
-  StatusOr<Assembly> target = WithDriven(assembly_, joint, index, value);
+  // Only the parts through the dragged joint move (with the variable driven, it couples
+  // nothing, but its couplings do): they are found once for the variable and each step
+  // solves them. Couplings without an offset take the one the current configuration
+  // shows, which satisfies them (docs/ARCHITECTURE.md, "Couplings").
+  const Assembly coupled = WithOffsetsAt(assembly_, current_->joint_values);
+  StatusOr<Assembly> target = WithDriven(coupled, joint, index, value);
   if (!target.ok()) return Status::Error("drag: " + target.status().message());
-  if (!drag_plan_ || drag_plan_->joint != joint || drag_plan_->index != index) {
-    auto plan = std::make_shared<DragPlan>(DragPlan{joint, index, AssemblyIndex(*target), {}, -1});
+  std::vector<std::optional<double>> offsets;
+  for (const Coupling& k : coupled.couplings()) offsets.push_back(k.offset);
+  if (!drag_plan_ || drag_plan_->joint != joint || drag_plan_->index != index || drag_plan_->offsets != offsets) {
+    auto plan = std::make_shared<DragPlan>(DragPlan{joint, index, offsets, AssemblyIndex(*target), {}, {}});
     for (AssemblyParts::Part& p : SplitIntoParts(*target, plan->whole.loops).parts) {
-      if (p.on_loops && std::binary_search(p.joints.begin(), p.joints.end(), joint)) {
-        StatusOr<PartView> view = ViewOfPart(*target, plan->whole.first, std::move(p.joints));
-        if (!view.ok()) return Status::Error("drag: " + view.status().message());
-        plan->part = std::move(view).value();
-        plan->sub_joint = static_cast<int>(
-            std::lower_bound(plan->part->joints.begin(), plan->part->joints.end(), joint) -
-            plan->part->joints.begin());
-        break;
+      if (!std::binary_search(p.joints.begin(), p.joints.end(), joint)) continue;
+      const bool on_loops = p.on_loops;
+      StatusOr<PartView> view = ViewOfPart(*target, plan->whole.first, std::move(p.joints));
+      if (!view.ok()) return Status::Error("drag: " + view.status().message());
+      const int sub_joint = static_cast<int>(
+          std::lower_bound(view->joints.begin(), view->joints.end(), joint) - view->joints.begin());
+      plan->parts.push_back({std::move(view).value(), sub_joint, on_loops});
+    }
+    for (size_t c = 0; c < target->couplings().size(); ++c) {
+      const Coupling& k = target->couplings()[c];
+      const int ja = target->CouplingJointA(static_cast<int>(c)), jb = target->CouplingJointB(static_cast<int>(c));
+      if (plan->whole.driven[static_cast<size_t>(plan->whole.first[static_cast<size_t>(ja)] + k.variable_a)] &&
+          plan->whole.driven[static_cast<size_t>(plan->whole.first[static_cast<size_t>(jb)] + k.variable_b)]) {
+        plan->both_driven.push_back(static_cast<int>(c));
       }
     }
     drag_plan_ = std::move(plan);
   }
   const AssemblyIndex& whole = drag_plan_->whole;
-  const std::optional<PartView>& part = drag_plan_->part;
-  const int sub_joint = drag_plan_->sub_joint;
-  // The configurations with the variable at `driven_value`, near `near` (joint values of
-  // the whole assembly, without poses); a joint on no loop just takes the value.
-  auto step_at = [&](double driven_value, const std::vector<double>& near) -> StatusOr<Solved> {
-    Solved out;
-    if (!part) {
+  const std::vector<DragPlan::Moving>& moving = drag_plan_->parts;
+  // The candidates with the variable at `driven_value`, near `near` (joint values of the
+  // whole assembly, without poses): per moving part, its modes as the part's values.
+  struct Candidates {
+    bool assembles = true;
+    std::vector<std::vector<std::vector<double>>> values;  // per moving part
+    std::vector<std::vector<bool>> certified;
+    bool complete = true;
+    int dimension = -1;
+    SolveReport report;  // of the last part searched
+  };
+  auto step_at = [&](double driven_value, const std::vector<double>& near) -> StatusOr<Candidates> {
+    Candidates out;
+    out.dimension = std::max(dimension_, 0);
+    if (!drag_plan_->both_driven.empty()) {
       std::vector<double> q = near;
+      for (size_t i = 0; i < whole.driven.size(); ++i) {
+        if (whole.driven[i]) q[i] = *whole.driven[i];
+      }
       q[flat] = driven_value;
-      out.modes.push_back({std::move(q), {}, false, 0.0});
-      out.dimension = std::max(dimension_, 0);
-      return out;
+      for (int c : drag_plan_->both_driven) {
+        if (std::abs(CouplingResidual(*target, c, q, whole.first)) > 1e-9 * std::max(1.0, std::abs(q[flat]))) {
+          out.assembles = false;  // proven: the driven values break the coupling
+          return out;
+        }
+      }
     }
-    StatusOr<Assembly> sub = WithDriven(part->sub, sub_joint, index, driven_value);
-    if (!sub.ok()) return out;  // outside the joint's range: nothing assembles there
-    SolverOptions solver = options_.solver;
-    solver.progress = nullptr;  // a drag reports the share of the distance it has moved
-    StatusOr<PartModes> modes =
-        SolvePartModes(*sub, part->Restrict(near), MotionModes::kProjection, options_, solver);
-    if (!modes.ok()) return modes.status();
-    out.complete = modes->report.summary.complete();
-    out.dimension = modes->values.empty() ? -1 : std::max(dimension_, modes->dimension);
-    out.report = std::move(modes->report);
-    for (size_t k = 0; k < modes->values.size(); ++k) {
-      std::vector<double> q = near;
-      part->Scatter(modes->values[k], &q);
-      out.modes.push_back({std::move(q), {}, modes->certified[k], 0.0});
+    for (const DragPlan::Moving& m : moving) {
+      StatusOr<Assembly> sub = WithDriven(m.view.sub, m.sub_joint, index, driven_value);
+      if (!sub.ok()) {  // outside the joint's range: nothing assembles there
+        out.assembles = false;
+        return out;
+      }
+      out.values.emplace_back();
+      out.certified.emplace_back();
+      if (!m.on_loops) {
+        std::optional<CoupledValues> q = FollowCouplings(*sub, m.view.Restrict(near));
+        if (!q) {
+          out.assembles = false;
+          return out;
+        }
+        out.values.back().push_back(std::move(q->values));
+        out.certified.back().push_back(true);
+        continue;
+      }
+      SolverOptions solver = options_.solver;
+      solver.progress = nullptr;  // a drag reports the share of the distance it has moved
+      StatusOr<PartModes> modes =
+          SolvePartModes(*sub, m.view.Restrict(near), MotionModes::kProjection, options_, solver);
+      if (!modes.ok()) return modes.status();
+      out.complete = out.complete && modes->report.summary.complete();
+      out.report = std::move(modes->report);
+      if (modes->values.empty()) {
+        out.assembles = false;
+        out.dimension = -1;
+        return out;
+      }
+      out.dimension = std::max(out.dimension, modes->dimension);
+      out.values.back() = std::move(modes->values);
+      out.certified.back() = std::move(modes->certified);
     }
     return out;
   };
@@ -575,12 +662,12 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
 
   // The requested value first: if nothing assembles there, say so with the proof and
   // leave the assembly where it is.
-  std::optional<Solved> at_target;
+  std::optional<Candidates> at_target;
   {
-    StatusOr<Solved> solved = step_at(value, current_->joint_values);
+    StatusOr<Candidates> solved = step_at(value, current_->joint_values);
     if (!solved.ok()) return solved.status();
     ++result.steps;
-    if (solved->modes.empty()) {
+    if (!solved->assembles) {
       result.outcome = DragOutcome::kInfeasible;
       result.reached = at;
       result.message =
@@ -591,7 +678,7 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
               : fmt::format("no configuration was found with {} = {:g} (the search was cut "
                             "short); the assembly stays at {:g}",
                             variable, value, at);
-      pending.solved = std::move(solved).value();
+      pending.solved = Solved{{}, -1, solved->complete, std::move(solved->report)};
       return pending;
     }
     at_target = std::move(solved).value();
@@ -614,45 +701,73 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
     }
     const double next = std::abs(value - at) <= step ? value : at + std::copysign(step, value - at);
     // A first step straight to the value has been solved already, from the same place.
-    std::optional<Solved> step_solved;
+    std::optional<Candidates> step_solved;
     if (next == value && at_target && !moved_any) {
       step_solved = std::move(at_target);
     } else {
-      StatusOr<Solved> solved = step_at(next, previous.joint_values);
+      StatusOr<Candidates> solved = step_at(next, previous.joint_values);
       if (!solved.ok()) return solved.status();
       ++result.steps;
       step_solved = std::move(solved).value();
     }
     at_target.reset();
-    const std::vector<AssemblyMode>& candidates = step_solved->modes;
-    // Accept the nearest candidate when it is clearly nearer than any other: the
-    // configuration that continues the branch.
-    if (!candidates.empty()) {
+    // Accept, in every moving part, the nearest candidate when it is clearly nearer than
+    // any other: the configuration that continues the branch. Joint values move at a
+    // bounded rate with the driven one away from singular configurations, so a far
+    // candidate is another branch.
+    const double jump_limit = kMaxJointRate * std::abs(next - at) + 1e-9;
+    std::vector<size_t> best(moving.size(), 0);
+    bool accepted = step_solved->assembles;
+    stop = "nothing assembles just beyond it on this branch";
+    for (size_t p = 0; p < moving.size() && accepted; ++p) {
       std::vector<double> d;
-      for (const AssemblyMode& m : candidates) {
-        d.push_back(JointDistance(whole.kinds, m.joint_values, previous.joint_values));
+      for (const std::vector<double>& part_values : step_solved->values[p]) {
+        std::vector<double> q = previous.joint_values;
+        moving[p].view.Scatter(part_values, &q);
+        d.push_back(JointDistance(whole.kinds, q, previous.joint_values));
       }
-      const size_t best = static_cast<size_t>(std::min_element(d.begin(), d.end()) - d.begin());
+      best[p] = static_cast<size_t>(std::min_element(d.begin(), d.end()) - d.begin());
       double second = 1e300;
       for (size_t k = 0; k < d.size(); ++k) {
-        if (k != best) second = std::min(second, d[k]);
+        if (k != best[p]) second = std::min(second, d[k]);
       }
-      // Also near in absolute terms: joint values move at a bounded rate with the driven
-      // one away from singular configurations, so a far candidate is another branch.
-      const double jump_limit = kMaxJointRate * std::abs(next - at) + 1e-9;
-      if (d[best] <= 0.5 * second && d[best] <= jump_limit) {
-        previous = candidates[best];
-        last_modes = std::move(step_solved->modes);
-        last_solved = std::move(step_solved);
-        moved_any = true;
-        at = next;
-        step = std::min(full_step, 2 * step);
-        if (options_.solver.progress) options_.solver.progress(std::abs(at - start) / std::abs(value - start));
-        continue;
+      if (!(d[best[p]] <= 0.5 * second && d[best[p]] <= jump_limit)) {
+        accepted = false;
+        stop = "the branch turns back or meets another there";
       }
-      stop = "the branch turns back or meets another there";
-    } else {
-      stop = "nothing assembles just beyond it on this branch";
+    }
+    if (accepted) {
+      // Each part at its nearest; the modes shown beside it are each other mode of one
+      // part with the others at their nearest.
+      AssemblyMode chosen{previous.joint_values, {}, true, 0.0};
+      chosen.joint_values[flat] = next;
+      for (size_t p = 0; p < moving.size(); ++p) {
+        moving[p].view.Scatter(step_solved->values[p][best[p]], &chosen.joint_values);
+        chosen.certified = chosen.certified && step_solved->certified[p][best[p]];
+      }
+      if (moving.empty()) chosen.certified = false;  // a joint on no loop: nothing was proven
+      std::vector<AssemblyMode> step_modes = {chosen};
+      for (size_t p = 0; p < moving.size(); ++p) {
+        bool others_certified = true;
+        for (size_t o = 0; o < moving.size(); ++o) {
+          if (o != p) others_certified = others_certified && step_solved->certified[o][best[o]];
+        }
+        for (size_t k = 0; k < step_solved->values[p].size(); ++k) {
+          if (k == best[p]) continue;
+          AssemblyMode other = chosen;
+          moving[p].view.Scatter(step_solved->values[p][k], &other.joint_values);
+          other.certified = others_certified && step_solved->certified[p][k];
+          step_modes.push_back(std::move(other));
+        }
+      }
+      previous = std::move(chosen);
+      last_modes = std::move(step_modes);
+      last_solved = Solved{{}, step_solved->dimension, step_solved->complete, std::move(step_solved->report)};
+      moved_any = true;
+      at = next;
+      step = std::min(full_step, 2 * step);
+      if (options_.solver.progress) options_.solver.progress(std::abs(at - start) / std::abs(value - start));
+      continue;
     }
     step /= 2;
     if (step < min_step) {
@@ -674,7 +789,9 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
     for (AssemblyMode& m : last_modes) with_poses(&m);
   }
   pending.moved = true;
-  pending.assembly = std::move(target).value();  // the variable stays driven where the drag left it
+  // The variable stays driven where the drag left it; couplings keep the offsets they
+  // were given (absent ones are read again from the configuration).
+  pending.assembly = assembly_;
   if (!pending.assembly.Drive(joint, static_cast<size_t>(index), at).ok()) pending.assembly = assembly_;
   pending.current = std::move(previous);
   pending.modes = std::move(last_modes);
@@ -685,7 +802,7 @@ StatusOr<AssemblySession::PendingDrag> AssemblySession::DragSteps(std::string_vi
 StatusOr<AssemblyDiagnostics> AssemblySession::Diagnose() const {
   if (!current_) return Status::BadState("diagnose: no current configuration (solve first)");
   try {
-    const AssemblyFormulation f(assembly_, options_.formulation);
+    const AssemblyFormulation f(WithOffsetsAt(assembly_, current_->joint_values), options_.formulation);
     std::vector<double> unknowns(static_cast<size_t>(f.system().num_variables()));
     for (size_t i = 0; i < f.joint_variables().size(); ++i) {
       const JointVariableInfo& v = f.joint_variables()[i];
