@@ -58,6 +58,16 @@ add_test(NAME CApi.FromAPlainCProgram
 set_tests_properties(CApi.FromAPlainCProgram PROPERTIES TIMEOUT 120 LABELS fast
                      ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
 
+# Couplings through the C interface: two meshing gears built, solved and dragged from C.
+add_executable(c_api_coupling_test c_api/c_api_coupling_test.c)
+target_link_libraries(c_api_coupling_test PRIVATE constraint::c m)
+set_target_properties(c_api_coupling_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
+target_compile_options(c_api_coupling_test PRIVATE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
+add_test(NAME CApi.GearsMeshThroughACoupling COMMAND c_api_coupling_test)
+set_tests_properties(CApi.GearsMeshThroughACoupling PROPERTIES TIMEOUT 60 LABELS fast
+                     ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+
 # The installed package from outside (tests/package): a C++ and a C consumer.
 add_test(NAME Package.ConsumersBuildAgainstTheInstalledPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

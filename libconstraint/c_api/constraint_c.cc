@@ -14,12 +14,14 @@
 
 #include <fmt/format.h>
 
+#include "c_api_guard.h"
 #include "constraint/host/assembly_session.h"
 #include "constraint/io/mechanism_file.h"
 
 struct constraint_assembly {
   std::vector<constraint::Body> bodies;
   std::vector<constraint::Joint> joints;
+  std::vector<constraint::Coupling> couplings;
   std::map<std::string, Eigen::Matrix4d> placement;
   constraint::SessionOptions options;
   std::optional<constraint::AssemblySession> session;  // built at solve; reset by edits
@@ -42,16 +44,7 @@ constraint_status Guard(const constraint_assembly* a, F&& body) {
   if (a == nullptr) return CONSTRAINT_INVALID_ARGUMENT;
   auto* handle = const_cast<constraint_assembly*>(a);  // the message is not state
   handle->error.clear();
-  try {
-    return body(*handle);
-  } catch (const std::bad_alloc&) {
-    handle->error = "out of memory";
-  } catch (const std::exception& e) {
-    handle->error = std::string("internal error: ") + e.what();
-  } catch (...) {
-    handle->error = "internal error";
-  }
-  return CONSTRAINT_INTERNAL;
+  return constraint::c_api::CatchAll(&handle->error, [&] { return body(*handle); });
 }
 
 constraint_status Fail(constraint_assembly& a, constraint_status status, std::string message) {
@@ -172,6 +165,7 @@ constraint_status constraint_load_file(constraint_assembly* assembly, const char
     }
     a.bodies = file->assembly->bodies();
     a.joints = file->assembly->joints();
+    a.couplings = file->assembly->couplings();
     a.placement.clear();
     constraint::SolverOptions solver = file->solver;  // the file's settings, the handle's callback
     solver.progress = a.options.solver.progress;
@@ -216,6 +210,43 @@ constraint_status constraint_add_joint(constraint_assembly* assembly, const char
     joint.frame_a = ToFrame(frame_a);
     joint.frame_b = ToFrame(frame_b);
     a.joints.push_back(std::move(joint));
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_add_coupling(constraint_assembly* assembly, const char* name,
+                                          const char* kind, const char* joint_a, int variable_a,
+                                          const char* joint_b, int variable_b, double ratio,
+                                          const double* offset) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!Named(name)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "add_coupling: empty name");
+    const std::string where = fmt::format("coupling '{}'", name);
+    const std::optional<constraint::CouplingKind> k =
+        kind == nullptr ? std::nullopt : constraint::ParseCouplingKind(kind);
+    if (!k) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("{}: kind: expected \"gear\", \"belt\", \"rack_pinion\" or \"screw\", got "
+                              "\"{}\"",
+                              where, kind == nullptr ? "" : kind));
+    }
+    if (!Named(joint_a)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, where + ": joint_a: missing");
+    if (!Named(joint_b)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, where + ": joint_b: missing");
+    if (offset != nullptr && !std::isfinite(*offset)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, fmt::format("{}: offset: expected a finite number, got {}", where, *offset));
+    }
+    // The joints, variables and ratio are checked with the assembly at the solve, as a
+    // joint's bodies are (AssemblyBuilder::Build: "coupling 'g': joint_b: no joint named 'x'").
+    constraint::Coupling coupling;
+    coupling.name = name;
+    coupling.kind = *k;
+    coupling.joint_a = joint_a;
+    coupling.variable_a = variable_a;
+    coupling.joint_b = joint_b;
+    coupling.variable_b = variable_b;
+    coupling.ratio = ratio;
+    if (offset != nullptr) coupling.offset = *offset;
+    a.couplings.push_back(std::move(coupling));
     a.session.reset();
     return CONSTRAINT_OK;
   });
@@ -413,6 +444,7 @@ constraint_status constraint_solve(constraint_assembly* assembly, int* mode_coun
       constraint::AssemblyBuilder builder;
       for (const constraint::Body& b : a.bodies) builder.AddBody(b);
       for (const constraint::Joint& j : a.joints) builder.AddJoint(j);
+      for (const constraint::Coupling& c : a.couplings) builder.AddCoupling(c);
       constraint::StatusOr<constraint::Assembly> built = builder.Build();
       if (!built.ok()) return FailBeforeSolve(a, ToC(built.status()), built.status().message());
       for (const auto& [name, pose] : a.placement) {

@@ -96,6 +96,18 @@ constraint_status constraint_add_joint(constraint_assembly* assembly, const char
                                        const char* type, const char* body_a,
                                        const constraint_frame* frame_a, const char* body_b,
                                        const constraint_frame* frame_b);
+/* Adds a coupling between two joint variables that is not a lower pair (README,
+ * "Couplings"): q_b = ratio * q_a + offset, q_a variable `variable_a` of joint `joint_a`
+ * and q_b variable `variable_b` of joint `joint_b`, each an index from 0 into its joint's
+ * variables ("theta" then "d" for a cylindrical joint). kind is "gear", "belt" (angle to
+ * angle), "rack_pinion" or "screw" (angle to length). offset NULL: the one the placement
+ * shows when the assembly is solved. The joints, variables and ratio (finite, non-zero)
+ * are checked when the assembly is solved, with a message naming the coupling and the
+ * field ("coupling 'mesh': joint_b: no joint named 'x'"). */
+constraint_status constraint_add_coupling(constraint_assembly* assembly, const char* name,
+                                          const char* kind, const char* joint_a, int variable_a,
+                                          const char* joint_b, int variable_b, double ratio,
+                                          const double* offset);
 /* Limits of a joint variable: finite, lo <= hi, and hi - lo finite too. */
 constraint_status constraint_set_range(constraint_assembly* assembly, const char* variable,
                                        double lo, double hi);

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "c_api_guard.h"
 #include "constraint_c.h"
 #include "constraint/io/mechanism_file.h"
 #include "constraint/pipeline/ik_solver.h"
@@ -26,16 +27,7 @@ constraint_status GuardIk(const constraint_ik* ik, F&& body) {
   auto* handle = const_cast<constraint_ik*>(ik);  // the message is not state
   if (!handle->solver) return CONSTRAINT_BAD_STATE;  // keeps the creation's message
   handle->error.clear();
-  try {
-    return body(*handle);
-  } catch (const std::bad_alloc&) {
-    handle->error = "out of memory";
-  } catch (const std::exception& e) {
-    handle->error = std::string("internal error: ") + e.what();
-  } catch (...) {
-    handle->error = "internal error";
-  }
-  return CONSTRAINT_INTERNAL;
+  return constraint::c_api::CatchAll(&handle->error, [&] { return body(*handle); });
 }
 
 constraint_status FailIk(constraint_ik& ik, constraint_status status, std::string message) {
@@ -50,19 +42,20 @@ extern "C" {
 constraint_ik* constraint_ik_create(const char* path) {
   constraint_ik* ik = new (std::nothrow) constraint_ik;
   if (ik == nullptr) return nullptr;
-  try {
+  // The status is not returned: the message on the handle tells the caller.
+  constraint::c_api::CatchAll(&ik->error, [&] {
     if (path == nullptr || path[0] == '\0') {
       ik->error = "ik: no arm file given";
-      return ik;
+      return CONSTRAINT_INVALID_ARGUMENT;
     }
     constraint::StatusOr<constraint::Problem> arm = constraint::ReadMechanismFile(path);
     if (!arm.ok()) {
       ik->error = arm.status().message();
-      return ik;
+      return CONSTRAINT_INVALID_ARGUMENT;
     }
     if (arm->is_assembly() || arm->chain.links.empty()) {
       ik->error = fmt::format("{}: ik needs an arm given as a dh_chain", path);
-      return ik;
+      return CONSTRAINT_INVALID_ARGUMENT;
     }
     constraint::IkOptions options;
     options.solver = arm->solver;
@@ -70,16 +63,11 @@ constraint_ik* constraint_ik_create(const char* path) {
     constraint::StatusOr<constraint::IkSolver> solver = constraint::IkSolver::Create(arm->chain, options);
     if (!solver.ok()) {
       ik->error = fmt::format("{}: {}", path, solver.status().message());
-      return ik;
+      return CONSTRAINT_INVALID_ARGUMENT;
     }
     ik->solver = std::move(solver).value();
-  } catch (const std::bad_alloc&) {
-    ik->error = "out of memory";
-  } catch (const std::exception& e) {
-    ik->error = std::string("internal error: ") + e.what();
-  } catch (...) {
-    ik->error = "internal error";
-  }
+    return CONSTRAINT_OK;
+  });
   return ik;
 }
 
