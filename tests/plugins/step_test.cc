@@ -652,7 +652,7 @@ TEST(StepAssembly, SideFileFuzzFindingsAreOneLineErrors) {
   // A misspelt top-level field was "j.json:.foriat".
   EXPECT_EQ(error(R"({"format": "constraint-step-joints/1", "foriat": 1, "joints": []})"),
             "j.json: foriat: unknown field (expected one of: format, name, description, fixed, "
-            "joints)");
+            "joints, couplings)");
   // A name with a line break in it (as the mechanism fuzzer found there) stays one line.
   const std::string broken = error(R"({"format": "constraint-step-joints/1", "joints": [
                                       {"name": "A\nB", "type": "hinge", "a": "ground", "b": "crank"}]})");

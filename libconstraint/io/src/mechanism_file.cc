@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "constraint/algebra/nearest_rotation.h"
+#include "json_coupling_fields.h"
 #include "json_fields.h"
 #include "json_joint_fields.h"
 
@@ -172,55 +173,6 @@ void ReadCompoundJoint(const json& j, const std::string& where, const std::strin
   virtual_poses->insert(virtual_poses->end(), e->poses.begin(), e->poses.end());
 }
 
-// "couplings": [{"name", "kind", "joint_a", "variable_a", "joint_b", "variable_b", "ratio",
-// "offset"}] (README, "Couplings"); variables by suffix ("theta", "d"), by default the
-// first angle of joint_a and the first variable of joint_b of the kind the coupling takes.
-void ReadCouplings(const json& couplings, const std::string& path,
-                   const std::map<std::string, JointType, std::less<>>& joint_types,
-                   AssemblyBuilder* builder) {
-  if (!couplings.is_array()) Fail(path + ": couplings", "expected an array");
-  for (size_t i = 0; i < couplings.size(); ++i) {
-    std::string where = fmt::format("{}: couplings[{}]", path, i);
-    const json& c = couplings[i];
-    if (!c.is_object()) Fail(where, "expected an object");
-    CheckKeys(c, where, {"name", "kind", "joint_a", "variable_a", "joint_b", "variable_b", "ratio",
-                         "offset", "description"});
-    Coupling coupling;
-    coupling.name = String(Required(c, "name", where), where + ".name");
-    where += " (" + coupling.name + ")";
-    const std::string kind = String(Required(c, "kind", where), where + ".kind");
-    const std::optional<CouplingKind> k = ParseCouplingKind(kind);
-    if (!k) Fail(where + ".kind", "unknown coupling kind \"" + kind + "\" (expected gear, belt, rack_pinion or screw)");
-    coupling.kind = *k;
-    coupling.joint_a = String(Required(c, "joint_a", where), where + ".joint_a");
-    coupling.joint_b = String(Required(c, "joint_b", where), where + ".joint_b");
-    const bool rotary_b = *k == CouplingKind::kGear || *k == CouplingKind::kBelt;
-    auto variable = [&](const char* key, const std::string& joint, VariableKind want) {
-      auto type = joint_types.find(joint);
-      if (type == joint_types.end()) return 0;  // the builder names the unknown joint
-      const std::span<const JointVariableSpec> specs = JointVariables(type->second);
-      if (!c.contains(key)) {
-        for (size_t v = 0; v < specs.size(); ++v) {
-          if (specs[v].kind == want) return static_cast<int>(v);
-        }
-        return 0;  // the builder says the joint has no such variable
-      }
-      const std::string suffix = String(c[key], where + "." + key);
-      for (size_t v = 0; v < specs.size(); ++v) {
-        if (specs[v].suffix == suffix) return static_cast<int>(v);
-      }
-      Fail(where + "." + key, fmt::format("the {} joint '{}' has no variable \"{}\"",
-                                          JointTypeName(type->second), joint, suffix));
-    };
-    coupling.variable_a = variable("variable_a", coupling.joint_a, VariableKind::kAngle);
-    coupling.variable_b = variable("variable_b", coupling.joint_b,
-                                   rotary_b ? VariableKind::kAngle : VariableKind::kLength);
-    coupling.ratio = Number(Required(c, "ratio", where), where + ".ratio");
-    if (c.contains("offset")) coupling.offset = Number(c["offset"], where + ".offset");
-    builder->AddCoupling(std::move(coupling));
-  }
-}
-
 Assembly ReadAssembly(const json& root, const std::string& path,
                       std::vector<Eigen::Matrix4d>* placement) {
   AssemblyBuilder builder;
@@ -298,7 +250,11 @@ Assembly ReadAssembly(const json& root, const std::string& path,
   // has a placement.
   for (const Body& b : virtual_bodies) builder.AddBody(b);
   if (!placement->empty()) placement->insert(placement->end(), virtual_poses.begin(), virtual_poses.end());
-  if (root.contains("couplings")) ReadCouplings(root["couplings"], path, joint_types, &builder);
+  if (root.contains("couplings")) {
+    for (Coupling& c : ReadCouplings(root["couplings"], path + ": couplings", joint_types)) {
+      builder.AddCoupling(std::move(c));
+    }
+  }
   StatusOr<Assembly> assembly = builder.Build();
   if (!assembly.ok()) throw FieldError{path + ": " + assembly.status().message()};
   return std::move(assembly).value();

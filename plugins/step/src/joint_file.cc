@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "constraint/io/one_line_error.h"
+#include "json_coupling_fields.h"
 #include "json_fields.h"
 #include "json_joint_fields.h"
 
@@ -60,7 +61,7 @@ std::string CompoundNames() {
 
 JointFile Parse(const json& root, const std::string& path, const StepAssembly& step) {
   if (!root.is_object()) Fail(path, "expected a JSON object");
-  CheckKeys(root, path + ":", {"format", "name", "description", "fixed", "joints"});
+  CheckKeys(root, path + ":", {"format", "name", "description", "fixed", "joints", "couplings"});
   if (!root.contains("format")) Fail(path + ": format", std::string("missing (\"") + kJointFileFormat + "\")");
   if (root["format"] != kJointFileFormat) {
     Fail(path + ": format", std::string("expected \"") + kJointFileFormat + "\", got " + root["format"].dump());
@@ -76,6 +77,7 @@ JointFile Parse(const json& root, const std::string& path, const StepAssembly& s
   if (!root.contains("joints")) Fail(path + ": joints", "missing");
   const json& joints = root["joints"];
   if (!joints.is_array()) Fail(path + ": joints", "expected an array");
+  JointTypes joint_types;  // the lower pairs, which couplings may name
   for (size_t i = 0; i < joints.size(); ++i) {
     const json& j = joints[i];
     std::string where = fmt::format("{}: joints[{}]", path, i);
@@ -122,8 +124,11 @@ JointFile Parse(const json& root, const std::string& path, const StepAssembly& s
     joint.a = ReadEnd(j["a"], where + ".a", step);
     joint.b = ReadEnd(j["b"], where + ".b", step);
     if (!compound) ReadJointSettings(j, where, joint.type, &joint.variables);
+    if (!compound) joint_types[joint.name] = joint.type;
     file.joints.push_back(std::move(joint));
   }
+  // As in the assembly form (one parser for both).
+  if (root.contains("couplings")) file.couplings = ReadCouplings(root["couplings"], path + ": couplings", joint_types);
   return file;
 }
 
@@ -139,7 +144,7 @@ StatusOr<StepMechanism> ReadJointFile(const std::string& path, const StepAssembl
   if (!text.ok()) return text.status();
   StatusOr<JointFile> file = ParseJointFile(*text, path, step);
   if (!file.ok()) return file.status();
-  StatusOr<StepMechanism> mechanism = MakeStepMechanism(step, file->joints, file->fixed_parts);
+  StatusOr<StepMechanism> mechanism = MakeStepMechanism(step, file->joints, file->fixed_parts, file->couplings);
   if (!mechanism.ok()) return OneLineError(path + ": " + mechanism.status().message());
   return mechanism;
 }

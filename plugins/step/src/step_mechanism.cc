@@ -106,7 +106,8 @@ WorldFrame Fit(const FaceFeature& feature, const WorldFrame& reference) {
 }  // namespace
 
 StatusOr<StepMechanism> MakeStepMechanism(const StepAssembly& step, std::span<const StepJoint> joints,
-                                          std::span<const int> fixed_parts) {
+                                          std::span<const int> fixed_parts,
+                                          std::span<const Coupling> couplings) {
   const int n_parts = static_cast<int>(step.parts.size());
   std::set<int> fixed;
   for (int p : fixed_parts) {
@@ -242,6 +243,7 @@ StatusOr<StepMechanism> MakeStepMechanism(const StepAssembly& step, std::span<co
     }
     builder.AddJoint(std::move(joint));
   }
+  for (const Coupling& c : couplings) builder.AddCoupling(c);
   StatusOr<Assembly> assembly = builder.Build();
   if (!assembly.ok()) return assembly.status();
   mechanism.assembly = std::move(*assembly);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "constraint/model/coupling.h"
 #include "constraint/status.h"
 #include "constraint/step/step_assembly.h"
 #include "constraint/step/step_mechanism.h"
@@ -16,6 +17,7 @@ inline constexpr const char* kJointFileFormat = "constraint-step-joints/1";
 struct JointFile {
   std::vector<int> fixed_parts;   ///< Indices in StepAssembly::parts.
   std::vector<StepJoint> joints;
+  std::vector<Coupling> couplings;  ///< Between the joints, by name (README, "Couplings").
 };
 
 /// Parses the joints side file `text` against the parts of `step`. `path` names the

@@ -65,12 +65,14 @@ struct StepMechanism {
   std::vector<Eigen::Matrix4d> poses;
 };
 
-/// Builds the mechanism. `fixed_parts` are indices in step.parts (at least one is
+/// Builds the mechanism, with `couplings` between its joints (README, "Couplings"; by
+/// joint name, checked as AssemblyBuilder::Build checks them). `fixed_parts` are indices in step.parts (at least one is
 /// usual; with none, the poses of a part are relative to its first body). Errors are
 /// one line naming the joint and the side: "joint 'A': b.face: face 3 of part 'crank'
 /// is a plane, not a cylinder (a revolute joint needs a cylindrical face)".
 StatusOr<StepMechanism> MakeStepMechanism(const StepAssembly& step, std::span<const StepJoint> joints,
-                                          std::span<const int> fixed_parts);
+                                          std::span<const int> fixed_parts,
+                                          std::span<const Coupling> couplings = {});
 
 /// The world placement of every part (parallel to step.parts) for the body poses of one
 /// configuration (AssemblyConfiguration::poses or AssemblyMode::poses). Fixed parts and
