@@ -44,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   StatusOr<step::StepMechanism> mechanism =
-      step::MakeStepMechanism(*model, file->joints, file->fixed_parts);
+      step::MakeStepMechanism(*model, file->joints, file->fixed_parts, file->couplings);
   if (!mechanism.ok()) {
     // ReadJointFile prefixes these with the path.
     fuzz::CheckErrorMessage(std::string(kPath) + ": " + mechanism.status().message(), kPath);
