@@ -63,6 +63,10 @@ TEST(CouplingSessionTest, DraggingThePinionTurnsTheWheelByTheRatio) {
     const std::vector<Mat4>& poses = session->current()->poses;
     EXPECT_NEAR(Wrapped(AngleOf(poses[1]) - p0), 0.0, 1e-9);
     EXPECT_NEAR(Wrapped(AngleOf(poses[2]) - (kRatio * p0 + offset)), 0.0, 1e-9);
+    // Two free hinges, one freedom taken by the mesh.
+    StatusOr<AssemblyDiagnostics> diagnosed = session->Diagnose();
+    ASSERT_TRUE(diagnosed.ok()) << diagnosed.status().message();
+    EXPECT_EQ(diagnosed->degrees_of_freedom, 1) << diagnosed->summary;
     // Through θ = π, where the pinion's angle wraps into its turn.
     for (int k = 1; k <= 14; ++k) {
       const double p = p0 + 0.25 * k;
@@ -145,6 +149,10 @@ TEST(CouplingSessionTest, AGearOnTheCrankOfAFourBarDrivesTheLinkage) {
   ASSERT_TRUE(session->Solve().ok());
   ASSERT_TRUE(session->current().has_value());
   EXPECT_EQ(session->dimension(), 1);
+  // The four-bar's one freedom, and the gear's taken by the mesh.
+  StatusOr<AssemblyDiagnostics> diagnosed = session->Diagnose();
+  ASSERT_TRUE(diagnosed.ok()) << diagnosed.status().message();
+  EXPECT_EQ(diagnosed->degrees_of_freedom, 1) << diagnosed->summary;
   for (int k = 1; k <= 6; ++k) {
     const double gear = g0 + 0.15 * k;
     StatusOr<DragResult> drag = session->Drag("G.theta", gear);
@@ -159,6 +167,10 @@ TEST(CouplingSessionTest, AGearOnTheCrankOfAFourBarDrivesTheLinkage) {
       EXPECT_LT((q[body] - expected[body]).cwiseAbs().maxCoeff(), 1e-8) << "step " << k << ", body " << body;
     }
   }
+  // The gear is driven now, and through the mesh the crank: nothing moves.
+  diagnosed = session->Diagnose();
+  ASSERT_TRUE(diagnosed.ok()) << diagnosed.status().message();
+  EXPECT_EQ(diagnosed->degrees_of_freedom, 0) << diagnosed->summary;
 }
 
 TEST(CouplingSessionTest, TwoFourBarsWhoseCranksMeshMoveTogether) {

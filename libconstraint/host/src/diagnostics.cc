@@ -1,5 +1,7 @@
 #include "constraint/host/diagnostics.h"
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <fmt/format.h>
@@ -84,12 +86,42 @@ AssemblyDiagnostics Diagnose(const AssemblyFormulation& formulation,
     jac.col(static_cast<Eigen::Index>(c)) = (closure(plus) - closure(minus)) / (2 * h);
   }
   const int rank = Rank(jac);
-  d.degrees_of_freedom = static_cast<int>(unknown_index.size()) - rank +
-                         static_cast<int>(d.free_variables.size());
+  // Each coupling the formulation keeps (a driven side is substituted away) is one row
+  // more, q_b − ratio·q_a, over the unknowns and the free variables it joins (README,
+  // "Couplings"): a gear on a crank takes the freedom it ties.
+  const Assembly& assembly = formulation.assembly();
+  std::vector<int> columns = unknown_index;  // the freedoms, by joint-order variable
+  int free_left = static_cast<int>(d.free_variables.size());
+  auto column_of = [&](size_t i) -> Eigen::Index {
+    const auto at = std::find(columns.begin(), columns.end(), static_cast<int>(i));
+    if (at != columns.end()) return at - columns.begin();
+    if (vars[i].role != VariableRole::kFree) return -1;  // driven: a constant
+    columns.push_back(static_cast<int>(i));
+    --free_left;
+    return static_cast<Eigen::Index>(columns.size()) - 1;
+  };
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> coupled;  // columns of q_a, q_b
+  for (size_t c = 0; c < assembly.couplings().size(); ++c) {
+    const Coupling& k = assembly.couplings()[c];
+    const size_t ia = static_cast<size_t>(formulation.first_variable(assembly.CouplingJointA(static_cast<int>(c))) + k.variable_a);
+    const size_t ib = static_cast<size_t>(formulation.first_variable(assembly.CouplingJointB(static_cast<int>(c))) + k.variable_b);
+    const Eigen::Index a = column_of(ia);
+    coupled.emplace_back(a, column_of(ib));
+  }
+  Eigen::MatrixXd with_couplings = Eigen::MatrixXd::Zero(rows + static_cast<Eigen::Index>(coupled.size()),
+                                                         static_cast<Eigen::Index>(columns.size()));
+  with_couplings.topLeftCorner(rows, jac.cols()) = jac;
+  for (size_t c = 0; c < coupled.size(); ++c) {
+    const Eigen::Index row = rows + static_cast<Eigen::Index>(c);
+    if (coupled[c].first >= 0) with_couplings(row, coupled[c].first) = -assembly.couplings()[c].ratio;
+    if (coupled[c].second >= 0) with_couplings(row, coupled[c].second) = 1.0;
+  }
+  const int coupled_rank = Rank(with_couplings);
+  d.degrees_of_freedom = static_cast<int>(columns.size()) - coupled_rank + free_left;
   d.dependent_conditions = 6 * formulation.loops().independent - rank;
-  if (jac.cols() > rank) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(jac, Eigen::ComputeFullV);
-    const Eigen::MatrixXd null = svd.matrixV().rightCols(jac.cols() - rank);
+  if (with_couplings.cols() > coupled_rank) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(with_couplings, Eigen::ComputeFullV);
+    const Eigen::MatrixXd null = svd.matrixV().rightCols(with_couplings.cols() - coupled_rank);
     for (Eigen::Index c = 0; c < jac.cols(); ++c) {
       if (null.row(c).norm() > 1e-6) d.moving_variables.push_back(vars[unknown_index[c]].name);
     }

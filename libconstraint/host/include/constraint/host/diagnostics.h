@@ -14,7 +14,9 @@ namespace constraint {
 /// knowing). From the rank of the loops' 4×4 closure with respect to the joint
 /// variables, by central differences, independent of the dual-quaternion equations.
 struct AssemblyDiagnostics {
-  int degrees_of_freedom = 0;      ///< Local: unknowns − rank, plus the free variables.
+  /// Local: the unknowns and coupled free variables less the rank of the closure and the
+  /// couplings' rows, plus the free variables no coupling ties.
+  int degrees_of_freedom = 0;
   std::vector<std::string> moving_variables;  ///< Unknowns that move in the null space.
   std::vector<std::string> free_variables;    ///< On no loop.
   int dependent_conditions = 0;    ///< 6 per independent loop minus the rank.
