@@ -137,6 +137,39 @@ TEST(AsmtTest, RackPinionCouplesThePinionsRevoluteToTheRacksSlider) {
   EXPECT_NEAR(std::abs(c.ratio), 1.0, 1e-9);
 }
 
+TEST(AsmtTest, ASessionDragsThePinionAndTheRackSlidesByThePitchRadius) {
+  // rackPinion.asmt in a host session: turning the pinion by Δθ slides the rack by
+  // pitchRadius · Δθ = Δθ (the file's pitchRadius is 1), read from the rack's 4×4 pose.
+  const AsmtFile f = Load("rackPinion.asmt");
+  ASSERT_EQ(f.assembly.couplings().size(), 1u);
+  const std::optional<int> rack = f.assembly.FindBody("rackPinion#Box");
+  ASSERT_TRUE(rack.has_value());
+  SessionOptions options;
+  options.solver.sigma = 1e-2;
+  StatusOr<AssemblySession> session = AssemblySession::Create(f.assembly, options);
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  ASSERT_TRUE(session->SetPlacement(f.placements).ok());
+  ASSERT_TRUE(session->Solve().ok());
+  ASSERT_TRUE(session->current().has_value());
+  EXPECT_LT(MaxPoseDifference(session->current()->poses, f.placements), 1e-9);
+  const Eigen::Vector3d rack0 = session->current()->poses[static_cast<size_t>(*rack)].block<3, 1>(0, 3);
+  const std::string pinion = "rackPinion#Revolute.theta";
+  double theta0 = 0;
+  size_t at = 0;
+  for (const Joint& joint : f.assembly.joints()) {
+    for (size_t v = 0; v < JointVariables(joint.type).size(); ++v, ++at) {
+      if (JointVariableName(joint, v) == pinion) theta0 = session->current()->joint_values[at];
+    }
+  }
+  for (const double turn : {0.3, 0.7, -0.4}) {
+    StatusOr<DragResult> drag = session->Drag(pinion, theta0 + turn);
+    ASSERT_TRUE(drag.ok()) << drag.status().message();
+    ASSERT_EQ(drag->outcome, DragOutcome::kReached) << drag->message;
+    const Eigen::Vector3d moved = session->current()->poses[static_cast<size_t>(*rack)].block<3, 1>(0, 3);
+    EXPECT_NEAR((moved - rack0).norm(), std::abs(turn), 1e-9) << turn;
+  }
+}
+
 // rackPinion.asmt with its RackPinionJoint replaced by `joint` (the text of one joint).
 std::string WithCoupling(const testing::ScratchDir& dir, const std::string& joint) {
   std::ifstream in(Sample("rackPinion.asmt"));
