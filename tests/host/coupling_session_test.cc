@@ -251,5 +251,33 @@ TEST(CouplingSessionTest, GearsThatBothDriveDisagreeAndNothingAssembles) {
   }
 }
 
+TEST(CouplingSessionTest, DrivenSidesThatBreakTheMeshAssembleNothing) {
+  // P driven at 0.2 and W at w with the offset 0: the mesh needs w ≡ −0.4 (mod 2π).
+  for (const double w : {0.5, -0.4 + 2 * kPi}) {
+    const bool holds = w != 0.5;
+    AssemblyBuilder b;
+    b.AddBody({"ground", true}).AddBody({"pinion"}).AddBody({"wheel"});
+    b.AddJoint({"P", JointType::kRevolute, "ground", At(0), "pinion", At(0), {{.value = 0.2}}});
+    b.AddJoint({"W", JointType::kRevolute, "ground", At(3), "wheel", At(0), {{.value = w}}});
+    b.AddCoupling({"mesh", CouplingKind::kGear, "P", 0, "W", 0, kRatio, 0.0});
+    StatusOr<Assembly> assembly = b.Build();
+    ASSERT_TRUE(assembly.ok()) << assembly.status().message();
+    for (const MotionModes motion : {MotionModes::kModesAtPlacement, MotionModes::kProjection}) {
+      StatusOr<AssemblySession> session = AssemblySession::Create(*assembly, Options(motion));
+      ASSERT_TRUE(session.ok()) << session.status().message();
+      ASSERT_TRUE(session->Solve().ok());
+      EXPECT_EQ(session->dimension(), holds ? 0 : -1) << w;
+      EXPECT_EQ(session->modes().size(), holds ? 1u : 0u) << w;
+      if (motion == MotionModes::kModesAtPlacement && !holds) {
+        ASSERT_FALSE(session->parts().empty());
+        EXPECT_EQ(session->parts().back().message.rfind(
+                      "inconsistent: the coupling 'mesh' does not hold at the driven values", 0),
+                  0u)
+            << session->parts().back().message;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace constraint

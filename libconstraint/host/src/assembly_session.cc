@@ -350,13 +350,25 @@ StatusOr<AssemblySession::Solved> AssemblySession::SolveAt(
     if (index.driven[i]) near[i] = *index.driven[i];
   }
   const Assembly coupled = WithOffsetsAt(assembly, near);
+  Solved out;
+  // A coupling whose sides are both driven is an equation of no part: it holds as given,
+  // or nothing assembles.
+  for (size_t c = 0; c < coupled.couplings().size(); ++c) {
+    const Coupling& k = coupled.couplings()[c];
+    const size_t ia = static_cast<size_t>(index.first[static_cast<size_t>(coupled.CouplingJointA(static_cast<int>(c)))] + k.variable_a);
+    const size_t ib = static_cast<size_t>(index.first[static_cast<size_t>(coupled.CouplingJointB(static_cast<int>(c)))] + k.variable_b);
+    if (index.driven[ia] && index.driven[ib] &&
+        std::abs(CouplingResidual(coupled, static_cast<int>(c), near, index.first)) > 1e-9 * std::max(1.0, std::abs(near[ib]))) {
+      out.dimension = -1;
+      return out;
+    }
+  }
   // Loop parts, and joints on no loop that couplings join (the rest keep the host's values).
   std::vector<AssemblyParts::Part> parts;
   for (AssemblyParts::Part& part : SplitIntoParts(coupled, index.loops).parts) {
     if (part.on_loops || !part.couplings.empty()) parts.push_back(std::move(part));
   }
   constexpr size_t kMaxModes = 4096;
-  Solved out;
   std::vector<std::pair<PartView, PartModes>> solved;
   int dimension = -1;
   for (size_t p = 0; p < parts.size(); ++p) {

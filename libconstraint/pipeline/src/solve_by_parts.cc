@@ -508,6 +508,26 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
       all_certified = all_certified && !part.modes.empty() && part.modes.front().certified;
       report.parts.push_back(std::move(part));
     }
+    // A coupling whose sides are both driven is an equation of no part (no part has its
+    // variables as unknowns): it holds as given, or nothing assembles.
+    for (size_t c = 0; c < coupled.couplings().size(); ++c) {
+      const Coupling& k = coupled.couplings()[c];
+      const int ja = coupled.CouplingJointA(static_cast<int>(c)), jb = coupled.CouplingJointB(static_cast<int>(c));
+      const size_t ia = static_cast<size_t>(first[ja] + k.variable_a), ib = static_cast<size_t>(first[jb] + k.variable_b);
+      if (info[ia].role != VariableRole::kDriven || info[ib].role != VariableRole::kDriven) continue;
+      const double residual = CouplingResidual(coupled, static_cast<int>(c), all, first);
+      if (std::abs(residual) <= 1e-9 * std::max(1.0, std::abs(all[ib]))) continue;
+      PartReport part;
+      part.joints = {assembly.joints()[static_cast<size_t>(ja)].name, assembly.joints()[static_cast<size_t>(jb)].name};
+      part.dimension = -1;
+      part.summary.termination = Termination::kComplete;
+      part.message = fmt::format("inconsistent: the coupling '{}' does not hold at the driven values "
+                                 "{} = {:g} and {} = {:g} (residual {:.3g}); change one of them",
+                                 k.name, info[ia].name, all[ia], info[ib].name, all[ib], residual);
+      dimension = -1;
+      all_certified = false;
+      report.parts.push_back(std::move(part));
+    }
     summary.resolved_share = summary.complete() ? 1.0 : 0.0;
     report.summary = summary;
     if (options.progress && summary.complete()) options.progress(1.0);
