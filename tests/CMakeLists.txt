@@ -64,7 +64,8 @@ target_link_libraries(c_api_coupling_test PRIVATE constraint::c m)
 set_target_properties(c_api_coupling_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
 target_compile_options(c_api_coupling_test PRIVATE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
-add_test(NAME CApi.GearsMeshThroughACoupling COMMAND c_api_coupling_test)
+add_test(NAME CApi.GearsMeshThroughACoupling
+         COMMAND c_api_coupling_test ${PROJECT_SOURCE_DIR}/data/assemblies/gear-pair.json)
 set_tests_properties(CApi.GearsMeshThroughACoupling PROPERTIES TIMEOUT 60 LABELS fast
                      ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
 

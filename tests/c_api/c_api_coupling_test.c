@@ -1,8 +1,8 @@
 /* Couplings through the C interface (README, "Couplings"): two gears on hinges to the
  * ground mesh with ratio -2; dragging the pinion turns the wheel to -2 * theta + offset,
  * the offset computed here from the placement, and the wheel's angle read back from its
- * 4x4 pose. Then the errors: a coupling naming a joint that does not exist, a kind that
- * does not exist. Plain C99, as c_api_test.c: every failed check is printed and the
+ * 4x4 pose; the same pair from a file (argv[1], data/assemblies/gear-pair.json). Then
+ * the errors: a coupling naming a joint that does not exist, a kind that does not exist. Plain C99, as c_api_test.c: every failed check is printed and the
  * program exits non-zero. */
 #include <math.h>
 #include <stdio.h>
@@ -102,6 +102,21 @@ static void a_given_offset_is_kept(void) {
   constraint_assembly_destroy(a);
 }
 
+static void a_file_brings_its_couplings(const char* path) {
+  /* data/assemblies/gear-pair.json: W = -2 P + 0.25. */
+  double value = 0;
+  int modes = -1;
+  constraint_drag_outcome outcome = CONSTRAINT_DRAG_INFEASIBLE;
+  constraint_assembly* a = constraint_assembly_create();
+  CHECK(constraint_load_file(a, path) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(constraint_solve(a, &modes) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(constraint_drag(a, "P.theta", 0.6, &outcome, NULL) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(outcome == CONSTRAINT_DRAG_REACHED, constraint_last_message(a));
+  CHECK(constraint_get_joint_value(a, -1, "W.theta", &value) == CONSTRAINT_OK, constraint_last_error(a));
+  CHECK(fabs(wrapped(value - (-2.0 * 0.6 + 0.25))) < 1e-9, "the file's coupling");
+  constraint_assembly_destroy(a);
+}
+
 static void bad_couplings_are_named(void) {
   int modes = -1;
   double nan_offset = NAN;
@@ -130,9 +145,14 @@ static void bad_couplings_are_named(void) {
   constraint_assembly_destroy(a);
 }
 
-int main(void) {
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    fprintf(stderr, "usage: %s gear-pair.json\n", argv[0]);
+    return 2;
+  }
   dragging_the_pinion_turns_the_wheel();
   a_given_offset_is_kept();
+  a_file_brings_its_couplings(argv[1]);
   bad_couplings_are_named();
   if (failures > 0) {
     fprintf(stderr, "%d checks failed\n", failures);

@@ -509,8 +509,14 @@ StatusOr<SolveReport> SolveByParts(const Problem& problem, const SolverOptions& 
       report.parts.push_back(std::move(part));
     }
     // A coupling whose sides are both driven is an equation of no part (no part has its
-    // variables as unknowns): it holds as given, or nothing assembles.
+    // variables as unknowns): it holds as given, or nothing assembles. (One in a part on
+    // no loop is checked there.)
+    std::vector<bool> in_part_on_no_loop(coupled.couplings().size(), false);
+    for (const AssemblyParts::Part& p : split.parts) {
+      for (int c : p.couplings) in_part_on_no_loop[static_cast<size_t>(c)] = !p.on_loops;
+    }
     for (size_t c = 0; c < coupled.couplings().size(); ++c) {
+      if (in_part_on_no_loop[c]) continue;
       const Coupling& k = coupled.couplings()[c];
       const int ja = coupled.CouplingJointA(static_cast<int>(c)), jb = coupled.CouplingJointB(static_cast<int>(c));
       const size_t ia = static_cast<size_t>(first[ja] + k.variable_a), ib = static_cast<size_t>(first[jb] + k.variable_b);
