@@ -13,7 +13,7 @@ case "${SANITIZE:-1} ${CMAKE_ARGS:-}" in
 esac
 asan_dir=${ASAN_BUILD_DIR:-build-asan}
 # Debug (assertions on) at -O1 with line tables only, to keep the build short.
-BUILD_DIR=$asan_dir BUILD_TYPE=Debug TARGETS="constraint_tests c_api_test c_api_coupling_test" CMAKE_ARGS="\
+BUILD_DIR=$asan_dir BUILD_TYPE=Debug TARGETS="constraint_tests c_api_test c_api_coupling_test c_api_compound_test" CMAKE_ARGS="\
   -DCONSTRAINT_WARNINGS_AS_ERRORS=ON -DCONSTRAINT_SANITIZE=ON -DCMAKE_CXX_FLAGS=-O1 \
   -DCMAKE_C_FLAGS=-O1 -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DCMAKE_C_FLAGS_DEBUG=-g1 \
   -DCONSTRAINT_BUILD_TOOLS=OFF -DCONSTRAINT_BUILD_EXAMPLES=OFF -DCONSTRAINT_BUILD_BENCH=OFF \

@@ -69,6 +69,16 @@ add_test(NAME CApi.GearsMeshThroughACoupling
 set_tests_properties(CApi.GearsMeshThroughACoupling PROPERTIES TIMEOUT 60 LABELS fast
                      ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
 
+# Compound joints through the C interface: an angle joint's chain built at the solve.
+add_executable(c_api_compound_test c_api/c_api_compound_test.c)
+target_link_libraries(c_api_compound_test PRIVATE constraint::c m)
+set_target_properties(c_api_compound_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
+target_compile_options(c_api_compound_test PRIVATE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
+add_test(NAME CApi.CompoundJointsAreBuiltAtTheSolve COMMAND c_api_compound_test)
+set_tests_properties(CApi.CompoundJointsAreBuiltAtTheSolve PROPERTIES TIMEOUT 60 LABELS fast
+                     ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+
 # The installed package from outside (tests/package): a C++ and a C consumer.
 add_test(NAME Package.ConsumersBuildAgainstTheInstalledPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

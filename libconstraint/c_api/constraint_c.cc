@@ -13,16 +13,20 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "c_api_guard.h"
 #include "constraint/host/assembly_session.h"
+#include "constraint/model/compound_joint.h"
 #include "constraint/io/mechanism_file.h"
 
 struct constraint_assembly {
   std::vector<constraint::Body> bodies;
   std::vector<constraint::Joint> joints;
   std::vector<constraint::Coupling> couplings;
+  std::vector<constraint::CompoundJoint> compound_joints;  // expanded at each build
   std::map<std::string, Eigen::Matrix4d> placement;
+  std::map<std::string, Eigen::Matrix4d> virtual_placement;  // the chains' bodies, at the last build
   constraint::SessionOptions options;
   std::optional<constraint::AssemblySession> session;  // built at solve; reset by edits
   std::string error;
@@ -117,8 +121,13 @@ const constraint::AssemblyMode* ModeOf(const constraint_assembly& a, int mode) {
 std::vector<Eigen::Matrix4d> SessionPlacement(const constraint_assembly& a) {
   std::vector<Eigen::Matrix4d> poses;
   for (const constraint::Body& b : a.session->assembly().bodies()) {
-    auto it = a.placement.find(b.name);
-    poses.push_back(it == a.placement.end() ? Eigen::Matrix4d::Identity() : it->second);
+    if (auto it = a.placement.find(b.name); it != a.placement.end()) {
+      poses.push_back(it->second);
+    } else if (auto v = a.virtual_placement.find(b.name); v != a.virtual_placement.end()) {
+      poses.push_back(v->second);
+    } else {
+      poses.push_back(Eigen::Matrix4d::Identity());
+    }
   }
   return poses;
 }
@@ -166,6 +175,7 @@ constraint_status constraint_load_file(constraint_assembly* assembly, const char
     a.bodies = file->assembly->bodies();
     a.joints = file->assembly->joints();
     a.couplings = file->assembly->couplings();
+    a.compound_joints.clear();
     a.placement.clear();
     constraint::SolverOptions solver = file->solver;  // the file's settings, the handle's callback
     solver.progress = a.options.solver.progress;
@@ -210,6 +220,48 @@ constraint_status constraint_add_joint(constraint_assembly* assembly, const char
     joint.frame_a = ToFrame(frame_a);
     joint.frame_b = ToFrame(frame_b);
     a.joints.push_back(std::move(joint));
+    a.session.reset();
+    return CONSTRAINT_OK;
+  });
+}
+
+constraint_status constraint_add_compound_joint(constraint_assembly* assembly, const char* name,
+                                                const char* type, const char* body_a,
+                                                const constraint_frame* frame_a, const char* body_b,
+                                                const constraint_frame* frame_b, double parameter) {
+  return Guard(assembly, [&](constraint_assembly& a) {
+    if (!Named(name)) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, "add_compound_joint: empty name");
+    const std::string where = fmt::format("compound joint '{}'", name);
+    if (type == nullptr) return Fail(a, CONSTRAINT_INVALID_ARGUMENT, where + ": type: missing");
+    const std::optional<constraint::CompoundJointType> t = constraint::ParseCompoundJointType(type);
+    if (!t) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT,
+                  fmt::format("{}: type: unknown type '{}' (one of {})", where, type,
+                              fmt::join(constraint::CompoundJointTypeNames(), ", ")));
+    }
+    if (!Named(body_a) || !Named(body_b)) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, where + ": body_a/body_b: missing");
+    }
+    constraint::CompoundJoint joint;
+    joint.name = name;
+    joint.type = *t;
+    joint.body_a = body_a;
+    joint.body_b = body_b;
+    joint.frame_a = ToFrame(frame_a);
+    joint.frame_b = ToFrame(frame_b);
+    switch (constraint::CompoundJointParameter(*t)) {
+      case constraint::CompoundParameter::kNone: break;
+      case constraint::CompoundParameter::kDistance: joint.distance = parameter; break;
+      case constraint::CompoundParameter::kOffset: joint.offset = parameter; break;
+      case constraint::CompoundParameter::kAngle: joint.angle = parameter; break;
+    }
+    // The numbers' own checks, now rather than at the solve (the poses only choose branches).
+    if (constraint::StatusOr<constraint::CompoundExpansion> check =
+            constraint::ExpandCompoundJoint(joint, Eigen::Matrix4d::Identity(), Eigen::Matrix4d::Identity());
+        !check.ok()) {
+      return Fail(a, CONSTRAINT_INVALID_ARGUMENT, check.status().message());
+    }
+    a.compound_joints.push_back(std::move(joint));
     a.session.reset();
     return CONSTRAINT_OK;
   });
@@ -445,6 +497,34 @@ constraint_status constraint_solve(constraint_assembly* assembly, int* mode_coun
       for (const constraint::Body& b : a.bodies) builder.AddBody(b);
       for (const constraint::Joint& j : a.joints) builder.AddJoint(j);
       for (const constraint::Coupling& c : a.couplings) builder.AddCoupling(c);
+      // The compound joints' chains, on the branch the placement shows (README, "Assembly
+      // form"); their virtual bodies start where the chain puts them.
+      a.virtual_placement.clear();
+      auto shown = [&](const std::string& body) {
+        auto it = a.placement.find(body);
+        return it == a.placement.end() ? Eigen::Matrix4d::Identity() : it->second;
+      };
+      // Their sliding variables range over ±10× the assembly's size, as a .asmt file's
+      // without limits: the largest frame origin or placed position (1 for none).
+      double size = 0.0;
+      for (const constraint::Joint& j : a.joints) size = std::max({size, j.frame_a.origin.norm(), j.frame_b.origin.norm()});
+      for (const constraint::CompoundJoint& c : a.compound_joints) {
+        size = std::max({size, c.frame_a.origin.norm(), c.frame_b.origin.norm()});
+      }
+      for (const auto& [body, pose] : a.placement) size = std::max(size, pose.topRightCorner<3, 1>().norm());
+      if (!(size > 0) || !std::isfinite(size)) size = 1.0;
+      for (constraint::CompoundJoint c : a.compound_joints) {
+        if (!c.length_range) c.length_range = constraint::Range{-10 * size, 10 * size};
+        constraint::StatusOr<constraint::CompoundExpansion> chain =
+            constraint::ExpandCompoundJoint(c, shown(c.body_a), shown(c.body_b));
+        if (!chain.ok()) return FailBeforeSolve(a, ToC(chain.status()), chain.status().message());
+        for (size_t k = 0; k < chain->bodies.size(); ++k) {
+          builder.AddBody(chain->bodies[k]);
+          a.virtual_placement[chain->bodies[k].name] = chain->poses[k];
+        }
+        for (const constraint::Joint& j : chain->joints) builder.AddJoint(j);
+        for (const constraint::Coupling& k : chain->couplings) builder.AddCoupling(k);
+      }
       constraint::StatusOr<constraint::Assembly> built = builder.Build();
       if (!built.ok()) return FailBeforeSolve(a, ToC(built.status()), built.status().message());
       for (const auto& [name, pose] : a.placement) {

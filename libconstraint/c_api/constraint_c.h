@@ -108,6 +108,22 @@ constraint_status constraint_add_coupling(constraint_assembly* assembly, const c
                                           const char* kind, const char* joint_a, int variable_a,
                                           const char* joint_b, int variable_b, double ratio,
                                           const double* offset);
+/* Adds a geometric joint that is a chain of lower pairs (README, "Assembly form", the
+ * table of compound joints): type is one of its names ("angle", "parallel",
+ * "perpendicular", "distance", "constant_velocity", "rev_rev", ...) between frame_a on
+ * body_a and frame_b on body_b (NULL frames are the bodies' own). parameter is the
+ * type's number: the distance, the offset or the angle in radians (ignored by the types
+ * that take none). The chain (its virtual bodies, lower pairs and couplings) is written
+ * when the assembly is solved, from the placement then set (the branch of the shown
+ * poses); its variables are named "<name>/I.theta"..., are not known to
+ * constraint_set_value or constraint_set_range, and are read with
+ * constraint_get_joint_value; its sliding variables range over ten times the assembly's
+ * size (the largest frame origin or placed position). The type and the number are checked now ("compound joint
+ * 'tilt': type: unknown type 'x'"), the frames and bodies when the assembly is solved. */
+constraint_status constraint_add_compound_joint(constraint_assembly* assembly, const char* name,
+                                                const char* type, const char* body_a,
+                                                const constraint_frame* frame_a, const char* body_b,
+                                                const constraint_frame* frame_b, double parameter);
 /* Limits of a joint variable: finite, lo <= hi, and hi - lo finite too. */
 constraint_status constraint_set_range(constraint_assembly* assembly, const char* variable,
                                        double lo, double hi);
