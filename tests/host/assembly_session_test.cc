@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../model/motion_matrices.h"
 #include "constraint/analyze/placement.h"
 #include "constraint/io/mechanism_file.h"
 #include "test_support.h"
@@ -20,11 +21,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Frame At(double x, double y = 0, double z = 0) {
-  Frame f;
-  f.origin = {x, y, z};
-  return f;
-}
+using testing::At;
 
 // A planar four-bar: ground pivots (0,0) and (g,0), crank c, coupler l, rocker r.
 Assembly FourBar(double crank, double coupler, double rocker, double ground,

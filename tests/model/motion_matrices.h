@@ -19,6 +19,13 @@ namespace constraint::testing {
 
 using Mat4 = Eigen::Matrix4d;
 
+/// A frame at (x, y, z) with its body's own axes.
+inline Frame At(double x, double y = 0, double z = 0) {
+  Frame f;
+  f.origin = {x, y, z};
+  return f;
+}
+
 inline Mat4 RotX(double a) {
   Mat4 m = Mat4::Identity();
   m(1, 1) = std::cos(a), m(1, 2) = -std::sin(a);

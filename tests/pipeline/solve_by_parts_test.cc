@@ -29,11 +29,7 @@ using testing::Trans;
 
 constexpr double kPi = std::numbers::pi;
 
-Frame At(double x, double y = 0, double z = 0) {
-  Frame f;
-  f.origin = {x, y, z};
-  return f;
-}
+using testing::At;
 
 double MaxDifference(const Mat4& a, const Mat4& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
