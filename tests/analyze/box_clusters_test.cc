@@ -13,6 +13,35 @@ Box MakeBox(std::vector<double> lo, std::vector<double> hi, Monomial charts = 0)
   return Box{std::move(lo), std::move(hi), charts};
 }
 
+// The clusters by comparing every pair (boxes of one chart only touch each other).
+std::vector<std::vector<int>> BruteForceClusters(const std::vector<Box>& boxes) {
+  std::vector<int> parent(boxes.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int a) {
+    while (parent[a] != a) a = parent[a];
+    return a;
+  };
+  for (size_t a = 0; a < boxes.size(); ++a) {
+    for (size_t b = a + 1; b < boxes.size(); ++b) {
+      bool touch = boxes[a].far_charts == boxes[b].far_charts;
+      for (int i = 0; i < boxes[a].size(); ++i) {
+        touch = touch && boxes[a].lo[i] <= boxes[b].hi[i] && boxes[b].lo[i] <= boxes[a].hi[i];
+      }
+      if (touch) parent[find(static_cast<int>(a))] = find(static_cast<int>(b));
+    }
+  }
+  std::vector<std::vector<int>> clusters;
+  for (size_t root = 0; root < boxes.size(); ++root) {
+    std::vector<int> members;
+    for (size_t b = 0; b < boxes.size(); ++b) {
+      if (find(static_cast<int>(b)) == static_cast<int>(root)) members.push_back(static_cast<int>(b));
+    }
+    if (!members.empty()) clusters.push_back(members);
+  }
+  std::sort(clusters.begin(), clusters.end());
+  return clusters;
+}
+
 TEST(BoxClustersTest, ChainsOfTouchingBoxesAreOneCluster) {
   std::vector<Box> boxes;
   for (int i = 0; i < 5; ++i) boxes.push_back(MakeBox({i * 1.0, 0, 0}, {i + 1.0, 1, 1}));  // faces shared
@@ -84,32 +113,32 @@ TEST(BoxClustersTest, SharedIntervalsGiveTheBruteForceClusters) {
       }
       boxes.push_back(MakeBox(lo, hi));
     }
-    std::vector<int> parent(boxes.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-      while (parent[a] != a) a = parent[a];
-      return a;
-    };
-    for (size_t a = 0; a < boxes.size(); ++a) {
-      for (size_t b = a + 1; b < boxes.size(); ++b) {
-        bool touch = true;
-        for (int i = 0; i < n; ++i) {
-          touch = touch && boxes[a].lo[i] <= boxes[b].hi[i] && boxes[b].lo[i] <= boxes[a].hi[i];
-        }
-        if (touch) parent[find(static_cast<int>(a))] = find(static_cast<int>(b));
-      }
-    }
-    std::vector<std::vector<int>> expected;
-    for (size_t root = 0; root < boxes.size(); ++root) {
-      std::vector<int> members;
-      for (size_t b = 0; b < boxes.size(); ++b) {
-        if (find(static_cast<int>(b)) == static_cast<int>(root)) members.push_back(static_cast<int>(b));
-      }
-      if (!members.empty()) expected.push_back(members);
-    }
-    std::sort(expected.begin(), expected.end());
+    const std::vector<std::vector<int>> expected = BruteForceClusters(boxes);
     ASSERT_GT(expected.size(), 10u) << "trial " << trial;  // a real partition to reproduce
     EXPECT_EQ(TouchingClusters(boxes, 0.0), expected) << "trial " << trial;
+  }
+}
+
+// On two threads the charts are joined at once: the clusters are the same, and those of
+// comparing every pair.
+TEST(BoxClustersTest, ChartsJoinedInParallelGiveTheSameClusters) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> cell(0, 6), chart(0, 7);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 3 + trial % 3;
+    std::vector<Box> boxes;
+    for (int b = 0; b < 400; ++b) {
+      std::vector<double> lo(n), hi(n);
+      for (int i = 0; i < n; ++i) {
+        lo[i] = cell(rng);
+        hi[i] = lo[i] + 1.0;
+      }
+      boxes.push_back(MakeBox(lo, hi, static_cast<Monomial>(chart(rng))));
+    }
+    const std::vector<std::vector<int>> expected = BruteForceClusters(boxes);
+    ASSERT_GT(expected.size(), 8u) << "trial " << trial;
+    EXPECT_EQ(TouchingClusters(boxes, 0.0, 1), expected) << "trial " << trial;
+    EXPECT_EQ(TouchingClusters(boxes, 0.0, 2), expected) << "trial " << trial;
   }
 }
 

@@ -10,6 +10,11 @@
 #include <CGAL/Box_intersection_d/Box_with_info_d.h>
 #include <CGAL/box_intersection_d.h>
 
+#ifdef CONSTRAINT_HAVE_TBB
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
 namespace constraint {
 namespace {
 
@@ -115,24 +120,43 @@ bool Dispatch(int n, const std::vector<Box>& boxes, const std::vector<int>& grou
 
 }  // namespace
 
-std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, double tolerance) {
+std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, double tolerance,
+                                               int threads) {
   const int count = static_cast<int>(boxes.size());
   if (count == 0) return {};
   UnionFind components(count);
   std::map<Monomial, std::vector<int>> by_chart;
   for (int b = 0; b < count; ++b) by_chart[boxes[b].far_charts].push_back(b);
-  const int n = boxes[0].size();
+  std::vector<const std::vector<int>*> groups;
   for (const auto& [charts, group] : by_chart) {
-    if (group.size() < 2) continue;
+    if (group.size() >= 2) groups.push_back(&group);
+  }
+  // Largest first, so that a parallel run does not end on the largest chart alone.
+  std::sort(groups.begin(), groups.end(), [](const auto* a, const auto* b) { return a->size() > b->size(); });
+  const int n = boxes[0].size();
+  // A chart's joins touch only its own boxes' entries of `components`, so charts can
+  // be joined at once.
+  auto join = [&](const std::vector<int>& group) {
     if (!Dispatch<1>(n, boxes, group, tolerance, &components)) {
       JoinTouchingBySweep(boxes, group, tolerance, &components);
     }
+  };
+#ifdef CONSTRAINT_HAVE_TBB
+  if (threads > 1 && groups.size() > 1) {
+    tbb::task_arena(threads).execute([&] {
+      tbb::parallel_for(size_t{0}, groups.size(), [&](size_t g) { join(*groups[g]); });
+    });
+    return Groups(&components, count);
   }
+#endif
+  (void)threads;
+  for (const std::vector<int>* group : groups) join(*group);
   return Groups(&components, count);
 }
 
 std::vector<std::vector<int>> TouchingClustersAcrossCharts(const std::vector<Box>& boxes,
-                                                           Monomial angles, double tolerance) {
+                                                           Monomial angles, double tolerance,
+                                                           int threads) {
   const int count = static_cast<int>(boxes.size());
   if (count == 0) return {};
   // A box on a chart's edge gets a flat copy on the matching edge of the other chart.
@@ -155,7 +179,7 @@ std::vector<std::vector<int>> TouchingClustersAcrossCharts(const std::vector<Box
     }
   }
   UnionFind components(count);
-  for (const std::vector<int>& cluster : TouchingClusters(extended, tolerance)) {
+  for (const std::vector<int>& cluster : TouchingClusters(extended, tolerance, threads)) {
     for (int member : cluster) components.Join(original[member], original[cluster[0]]);
   }
   return Groups(&components, count);

@@ -6,6 +6,12 @@
 
 #include <Eigen/Dense>
 
+#ifdef CONSTRAINT_HAVE_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
 #include "constraint/algebra/dense_multi_affine.h"
 #include "constraint/algebra/system_jacobian.h"
 #include "constraint/system/angle_chart.h"
@@ -37,32 +43,45 @@ double Ratio(const Eigen::MatrixXd& jacobian, int r, int* rank) {
 // Eigen types (WithSystemTypes).
 template <typename Matrix, typename Vector, typename Equations>
 std::vector<std::pair<double, int>> CentreRatios(const SearchResult& search, int r,
-                                                 Equations&& equations) {
-  std::vector<std::pair<double, int>> ratios;
-  ratios.reserve(search.solution_boxes.size());
-  Vector f;
-  Matrix jacobian;
+                                                 Equations&& equations, int threads) {
+  std::vector<std::pair<double, int>> ratios(search.solution_boxes.size());
   using Gram = Eigen::Matrix<double, Matrix::RowsAtCompileTime, Matrix::RowsAtCompileTime, 0,
                              Matrix::MaxRowsAtCompileTime, Matrix::MaxRowsAtCompileTime>;
-  Eigen::SelfAdjointEigenSolver<Gram> eigen;
-  for (size_t b = 0; b < search.solution_boxes.size(); ++b) {
-    const Box& box = search.solution_boxes[b].box;
-    const std::vector<double> centre = box.Center();
-    EvaluateWithJacobian<Vector>(equations(box.far_charts),
-                                 Eigen::Map<const Eigen::VectorXd>(centre.data(), box.size()), &f,
-                                 &jacobian);
-    // The rows' Gram matrix has the squared singular values of J (plus zeros if m > n).
-    const Gram gram = jacobian * jacobian.transpose();
-    eigen.compute(gram, Eigen::EigenvaluesOnly);
-    const auto& lambda = eigen.eigenvalues();  // increasing
-    const int count = static_cast<int>(std::min(jacobian.rows(), jacobian.cols()));
-    const int size = static_cast<int>(lambda.size());
-    double ratio = 0.0;
-    if (count >= r && lambda(size - 1) > 0.0) {
-      ratio = std::sqrt(std::max(0.0, lambda(size - r)) / lambda(size - 1));
+  // Each range with its own scratch, writing only its own entries.
+  auto rank = [&](size_t begin, size_t end) {
+    Vector f;
+    Matrix jacobian;
+    Eigen::SelfAdjointEigenSolver<Gram> eigen;
+    for (size_t b = begin; b < end; ++b) {
+      const Box& box = search.solution_boxes[b].box;
+      const std::vector<double> centre = box.Center();
+      EvaluateWithJacobian<Vector>(equations(box.far_charts),
+                                   Eigen::Map<const Eigen::VectorXd>(centre.data(), box.size()), &f,
+                                   &jacobian);
+      // The rows' Gram matrix has the squared singular values of J (plus zeros if m > n).
+      const Gram gram = jacobian * jacobian.transpose();
+      eigen.compute(gram, Eigen::EigenvaluesOnly);
+      const auto& lambda = eigen.eigenvalues();  // increasing
+      const int count = static_cast<int>(std::min(jacobian.rows(), jacobian.cols()));
+      const int size = static_cast<int>(lambda.size());
+      double ratio = 0.0;
+      if (count >= r && lambda(size - 1) > 0.0) {
+        ratio = std::sqrt(std::max(0.0, lambda(size - r)) / lambda(size - 1));
+      }
+      ratios[b] = {ratio, static_cast<int>(b)};
     }
-    ratios.emplace_back(ratio, static_cast<int>(b));
+  };
+#ifdef CONSTRAINT_HAVE_TBB
+  if (threads > 1) {
+    tbb::task_arena(threads).execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, ratios.size(), 256),
+                        [&](const tbb::blocked_range<size_t>& range) { rank(range.begin(), range.end()); });
+    });
+    return ratios;
   }
+#endif
+  (void)threads;
+  rank(0, ratios.size());
   return ratios;
 }
 
@@ -127,7 +146,8 @@ double JointDistance(const EquationSystem& system, const std::vector<double>& a,
 }  // namespace
 
 std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
-                                              const SearchResult& search, int dimension) {
+                                              const SearchResult& search, int dimension,
+                                              int threads) {
   std::vector<SingularPoint> points;
   const int n = system.num_variables();
   const int r = n - dimension;  // the generic rank; σ_r vanishes at a singular point
@@ -141,11 +161,14 @@ std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
     return charts.emplace(far, std::move(eqs)).first->second;
   };
 
-  // Candidates: box centres by increasing σ_r/σ_1, one per neighbourhood.
+  // Candidates: box centres by increasing σ_r/σ_1, one per neighbourhood. Every chart's
+  // equations first, so that the ranking only reads them (in parallel with threads).
+  for (const SolutionBox& b : search.solution_boxes) (void)equations(b.box.far_charts);
+  auto formed = [&](Monomial far) -> const std::vector<DenseMultiAffine>& { return charts.at(far); };
   const int m = static_cast<int>(system.primary_equations().size());
   std::vector<std::pair<double, int>> all =
       WithSystemTypes(m, n, [&]<typename Matrix, typename Vector>() {
-        return CentreRatios<Matrix, Vector>(search, r, equations);
+        return CentreRatios<Matrix, Vector>(search, r, formed, threads);
       });
   std::sort(all.begin(), all.end());
   const double typical = all[all.size() / 2].first;

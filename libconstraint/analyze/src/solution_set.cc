@@ -129,7 +129,7 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
   // Touching boxes share a face exactly (a root on it survives in both); the tolerance
   // only absorbs the outward rounding of clipping.
   const std::vector<std::vector<int>> clusters =
-      TouchingClustersAcrossCharts(boxes, system.angle_variables(), 1e-9 * (1 + widest));
+      TouchingClustersAcrossCharts(boxes, system.angle_variables(), 1e-9 * (1 + widest), options.threads);
   set.clusters = static_cast<int>(clusters.size());
   for (const std::vector<int>& cluster : clusters) {
     Component c;

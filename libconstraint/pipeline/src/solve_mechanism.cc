@@ -248,6 +248,7 @@ StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptio
       if (options.cancel.cancelled()) return Cancelled(mechanism);
     }
     AnalysisOptions analysis;
+    analysis.threads = options.threads;
     analysis.closure_residual = [&](std::span<const double> values) {
       return formulation ? formulation->ClosureResidual(values)
                          : ClosureResidual(mechanism.chain, values);
@@ -255,7 +256,8 @@ StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptio
     report.solutions = AnalyzeSolutions(system, search, analysis);
     if (options.cancel.cancelled()) return Cancelled(mechanism);
     if (report.solutions.dimension > 0) {
-      report.singular_points = FindSingularPoints(system, search, report.solutions.dimension);
+      report.singular_points =
+          FindSingularPoints(system, search, report.solutions.dimension, options.threads);
     }
     if (formulation) {
       report.assembly = MakeAssemblyReport(*formulation, report.solutions,

@@ -284,9 +284,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     double weight = 1.0;  // the share of the race's boxes it may process
     std::optional<EliminatedSystem> reduced;
     std::vector<Box> roots;
-    size_t next = 0;              // the root being searched
-    std::vector<Box> pending;     // its unfinished boxes, when a slice stopped inside it
-    bool resuming = false;
+    // The boxes left to search: the roots, then a slice's unfinished boxes. All go to
+    // each slice, so that a slice on several threads has work for each.
+    std::vector<Box> pending;
+    bool done = false;  // phase 1 (or the plain search) complete
     SearchResult result;
     std::int64_t cost = 0;  // boxes processed, plus phase 2's estimate once phase 1 is done
     bool phase2_counted = false;
@@ -306,6 +307,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     r.weight = k == 0 ? 1.0 : kChallengerShare / static_cast<double>(racing.size() - 1);
     r.reduced = candidates[r.candidate].reduced;
     r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
+    r.pending = r.roots;
     if (r.reduced) {
       r.phase2_pieces = 1;  // 1 for redundant pairs: phase 2 checks the same boxes
       for (int i = 0; i < full.num_variables(); ++i) {
@@ -333,7 +335,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       if (runners[i].Normalized() < runners[c].Normalized()) c = i;
     }
     Runner& r = runners[c];
-    if (r.next == r.roots.size()) {
+    if (r.done) {
       // Phase 1 done: phase 2 starts one root per phase-1 box and chart piece of the
       // eliminated variables. A challenger's is counted before its win, so that a
       // reduced system whose many solution boxes make phase 2 dear does not beat the
@@ -359,9 +361,11 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     if (runners.size() == 1) slice = 0;  // alone: no slices
     SolverOptions slice_options = options;  // its cancel token too
     slice_options.progress = nullptr;
+    // The favourite's progress: each slice's share of what was left, on top of what was
+    // reported before it.
+    const double before = reported;
     if (options.progress && c == 0) {
-      const double done = static_cast<double>(r.next), roots = static_cast<double>(r.roots.size());
-      slice_options.progress = [&report, done, roots](double share) { report((done + share) / roots); };
+      slice_options.progress = [&report, before](double share) { report(before + share * (1 - before)); };
     }
     slice_options.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
     slice_options.max_boxes = slice;
@@ -378,9 +382,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       }
       slice_options.max_memory_bytes = std::max<std::int64_t>(1, options.max_memory_bytes - kept);
     }
-    const std::vector<Box> from = r.resuming ? std::move(r.pending) : std::vector<Box>{r.roots[r.next]};
+    const std::vector<Box> from = std::move(r.pending);
     SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, from, slice_options, pruner);
-    one.summary.initial_boxes = r.resuming ? 0 : 1;
     plan.probe_boxes += one.summary.processed_boxes;
     r.cost += one.summary.processed_boxes;
     SolverSummary& s = r.result.summary;
@@ -388,14 +391,12 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     s.time_s += one.summary.time_s;
     for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
     if (one.summary.termination == Termination::kBoxLimit && !caller_limit) {
-      // The slice is over: the root goes on from its unfinished boxes next turn.
+      // The slice is over: the search goes on from its unfinished boxes next turn.
+      if (c == 0) report(std::min(0.99, before + one.summary.resolved_share * (1 - before)));
       r.pending = std::move(one.unfinished);
-      r.resuming = true;
       continue;
     }
-    r.resuming = false;
-    r.pending.clear();
-    ++r.next;
+    r.done = true;
     if (!one.summary.complete()) {  // the caller's limit or cancel: return what it allowed
       s.termination = one.summary.termination;
       // A stop under the share of a limit the race left: report the caller's limit.
@@ -405,7 +406,6 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
                       ? TimeLimitMessage(options.time_limit_s)
                       : one.summary.message;
       r.result.unfinished = std::move(one.unfinished);
-      for (size_t i = r.next; i < r.roots.size(); ++i) r.result.unfinished.push_back(r.roots[i]);
       winner = static_cast<int>(c);
     }
   }

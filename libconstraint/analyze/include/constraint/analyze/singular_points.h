@@ -24,9 +24,11 @@ struct SingularPoint {
 /// Candidates are the solution boxes whose centre has the smallest σ_r/σ_1 (one per
 /// neighbourhood); each is refined by Gauss–Newton on F(x) = 0, J(x) V = 0, VᵀV = I
 /// with V spanning dimension + 1 null directions, and kept when the rank drop is
-/// numerically exact. Returns the distinct points found, sorted.
+/// numerically exact. Returns the distinct points found, sorted. With `threads` > 1 the
+/// centres are ranked in parallel (oneTBB; the same result).
 std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
-                                              const SearchResult& search, int dimension);
+                                              const SearchResult& search, int dimension,
+                                              int threads = 1);
 
 }  // namespace constraint
 

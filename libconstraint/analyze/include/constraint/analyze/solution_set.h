@@ -66,6 +66,8 @@ struct AnalysisOptions {
   std::function<double(std::span<const double>)> closure_residual;
   /// Two refined solutions closer than this (per joint, angles modulo 2π) are one.
   double duplicate_tolerance = 1e-7;
+  /// Worker threads for the clustering (oneTBB), as the search's.
+  int threads = 1;
 };
 
 /// Joint values (radians in (−π, π], file length units) of search coordinates x: an
