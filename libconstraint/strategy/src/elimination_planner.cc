@@ -371,7 +371,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     slice_options.max_boxes = slice;
     bool caller_limit = false;
     if (options.max_boxes > 0) {
-      const std::int64_t left = options.max_boxes - r.result.summary.processed_boxes;
+      // At least 1: 0 would mean no limit (a parallel slice may overshoot its budget).
+      const std::int64_t left = std::max<std::int64_t>(1, options.max_boxes - r.result.summary.processed_boxes);
       if (slice == 0 || left <= slice) slice_options.max_boxes = left, caller_limit = true;
     }
     // The memory limit covers the solution boxes the race keeps, too.
