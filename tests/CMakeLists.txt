@@ -45,39 +45,29 @@ foreach(tests constraint_tests constraint_slow_tests)
     PROPERTIES TIMEOUT 600 LABELS ${label} ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
 endforeach()
 
-# The C interface from a C program (no C++ in the test itself).
-add_executable(c_api_test c_api/c_api_test.c)
+# The C interface from plain C99 programs (no C++ in the tests themselves): each is one
+# executable and one fast test.
 find_package(Threads REQUIRED)
-target_link_libraries(c_api_test PRIVATE constraint::c m Threads::Threads)
-set_target_properties(c_api_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
-target_compile_options(c_api_test PRIVATE -Wall -Wextra -Wpedantic
-                       $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
-add_test(NAME CApi.FromAPlainCProgram
-         COMMAND c_api_test ${PROJECT_SOURCE_DIR}/data/assemblies/four-bar.json
-                 ${PROJECT_SOURCE_DIR}/data/mechanisms/ur5-ik.json)
-set_tests_properties(CApi.FromAPlainCProgram PROPERTIES TIMEOUT 120 LABELS fast
-                     ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
-
-# Couplings through the C interface: two meshing gears built, solved and dragged from C.
-add_executable(c_api_coupling_test c_api/c_api_coupling_test.c)
-target_link_libraries(c_api_coupling_test PRIVATE constraint::c m)
-set_target_properties(c_api_coupling_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
-target_compile_options(c_api_coupling_test PRIVATE -Wall -Wextra -Wpedantic
-                       $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
-add_test(NAME CApi.GearsMeshThroughACoupling
-         COMMAND c_api_coupling_test ${PROJECT_SOURCE_DIR}/data/assemblies/gear-pair.json)
-set_tests_properties(CApi.GearsMeshThroughACoupling PROPERTIES TIMEOUT 60 LABELS fast
-                     ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
-
-# Compound joints through the C interface: an angle joint's chain built at the solve.
-add_executable(c_api_compound_test c_api/c_api_compound_test.c)
-target_link_libraries(c_api_compound_test PRIVATE constraint::c m)
-set_target_properties(c_api_compound_test PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
-target_compile_options(c_api_compound_test PRIVATE -Wall -Wextra -Wpedantic
-                       $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
-add_test(NAME CApi.CompoundJointsAreBuiltAtTheSolve COMMAND c_api_compound_test)
-set_tests_properties(CApi.CompoundJointsAreBuiltAtTheSolve PROPERTIES TIMEOUT 60 LABELS fast
-                     ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+function(constraint_add_c_test target source test timeout)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE constraint::c m Threads::Threads)
+  set_target_properties(${target} PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+                         $<$<BOOL:${CONSTRAINT_WARNINGS_AS_ERRORS}>:-Werror>)
+  add_test(NAME ${test} COMMAND ${target} ${ARGN})
+  set_tests_properties(${test} PROPERTIES TIMEOUT ${timeout} LABELS fast
+                       ENVIRONMENT "${CONSTRAINT_TEST_ENVIRONMENT}")
+endfunction()
+# Build, solve, drag and IK from C.
+constraint_add_c_test(c_api_test c_api/c_api_test.c CApi.FromAPlainCProgram 120
+                      ${PROJECT_SOURCE_DIR}/data/assemblies/four-bar.json
+                      ${PROJECT_SOURCE_DIR}/data/mechanisms/ur5-ik.json)
+# Couplings: two meshing gears built, solved and dragged from C.
+constraint_add_c_test(c_api_coupling_test c_api/c_api_coupling_test.c CApi.GearsMeshThroughACoupling 60
+                      ${PROJECT_SOURCE_DIR}/data/assemblies/gear-pair.json)
+# Compound joints: an angle joint's chain built at the solve.
+constraint_add_c_test(c_api_compound_test c_api/c_api_compound_test.c
+                      CApi.CompoundJointsAreBuiltAtTheSolve 60)
 
 # The installed package from outside (tests/package): a C++ and a C consumer.
 add_test(NAME Package.ConsumersBuildAgainstTheInstalledPackage

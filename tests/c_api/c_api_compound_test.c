@@ -10,17 +10,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "c_check.h"
 #include "constraint_c.h"
-
-static int failures = 0;
-
-#define CHECK(cond, what)                                                     \
-  do {                                                                        \
-    if (!(cond)) {                                                            \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, what); \
-      ++failures;                                                             \
-    }                                                                         \
-  } while (0)
 
 /* The row-major pose of a turn by `angle` about x. */
 static void rot_x(double angle, double pose[16]) {

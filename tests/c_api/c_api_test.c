@@ -10,17 +10,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "c_check.h"
 #include "constraint_c.h"
-
-static int failures = 0;
-
-#define CHECK(cond, what)                                                   \
-  do {                                                                      \
-    if (!(cond)) {                                                          \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, what); \
-      ++failures;                                                           \
-    }                                                                       \
-  } while (0)
 
 static constraint_frame at(double x, double y) {
   constraint_frame f = {{x, y, 0}, {0, 0, 1}, {1, 0, 0}};
