@@ -167,6 +167,38 @@ TEST(DhClosureTest, CornerProductsAreTheProductsAtTheCorners) {
   }
 }
 
+TEST(DhClosureTest, GradientIsTheDerivativeOfTheProduct) {
+  // Against central differences of Evaluate: the product is affine in each variable, so
+  // the difference quotient is exact up to rounding.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const std::string joints : {"RRRRRR", "RPCR", "CCRP"}) {
+    const DhChain chain = RandomChain(rng, joints);
+    const LoopClosure loop = DhLoopClosure(chain);
+    const int n = static_cast<int>(DhVariables(chain).size());
+    for (Monomial far : {Monomial{0}, Monomial{0b110}}) {
+      std::vector<double> x(n + 1);
+      for (double& v : x) v = u(rng);  // one more than the loop has: its gradient is 0
+      DualQuaternion<double> value;
+      std::vector<DualQuaternion<double>> gradient;
+      loop.EvaluateWithGradient(x, far, &value, &gradient);
+      ASSERT_EQ(gradient.size(), x.size());
+      const DualQuaternion<double> at_x = loop.Evaluate<double>(x, far);
+      for (int k = 0; k < 8; ++k) EXPECT_NEAR(value.component(k), at_x.component(k), 1e-12);
+      for (int i = 0; i <= n; ++i) {
+        std::vector<double> up = x, down = x;
+        up[i] += 0.5;
+        down[i] -= 0.5;
+        const DualQuaternion<double> a = loop.Evaluate<double>(up, far), b = loop.Evaluate<double>(down, far);
+        for (int k = 0; k < 8; ++k) {
+          EXPECT_NEAR(gradient[i].component(k), a.component(k) - b.component(k), 1e-10)
+              << joints << " variable " << i << " component " << k;
+        }
+      }
+    }
+  }
+}
+
 TEST(DhClosureTest, LengthVariablesNeedARange) {
   DhChain chain;
   DhLink slider;

@@ -6,7 +6,6 @@
 #include <Eigen/Dense>
 
 #include "constraint/algebra/interval.h"
-#include "constraint/algebra/system_jacobian.h"
 #include "constraint/search/krawczyk.h"
 
 namespace constraint {
@@ -42,12 +41,17 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     if (system.equations()[j].component < 0) return certificate;
   }
 
-  std::vector<DenseMultiAffine> chart;
-  for (int j : primary) chart.emplace_back(system.ChartPolynomial(j, far_charts));
-  Eigen::VectorXd values;
-  Eigen::MatrixXd jacobian;
-  EvaluateWithJacobian(chart, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(x.data(), n)),
-                       &values, &jacobian);
+  // The preconditioner only needs to be near J(x)⁻¹: J from the loop products in double.
+  Eigen::MatrixXd jacobian(n, n);
+  {
+    std::vector<DualQuaternion<double>> value(system.loops().size());
+    std::vector<std::vector<DualQuaternion<double>>> gradient(system.loops().size());
+    for (int r = 0; r < n; ++r) {
+      const Equation& eq = system.equations()[primary[r]];
+      if (gradient[eq.loop].empty()) system.loops()[eq.loop].EvaluateWithGradient(x, far_charts, &value[eq.loop], &gradient[eq.loop]);
+      for (int i = 0; i < n; ++i) jacobian(r, i) = gradient[eq.loop][static_cast<size_t>(i)].component(eq.component);
+    }
+  }
   Eigen::FullPivLU<Eigen::MatrixXd> lu(jacobian);
   if (!lu.isInvertible() || lu.rcond() < 1e-15) return certificate;
   const Eigen::MatrixXd precondition = lu.inverse();
@@ -60,9 +64,29 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
       loop_variables[l].push_back(std::countr_zero(m));
     }
   }
+  // The first radius tried: G_i at x itself, evaluated as below, is an interval that
+  // the values on x_i's faces, about ±radius (1 + |x_i|) away, must clear; smaller
+  // radii (half its magnitude and less) would fail and are skipped.
+  double first_radius = 1e-12;
+  {
+    std::vector<Interval> at_x(x.begin(), x.end());
+    std::vector<DualQuaternion<Interval>> loop_at_x(system.loops().size());
+    std::vector<bool> evaluated(system.loops().size(), false);
+    for (int r = 0; r < n; ++r) {
+      const int l = system.equations()[primary[r]].loop;
+      if (!evaluated[l]) loop_at_x[l] = system.loops()[l].Evaluate<Interval>(at_x, far_charts);
+      evaluated[l] = true;
+      f[r] = loop_at_x[l].component(system.equations()[primary[r]].component);
+    }
+    for (int i = 0; i < n; ++i) {
+      Interval sum(0.0);
+      for (int r = 0; r < n; ++r) sum += Interval(precondition(i, r)) * f[r];
+      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < 2 * sum.mag()) first_radius *= 10;
+    }
+  }
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
   std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
-  for (double radius = 1e-12; radius <= 1e-4; radius *= 10) {
+  for (double radius = first_radius; radius <= 1e-4; radius *= 10) {
     Box box;
     box.far_charts = far_charts;
     box.lo.resize(n);

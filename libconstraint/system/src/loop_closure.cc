@@ -144,38 +144,105 @@ DualQuaternion<T> LoopClosure::Evaluate(std::span<const T> x, Monomial far_chart
   return product;
 }
 
+namespace {
+
 template <typename T>
-std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> lo,
-                                                            std::span<const T> hi,
-                                                            Monomial far_charts) const {
-  // Breadth first over the factors: `partial` holds the product so far for every
-  // choice of the variables met so far; a variable doubles it, a constant does not.
-  struct Partial {
-    DualQuaternion<T> product;
-    int corner;
-  };
-  std::vector<Partial> partial = {{{{T(1.0), T(0.0), T(0.0), T(0.0)}, {}}, 0}};
-  std::vector<Partial> next;
-  for (const LoopFactor& f : factors_) {
+struct CornerProduct {
+  DualQuaternion<T> product;
+  int corner;  // bits of the loop variables at hi
+};
+
+// The products of factors [begin, end) at every corner of their variables, breadth first.
+// A run of constants is multiplied out once and folded into the next variable's two
+// factors, so no partial product is multiplied by a constant except by the run after
+// the last variable.
+template <typename T>
+std::vector<CornerProduct<T>> CornersOfRun(std::span<const LoopFactor> factors, Monomial loop_variables,
+                                           std::span<const T> lo, std::span<const T> hi,
+                                           Monomial far_charts) {
+  const DualQuaternion<T> one{{T(1.0), T(0.0), T(0.0), T(0.0)}, {T(0.0), T(0.0), T(0.0), T(0.0)}};
+  std::vector<CornerProduct<T>> partial = {{one, 0}};
+  std::vector<CornerProduct<T>> next;
+  DualQuaternion<T> constants = one;
+  bool pending = false;
+  for (const LoopFactor& f : factors) {
     if (f.kind == LoopFactor::Kind::kConstant) {
-      const DualQuaternion<T> g = ConstantAs<T>(f);
-      for (Partial& p : partial) p.product = p.product * g;
+      constants = pending ? constants * ConstantAs<T>(f) : ConstantAs<T>(f);
+      pending = true;
       continue;
     }
     // The corner bit of a variable is its rank among the loop's variables.
-    const int bit = std::popcount(variables_ & ((Monomial{1} << f.variable) - 1));
-    const DualQuaternion<T> at_lo = FactorAt(f, lo[f.variable], far_charts);
-    const DualQuaternion<T> at_hi = FactorAt(f, hi[f.variable], far_charts);
+    const int bit = std::popcount(loop_variables & ((Monomial{1} << f.variable) - 1));
+    DualQuaternion<T> at_lo = FactorAt(f, lo[f.variable], far_charts);
+    DualQuaternion<T> at_hi = FactorAt(f, hi[f.variable], far_charts);
+    if (pending) {
+      at_lo = constants * at_lo;
+      at_hi = constants * at_hi;
+      pending = false;
+    }
     next.clear();
-    for (const Partial& p : partial) {
+    for (const CornerProduct<T>& p : partial) {
       next.push_back({p.product * at_lo, p.corner});
       next.push_back({p.product * at_hi, p.corner | 1 << bit});
     }
     partial.swap(next);
   }
-  std::vector<DualQuaternion<T>> corners(partial.size());
-  for (const Partial& p : partial) corners[p.corner] = p.product;
+  if (pending) {
+    for (CornerProduct<T>& p : partial) p.product = p.product * constants;
+  }
+  return partial;
+}
+
+}  // namespace
+
+template <typename T>
+std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> lo,
+                                                            std::span<const T> hi,
+                                                            Monomial far_charts) const {
+  // Split in the middle of the variables: each half's 2^(n/2) corner products, then one
+  // product per corner, instead of the constants after the middle applied to every
+  // corner of the first half. With Interval every product encloses the exact one, so
+  // grouping the factors otherwise keeps the enclosure.
+  const int n = std::popcount(variables_);
+  size_t split = 0;
+  for (int seen = 0; split < factors_.size(); ++split) {
+    if (factors_[split].kind == LoopFactor::Kind::kConstant) continue;
+    if (seen++ == n / 2) break;
+  }
+  const std::span<const LoopFactor> all(factors_);
+  const std::vector<CornerProduct<T>> left = CornersOfRun<T>(all.first(split), variables_, lo, hi, far_charts);
+  const std::vector<CornerProduct<T>> right = CornersOfRun<T>(all.subspan(split), variables_, lo, hi, far_charts);
+  std::vector<DualQuaternion<T>> corners(left.size() * right.size());
+  for (const CornerProduct<T>& a : left) {
+    for (const CornerProduct<T>& b : right) corners[static_cast<size_t>(a.corner | b.corner)] = a.product * b.product;
+  }
   return corners;
+}
+
+void LoopClosure::EvaluateWithGradient(std::span<const double> x, Monomial far_charts,
+                                       DualQuaternion<double>* value,
+                                       std::vector<DualQuaternion<double>>* gradient) const {
+  const DualQuaternion<double> one{{1, 0, 0, 0}, {0, 0, 0, 0}};
+  const size_t n = factors_.size();
+  std::vector<DualQuaternion<double>> at(n), suffix(n + 1);
+  for (size_t i = 0; i < n; ++i) {
+    at[i] = FactorAt(factors_[i], factors_[i].variable >= 0 ? x[factors_[i].variable] : 0.0, far_charts);
+  }
+  suffix[n] = one;
+  for (size_t i = n; i-- > 0;) suffix[i] = at[i] * suffix[i + 1];
+  *value = suffix[0];
+  gradient->assign(x.size(), DualQuaternion<double>{{0, 0, 0, 0}, {0, 0, 0, 0}});
+  DualQuaternion<double> prefix = one;
+  for (size_t i = 0; i < n; ++i) {
+    const LoopFactor& f = factors_[i];
+    if (f.kind != LoopFactor::Kind::kConstant) {
+      // The factor is affine in its variable: its derivative is the factor at 1 minus at 0.
+      const DualQuaternion<double> a1 = FactorAt(f, 1.0, far_charts), a0 = FactorAt(f, 0.0, far_charts);
+      const DualQuaternion<double> d{a1.real - a0.real, a1.dual - a0.dual};
+      (*gradient)[static_cast<size_t>(f.variable)] = prefix * d * suffix[i + 1];
+    }
+    prefix = prefix * at[i];
+  }
 }
 
 template DualQuaternion<double> LoopClosure::Evaluate(std::span<const double>, Monomial) const;

@@ -58,10 +58,17 @@ class LoopClosure {
   template <typename T>
   DualQuaternion<T> Evaluate(std::span<const T> x, Monomial far_charts) const;
 
+  /// The product at x (as Evaluate, in double) and its derivative by each loop
+  /// variable: `gradient` gets one entry per variable of x, zero for those the loop does
+  /// not contain. Prefix and suffix products: about three products per factor.
+  void EvaluateWithGradient(std::span<const double> x, Monomial far_charts, DualQuaternion<double>* value,
+                            std::vector<DualQuaternion<double>>* gradient) const;
+
   /// The product at every corner of the box [lo, hi] (indexed as x in Evaluate): entry
   /// c is the corner whose a-th loop variable, in increasing index order, is at hi iff
-  /// bit a of c is set. Corners share the products of their common prefix, so this
-  /// costs about two products per corner instead of one per factor per corner.
+  /// bit a of c is set. Each half of the variables' corners is evaluated once (its
+  /// constants multiplied out), so this costs about one product per corner instead of
+  /// one per factor per corner.
   template <typename T>
   std::vector<DualQuaternion<T>> EvaluateCorners(std::span<const T> lo, std::span<const T> hi,
                                                  Monomial far_charts) const;
