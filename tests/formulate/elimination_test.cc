@@ -124,5 +124,42 @@ TEST(EliminationTest, RefusesWhatItCannotEliminate) {
   EXPECT_TRUE(EliminateVariables(s, 0, Mask({3, 0})).ok());         // θ4, θ1: around the loop
 }
 
+void ExpectSameEquations(const EquationSystem& a, const EquationSystem& b) {
+  ASSERT_EQ(a.num_variables(), b.num_variables());
+  ASSERT_EQ(a.equations().size(), b.equations().size());
+  for (size_t i = 0; i < a.equations().size(); ++i) {
+    EXPECT_TRUE(a.equations()[i].polynomial == b.equations()[i].polynomial) << i;
+    EXPECT_TRUE(a.equations()[i].magnitudes == b.equations()[i].magnitudes) << i;
+    EXPECT_EQ(a.equations()[i].loop, b.equations()[i].loop) << i;
+  }
+  EXPECT_EQ(a.loops().size(), b.loops().size());
+}
+
+// A loop's reduction, made once, assembles into the systems the one-step calls build: a
+// planner reuses it across the combinations it weighs.
+TEST(EliminationTest, ALoopReductionAssemblesAsTheOneStepCalls) {
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem s = BuildDhSystem(m.chain, m.formulation);
+  const LoopElimination t1t6{0, Mask({0, 5})}, t2t3{0, Mask({1, 2})};
+  StatusOr<LoopReduction> a = ReduceLoop(s, t1t6), b = ReduceLoop(s, t2t3);
+  ASSERT_TRUE(a.ok() && b.ok());
+  StatusOr<EliminatedSystem> assembled = AssembleElimination(s, {*a});
+  StatusOr<EliminatedSystem> direct = EliminateVariables(s, {t1t6});
+  ASSERT_TRUE(assembled.ok() && direct.ok());
+  ExpectSameEquations(assembled->reduced, direct->reduced);
+  EXPECT_EQ(assembled->kept, direct->kept);
+  EXPECT_EQ(assembled->eliminated, direct->eliminated);
+  ASSERT_EQ(assembled->recoveries.size(), 1u);
+  EXPECT_EQ(assembled->recoveries[0].has_value(), direct->recoveries[0].has_value());
+  StatusOr<EliminatedSystem> pairs = AssembleRedundantPairs(s, {*a, *b});
+  StatusOr<EliminatedSystem> pairs_direct = EliminatePairsRedundantly(s, {t1t6, t2t3});
+  ASSERT_TRUE(pairs.ok() && pairs_direct.ok());
+  ExpectSameEquations(pairs->reduced, pairs_direct->reduced);
+  EXPECT_FALSE(AssembleElimination(s, {}).ok());
+  EXPECT_FALSE(AssembleElimination(s, {*a, *b}).ok());  // one loop twice
+  // 6r-16's axes 1, 2, 3 do not meet: their right side spans every component.
+  EXPECT_FALSE(ReduceLoop(s, {0, Mask({0, 1, 2})}).ok());
+}
+
 }  // namespace
 }  // namespace constraint

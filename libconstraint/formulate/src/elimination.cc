@@ -37,20 +37,20 @@ MultiAffinePolynomial Scaled(const MultiAffinePolynomial& p, double s) {
   return p * MultiAffinePolynomial(s);
 }
 
+LoopClosure Renamed(const LoopClosure& loop, const std::vector<int>& index) {
+  std::vector<LoopFactor> factors = loop.factors();
+  for (LoopFactor& f : factors) {
+    if (f.kind != LoopFactor::Kind::kConstant) f.variable = index[f.variable];
+  }
+  return LoopClosure(std::move(factors));
+}
+
 }  // namespace
 
-namespace {
-
-// One loop's share of an elimination: the left closure (in full-system variables) and
-// the equations Q₂ᵀ C_l t_l = 0, also in full-system variables.
-struct ReducedLoop {
-  LoopClosure left;
-  std::vector<Equation> equations;
-  std::optional<PairRecovery> recovery;
-};
-
-StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial variables,
-                                 EliminationSplit split) {
+StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimination& elimination) {
+  const int loop = elimination.loop;
+  const Monomial variables = elimination.variables;
+  const EliminationSplit split = elimination.split;
   if (loop < 0 || loop >= static_cast<int>(full.loops().size())) {
     return Status::Error("elimination: no such loop");
   }
@@ -132,7 +132,7 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
     }
   }
 
-  ReducedLoop result{LoopClosure(left), {}, std::nullopt};
+  LoopReduction result{elimination, LoopClosure(left), {}, std::nullopt};
 
   // The right side's constants are known within their radii, so the exact C_r lies
   // within δC_r of the computed one (the growth of its magnitudes when each constant is
@@ -223,33 +223,41 @@ StatusOr<ReducedLoop> ReduceLoop(const EquationSystem& full, int loop, Monomial 
   return result;
 }
 
-LoopClosure Renamed(const LoopClosure& loop, const std::vector<int>& index) {
-  std::vector<LoopFactor> factors = loop.factors();
-  for (LoopFactor& f : factors) {
-    if (f.kind != LoopFactor::Kind::kConstant) f.variable = index[f.variable];
-  }
-  return LoopClosure(std::move(factors));
-}
-
-}  // namespace
-
 StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
                                               const std::vector<LoopElimination>& eliminations) {
   if (eliminations.empty()) return Status::Error("elimination: nothing to eliminate");
   const int loops = static_cast<int>(full.loops().size());
-  std::vector<std::optional<ReducedLoop>> reduced(static_cast<size_t>(loops));
-  Monomial eliminated = 0;
+  std::vector<bool> named(static_cast<size_t>(loops), false);
+  std::vector<LoopReduction> reductions;
   for (const LoopElimination& e : eliminations) {
     if (e.loop < 0 || e.loop >= loops) return Status::Error("elimination: no such loop");
-    if (reduced[e.loop]) return Status::Error("elimination: a loop is named twice");
-    StatusOr<ReducedLoop> r = ReduceLoop(full, e.loop, e.variables, e.split);
+    if (named[e.loop]) return Status::Error("elimination: a loop is named twice");
+    StatusOr<LoopReduction> r = ReduceLoop(full, e);
     if (!r.ok()) return r.status();
-    eliminated |= e.variables;
-    reduced[e.loop] = std::move(r).value();
+    named[e.loop] = true;
+    reductions.push_back(std::move(r).value());
+  }
+  return AssembleElimination(full, reductions);
+}
+
+StatusOr<EliminatedSystem> AssembleElimination(const EquationSystem& full,
+                                               const std::vector<LoopReduction>& reductions) {
+  if (reductions.empty()) return Status::Error("elimination: nothing to eliminate");
+  const int loops = static_cast<int>(full.loops().size());
+  std::vector<const LoopReduction*> reduced(static_cast<size_t>(loops), nullptr);
+  Monomial eliminated = 0;
+  std::vector<LoopElimination> eliminations;
+  for (const LoopReduction& r : reductions) {
+    const int loop = r.elimination.loop;
+    if (loop < 0 || loop >= loops) return Status::Error("elimination: no such loop");
+    if (reduced[loop]) return Status::Error("elimination: a loop is named twice");
+    eliminated |= r.elimination.variables;
+    reduced[loop] = &r;
+    eliminations.push_back(r.elimination);
   }
   // Reduced numbering: the kept variables in order.
-  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated, eliminations, {}};
-  for (const LoopElimination& e : eliminations) result.recoveries.push_back(reduced[e.loop]->recovery);
+  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated, std::move(eliminations), {}};
+  for (const LoopReduction& r : reductions) result.recoveries.push_back(r.recovery);
   std::vector<int> index(static_cast<size_t>(full.num_variables()), -1);
   std::vector<Variable> kept_variables;
   for (int i = 0; i < full.num_variables(); ++i) {
@@ -287,20 +295,35 @@ StatusOr<EliminatedSystem> EliminateVariables(const EquationSystem& full,
 StatusOr<EliminatedSystem> EliminatePairsRedundantly(const EquationSystem& full,
                                                      const std::vector<LoopElimination>& pairs) {
   if (pairs.empty()) return Status::Error("elimination: no pair given");
-  const int loop = pairs.front().loop;
+  std::vector<LoopReduction> reductions;
+  for (const LoopElimination& p : pairs) {
+    if (p.loop != pairs.front().loop) return Status::Error("elimination: the pairs are not all in one loop");
+    StatusOr<LoopReduction> r = ReduceLoop(full, p);
+    if (!r.ok()) return r.status();
+    reductions.push_back(std::move(r).value());
+  }
+  return AssembleRedundantPairs(full, reductions);
+}
+
+StatusOr<EliminatedSystem> AssembleRedundantPairs(const EquationSystem& full,
+                                                  const std::vector<LoopReduction>& pairs) {
+  if (pairs.empty()) return Status::Error("elimination: no pair given");
+  const int loop = pairs.front().elimination.loop;
+  if (loop < 0 || loop >= static_cast<int>(full.loops().size())) {
+    return Status::Error("elimination: no such loop");
+  }
   std::vector<LoopClosure> closures = full.loops();
   std::vector<Equation> equations;
   for (const Equation& e : full.equations()) {
     if (e.loop != loop) equations.push_back(e);
   }
   Monomial covered = 0;
-  for (const LoopElimination& p : pairs) {
-    if (p.loop != loop) return Status::Error("elimination: the pairs are not all in one loop");
-    StatusOr<ReducedLoop> r = ReduceLoop(full, p.loop, p.variables, p.split);
-    if (!r.ok()) return r.status();
+  for (const LoopReduction& p : pairs) {
+    if (p.elimination.loop != loop) return Status::Error("elimination: the pairs are not all in one loop");
     const int at = static_cast<int>(closures.size());
-    closures.push_back(r->left);
-    for (Equation& e : r->equations) {
+    closures.push_back(p.left);
+    for (const Equation& reduced : p.equations) {
+      Equation e = reduced;
       e.loop = at;
       covered |= e.polynomial.variables();
       equations.push_back(std::move(e));

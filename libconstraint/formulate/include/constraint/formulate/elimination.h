@@ -56,6 +56,31 @@ struct EliminatedSystem {
   std::vector<std::optional<PairRecovery>> recoveries;
 };
 
+/// One loop's share of an elimination: the loop's left side L and the equations
+/// Q₂ᵀ C_l t_l = 0 (EliminateVariables below), both in full-system variables. A loop's
+/// reduction does not depend on the other loops', so a planner weighing combinations of
+/// several loops' eliminations reduces each loop once and assembles only the systems it
+/// searches.
+struct LoopReduction {
+  LoopElimination elimination;
+  LoopClosure left;
+  std::vector<Equation> equations;
+  std::optional<PairRecovery> recovery;  ///< Eq. 6.20, when it applies.
+};
+
+/// Reduces one loop as EliminateVariables does, with the same errors.
+StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimination& elimination);
+
+/// The system EliminateVariables returns for these loops' reductions (one per loop, in
+/// this order). Errors: no reduction, or a loop named twice.
+StatusOr<EliminatedSystem> AssembleElimination(const EquationSystem& full,
+                                               const std::vector<LoopReduction>& reductions);
+
+/// The system EliminatePairsRedundantly returns for these pairs' reductions (one loop).
+/// Errors: no pair, the pairs not all in one loop, or a loop variable no equation keeps.
+StatusOr<EliminatedSystem> AssembleRedundantPairs(const EquationSystem& full,
+                                                  const std::vector<LoopReduction>& pairs);
+
 /// Eliminates `variables` (a mask of full-system variables, consecutive around loop
 /// `loop`, with at least one variable of the loop kept). The loop t₁…tₙ = c is permuted
 /// cyclically and split into L (the kept part) and R (from the first to the last
