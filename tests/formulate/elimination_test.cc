@@ -157,7 +157,8 @@ TEST(EliminationTest, ALoopReductionAssemblesAsTheOneStepCalls) {
   ExpectSameEquations(pairs->reduced, pairs_direct->reduced);
   EXPECT_FALSE(AssembleElimination(s, {}).ok());
   EXPECT_FALSE(AssembleElimination(s, {*a, *b}).ok());  // one loop twice
-  // 6r-16's axes 1, 2, 3 do not meet: their right side spans every component.
+  // 6r-16's axes 1, 2, 3 do not meet: their right side spans every component, which
+  // R̄'s rank shows before the magnitudes are expanded.
   EXPECT_FALSE(ReduceLoop(s, {0, Mask({0, 1, 2})}).ok());
 }
 

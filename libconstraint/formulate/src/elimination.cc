@@ -146,15 +146,22 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
     bare[i].radius = widened[i].radius = {};
   }
   const LoopClosure bare_loop(bare), widened_loop(widened);
-  const DualQuaternion<MultiAffinePolynomial> r_lo = bare_loop.ExpandMagnitudes();
-  const DualQuaternion<MultiAffinePolynomial> r_hi = widened_loop.ExpandMagnitudes();
   // C_r: the eight components of R̄ over the monomials of the right-hand variables
-  // (with those the radii reach).
+  // (with those the radii reach, which the magnitudes show).
   const DualQuaternion<MultiAffinePolynomial> r = LoopClosure(Conjugated(right)).Expand();
   std::map<Monomial, int> columns;
   for (int c = 0; c < 8; ++c) {
     for (const auto& term : r.component(c).terms()) columns.emplace(term.monomial, 0);
-    for (const auto& term : r_hi.component(c).terms()) columns.emplace(term.monomial, 0);
+  }
+  // The magnitudes' expansions are most of a refused right side's cost (three axes that
+  // do not meet): where R̄ has every monomial of its variables already they add no
+  // column, so they wait until the rank has not refused it.
+  std::optional<DualQuaternion<MultiAffinePolynomial>> r_hi;
+  if (columns.size() < (size_t{1} << std::popcount(right_vars))) {
+    r_hi = widened_loop.ExpandMagnitudes();
+    for (int c = 0; c < 8; ++c) {
+      for (const auto& term : r_hi->component(c).terms()) columns.emplace(term.monomial, 0);
+    }
   }
   int next = 0;
   for (auto& [m, col] : columns) col = next++;
@@ -162,18 +169,20 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
   for (int c = 0; c < 8; ++c) {
     for (const auto& term : r.component(c).terms()) cr(c, columns[term.monomial]) = term.coefficient;
   }
-  Eigen::MatrixXd cr_delta = Eigen::MatrixXd::Zero(8, next);
-  const double gamma = widened_loop.ExpansionRounding();
-  for (int c = 0; c < 8; ++c) {
-    for (const auto& term : r_hi.component(c).terms()) {
-      const double grown = term.coefficient - r_lo.component(c).Coefficient(term.monomial);
-      cr_delta(c, columns[term.monomial]) = std::max(0.0, grown) + 2 * gamma * term.coefficient;
-    }
-  }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(cr);
   qr.setThreshold(1e-12);
   const int rank = static_cast<int>(qr.rank());
   if (rank >= 8) return Status::Error("elimination: the right side spans every component");
+  if (!r_hi) r_hi = widened_loop.ExpandMagnitudes();
+  const DualQuaternion<MultiAffinePolynomial> r_lo = bare_loop.ExpandMagnitudes();
+  Eigen::MatrixXd cr_delta = Eigen::MatrixXd::Zero(8, next);
+  const double gamma = widened_loop.ExpansionRounding();
+  for (int c = 0; c < 8; ++c) {
+    for (const auto& term : r_hi->component(c).terms()) {
+      const double grown = term.coefficient - r_lo.component(c).Coefficient(term.monomial);
+      cr_delta(c, columns[term.monomial]) = std::max(0.0, grown) + 2 * gamma * term.coefficient;
+    }
+  }
   // The left side is expanded only now: a right side that spans every component (three
   // axes that do not meet) is refused before the larger expansion.
   const DualQuaternion<MultiAffinePolynomial> l = result.left.Expand();
