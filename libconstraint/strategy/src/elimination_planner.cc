@@ -131,92 +131,130 @@ std::string Describe(const EquationSystem& full, const EliminationCandidate& c) 
   return out;
 }
 
+// The candidates before their reduced systems are assembled. Each loop option is reduced
+// once (a reduction depends on its loop alone), which tells whether it is valid and how
+// many equations it leaves; a combination over several loops is valid when its loops'
+// reductions are, so the planner can order every candidate and assemble only those it
+// races.
+struct CandidateOutline {
+  EliminationCandidate candidate;  // `reduced` set once assembled
+  std::vector<size_t> pick;        // per loop with options, the one it takes
+  int equations = 0;               // of its reduced system
+  int unknowns = 0;
+};
+
+struct CandidateOutlines {
+  // Per loop with options, its options and their reductions (same order).
+  std::vector<std::vector<LoopOption>> options;
+  std::vector<std::vector<LoopReduction>> reductions;
+  std::vector<CandidateOutline> candidates;
+};
+
+CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std::string>* rejected) {
+  std::vector<std::string> ignored;
+  if (!rejected) rejected = &ignored;
+  CandidateOutlines out;
+  // Per loop, its options of the most variables (a triple beats a pair: fewer
+  // variables in phase 1, and the loops' phase-2 searches are independent anyway).
+  std::vector<int> loop_equations(full.loops().size(), 0);
+  for (const Equation& e : full.equations()) ++loop_equations[static_cast<size_t>(e.loop)];
+  for (size_t l = 0; l < full.loops().size(); ++l) {
+    if (full.loops()[l].variables() == 0) continue;
+    if (loop_equations[l] == 0) continue;  // an implied loop (redundant, cyclic permutation)
+    // Pairs only where no triple is left: the triples' reduced systems are smaller.
+    std::vector<LoopOption> kept;
+    std::vector<LoopReduction> reductions;
+    for (int length = 3; length >= 2 && kept.empty(); --length) {
+      for (const LoopOption& o : LoopOptions(full, static_cast<int>(l), length, rejected)) {
+        StatusOr<LoopReduction> reduced = ReduceLoop(full, o.elimination);
+        if (!reduced.ok()) continue;  // e.g. three axes that do not meet
+        kept.push_back(o);
+        reductions.push_back(std::move(reduced).value());
+      }
+    }
+    if (!kept.empty()) {
+      out.options.push_back(std::move(kept));
+      out.reductions.push_back(std::move(reductions));
+    }
+  }
+  const auto& per_loop = out.options;
+  // §6.2.1: a loop's pairs all at once, as redundant reduced equations (no phase 2
+  // search; every variable stays), for a single loop whose options are pairs. Assembled
+  // now: whether every loop variable stays in some equation decides its validity.
+  if (per_loop.size() == 1 && per_loop[0].size() >= 2 &&
+      std::popcount(per_loop[0][0].elimination.variables) == 2) {
+    StatusOr<EliminatedSystem> reduced = AssembleRedundantPairs(full, out.reductions[0]);
+    if (reduced.ok()) {
+      CandidateOutline c;
+      c.candidate.reduced = std::move(reduced).value();
+      for (const LoopOption& o : per_loop[0]) c.candidate.redundant_pairs.push_back(o.elimination);
+      c.candidate.description = fmt::format("the {} pairs at once, from cyclic permutations (§6.2.1)",
+                                            c.candidate.redundant_pairs.size());
+      c.equations = static_cast<int>(c.candidate.reduced->reduced.equations().size());
+      c.unknowns = c.candidate.reduced->reduced.num_variables();
+      out.candidates.push_back(std::move(c));
+    }
+  }
+  // Every loop that can lose variables does (one option each); capped, since the
+  // combinations multiply. Each is valid, its loops' reductions being so.
+  if (per_loop.empty()) return out;
+  std::vector<size_t> pick(per_loop.size(), 0);
+  constexpr size_t kMaxCandidates = 16;
+  while (out.candidates.size() < kMaxCandidates) {
+    CandidateOutline c;
+    c.pick = pick;
+    c.equations = static_cast<int>(full.equations().size());
+    c.unknowns = full.num_variables();
+    for (size_t g = 0; g < per_loop.size(); ++g) {
+      const LoopOption& o = per_loop[g][pick[g]];
+      c.candidate.eliminations.push_back(o.elimination);
+      c.candidate.separation = std::min(c.candidate.separation, o.separation);
+      // The loop's equations give way to its reduced ones, its variables to none.
+      c.equations += static_cast<int>(out.reductions[g][pick[g]].equations.size()) -
+                     loop_equations[static_cast<size_t>(o.elimination.loop)];
+      c.unknowns -= std::popcount(o.elimination.variables);
+    }
+    c.candidate.description = Describe(full, c.candidate);
+    out.candidates.push_back(std::move(c));
+    size_t g = 0;
+    while (g < per_loop.size() && ++pick[g] == per_loop[g].size()) pick[g++] = 0;
+    if (g == per_loop.size()) break;
+  }
+  return out;
+}
+
+// Sets the candidate's reduced system from its loops' reductions, if not yet set.
+void Assemble(const EquationSystem& full, const CandidateOutlines& outlines, CandidateOutline* c) {
+  if (c->candidate.reduced || c->candidate.eliminations.empty()) return;
+  std::vector<LoopReduction> reductions;
+  for (size_t g = 0; g < c->pick.size(); ++g) reductions.push_back(outlines.reductions[g][c->pick[g]]);
+  c->candidate.reduced = AssembleElimination(full, reductions).value();
+}
+
 }  // namespace
 
 std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& full,
                                                         std::vector<std::string>* rejected) {
-  std::vector<std::string> ignored;
-  if (!rejected) rejected = &ignored;
-  // Per loop, its options of the most variables (a triple beats a pair: fewer
-  // variables in phase 1, and the loops' phase-2 searches are independent anyway).
-  std::vector<std::vector<LoopOption>> per_loop;
-  std::vector<EliminatedSystem> single;  // the options' own reduced systems, in order
-  for (size_t l = 0; l < full.loops().size(); ++l) {
-    if (full.loops()[l].variables() == 0) continue;
-    bool has_equation = false;
-    for (const Equation& e : full.equations()) has_equation = has_equation || e.loop == static_cast<int>(l);
-    if (!has_equation) continue;  // an implied loop (redundant, cyclic permutation)
-    // Pairs only where no triple is left: the triples' reduced systems are smaller.
-    std::vector<LoopOption> kept;
-    for (int length = 3; length >= 2 && kept.empty(); --length) {
-      for (const LoopOption& o : LoopOptions(full, static_cast<int>(l), length, rejected)) {
-        StatusOr<EliminatedSystem> reduced = EliminateVariables(full, {o.elimination});
-        if (!reduced.ok()) continue;  // e.g. three axes that do not meet
-        kept.push_back(o);
-        single.push_back(std::move(reduced).value());
-      }
-    }
-    if (!kept.empty()) per_loop.push_back(std::move(kept));
-  }
+  CandidateOutlines outlines = OutlineCandidates(full, rejected);
   std::vector<EliminationCandidate> candidates;
-  // §6.2.1: a loop's pairs all at once, as redundant reduced equations (no phase 2
-  // search; every variable stays), for a single loop whose options are pairs.
-  if (per_loop.size() == 1 && per_loop[0].size() >= 2 &&
-      std::popcount(per_loop[0][0].elimination.variables) == 2) {
-    std::vector<LoopElimination> pairs;
-    for (const LoopOption& o : per_loop[0]) pairs.push_back(o.elimination);
-    StatusOr<EliminatedSystem> reduced = EliminatePairsRedundantly(full, pairs);
-    if (reduced.ok()) {
-      EliminationCandidate c;
-      c.reduced = std::move(reduced).value();
-      c.redundant_pairs = std::move(pairs);
-      c.description = fmt::format("the {} pairs at once, from cyclic permutations (§6.2.1)",
-                                  c.redundant_pairs.size());
-      candidates.push_back(std::move(c));
-    }
-  }
-  // Every loop that can lose variables does (one option each); capped, since the
-  // combinations multiply.
-  if (per_loop.empty()) return candidates;
-  std::vector<size_t> pick(per_loop.size(), 0);
-  constexpr size_t kMaxCandidates = 16;
-  while (candidates.size() < kMaxCandidates) {
-    EliminationCandidate c;
-    for (size_t g = 0; g < per_loop.size(); ++g) {
-      c.eliminations.push_back(per_loop[g][pick[g]].elimination);
-      c.separation = std::min(c.separation, per_loop[g][pick[g]].separation);
-    }
-    if (per_loop.size() == 1) {
-      c.reduced = std::move(single[pick[0]]);  // one loop: its option's system as it is
-    } else if (StatusOr<EliminatedSystem> reduced = EliminateVariables(full, c.eliminations); reduced.ok()) {
-      c.reduced = std::move(reduced).value();
-    }
-    if (c.reduced) {
-      c.description = Describe(full, c);
-      candidates.push_back(std::move(c));
-    }
-    size_t g = 0;
-    while (g < per_loop.size() && ++pick[g] == per_loop[g].size()) pick[g++] = 0;
-    if (g == per_loop.size()) break;
+  for (CandidateOutline& c : outlines.candidates) {
+    Assemble(full, outlines, &c);
+    candidates.push_back(std::move(c.candidate));
   }
   return candidates;
 }
 
 namespace {
 
-// Equations a system has per unknown fewer than one: a reduced system with fewer
-// equations than unknowns has a solution set of positive dimension in phase 1, whose
-// boxes each start a phase-2 search (the triples of the Bricard loops).
-bool Underdetermined(const EquationSystem& system) {
-  return static_cast<int>(system.equations().size()) < system.num_variables();
-}
-
 // The candidates in the order the structure predicts them fastest (index into
-// `candidates`, whose first is the plain system): eliminations whose reduced systems are
+// `outlines`, whose first is the plain system): eliminations whose reduced systems are
 // not underdetermined, the most variables first (a triple per loop beats pairs); a
 // single loop's pairs all at once (§6.2.1) before its pairs one at a time, unless one
 // pair's axes are clearly the best separated; the plain system; the underdetermined.
-std::vector<size_t> PredictedOrder(const std::vector<EliminationCandidate>& candidates) {
+// A reduced system with fewer equations than unknowns has a solution set of positive
+// dimension in phase 1, whose boxes each start a phase-2 search (the triples of the
+// Bricard loops).
+std::vector<size_t> PredictedOrder(const std::vector<CandidateOutline>& outlines) {
   struct Key {
     int group;        // 0 reductions, 1 the plain system, 2 underdetermined reductions
     int eliminated;   // variables eliminated (more first)
@@ -224,25 +262,27 @@ std::vector<size_t> PredictedOrder(const std::vector<EliminationCandidate>& cand
     double separation;
   };
   double best = 0.0, second = 0.0;  // the pairs' separations (single-pair candidates)
-  for (const EliminationCandidate& c : candidates) {
+  for (const CandidateOutline& outline : outlines) {
+    const EliminationCandidate& c = outline.candidate;
     if (c.eliminations.size() != 1 || std::popcount(c.eliminations[0].variables) != 2) continue;
     if (c.separation > best) second = best, best = c.separation;
     else second = std::max(second, c.separation);
   }
   const bool clear_pair = best > 0 && best >= kClearSeparation * second;
   std::vector<Key> keys;
-  for (const EliminationCandidate& c : candidates) {
+  for (const CandidateOutline& outline : outlines) {
+    const EliminationCandidate& c = outline.candidate;
     Key k{1, 0, 1, c.separation};
-    if (c.reduced) {
-      k.group = Underdetermined(c.reduced->reduced) ? 2 : 0;
-      k.eliminated = std::popcount(c.reduced->eliminated);
-      const bool pairs_at_once = c.eliminations.empty();
+    const bool pairs_at_once = !c.redundant_pairs.empty();
+    if (!c.eliminations.empty() || pairs_at_once) {
+      k.group = outline.equations < outline.unknowns ? 2 : 0;
+      for (const LoopElimination& e : c.eliminations) k.eliminated += std::popcount(e.variables);
       if (pairs_at_once) k.eliminated = 2;  // it stands for the loop's pairs
       k.pairs_first = pairs_at_once ? (clear_pair ? 1 : 0) : (clear_pair && c.separation == best ? 0 : 1);
     }
     keys.push_back(k);
   }
-  std::vector<size_t> order(candidates.size());
+  std::vector<size_t> order(outlines.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     const Key& x = keys[a];
@@ -261,10 +301,11 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
                                 const Pruner* pruner) {
   const auto start = std::chrono::steady_clock::now();
   EliminationPlan plan;
-  std::vector<EliminationCandidate> candidates = EliminationCandidates(full, &plan.rejected);
-  EliminationCandidate plain;
-  plain.description = "plain system";
-  candidates.insert(candidates.begin(), plain);
+  CandidateOutlines outlines = OutlineCandidates(full, &plan.rejected);
+  std::vector<CandidateOutline>& candidates = outlines.candidates;
+  CandidateOutline plain;
+  plain.candidate.description = "plain system";
+  candidates.insert(candidates.begin(), std::move(plain));
   const std::vector<size_t> order = PredictedOrder(candidates);
 
   // The favourite, the structure's first choice, races the next one and the plain
@@ -305,7 +346,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     Runner& r = runners[k];
     r.candidate = racing[k];
     r.weight = k == 0 ? 1.0 : kChallengerShare / static_cast<double>(racing.size() - 1);
-    r.reduced = candidates[r.candidate].reduced;
+    Assemble(full, outlines, &candidates[r.candidate]);  // only the racers' systems
+    r.reduced = candidates[r.candidate].candidate.reduced;
     r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
     r.pending = r.roots;
     if (r.reduced) {
@@ -411,7 +453,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
   }
   Runner& won = runners[static_cast<size_t>(winner)];
-  plan.chosen = candidates[won.candidate];
+  const std::string favourite = candidates[runners[0].candidate].candidate.description;
+  plan.chosen = std::move(candidates[won.candidate].candidate);
   plan.search = std::move(won.result);
   plan.search.summary.initial_boxes = static_cast<std::int64_t>(won.roots.size());
   plan.search.summary.resolved_share = plan.search.summary.complete() ? 1.0 : 0.0;
@@ -419,7 +462,6 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   if (candidates.size() == 1) {
     plan.reason = "plain system: no loop has consecutive axes to eliminate";
   } else {
-    const std::string favourite = candidates[runners[0].candidate].description;
     plan.reason = fmt::format(
         "{}: {} ({} boxes; {} in the race of {} of {} formulations)", plan.chosen.description,
         winner == 0 ? "the structure's choice" : "won the race against the structure's choice, " + favourite,

@@ -33,7 +33,8 @@ struct EliminationCandidate {
 /// constant after the run (Eq. 6.6) or the one before it. Pairs of axes that intersect
 /// or are parallel are left out with the reason in `rejected`: their reduced equations
 /// have a larger solution set than the true one (thesis §6.2.1: θ5, θ6 of 6r-16).
-/// Combinations over several loops take one option (or none) per loop.
+/// Combinations over several loops take one option (or none) per loop. Every candidate
+/// comes with its reduced system; PlanElimination assembles only those it races.
 std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& full,
                                                         std::vector<std::string>* rejected);
 
