@@ -11,7 +11,9 @@ namespace {
 
 TEST(HybridTest, ClustersOfBadEg0CollapseToItsEightSolutions) {
   if (!LpPrunerAvailable()) GTEST_SKIP() << "built without CoinOR Clp";
-  const Problem m = testing::LoadMechanism("6r-bad-eg0");
+  // The plain system: the planner's wrist elimination leaves 8 clusters already.
+  Problem m = testing::LoadMechanism("6r-bad-eg0");
+  m.strategy = "plain";
   const LpPruner lp;
   const StatusOr<SolveReport> plain = SolveMechanism(m, m.solver);
   const StatusOr<SolveReport> hybrid = SolveMechanism(m, m.solver, {nullptr, &lp});

@@ -134,7 +134,9 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
 // member: an isolated root then seeds phase 2 once, not once per σ-box around it (13
 // boxes for a PUMA's 4 wrist positions, 4 hulls), and the hull holds their union, so
 // nothing is lost. A motion set's boxes along a curve are wider than that together and
-// stay as they are.
+// stay as they are. Only with one eliminating loop: with several, phase 2 combines each
+// loop's boxes over a phase-1 box, and a hull of k boxes would combine k times as many
+// boxes of each loop, k² as many combinations (3-RPS: 1.5 s to over a minute).
 constexpr double kMergeWidth = 4.0;
 
 // Boxes the search left near each other: each side's gap at most the wider box's
@@ -148,8 +150,13 @@ bool Near(const Box& a, const Box& b) {
   return true;
 }
 
-std::vector<Box> PhaseOneSeeds(const std::vector<SolutionBox>& boxes) {
+std::vector<Box> PhaseOneSeeds(const std::vector<SolutionBox>& boxes, bool merge) {
   const size_t n = boxes.size();
+  if (!merge) {
+    std::vector<Box> seeds;
+    for (const SolutionBox& s : boxes) seeds.push_back(s.box);
+    return seeds;
+  }
   std::vector<size_t> parent(n);
   for (size_t i = 0; i < n; ++i) parent[i] = i;
   auto find = [&](size_t i) {
@@ -218,7 +225,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   // Each phase-1 box as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.
   std::vector<Box> bases;
-  for (const Box& seed : PhaseOneSeeds(result.reduced.solution_boxes)) {
+  for (const Box& seed : PhaseOneSeeds(result.reduced.solution_boxes, eliminated.eliminations.size() == 1)) {
     Box base;
     base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
     base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);
