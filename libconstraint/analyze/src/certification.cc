@@ -66,7 +66,7 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   }
   // The first radius tried: G_i at x itself, evaluated as below, is an interval that
   // the values on x_i's faces, about ±radius (1 + |x_i|) away, must clear; smaller
-  // radii (half its magnitude and less) would fail and are skipped.
+  // radii (below its magnitude) would fail and are skipped.
   double first_radius = 1e-12;
   {
     std::vector<Interval> at_x(x.begin(), x.end());
@@ -81,7 +81,7 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     for (int i = 0; i < n; ++i) {
       Interval sum(0.0);
       for (int r = 0; r < n; ++r) sum += Interval(precondition(i, r)) * f[r];
-      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < 2 * sum.mag()) first_radius *= 10;
+      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < sum.mag()) first_radius *= 10;
     }
   }
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.

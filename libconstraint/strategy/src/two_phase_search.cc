@@ -129,69 +129,6 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
 }
 
 
-// The phase-1 solution boxes phase 2 starts from. Boxes of one chart combination that
-// lie near each other are joined into their hull when it stays within kMergeWidth of their widest
-// member: an isolated root then seeds phase 2 once, not once per σ-box around it (13
-// boxes for a PUMA's 4 wrist positions, 4 hulls), and the hull holds their union, so
-// nothing is lost. A motion set's boxes along a curve are wider than that together and
-// stay as they are. Only with one eliminating loop: with several, phase 2 combines each
-// loop's boxes over a phase-1 box, and a hull of k boxes would combine k times as many
-// boxes of each loop, k² as many combinations (3-RPS: 1.5 s to over a minute).
-constexpr double kMergeWidth = 4.0;
-
-// Boxes the search left near each other: each side's gap at most the wider box's
-// width (contraction leaves gaps between neighbours that shared a face).
-bool Near(const Box& a, const Box& b) {
-  if (a.far_charts != b.far_charts) return false;
-  const double gap = std::max(a.MaxWidth(), b.MaxWidth());
-  for (int i = 0; i < a.size(); ++i) {
-    if (a.lo[i] > b.hi[i] + gap || b.lo[i] > a.hi[i] + gap) return false;
-  }
-  return true;
-}
-
-std::vector<Box> PhaseOneSeeds(const std::vector<SolutionBox>& boxes, bool merge) {
-  const size_t n = boxes.size();
-  if (!merge) {
-    std::vector<Box> seeds;
-    for (const SolutionBox& s : boxes) seeds.push_back(s.box);
-    return seeds;
-  }
-  std::vector<size_t> parent(n);
-  for (size_t i = 0; i < n; ++i) parent[i] = i;
-  auto find = [&](size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      if (Near(boxes[i].box, boxes[j].box)) parent[find(i)] = find(j);
-    }
-  }
-  std::vector<std::vector<size_t>> groups(n);
-  for (size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
-  std::vector<Box> seeds;
-  for (const std::vector<size_t>& group : groups) {
-    if (group.empty()) continue;
-    Box hull = boxes[group[0]].box;
-    double widest = 0.0;
-    for (size_t i : group) {
-      const Box& b = boxes[i].box;
-      widest = std::max(widest, b.MaxWidth());
-      for (int k = 0; k < hull.size(); ++k) {
-        hull.lo[k] = std::min(hull.lo[k], b.lo[k]);
-        hull.hi[k] = std::max(hull.hi[k], b.hi[k]);
-      }
-    }
-    if (group.size() > 1 && hull.MaxWidth() <= kMergeWidth * widest) {
-      seeds.push_back(std::move(hull));
-    } else {
-      for (size_t i : group) seeds.push_back(boxes[i].box);
-    }
-  }
-  return seeds;
-}
-
 // A cancel or the time limit: the searches left would stop at their first box.
 bool Ended(const SolverSummary& s) {
   return s.termination == Termination::kCancelled || s.termination == Termination::kTimeLimit;
@@ -225,15 +162,15 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   // Each phase-1 box as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.
   std::vector<Box> bases;
-  for (const Box& seed : PhaseOneSeeds(result.reduced.solution_boxes, eliminated.eliminations.size() == 1)) {
+  for (const SolutionBox& s : result.reduced.solution_boxes) {
     Box base;
     base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
     base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);
     for (size_t k = 0; k < eliminated.kept.size(); ++k) {
       const int i = eliminated.kept[k];
-      base.lo[i] = seed.lo[k];
-      base.hi[i] = seed.hi[k];
-      if (seed.far_charts >> k & 1) base.far_charts |= Monomial{1} << i;
+      base.lo[i] = s.box.lo[k];
+      base.hi[i] = s.box.hi[k];
+      if (s.box.far_charts >> k & 1) base.far_charts |= Monomial{1} << i;
     }
     bases.push_back(std::move(base));
   }
