@@ -48,8 +48,12 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     std::vector<std::vector<DualQuaternion<double>>> gradient(system.loops().size());
     for (int r = 0; r < n; ++r) {
       const Equation& eq = system.equations()[primary[r]];
-      if (gradient[eq.loop].empty()) system.loops()[eq.loop].EvaluateWithGradient(x, far_charts, &value[eq.loop], &gradient[eq.loop]);
-      for (int i = 0; i < n; ++i) jacobian(r, i) = gradient[eq.loop][static_cast<size_t>(i)].component(eq.component);
+      if (gradient[eq.loop].empty()) {
+        system.loops()[eq.loop].EvaluateWithGradient(x, far_charts, &value[eq.loop], &gradient[eq.loop]);
+      }
+      for (int i = 0; i < n; ++i) {
+        jacobian(r, i) = gradient[eq.loop][static_cast<size_t>(i)].component(eq.component);
+      }
     }
   }
   Eigen::FullPivLU<Eigen::MatrixXd> lu(jacobian);
@@ -81,7 +85,9 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     for (int i = 0; i < n; ++i) {
       Interval sum(0.0);
       for (int r = 0; r < n; ++r) sum += Interval(precondition(i, r)) * f[r];
-      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < sum.mag()) first_radius *= 10;
+      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < sum.mag()) {
+        first_radius *= 10;
+      }
     }
   }
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.

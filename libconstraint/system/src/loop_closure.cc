@@ -210,11 +210,15 @@ std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> l
     if (seen++ == n / 2) break;
   }
   const std::span<const LoopFactor> all(factors_);
-  const std::vector<CornerProduct<T>> left = CornersOfRun<T>(all.first(split), variables_, lo, hi, far_charts);
-  const std::vector<CornerProduct<T>> right = CornersOfRun<T>(all.subspan(split), variables_, lo, hi, far_charts);
+  const std::vector<CornerProduct<T>> left =
+      CornersOfRun<T>(all.first(split), variables_, lo, hi, far_charts);
+  const std::vector<CornerProduct<T>> right =
+      CornersOfRun<T>(all.subspan(split), variables_, lo, hi, far_charts);
   std::vector<DualQuaternion<T>> corners(left.size() * right.size());
   for (const CornerProduct<T>& a : left) {
-    for (const CornerProduct<T>& b : right) corners[static_cast<size_t>(a.corner | b.corner)] = a.product * b.product;
+    for (const CornerProduct<T>& b : right) {
+      corners[static_cast<size_t>(a.corner | b.corner)] = a.product * b.product;
+    }
   }
   return corners;
 }
