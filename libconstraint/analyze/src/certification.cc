@@ -44,12 +44,11 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   // The preconditioner only needs to be near J(x)⁻¹: J from the loop products in double.
   Eigen::MatrixXd jacobian(n, n);
   {
-    std::vector<DualQuaternion<double>> value(system.loops().size());
     std::vector<std::vector<DualQuaternion<double>>> gradient(system.loops().size());
     for (int r = 0; r < n; ++r) {
       const Equation& eq = system.equations()[primary[r]];
       if (gradient[eq.loop].empty()) {
-        system.loops()[eq.loop].EvaluateWithGradient(x, far_charts, &value[eq.loop], &gradient[eq.loop]);
+        system.loops()[eq.loop].EvaluateWithGradient(x, far_charts, nullptr, &gradient[eq.loop]);
       }
       for (int i = 0; i < n; ++i) {
         jacobian(r, i) = gradient[eq.loop][static_cast<size_t>(i)].component(eq.component);

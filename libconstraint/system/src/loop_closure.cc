@@ -234,7 +234,7 @@ void LoopClosure::EvaluateWithGradient(std::span<const double> x, Monomial far_c
   }
   suffix[n] = one;
   for (size_t i = n; i-- > 0;) suffix[i] = at[i] * suffix[i + 1];
-  *value = suffix[0];
+  if (value) *value = suffix[0];
   gradient->assign(x.size(), DualQuaternion<double>{{0, 0, 0, 0}, {0, 0, 0, 0}});
   DualQuaternion<double> prefix = one;
   for (size_t i = 0; i < n; ++i) {

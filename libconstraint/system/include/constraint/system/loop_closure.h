@@ -58,9 +58,10 @@ class LoopClosure {
   template <typename T>
   DualQuaternion<T> Evaluate(std::span<const T> x, Monomial far_charts) const;
 
-  /// The product at x (as Evaluate, in double) and its derivative by each loop
-  /// variable: `gradient` gets one entry per variable of x, zero for those the loop does
-  /// not contain. Prefix and suffix products: about three products per factor.
+  /// The product at x (as Evaluate, in double; `value` may be null) and its derivative
+  /// by each loop variable: `gradient` gets one entry per variable of x, zero for those
+  /// the loop does not contain. Prefix and suffix products: about three products per
+  /// factor.
   void EvaluateWithGradient(std::span<const double> x, Monomial far_charts, DualQuaternion<double>* value,
                             std::vector<DualQuaternion<double>>* gradient) const;
 
