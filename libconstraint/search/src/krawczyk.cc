@@ -147,3 +147,117 @@ bool KrawczykProves(const EquationSystem& system, const Box& box) {
 }
 
 }  // namespace constraint
+
+namespace constraint {
+namespace {
+
+// One equation's polynomial and magnitudes in a box's charts, with its rounding factor.
+struct ChartEquation {
+  MultiAffinePolynomial polynomial, magnitudes;
+  double gamma;
+};
+
+// Upper bound of γ·M(|x|) with |x_i| ≤ bound[i], over the terms of M that hold `with`
+// (every term when `with` is 0), the variable `without` left out of each product.
+double RoundingBound(const ChartEquation& e, const std::vector<double>& bound, Monomial with, int without) {
+  Interval sum(0.0);
+  for (const auto& term : e.magnitudes.terms()) {
+    if ((term.monomial & with) != with) continue;
+    Interval v(term.coefficient);
+    for (Monomial m = term.monomial; m != 0; m &= m - 1) {
+      const int i = std::countr_zero(m);
+      if (i != without) v *= Interval(bound[static_cast<size_t>(i)]);
+    }
+    sum += v;
+  }
+  return (Interval(e.gamma) * Interval(sum.hi())).hi();
+}
+
+}  // namespace
+
+Contraction KrawczykContract(const EquationSystem& system, Box* box) {
+  const int n = system.num_variables();
+  const int m = system.num_equations();
+  if (n == 0 || m < n || box->size() != n) return Contraction::kUnchanged;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(box->lo[i]) || !std::isfinite(box->hi[i])) return Contraction::kUnchanged;
+  }
+  std::vector<ChartEquation> equations;
+  equations.reserve(static_cast<size_t>(m));
+  for (int j = 0; j < m; ++j) {
+    const Equation& eq = system.equations()[static_cast<size_t>(j)];
+    equations.push_back({system.ChartPolynomial(j, box->far_charts), system.ChartMagnitudes(j, box->far_charts),
+                         2 * system.loops()[static_cast<size_t>(eq.loop)].ExpansionRounding()});
+  }
+  std::vector<Interval> f(static_cast<size_t>(m)), jac(static_cast<size_t>(m * n));
+  std::vector<double> centre_mag(static_cast<size_t>(n)), box_mag(static_cast<size_t>(n));
+  Contraction outcome = Contraction::kUnchanged;
+  constexpr int kMaxPasses = 8;
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    const std::vector<double> centre = box->Center();
+    for (int i = 0; i < n; ++i) {
+      centre_mag[i] = std::abs(centre[i]);
+      box_mag[i] = std::max(std::abs(box->lo[i]), std::abs(box->hi[i]));
+    }
+    std::fill(jac.begin(), jac.end(), Interval(0.0));
+    for (int j = 0; j < m; ++j) {
+      const ChartEquation& e = equations[static_cast<size_t>(j)];
+      Interval value(0.0);
+      for (const auto& term : e.polynomial.terms()) {
+        Interval v(term.coefficient);
+        for (Monomial s = term.monomial; s != 0; s &= s - 1) v *= Interval(centre[std::countr_zero(s)]);
+        value += v;
+        // f is affine in each x_k: ∂f/∂x_k over X is its coefficient polynomial there.
+        for (Monomial s = term.monomial; s != 0; s &= s - 1) {
+          const int k = std::countr_zero(s);
+          Interval d(term.coefficient);
+          for (Monomial o = term.monomial & ~(Monomial{1} << k); o != 0; o &= o - 1) {
+            const int i = std::countr_zero(o);
+            d *= Interval(box->lo[i], box->hi[i]);
+          }
+          jac[static_cast<size_t>(j * n + k)] += d;
+        }
+      }
+      const double e0 = RoundingBound(e, centre_mag, 0, -1);
+      f[static_cast<size_t>(j)] = value + Interval(-e0, e0);
+      for (int k = 0; k < n; ++k) {
+        const double ek = RoundingBound(e, box_mag, Monomial{1} << k, k);
+        if (ek > 0) jac[static_cast<size_t>(j * n + k)] += Interval(-ek, ek);
+      }
+    }
+    Eigen::MatrixXd middle(m, n);
+    for (int j = 0; j < m; ++j) {
+      for (int k = 0; k < n; ++k) middle(j, k) = jac[static_cast<size_t>(j * n + k)].mid();
+    }
+    if (!middle.allFinite()) return outcome;
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(middle);
+    if (cod.rank() < n) return outcome;
+    const Eigen::MatrixXd y = cod.pseudoInverse();
+    if (!y.allFinite()) return outcome;
+    double old_width = 0.0, new_width = 0.0;
+    bool narrower = false;
+    Box next = *box;
+    for (int i = 0; i < n; ++i) {
+      Interval k(centre[i]);
+      for (int q = 0; q < m; ++q) k -= Interval(y(i, q)) * f[static_cast<size_t>(q)];
+      for (int c = 0; c < n; ++c) {
+        Interval a(i == c ? 1.0 : 0.0);
+        for (int q = 0; q < m; ++q) a -= Interval(y(i, q)) * jac[static_cast<size_t>(q * n + c)];
+        k += a * (Interval(box->lo[c], box->hi[c]) - Interval(centre[c]));
+      }
+      next.lo[i] = std::max(box->lo[i], k.lo());
+      next.hi[i] = std::min(box->hi[i], k.hi());
+      if (!(next.lo[i] <= next.hi[i])) return Contraction::kEmpty;
+      narrower = narrower || next.lo[i] > box->lo[i] || next.hi[i] < box->hi[i];
+      old_width = std::max(old_width, box->hi[i] - box->lo[i]);
+      new_width = std::max(new_width, next.hi[i] - next.lo[i]);
+    }
+    if (!narrower) return outcome;
+    *box = std::move(next);
+    outcome = Contraction::kNarrowed;
+    if (new_width > 0.5 * old_width) return outcome;
+  }
+  return outcome;
+}
+
+}  // namespace constraint

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "constraint/algebra/interval.h"
+#include "constraint/search/krawczyk.h"
 #include "constraint/system/angle_chart.h"
 
 namespace constraint {
@@ -128,6 +129,61 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
   }
 }
 
+bool Intersect(const Box& a, const Box& b) {
+  if (a.far_charts != b.far_charts) return false;
+  for (int i = 0; i < a.size(); ++i) {
+    if (a.hi[i] < b.lo[i] || b.hi[i] < a.lo[i]) return false;
+  }
+  return true;
+}
+
+bool Inside(const Box& inner, const Box& outer) {
+  if (inner.far_charts != outer.far_charts) return false;
+  for (int i = 0; i < inner.size(); ++i) {
+    if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
+  }
+  return true;
+}
+
+// The phase-1 boxes as phase 2 starts from them: each narrowed by Krawczyk's operator on
+// the reduced equations (every full root's kept values are a root of those, so none is
+// lost), a box shown to hold no root of them dropped, and narrowed boxes that meet joined
+// (the σ-boxes around one simple root shrink onto it). Boxes that could not be narrowed
+// (singular or near-singular ones) stay as they are and are never joined: a hull of a
+// cluster would only be wider. A narrowed box inside one of those is already covered.
+std::vector<Box> PhaseOneSeeds(const EquationSystem& reduced, const std::vector<SolutionBox>& boxes) {
+  std::vector<Box> narrowed, kept;
+  for (const SolutionBox& s : boxes) {
+    Box box = s.box;
+    const Contraction c = KrawczykContract(reduced, &box);
+    if (c == Contraction::kEmpty) continue;
+    if (c == Contraction::kUnchanged) {
+      kept.push_back(std::move(box));
+      continue;
+    }
+    bool joined = true;
+    while (joined) {  // a hull can meet boxes that the narrowed box alone did not
+      joined = false;
+      for (size_t i = 0; i < narrowed.size(); ++i) {
+        if (!Intersect(narrowed[i], box)) continue;
+        for (int k = 0; k < box.size(); ++k) {
+          box.lo[k] = std::min(box.lo[k], narrowed[i].lo[k]);
+          box.hi[k] = std::max(box.hi[k], narrowed[i].hi[k]);
+        }
+        narrowed.erase(narrowed.begin() + static_cast<std::ptrdiff_t>(i));
+        joined = true;
+        break;
+      }
+    }
+    narrowed.push_back(std::move(box));
+  }
+  for (Box& box : narrowed) {
+    if (std::none_of(kept.begin(), kept.end(), [&](const Box& k) { return Inside(box, k); })) {
+      kept.push_back(std::move(box));
+    }
+  }
+  return kept;
+}
 
 // A cancel or the time limit: the searches left would stop at their first box.
 bool Ended(const SolverSummary& s) {
@@ -159,18 +215,18 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   result.reduced = std::move(reduced);
   const auto start = std::chrono::steady_clock::now();
 
-  // Each phase-1 box as a full box: the kept variables from it, the eliminated ones at 0
+  // Each phase-1 seed as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.
   std::vector<Box> bases;
-  for (const SolutionBox& s : result.reduced.solution_boxes) {
+  for (const Box& seed : PhaseOneSeeds(eliminated.reduced, result.reduced.solution_boxes)) {
     Box base;
     base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
     base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);
     for (size_t k = 0; k < eliminated.kept.size(); ++k) {
       const int i = eliminated.kept[k];
-      base.lo[i] = s.box.lo[k];
-      base.hi[i] = s.box.hi[k];
-      if (s.box.far_charts >> k & 1) base.far_charts |= Monomial{1} << i;
+      base.lo[i] = seed.lo[k];
+      base.hi[i] = seed.hi[k];
+      if (seed.far_charts >> k & 1) base.far_charts |= Monomial{1} << i;
     }
     bases.push_back(std::move(base));
   }

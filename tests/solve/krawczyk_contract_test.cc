@@ -1,0 +1,131 @@
+// KrawczykContract: on random 6R arms posed by forward kinematics (a planted root), a
+// box around the planted configuration shrinks onto it and keeps it, in the full system
+// and in the reduced one that elimination leaves; a box beside it is shown empty.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "constraint/analyze/solution_set.h"
+#include "constraint/formulate/dh_closure.h"
+#include "constraint/formulate/elimination.h"
+#include "constraint/search/krawczyk.h"
+
+namespace constraint {
+namespace {
+
+struct Planted {
+  DhChain chain;
+  std::vector<double> q;
+};
+
+Planted RandomArm(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Planted p;
+  for (int i = 0; i < 6; ++i) p.chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+  for (int i = 0; i < 6; ++i) p.q.push_back(3 * u(rng));
+  p.chain.target = ForwardKinematics(p.chain, p.q);
+  return p;
+}
+
+// A box of sides `width` holding x at a random place in each side, shifted by `offset`
+// widths along every axis (0: x inside).
+Box BoxAround(const std::vector<double>& x, Monomial far, double width, double offset, std::mt19937& rng) {
+  std::uniform_real_distribution<double> place(0.05, 0.95);
+  Box box;
+  box.far_charts = far;
+  for (double xi : x) {
+    const double lo = xi - place(rng) * width + offset * width;
+    box.lo.push_back(lo);
+    box.hi.push_back(lo + width);
+  }
+  return box;
+}
+
+std::vector<double> Kept(const std::vector<double>& x, const std::vector<int>& kept, Monomial far,
+                         Monomial* kept_far) {
+  std::vector<double> out;
+  *kept_far = 0;
+  for (size_t k = 0; k < kept.size(); ++k) {
+    out.push_back(x[static_cast<size_t>(kept[k])]);
+    if (far >> kept[k] & 1) *kept_far |= Monomial{1} << k;
+  }
+  return out;
+}
+
+TEST(KrawczykContractTest, ShrinksOntoAPlantedRootAndKeepsIt) {
+  std::mt19937 rng(11);
+  int narrow_full = 0, narrow_reduced = 0;
+  constexpr int kArms = 20;
+  for (int trial = 0; trial < kArms; ++trial) {
+    const Planted p = RandomArm(rng);
+    const EquationSystem full = BuildDhSystem(p.chain);
+    Monomial far = 0;
+    const std::vector<double> x = SearchCoordinates(full, p.q, &far);
+    for (double width : {1e-2, 1e-4}) {
+      Box box = BoxAround(x, far, width, 0.0, rng);
+      const Contraction c = KrawczykContract(full, &box);
+      ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial << " width " << width;
+      EXPECT_TRUE(box.Contains(x)) << "trial " << trial << " width " << width;
+      if (width < 1e-3 && c == Contraction::kNarrowed && box.MaxWidth() < 1e-8) ++narrow_full;
+    }
+    // The reduced system of θ1 and θ6 eliminated: the planted θ2..θ5 are its root.
+    StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, Monomial{1} | Monomial{1} << 5);
+    ASSERT_TRUE(e.ok()) << e.status().message();
+    Monomial kept_far = 0;
+    const std::vector<double> kx = Kept(x, e->kept, far, &kept_far);
+    Box box = BoxAround(kx, kept_far, 1e-4, 0.0, rng);
+    const Contraction c = KrawczykContract(e->reduced, &box);
+    ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
+    EXPECT_TRUE(box.Contains(kx)) << "trial " << trial;
+    if (c == Contraction::kNarrowed && box.MaxWidth() < 2e-5) ++narrow_reduced;
+  }
+  // Generic arms have simple roots: nearly every σ-sized box shrinks towards the rounding
+  // floor (about 1e-10 in the full system; elimination's bounds are wider).
+  EXPECT_GE(narrow_full, kArms - 1);
+  EXPECT_GE(narrow_reduced, kArms - 2);
+}
+
+TEST(KrawczykContractTest, ABoxBesideTheRootIsEmpty) {
+  std::mt19937 rng(12);
+  int empty = 0;
+  constexpr int kArms = 20;
+  for (int trial = 0; trial < kArms; ++trial) {
+    const Planted p = RandomArm(rng);
+    const EquationSystem full = BuildDhSystem(p.chain);
+    Monomial far = 0;
+    const std::vector<double> x = SearchCoordinates(full, p.q, &far);
+    Box box = BoxAround(x, far, 1e-4, 3.0, rng);
+    const Box before = box;
+    const Contraction c = KrawczykContract(full, &box);
+    if (c == Contraction::kEmpty) {
+      ++empty;
+    } else {  // a narrowed box stays inside the one it came from
+      for (int i = 0; i < box.size(); ++i) {
+        EXPECT_GE(box.lo[i], before.lo[i]);
+        EXPECT_LE(box.hi[i], before.hi[i]);
+      }
+    }
+  }
+  EXPECT_GE(empty, kArms - 2);
+}
+
+// The Jacobian's enclosure is what keeps the root: with a box whose centre is far from
+// the root (a whole side of 0.2), K(X) still holds it whenever it is not proven empty.
+TEST(KrawczykContractTest, WideBoxesNeverLoseTheRoot) {
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Planted p = RandomArm(rng);
+    const EquationSystem full = BuildDhSystem(p.chain);
+    Monomial far = 0;
+    const std::vector<double> x = SearchCoordinates(full, p.q, &far);
+    Box box = BoxAround(x, far, 0.2, 0.0, rng);
+    const Contraction c = KrawczykContract(full, &box);
+    ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
+    EXPECT_TRUE(box.Contains(x)) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace constraint
