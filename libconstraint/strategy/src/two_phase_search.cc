@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "constraint/algebra/interval.h"
-#include "constraint/search/krawczyk.h"
+#include "constraint/search/krawczyk_contractor.h"
 #include "constraint/system/angle_chart.h"
 
 namespace constraint {
@@ -151,11 +151,21 @@ bool Inside(const Box& inner, const Box& outer) {
 // (the σ-boxes around one simple root shrink onto it). Boxes that could not be narrowed
 // (singular or near-singular ones) stay as they are and are never joined: a hull of a
 // cluster would only be wider. A narrowed box inside one of those is already covered.
-std::vector<Box> PhaseOneSeeds(const EquationSystem& reduced, const std::vector<SolutionBox>& boxes) {
+// Without eliminated variables (a loop's pairs at once, §6.2.1) phase 2 checks the same
+// boxes in the full system, which prunes them as well, and the contraction of its many
+// redundant equations would cost more than phase 2: the boxes are taken as they are.
+std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::vector<SolutionBox>& boxes) {
+  if (eliminated.eliminated == 0) {
+    std::vector<Box> seeds;
+    for (const SolutionBox& s : boxes) seeds.push_back(s.box);
+    return seeds;
+  }
+  const EquationSystem& reduced = eliminated.reduced;
   std::vector<Box> narrowed, kept;
+  KrawczykContractor contractor(reduced);
   for (const SolutionBox& s : boxes) {
     Box box = s.box;
-    const Contraction c = KrawczykContract(reduced, &box);
+    const Contraction c = contractor.Contract(&box);
     if (c == Contraction::kEmpty) continue;
     if (c == Contraction::kUnchanged) {
       kept.push_back(std::move(box));
@@ -218,7 +228,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   // Each phase-1 seed as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.
   std::vector<Box> bases;
-  for (const Box& seed : PhaseOneSeeds(eliminated.reduced, result.reduced.solution_boxes)) {
+  for (const Box& seed : PhaseOneSeeds(eliminated, result.reduced.solution_boxes)) {
     Box base;
     base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
     base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);

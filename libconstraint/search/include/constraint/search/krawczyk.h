@@ -18,24 +18,6 @@ namespace constraint {
 /// left by elimination, a side has zero width, or a driving angle's turn splits the box.
 bool KrawczykProves(const EquationSystem& system, const Box& box);
 
-/// What KrawczykContract did to a box.
-enum class Contraction {
-  kEmpty,      ///< The box holds no root of the equations.
-  kNarrowed,   ///< The box shrank; every root it held is still in it.
-  kUnchanged,  ///< Nothing could be shown (a singular or too wide box).
-};
-
-/// Krawczyk's operator as a contractor on every equation of `system` (each polynomial
-/// within its rounding bound, so also the combinations that elimination leaves, and
-/// with m ≥ n equations): every root of F in X lies in K(X) = x̃ − Y F(x̃) + (I − Y J(X))(X − x̃)
-/// for any Y (here the pseudo-inverse of mid J(X)), so X ∩ K(X) keeps them all, and an
-/// empty intersection proves X holds none. Repeated while a pass at least halves the
-/// box. Couplings are not used: the roots of the whole system are among F's roots.
-/// With x̃ the centre, F(x̃) and the Jacobian's enclosure J(X) are evaluated term by term
-/// in outward-rounded intervals, plus the expansion's error bound (γ times the
-/// magnitudes at |x|, docs/ARCHITECTURE.md "Rounding").
-Contraction KrawczykContract(const EquationSystem& system, Box* box);
-
 }  // namespace constraint
 
 #endif  // CONSTRAINT_SEARCH_KRAWCZYK_H_

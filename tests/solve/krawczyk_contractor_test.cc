@@ -1,4 +1,4 @@
-// KrawczykContract: on random 6R arms posed by forward kinematics (a planted root), a
+// KrawczykContractor: on random 6R arms posed by forward kinematics (a planted root), a
 // box around the planted configuration shrinks onto it and keeps it, in the full system
 // and in the reduced one that elimination leaves; a box beside it is shown empty.
 #include <algorithm>
@@ -10,7 +10,7 @@
 #include "constraint/analyze/solution_set.h"
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/formulate/elimination.h"
-#include "constraint/search/krawczyk.h"
+#include "constraint/search/krawczyk_contractor.h"
 
 namespace constraint {
 namespace {
@@ -54,7 +54,7 @@ std::vector<double> Kept(const std::vector<double>& x, const std::vector<int>& k
   return out;
 }
 
-TEST(KrawczykContractTest, ShrinksOntoAPlantedRootAndKeepsIt) {
+TEST(KrawczykContractorTest, ShrinksOntoAPlantedRootAndKeepsIt) {
   std::mt19937 rng(11);
   int narrow_full = 0, narrow_reduced = 0;
   constexpr int kArms = 20;
@@ -65,7 +65,7 @@ TEST(KrawczykContractTest, ShrinksOntoAPlantedRootAndKeepsIt) {
     const std::vector<double> x = SearchCoordinates(full, p.q, &far);
     for (double width : {1e-2, 1e-4}) {
       Box box = BoxAround(x, far, width, 0.0, rng);
-      const Contraction c = KrawczykContract(full, &box);
+      const Contraction c = KrawczykContractor(full).Contract(&box);
       ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial << " width " << width;
       EXPECT_TRUE(box.Contains(x)) << "trial " << trial << " width " << width;
       if (width < 1e-3 && c == Contraction::kNarrowed && box.MaxWidth() < 1e-8) ++narrow_full;
@@ -76,7 +76,7 @@ TEST(KrawczykContractTest, ShrinksOntoAPlantedRootAndKeepsIt) {
     Monomial kept_far = 0;
     const std::vector<double> kx = Kept(x, e->kept, far, &kept_far);
     Box box = BoxAround(kx, kept_far, 1e-4, 0.0, rng);
-    const Contraction c = KrawczykContract(e->reduced, &box);
+    const Contraction c = KrawczykContractor(e->reduced).Contract(&box);
     ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
     EXPECT_TRUE(box.Contains(kx)) << "trial " << trial;
     if (c == Contraction::kNarrowed && box.MaxWidth() < 2e-5) ++narrow_reduced;
@@ -87,7 +87,7 @@ TEST(KrawczykContractTest, ShrinksOntoAPlantedRootAndKeepsIt) {
   EXPECT_GE(narrow_reduced, kArms - 2);
 }
 
-TEST(KrawczykContractTest, ABoxBesideTheRootIsEmpty) {
+TEST(KrawczykContractorTest, ABoxBesideTheRootIsEmpty) {
   std::mt19937 rng(12);
   int empty = 0;
   constexpr int kArms = 20;
@@ -98,7 +98,7 @@ TEST(KrawczykContractTest, ABoxBesideTheRootIsEmpty) {
     const std::vector<double> x = SearchCoordinates(full, p.q, &far);
     Box box = BoxAround(x, far, 1e-4, 3.0, rng);
     const Box before = box;
-    const Contraction c = KrawczykContract(full, &box);
+    const Contraction c = KrawczykContractor(full).Contract(&box);
     if (c == Contraction::kEmpty) {
       ++empty;
     } else {  // a narrowed box stays inside the one it came from
@@ -113,7 +113,7 @@ TEST(KrawczykContractTest, ABoxBesideTheRootIsEmpty) {
 
 // The Jacobian's enclosure is what keeps the root: with a box whose centre is far from
 // the root (a whole side of 0.2), K(X) still holds it whenever it is not proven empty.
-TEST(KrawczykContractTest, WideBoxesNeverLoseTheRoot) {
+TEST(KrawczykContractorTest, WideBoxesNeverLoseTheRoot) {
   std::mt19937 rng(13);
   for (int trial = 0; trial < 40; ++trial) {
     const Planted p = RandomArm(rng);
@@ -121,7 +121,7 @@ TEST(KrawczykContractTest, WideBoxesNeverLoseTheRoot) {
     Monomial far = 0;
     const std::vector<double> x = SearchCoordinates(full, p.q, &far);
     Box box = BoxAround(x, far, 0.2, 0.0, rng);
-    const Contraction c = KrawczykContract(full, &box);
+    const Contraction c = KrawczykContractor(full).Contract(&box);
     ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
     EXPECT_TRUE(box.Contains(x)) << "trial " << trial;
   }

@@ -1,0 +1,56 @@
+#ifndef CONSTRAINT_SEARCH_KRAWCZYK_CONTRACTOR_H_
+#define CONSTRAINT_SEARCH_KRAWCZYK_CONTRACTOR_H_
+
+#include <map>
+#include <vector>
+
+#include "constraint/system/box.h"
+#include "constraint/system/equation_system.h"
+
+namespace constraint {
+
+/// What KrawczykContractor::Contract did to a box.
+enum class Contraction {
+  kEmpty,      ///< The box holds no root of the equations.
+  kNarrowed,   ///< The box shrank; every root it held is still in it.
+  kUnchanged,  ///< Nothing could be shown (a singular or too wide box).
+};
+
+/// Krawczyk's operator as a contractor on every equation of a system (each polynomial
+/// within its rounding bound, so also the combinations that elimination leaves, and
+/// with m ≥ n equations; docs/ARCHITECTURE.md, "Rounding"). Every root of F in X lies in
+/// K(X) = x̃ − Y F(x̃) + (I − Y J(X))(X − x̃) for any Y (here a least-squares inverse of
+/// J(x̃)), so X ∩ K(X) keeps them all, and an empty intersection proves X holds none.
+/// Couplings are not used: the whole system's roots are among F's.
+///
+/// Evaluated in double with every rounding bounded: F(x̃) within γ Σ|a||x̃^S| of its
+/// computed value plus the expansion's error (γ times the magnitudes at |x̃|), and each
+/// ∂F/∂x_k over X within Σ|a|(Π(|x̃| + r) − Π|x̃|) of its value at x̃ (r: the box's
+/// radius). Keeps each chart combination's polynomials, so one contractor serves many
+/// boxes of one system. Not thread-safe; the system must outlive it.
+class KrawczykContractor {
+ public:
+  explicit KrawczykContractor(const EquationSystem& system) : system_(system) {}
+
+  /// Narrows `box` to X ∩ K(X), repeatedly while a pass at least halves it.
+  Contraction Contract(Box* box);
+
+ private:
+  struct Term {
+    Monomial monomial;
+    double coefficient;
+  };
+  struct ChartEquation {
+    std::vector<Term> polynomial, magnitudes;
+    double coefficient_error;  // γ: |exact − computed coefficient| ≤ γ · magnitude
+    double evaluation_error;   // γ of evaluating the polynomial term by term in double
+  };
+  const std::vector<ChartEquation>& InCharts(Monomial far_charts);
+
+  const EquationSystem& system_;
+  std::map<Monomial, std::vector<ChartEquation>> charts_;
+};
+
+}  // namespace constraint
+
+#endif  // CONSTRAINT_SEARCH_KRAWCZYK_CONTRACTOR_H_

@@ -1,0 +1,179 @@
+#include "constraint/search/krawczyk_contractor.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "constraint/algebra/interval.h"
+namespace constraint {
+namespace {
+
+constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
+// A sum of at most 2^30 non-negative products of at most 64 factors, each rounded to
+// nearest, is within (2^30 + 64)u < 1.2e-7 of the exact one relatively: radii (which
+// only need to be upper bounds) are scaled by this margin and the smallest normal added.
+constexpr double kBoundMargin = 1 + 2e-7;
+
+// x as an upper bound of a non-negative sum computed in double.
+double Above(double x) { return x * kBoundMargin + std::numeric_limits<double>::min(); }
+
+// γ_k = k u / (1 − k u), a little above.
+double Gamma(double k) { return 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff); }
+
+// Products of x over a monomial's variables, with each variable left out in turn:
+// out[p] = Π_{q ≠ p} x[v_q] for the p-th variable v_p, and the whole product returned.
+// Prefix and suffix products, so O(|monomial|).
+double ProductsLeavingOneOut(Monomial monomial, const double* x, int* vars, double* out) {
+  int s = 0;
+  for (Monomial m = monomial; m != 0; m &= m - 1) vars[s++] = std::countr_zero(m);
+  double prefix = 1.0;
+  for (int p = 0; p < s; ++p) {
+    out[p] = prefix;
+    prefix *= x[vars[p]];
+  }
+  double suffix = 1.0;
+  for (int p = s - 1; p >= 0; --p) {
+    out[p] *= suffix;
+    suffix *= x[vars[p]];
+  }
+  return prefix;
+}
+
+}  // namespace
+
+const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InCharts(Monomial far_charts) {
+  const auto found = charts_.find(far_charts);
+  if (found != charts_.end()) return found->second;
+  const int n = system_.num_variables();
+  std::vector<ChartEquation> equations(static_cast<size_t>(system_.num_equations()));
+  for (int j = 0; j < system_.num_equations(); ++j) {
+    const Equation& eq = system_.equations()[static_cast<size_t>(j)];
+    ChartEquation& e = equations[static_cast<size_t>(j)];
+    const MultiAffinePolynomial p = system_.ChartPolynomial(j, far_charts);
+    const MultiAffinePolynomial mag = system_.ChartMagnitudes(j, far_charts);
+    for (const auto& t : p.terms()) e.polynomial.push_back({t.monomial, t.coefficient});
+    for (const auto& t : mag.terms()) e.magnitudes.push_back({t.monomial, t.coefficient});
+    e.coefficient_error = 2 * system_.loops()[static_cast<size_t>(eq.loop)].ExpansionRounding();
+    // Each product a·Π x has at most n roundings and the sum one per term; a derivative's
+    // radius below also subtracts two such products.
+    e.evaluation_error = Gamma(static_cast<double>(e.polynomial.size() + 2 * n + 2));
+  }
+  return charts_.emplace(far_charts, std::move(equations)).first->second;
+}
+
+Contraction KrawczykContractor::Contract(Box* box) {
+  const int n = system_.num_variables();
+  const int m = system_.num_equations();
+  if (n == 0 || n > kMaxVariables || m < n || box->size() != n) return Contraction::kUnchanged;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(box->lo[i]) || !std::isfinite(box->hi[i])) return Contraction::kUnchanged;
+  }
+  const std::vector<ChartEquation>& equations = InCharts(box->far_charts);
+  // Row j: f_j(x̃) within f_err[j]; J_jk over X within jac_rad[j n + k] of jac[j n + k].
+  std::vector<double> f(static_cast<size_t>(m)), f_err(static_cast<size_t>(m));
+  std::vector<double> jac(static_cast<size_t>(m * n)), jac_rad(static_cast<size_t>(m * n));
+  std::vector<double> centre(static_cast<size_t>(n)), radius(static_cast<size_t>(n));
+  std::vector<double> centre_mag(static_cast<size_t>(n)), box_mag(static_cast<size_t>(n));
+  std::array<int, kMaxVariables> vars;
+  std::array<double, kMaxVariables> at_centre, at_centre_mag, at_box_mag;
+  Contraction outcome = Contraction::kUnchanged;
+  constexpr int kMaxPasses = 8;
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    for (int i = 0; i < n; ++i) {
+      centre[i] = 0.5 * (box->lo[i] + box->hi[i]);
+      // |x − x̃| ≤ radius over the box, rounded up.
+      radius[i] = std::max((Interval(box->hi[i]) - Interval(centre[i])).hi(),
+                           (Interval(centre[i]) - Interval(box->lo[i])).hi());
+      centre_mag[i] = std::abs(centre[i]);
+      box_mag[i] = (Interval(centre_mag[i]) + Interval(radius[i])).hi();
+    }
+    std::fill(jac.begin(), jac.end(), 0.0);
+    std::fill(jac_rad.begin(), jac_rad.end(), 0.0);
+    for (int j = 0; j < m; ++j) {
+      const ChartEquation& e = equations[static_cast<size_t>(j)];
+      double* jr = &jac[static_cast<size_t>(j * n)];
+      double* rr = &jac_rad[static_cast<size_t>(j * n)];
+      double value = 0.0, value_abs = 0.0;
+      for (const Term& t : e.polynomial) {
+        const double whole = ProductsLeavingOneOut(t.monomial, centre.data(), vars.data(), at_centre.data());
+        ProductsLeavingOneOut(t.monomial, centre_mag.data(), vars.data(), at_centre_mag.data());
+        const double whole_mag = ProductsLeavingOneOut(t.monomial, box_mag.data(), vars.data(), at_box_mag.data());
+        const double a = std::abs(t.coefficient);
+        value += t.coefficient * whole;
+        value_abs += a * whole_mag;
+        const int s = std::popcount(t.monomial);
+        // f is affine in x_k: ∂f/∂x_k is its coefficient polynomial, and over X it lies
+        // within |a|(Π(|x̃|+r) − Π|x̃|) of its value at x̃ for each term.
+        for (int p = 0; p < s; ++p) {
+          jr[vars[p]] += t.coefficient * at_centre[p];
+          rr[vars[p]] += a * (at_box_mag[p] - at_centre_mag[p]) + 2 * e.evaluation_error * a * at_box_mag[p];
+        }
+      }
+      double mag_centre = 0.0;
+      std::array<double, kMaxVariables> mag_derivative{};
+      for (const Term& t : e.magnitudes) {
+        mag_centre += t.coefficient * ProductsLeavingOneOut(t.monomial, centre_mag.data(), vars.data(), at_centre.data());
+        ProductsLeavingOneOut(t.monomial, box_mag.data(), vars.data(), at_box_mag.data());
+        const int s = std::popcount(t.monomial);
+        for (int p = 0; p < s; ++p) mag_derivative[static_cast<size_t>(vars[p])] += t.coefficient * at_box_mag[p];
+      }
+      f[j] = value;
+      f_err[j] = Above(e.evaluation_error * value_abs + e.coefficient_error * mag_centre);
+      for (int k = 0; k < n; ++k) rr[k] = Above(rr[k] + e.coefficient_error * mag_derivative[static_cast<size_t>(k)]);
+    }
+    Eigen::MatrixXd middle(m, n);
+    for (int j = 0; j < m; ++j) {
+      for (int k = 0; k < n; ++k) middle(j, k) = jac[static_cast<size_t>(j * n + k)];
+    }
+    if (!middle.allFinite()) return outcome;
+    // Y = (JᵀJ)⁻¹Jᵀ: any Y keeps the roots, one near a left inverse contracts.
+    const Eigen::LLT<Eigen::MatrixXd> normal(middle.transpose() * middle);
+    if (normal.info() != Eigen::Success) return outcome;
+    const Eigen::MatrixXd y = normal.solve(middle.transpose());
+    if (!y.allFinite()) return outcome;
+    const double gamma_m = Gamma(m + 2);
+    double old_width = 0.0, new_width = 0.0;
+    bool narrower = false;
+    Box next = *box;
+    for (int i = 0; i < n; ++i) {
+      // (Y f(x̃))_i and its radius.
+      double yf = 0.0, yf_abs = 0.0, yf_rad = 0.0;
+      for (int q = 0; q < m; ++q) {
+        yf += y(i, q) * f[q];
+        yf_abs += std::abs(y(i, q) * f[q]);
+        yf_rad += std::abs(y(i, q)) * f_err[q];
+      }
+      // Σ_c |(I − Y J(X))_ic| r_c, with the product's own rounding.
+      double spread = 0.0;
+      for (int c = 0; c < n; ++c) {
+        double mc = i == c ? 1.0 : 0.0, m_abs = mc, m_rad = 0.0;
+        for (int q = 0; q < m; ++q) {
+          const double yq = y(i, q);
+          mc -= yq * jac[static_cast<size_t>(q * n + c)];
+          m_abs += std::abs(yq * jac[static_cast<size_t>(q * n + c)]);
+          m_rad += std::abs(yq) * jac_rad[static_cast<size_t>(q * n + c)];
+        }
+        spread += (std::abs(mc) + m_rad + gamma_m * m_abs) * radius[c];
+      }
+      const double r = Above(yf_rad + gamma_m * yf_abs + Above(spread));
+      const Interval k = Interval(centre[i]) - Interval(yf) + Interval(-r, r);
+      next.lo[i] = std::max(box->lo[i], k.lo());
+      next.hi[i] = std::min(box->hi[i], k.hi());
+      if (!(next.lo[i] <= next.hi[i])) return Contraction::kEmpty;
+      narrower = narrower || next.lo[i] > box->lo[i] || next.hi[i] < box->hi[i];
+      old_width = std::max(old_width, box->hi[i] - box->lo[i]);
+      new_width = std::max(new_width, next.hi[i] - next.lo[i]);
+    }
+    if (!narrower) return outcome;
+    *box = std::move(next);
+    outcome = Contraction::kNarrowed;
+    if (new_width > 0.5 * old_width) return outcome;
+  }
+  return outcome;
+}
+
+}  // namespace constraint
