@@ -113,16 +113,18 @@ Contraction KrawczykContractor::Contract(Box* box) {
           rr[vars[p]] += a * (at_box_mag[p] - at_centre_mag[p]) + 2 * e.evaluation_error * a * at_box_mag[p];
         }
       }
-      double mag_centre = 0.0;
+      double mag_box = 0.0;
       std::array<double, kMaxVariables> mag_derivative{};
       for (const Term& t : e.magnitudes) {
-        mag_centre += t.coefficient * ProductsLeavingOneOut(t.monomial, centre_mag.data(), vars.data(), at_centre.data());
-        ProductsLeavingOneOut(t.monomial, box_mag.data(), vars.data(), at_box_mag.data());
+        mag_box += t.coefficient * ProductsLeavingOneOut(t.monomial, box_mag.data(), vars.data(), at_box_mag.data());
         const int s = std::popcount(t.monomial);
         for (int p = 0; p < s; ++p) mag_derivative[static_cast<size_t>(vars[p])] += t.coefficient * at_box_mag[p];
       }
+      // γ·M bounds two errors: the coefficients' (expansion, constants' radii), at x̃, and
+      // what elimination leaves at a root (the residue, a function of the eliminated
+      // values, so only a bound at each root x* ∈ X). Both are below γ·M(|X|).
       f[j] = value;
-      f_err[j] = Above(e.evaluation_error * value_abs + e.coefficient_error * mag_centre);
+      f_err[j] = Above(e.evaluation_error * value_abs + 2 * e.coefficient_error * mag_box);
       for (int k = 0; k < n; ++k) rr[k] = Above(rr[k] + e.coefficient_error * mag_derivative[static_cast<size_t>(k)]);
     }
     Eigen::MatrixXd middle(m, n);

@@ -24,7 +24,8 @@ enum class Contraction {
 /// Couplings are not used: the whole system's roots are among F's.
 ///
 /// Evaluated in double with every rounding bounded: F(x̃) within γ Σ|a||x̃^S| of its
-/// computed value plus the expansion's error (γ times the magnitudes at |x̃|), and each
+/// computed value plus twice the equation's own bound γ·M(|X|) (the coefficients' error
+/// at x̃, and what elimination leaves at a root x* ∈ X, which is only bounded there), and each
 /// ∂F/∂x_k over X within Σ|a|(Π(|x̃| + r) − Π|x̃|) of its value at x̃ (r: the box's
 /// radius). Keeps each chart combination's polynomials, so one contractor serves many
 /// boxes of one system. Not thread-safe; the system must outlive it.
