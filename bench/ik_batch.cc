@@ -44,14 +44,17 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 int main(int argc, char** argv) {
   int count = 2000;
   unsigned seed = 1;
+  double krawczyk = -1;  // IkOptions' default
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--targets" && i + 1 < argc) {
       count = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--krawczyk" && i + 1 < argc) {
+      krawczyk = std::atof(argv[++i]);
     } else if (a == "--seed" && i + 1 < argc) {
       seed = static_cast<unsigned>(std::atoi(argv[++i]));
     } else {
-      fmt::print(stderr, "ik_batch: unknown argument '{}'\nusage: ik_batch [--targets N] [--seed S]\n", a);
+      fmt::print(stderr, "ik_batch: unknown argument '{}'\nusage: ik_batch [--targets N] [--seed S] [--krawczyk WIDTH]\n", a);
       return 2;
     }
   }
@@ -78,7 +81,9 @@ int main(int argc, char** argv) {
              "1 thread", "2 threads", "speedup", "median", "pipeline", "sol/tgt", "cert %", "planted", "unres", "plan");
   for (const auto& [name, arm] : arms) {
     auto t0 = std::chrono::steady_clock::now();
-    StatusOr<IkSolver> solver = IkSolver::Create(arm);
+    IkOptions options;
+    if (krawczyk >= 0) options.krawczyk_width = krawczyk;
+    StatusOr<IkSolver> solver = IkSolver::Create(arm, options);
     const double build_s = Seconds(t0);
     if (!solver.ok()) {
       fmt::print("{:<18} {}\n", name, solver.status().message());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -83,6 +84,11 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   std::string why;
   if (!options.solver.IsValid(&why)) return Status::Error("options: " + why);
   options.solver.threads = 1;
+  if (!(std::isfinite(options.krawczyk_width) && options.krawczyk_width >= 0)) {
+    return Status::Error(fmt::format("options: krawczyk_width must be a finite number >= 0, got {}",
+                                     options.krawczyk_width));
+  }
+  options.solver.krawczyk_width = options.krawczyk_width;
   IkSolver solver;
   solver.options_ = options;
   try {

@@ -27,6 +27,7 @@
 #include "constraint/search/corner_tables.h"
 #include "constraint/search/coupling_contractor.h"
 #include "constraint/search/krawczyk.h"
+#include "constraint/search/krawczyk_contractor.h"
 #include "constraint/search/miranda.h"
 #include "constraint/search/newton.h"
 #include "constraint/search/trapezoid_pruner.h"
@@ -603,12 +604,16 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   const auto start = std::chrono::steady_clock::now();
   const TrapezoidPruner default_pruner;
   if (!pruner) pruner = &default_pruner;
-  // The couplings are contracted beside the pruner (docs/ARCHITECTURE.md, "Couplings").
-  std::unique_ptr<ComposedPruner> with_couplings;
-  if (!system.couplings().empty()) {
-    with_couplings = std::make_unique<ComposedPruner>(std::make_unique<BorrowedPruner>(*pruner),
-                                                      CouplingContractors(system));
-    pruner = with_couplings.get();
+  // The couplings are contracted beside the pruner (docs/ARCHITECTURE.md, "Couplings"),
+  // and small boxes by Krawczyk's operator when asked.
+  std::unique_ptr<ComposedPruner> composed;
+  std::vector<std::unique_ptr<Contractor>> contractors = CouplingContractors(system);
+  if (options.krawczyk_width > 0) {
+    contractors.push_back(std::make_unique<KrawczykContractor>(system, options.krawczyk_width));
+  }
+  if (!contractors.empty()) {
+    composed = std::make_unique<ComposedPruner>(std::make_unique<BorrowedPruner>(*pruner), std::move(contractors));
+    pruner = composed.get();
   }
 
   const int n = system.num_variables();

@@ -45,9 +45,18 @@ double ProductsLeavingOneOut(Monomial monomial, const double* x, int* vars, doub
 
 }  // namespace
 
-const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InCharts(Monomial far_charts) {
-  const auto found = charts_.find(far_charts);
-  if (found != charts_.end()) return found->second;
+KrawczykContractor::KrawczykContractor(const EquationSystem& system, double width)
+    : system_(system), width_(width) {
+  variables_ = 0;
+  for (int i = 0; i < system.num_variables() && i < kMaxVariables; ++i) variables_ |= Monomial{1} << i;
+}
+
+const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InCharts(Monomial far_charts) const {
+  {
+    const std::lock_guard<std::mutex> guard(lock_);
+    const auto found = charts_.find(far_charts);
+    if (found != charts_.end()) return found->second;
+  }
   const int n = system_.num_variables();
   std::vector<ChartEquation> equations(static_cast<size_t>(system_.num_equations()));
   for (int j = 0; j < system_.num_equations(); ++j) {
@@ -62,10 +71,27 @@ const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InChar
     // radius below also subtracts two such products.
     e.evaluation_error = Gamma(static_cast<double>(e.polynomial.size() + 2 * n + 2));
   }
-  return charts_.emplace(far_charts, std::move(equations)).first->second;
+  const std::lock_guard<std::mutex> guard(lock_);
+  return charts_.emplace(far_charts, std::move(equations)).first->second;  // or the one made meanwhile
 }
 
-Contraction KrawczykContractor::Contract(Box* box) {
+PruneOutcome KrawczykContractor::DoContract(BoxView view, Monomial /*changed*/) const {
+  const int n = view.num_variables();
+  if (!(view.MaxWidth() <= width_)) return PruneOutcome::kReduced;
+  Box box;
+  box.lo.assign(view.lo(), view.lo() + n);
+  box.hi.assign(view.hi(), view.hi() + n);
+  box.far_charts = view.far_charts();
+  const Contraction c = Contract(&box);
+  if (c == Contraction::kEmpty) return PruneOutcome::kEmpty;
+  if (c == Contraction::kNarrowed) {
+    std::copy(box.lo.begin(), box.lo.end(), view.lo());
+    std::copy(box.hi.begin(), box.hi.end(), view.hi());
+  }
+  return PruneOutcome::kReduced;
+}
+
+Contraction KrawczykContractor::Contract(Box* box) const {
   const int n = system_.num_variables();
   const int m = system_.num_equations();
   if (n == 0 || n > kMaxVariables || m < n || box->size() != n) return Contraction::kUnchanged;

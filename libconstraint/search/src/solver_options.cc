@@ -21,6 +21,9 @@ bool SolverOptions::IsValid(std::string* why) const {
   if (threads < 1 || threads > kMaxThreads) {
     return fail(fmt::format("threads must be in [1, {}], got {}", kMaxThreads, threads));
   }
+  if (!(std::isfinite(krawczyk_width) && krawczyk_width >= 0.0)) {
+    return fail(fmt::format("krawczyk_width must be a finite number >= 0 (0: never), got {}", krawczyk_width));
+  }
   if (max_boxes < 0) return fail(fmt::format("max_boxes must be >= 0, got {}", max_boxes));
   if (max_memory_bytes < 0) {
     return fail(fmt::format("max_memory_bytes must be >= 0 (0: no limit), got {}", max_memory_bytes));

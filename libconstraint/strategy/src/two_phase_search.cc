@@ -162,7 +162,7 @@ std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::ve
   }
   const EquationSystem& reduced = eliminated.reduced;
   std::vector<Box> narrowed, kept;
-  KrawczykContractor contractor(reduced);
+  const KrawczykContractor contractor(reduced);
   for (const SolutionBox& s : boxes) {
     Box box = s.box;
     const Contraction c = contractor.Contract(&box);
@@ -219,11 +219,15 @@ TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem&
 }
 
 TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
-                                SearchResult reduced, const SolverOptions& options,
+                                SearchResult reduced, const SolverOptions& phase2_options,
                                 const Pruner* pruner) {
   TwoPhaseResult result;
   result.reduced = std::move(reduced);
   const auto start = std::chrono::steady_clock::now();
+  // Phase 2 starts from narrowed boxes (PhaseOneSeeds): Krawczyk's operator on the full
+  // loop in its searches would cost more than it saves.
+  SolverOptions options = phase2_options;
+  options.krawczyk_width = 0.0;
 
   // Each phase-1 seed as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.

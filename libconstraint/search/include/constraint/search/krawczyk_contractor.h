@@ -1,9 +1,12 @@
 #ifndef CONSTRAINT_SEARCH_KRAWCZYK_CONTRACTOR_H_
 #define CONSTRAINT_SEARCH_KRAWCZYK_CONTRACTOR_H_
 
+#include <limits>
 #include <map>
+#include <mutex>
 #include <vector>
 
+#include "constraint/search/contractor.h"
 #include "constraint/system/box.h"
 #include "constraint/system/equation_system.h"
 
@@ -27,14 +30,22 @@ enum class Contraction {
 /// computed value plus twice the equation's own bound γ·M(|X|) (the coefficients' error
 /// at x̃, and what elimination leaves at a root x* ∈ X, which is only bounded there), and each
 /// ∂F/∂x_k over X within Σ|a|(Π(|x̃| + r) − Π|x̃|) of its value at x̃ (r: the box's
-/// radius). Keeps each chart combination's polynomials, so one contractor serves many
-/// boxes of one system. Not thread-safe; the system must outlive it.
-class KrawczykContractor {
+/// radius). Keeps each chart combination's polynomials (behind a lock), so one
+/// contractor serves many boxes of one system, on several threads. The system must
+/// outlive it.
+///
+/// As a search's Contractor (SolverOptions::krawczyk_width) it tries only boxes whose
+/// every side is at most `width`.
+class KrawczykContractor final : public Contractor {
  public:
-  explicit KrawczykContractor(const EquationSystem& system) : system_(system) {}
+  explicit KrawczykContractor(const EquationSystem& system,
+                              double width = std::numeric_limits<double>::infinity());
 
   /// Narrows `box` to X ∩ K(X), repeatedly while a pass at least halves it.
-  Contraction Contract(Box* box);
+  Contraction Contract(Box* box) const;
+  using Contractor::Contract;
+  Monomial variables() const override { return variables_; }
+  std::string name() const override { return "krawczyk"; }
 
  private:
   struct Term {
@@ -46,10 +57,14 @@ class KrawczykContractor {
     double coefficient_error;  // γ: |exact − computed coefficient| ≤ γ · magnitude
     double evaluation_error;   // γ of evaluating the polynomial term by term in double
   };
-  const std::vector<ChartEquation>& InCharts(Monomial far_charts);
+  PruneOutcome DoContract(BoxView box, Monomial changed) const override;
+  const std::vector<ChartEquation>& InCharts(Monomial far_charts) const;
 
   const EquationSystem& system_;
-  std::map<Monomial, std::vector<ChartEquation>> charts_;
+  double width_;
+  Monomial variables_;
+  mutable std::mutex lock_;  // guards charts_; its nodes never move once made
+  mutable std::map<Monomial, std::vector<ChartEquation>> charts_;
 };
 
 }  // namespace constraint

@@ -24,6 +24,13 @@ struct SolverOptions {
   /// Miranda's test and Newton from the centre on every solution box (Alg. 3.2, line
   /// 13). Off only for intermediate searches whose boxes are checked later.
   bool verify_solution_boxes = true;
+  /// Boxes whose every side is at most this are also narrowed by Krawczyk's operator
+  /// (KrawczykContractor) after the trapezoid pruning: near a simple root it shrinks the
+  /// box onto it in two or three passes, so each isolated root ends as one solution box
+  /// instead of a cluster. 0 (the default, as in the thesis) never; it pays on small
+  /// systems with isolated roots (an arm's reduced IK system: 6× fewer boxes), less on
+  /// large ones, where each attempt evaluates every equation.
+  double krawczyk_width = 0.0;
   /// On a motion set, Newton from a solution box's centre usually lands on the set
   /// beside the box. When set, a second Newton run starts from that point moved along
   /// the set towards the centre: about twice as many boxes of a curve are verified
