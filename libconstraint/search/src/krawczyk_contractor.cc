@@ -43,6 +43,21 @@ double ProductsLeavingOneOut(Monomial monomial, const double* x, int* vars, doub
   return prefix;
 }
 
+struct Scratch {
+  std::vector<double> f, f_err, jac, jac_rad, centre, radius, centre_mag, box_mag, normal, y;
+  Box next;
+  void Resize(int m, int n) {
+    const auto um = static_cast<size_t>(m), un = static_cast<size_t>(n);
+    f.resize(um);
+    f_err.resize(um);
+    jac.resize(um * un);
+    jac_rad.resize(um * un);
+    for (std::vector<double>* v : {&centre, &radius, &centre_mag, &box_mag}) v->resize(un);
+    normal.resize(un * un);
+    y.resize(un * um);
+  }
+};
+
 }  // namespace
 
 KrawczykContractor::KrawczykContractor(const EquationSystem& system, double width)
@@ -78,7 +93,7 @@ const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InChar
 PruneOutcome KrawczykContractor::DoContract(BoxView view, Monomial /*changed*/) const {
   const int n = view.num_variables();
   if (!(view.MaxWidth() <= width_)) return PruneOutcome::kReduced;
-  Box box;
+  thread_local Box box;  // reused: this runs on most small boxes of a search
   box.lo.assign(view.lo(), view.lo() + n);
   box.hi.assign(view.hi(), view.hi() + n);
   box.far_charts = view.far_charts();
@@ -100,10 +115,17 @@ Contraction KrawczykContractor::Contract(Box* box) const {
   }
   const std::vector<ChartEquation>& equations = InCharts(box->far_charts);
   // Row j: f_j(x̃) within f_err[j]; J_jk over X within jac_rad[j n + k] of jac[j n + k].
-  std::vector<double> f(static_cast<size_t>(m)), f_err(static_cast<size_t>(m));
-  std::vector<double> jac(static_cast<size_t>(m * n)), jac_rad(static_cast<size_t>(m * n));
-  std::vector<double> centre(static_cast<size_t>(n)), radius(static_cast<size_t>(n));
-  std::vector<double> centre_mag(static_cast<size_t>(n)), box_mag(static_cast<size_t>(n));
+  // Work space reused across calls on a thread (a search calls this on many boxes).
+  thread_local Scratch scratch;
+  scratch.Resize(m, n);
+  std::vector<double>& f = scratch.f;
+  std::vector<double>& f_err = scratch.f_err;
+  std::vector<double>& jac = scratch.jac;
+  std::vector<double>& jac_rad = scratch.jac_rad;
+  std::vector<double>& centre = scratch.centre;
+  std::vector<double>& radius = scratch.radius;
+  std::vector<double>& centre_mag = scratch.centre_mag;
+  std::vector<double>& box_mag = scratch.box_mag;
   std::array<int, kMaxVariables> vars;
   std::array<double, kMaxVariables> at_centre, at_centre_mag, at_box_mag;
   Contraction outcome = Contraction::kUnchanged;
@@ -153,20 +175,23 @@ Contraction KrawczykContractor::Contract(Box* box) const {
       f_err[j] = Above(e.evaluation_error * value_abs + 2 * e.coefficient_error * mag_box);
       for (int k = 0; k < n; ++k) rr[k] = Above(rr[k] + e.coefficient_error * mag_derivative[static_cast<size_t>(k)]);
     }
-    Eigen::MatrixXd middle(m, n);
-    for (int j = 0; j < m; ++j) {
-      for (int k = 0; k < n; ++k) middle(j, k) = jac[static_cast<size_t>(j * n + k)];
-    }
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::Map<const RowMajor> middle(jac.data(), m, n);
     if (!middle.allFinite()) return outcome;
     // Y = (JᵀJ)⁻¹Jᵀ: any Y keeps the roots, one near a left inverse contracts.
-    const Eigen::LLT<Eigen::MatrixXd> normal(middle.transpose() * middle);
-    if (normal.info() != Eigen::Success) return outcome;
-    const Eigen::MatrixXd y = normal.solve(middle.transpose());
+    Eigen::Map<Eigen::MatrixXd> normal(scratch.normal.data(), n, n);
+    normal.noalias() = middle.transpose() * middle;
+    const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(normal);
+    if (llt.info() != Eigen::Success) return outcome;
+    Eigen::Map<Eigen::MatrixXd> y(scratch.y.data(), n, m);
+    y = middle.transpose();
+    llt.solveInPlace(y);
     if (!y.allFinite()) return outcome;
     const double gamma_m = Gamma(m + 2);
     double old_width = 0.0, new_width = 0.0;
     bool narrower = false;
-    Box next = *box;
+    Box& next = scratch.next;
+    next = *box;
     for (int i = 0; i < n; ++i) {
       // (Y f(x̃))_i and its radius.
       double yf = 0.0, yf_abs = 0.0, yf_rad = 0.0;
@@ -197,7 +222,7 @@ Contraction KrawczykContractor::Contract(Box* box) const {
       new_width = std::max(new_width, next.hi[i] - next.lo[i]);
     }
     if (!narrower) return outcome;
-    *box = std::move(next);
+    std::swap(*box, next);
     outcome = Contraction::kNarrowed;
     if (new_width > 0.5 * old_width) return outcome;
   }
