@@ -15,17 +15,23 @@
 namespace constraint {
 namespace {
 
+// A random 6R arm posed at random joint values: its system and the planted root's
+// search coordinates (in the charts `far`).
 struct Planted {
-  DhChain chain;
-  std::vector<double> q;
+  EquationSystem full;
+  std::vector<double> x;
+  Monomial far = 0;
 };
 
 Planted RandomArm(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
-  Planted p;
-  for (int i = 0; i < 6; ++i) p.chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
-  for (int i = 0; i < 6; ++i) p.q.push_back(3 * u(rng));
-  p.chain.target = ForwardKinematics(p.chain, p.q);
+  DhChain chain;
+  std::vector<double> q;
+  for (int i = 0; i < 6; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+  for (int i = 0; i < 6; ++i) q.push_back(3 * u(rng));
+  chain.target = ForwardKinematics(chain, q);
+  Planted p{BuildDhSystem(chain), {}, 0};
+  p.x = SearchCoordinates(p.full, q, &p.far);
   return p;
 }
 
@@ -60,21 +66,18 @@ TEST(KrawczykContractorTest, ShrinksOntoAPlantedRootAndKeepsIt) {
   constexpr int kArms = 20;
   for (int trial = 0; trial < kArms; ++trial) {
     const Planted p = RandomArm(rng);
-    const EquationSystem full = BuildDhSystem(p.chain);
-    Monomial far = 0;
-    const std::vector<double> x = SearchCoordinates(full, p.q, &far);
     for (double width : {1e-2, 1e-4}) {
-      Box box = BoxAround(x, far, width, 0.0, rng);
-      const Contraction c = KrawczykContractor(full).Contract(&box);
+      Box box = BoxAround(p.x, p.far, width, 0.0, rng);
+      const Contraction c = KrawczykContractor(p.full).Contract(&box);
       ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial << " width " << width;
-      EXPECT_TRUE(box.Contains(x)) << "trial " << trial << " width " << width;
+      EXPECT_TRUE(box.Contains(p.x)) << "trial " << trial << " width " << width;
       if (width < 1e-3 && c == Contraction::kNarrowed && box.MaxWidth() < 1e-8) ++narrow_full;
     }
     // The reduced system of θ1 and θ6 eliminated: the planted θ2..θ5 are its root.
-    StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, Monomial{1} | Monomial{1} << 5);
+    StatusOr<EliminatedSystem> e = EliminateVariables(p.full, 0, Monomial{1} | Monomial{1} << 5);
     ASSERT_TRUE(e.ok()) << e.status().message();
     Monomial kept_far = 0;
-    const std::vector<double> kx = Kept(x, e->kept, far, &kept_far);
+    const std::vector<double> kx = Kept(p.x, e->kept, p.far, &kept_far);
     Box box = BoxAround(kx, kept_far, 1e-4, 0.0, rng);
     const Contraction c = KrawczykContractor(e->reduced).Contract(&box);
     ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
@@ -93,12 +96,9 @@ TEST(KrawczykContractorTest, ABoxBesideTheRootIsEmpty) {
   constexpr int kArms = 20;
   for (int trial = 0; trial < kArms; ++trial) {
     const Planted p = RandomArm(rng);
-    const EquationSystem full = BuildDhSystem(p.chain);
-    Monomial far = 0;
-    const std::vector<double> x = SearchCoordinates(full, p.q, &far);
-    Box box = BoxAround(x, far, 1e-4, 3.0, rng);
+    Box box = BoxAround(p.x, p.far, 1e-4, 3.0, rng);
     const Box before = box;
-    const Contraction c = KrawczykContractor(full).Contract(&box);
+    const Contraction c = KrawczykContractor(p.full).Contract(&box);
     if (c == Contraction::kEmpty) {
       ++empty;
     } else {  // a narrowed box stays inside the one it came from
@@ -117,13 +117,10 @@ TEST(KrawczykContractorTest, WideBoxesNeverLoseTheRoot) {
   std::mt19937 rng(13);
   for (int trial = 0; trial < 40; ++trial) {
     const Planted p = RandomArm(rng);
-    const EquationSystem full = BuildDhSystem(p.chain);
-    Monomial far = 0;
-    const std::vector<double> x = SearchCoordinates(full, p.q, &far);
-    Box box = BoxAround(x, far, 0.2, 0.0, rng);
-    const Contraction c = KrawczykContractor(full).Contract(&box);
+    Box box = BoxAround(p.x, p.far, 0.2, 0.0, rng);
+    const Contraction c = KrawczykContractor(p.full).Contract(&box);
     ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
-    EXPECT_TRUE(box.Contains(x)) << "trial " << trial;
+    EXPECT_TRUE(box.Contains(p.x)) << "trial " << trial;
   }
 }
 
