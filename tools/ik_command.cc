@@ -57,7 +57,7 @@ int RunIk(const IkArgs& args) {
         fmt::print(stderr, "constraint: {}: targets[{}]: {}\n", args.targets, t, results[t].status().message());
         continue;
       }
-      reachable += !results[t]->solutions.empty();
+      reachable += results[t]->reachable();
       unreachable += results[t]->unreachable;
       for (const IkSolution& s : results[t]->solutions) solutions += 1, certified += s.certified;
     }
@@ -70,8 +70,12 @@ int RunIk(const IkArgs& args) {
       const std::vector<std::string> names = solver->variable_names();
       for (size_t t = 0; t < results.size(); ++t) {
         if (!results[t].ok()) continue;
-        fmt::print("target {}: {} solutions{}\n", t, results[t]->solutions.size(),
-                   results[t]->unreachable ? " (proven out of reach)" : "");
+        const int motions = results[t]->self_motion_components;
+        fmt::print("target {}: {} solutions{}{}\n", t, results[t]->solutions.size(),
+                   results[t]->unreachable ? " (proven out of reach)" : "",
+                   motions > 0 ? fmt::format(", and reached along {} self-motion{} (a continuum of configurations)",
+                                             motions, motions == 1 ? "" : "s")
+                               : "");
         for (const IkSolution& s : results[t]->solutions) {
           std::string line;
           for (size_t k = 0; k < names.size(); ++k) line += fmt::format(" {}={:.9f}", names[k], s.joints[k]);

@@ -267,6 +267,10 @@ constraint_status constraint_ik_solve(constraint_ik* ik, const double* targets, 
  * limit cut its search short; either may be NULL. */
 constraint_status constraint_ik_get_reach(const constraint_ik* ik, int target, int* unreachable,
                                           int* complete);
+/* Of target `target` of the last solve: the components of its solution set of dimension
+ * 1 or more (a self-motion: the arm reaches it along a continuum of configurations, which
+ * the solutions do not list). */
+constraint_status constraint_ik_get_self_motion(const constraint_ik* ik, int target, int* components);
 /* Solution `solution` of target `target`: its joint values (an array of the variable
  * count), whether it is certified and its closure residual (4x4 products); any output
  * may be NULL. */

@@ -131,6 +131,17 @@ constraint_status constraint_ik_get_reach(const constraint_ik* ik, int target, i
   });
 }
 
+constraint_status constraint_ik_get_self_motion(const constraint_ik* ik, int target, int* components) {
+  return GuardIk(ik, [&](constraint_ik& h) {
+    if (target < 0 || static_cast<size_t>(target) >= h.results.size()) {
+      return FailIk(h, CONSTRAINT_NOT_FOUND, fmt::format("ik: target {}: the last solve had {} targets", target, h.results.size()));
+    }
+    if (components == nullptr) return FailIk(h, CONSTRAINT_INVALID_ARGUMENT, "ik: components: NULL");
+    *components = h.results[static_cast<size_t>(target)].self_motion_components;
+    return CONSTRAINT_OK;
+  });
+}
+
 constraint_status constraint_ik_get_solution(const constraint_ik* ik, int target, int solution,
                                              double* joints, int* certified, double* residual) {
   return GuardIk(ik, [&](constraint_ik& h) {

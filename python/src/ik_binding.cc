@@ -115,10 +115,11 @@ py::dict ResultDict(const IkResult& result) {
   }
   py::dict out;
   out["solutions"] = std::move(solutions);
-  out["reachable"] = !result.solutions.empty();
+  out["reachable"] = result.reachable();
   out["unreachable"] = result.unreachable;
   out["complete"] = result.complete;
   out["unresolved_clusters"] = result.unresolved_clusters;
+  out["self_motion_components"] = result.self_motion_components;
   out["boxes"] = result.boxes;
   out["time_s"] = result.time_s;
   return out;
@@ -216,7 +217,9 @@ Returns:
     dict: ``solutions`` (a list of dicts {joints: numpy array in variable_names order,
     certified: bool, residual: float}), ``reachable`` (some solution was found),
     ``unreachable`` (proven out of reach), ``complete`` (the search covered the whole
-    joint domain), ``unresolved_clusters``, ``boxes`` and ``time_s``.
+    joint domain), ``unresolved_clusters``, ``self_motion_components`` (the target is
+    reached along a continuum, whose configurations ``solutions`` does not list), ``boxes``
+    and ``time_s``.
 
 Raises:
     ValueError: T is not a finite 4x4 rigid transform.)doc")

@@ -513,6 +513,9 @@ static void solves_inverse_kinematics(const char* arm) {
   int unreachable = 0, complete = 0;
   CHECK(constraint_ik_get_reach(ik, 1, &unreachable, &complete) == CONSTRAINT_OK, "reach");
   CHECK(counts[1] == 0 && unreachable == 1 && complete == 1, "proven out of reach");
+  int motions = -1;
+  CHECK(constraint_ik_get_self_motion(ik, 0, &motions) == CONSTRAINT_OK && motions == 0, "no self-motion");
+  CHECK(constraint_ik_get_self_motion(ik, 2, &motions) == CONSTRAINT_NOT_FOUND, "no target 2");
   CHECK(constraint_ik_get_solution(ik, 1, 0, NULL, NULL, NULL) == CONSTRAINT_NOT_FOUND, "no solution 0");
   targets[0] = 2.0; /* not a rotation */
   CHECK(constraint_ik_solve(ik, targets, 1, 1, NULL) == CONSTRAINT_INVALID_ARGUMENT, "bad target");

@@ -2,6 +2,7 @@
 // Gauss–Newton on plain 4×4 forward kinematics (tests/pipeline/ik_newton.h).
 #include "constraint/pipeline/ik_solver.h"
 
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -91,6 +92,26 @@ TEST(IkSolverTest, AFarTargetIsProvenOutOfReach) {
   EXPECT_TRUE(r->solutions.empty());
   EXPECT_TRUE(r->complete);
   EXPECT_TRUE(r->unreachable);
+}
+
+// Two coaxial joints (a link with d = α = a = 0 between them) turn against each other
+// without moving the end effector: every target the arm reaches is reached along a
+// continuum. The result must say so, not report no solution.
+TEST(IkSolverTest, ASelfMotionIsReportedNotLost) {
+  DhChain arm;
+  arm.links = {DhLink::Revolute(0.3, std::numbers::pi / 2, 0.2), DhLink::Revolute(0, 0, 0),
+               DhLink::Revolute(0.1, -std::numbers::pi / 2, 0.4)};
+  IkOptions options;
+  options.plan_samples = 0;  // the plain system: three unknowns
+  StatusOr<IkSolver> solver = IkSolver::Create(arm, options);
+  ASSERT_TRUE(solver.ok()) << solver.status().message();
+  const std::vector<double> q = {0.4, -0.9, 0.6};
+  StatusOr<IkResult> r = solver->Solve(ForwardKinematics(arm, q));
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->complete);
+  EXPECT_FALSE(r->unreachable);
+  EXPECT_GE(r->self_motion_components, 1);
+  EXPECT_TRUE(r->reachable());
 }
 
 TEST(IkSolverTest, ABatchOnTwoThreadsEqualsTheTargetsOneByOne) {

@@ -97,10 +97,11 @@ std::string IkResultsJson(const IkSolver& solver, const std::vector<StatusOr<IkR
       solutions.push_back({{"joints", joints}, {"certified", s.certified}, {"residual", s.residual}});
     }
     t["solutions"] = std::move(solutions);
-    t["reachable"] = !r->solutions.empty();
+    t["reachable"] = r->reachable();
     t["unreachable_proven"] = r->unreachable;
     t["complete"] = r->complete;
     t["unresolved_clusters"] = r->unresolved_clusters;
+    t["self_motion_components"] = r->self_motion_components;
     t["boxes"] = r->boxes;
     t["time_s"] = r->time_s;
     targets.push_back(std::move(t));

@@ -180,6 +180,7 @@ StatusOr<IkResult> IkSolver::Solve(const Eigen::Matrix4d& target) const {
     const SolutionSet set = AnalyzeSolutions(system, search, analysis);
     for (const Solution& s : set.solutions) result.solutions.push_back({s.values, s.certified, s.residual});
     result.unresolved_clusters = set.unresolved_clusters;
+    for (const Component& c : set.components) result.self_motion_components += c.dimension >= 1;
     result.unreachable = result.complete && search.solution_boxes.empty();
   } catch (const std::invalid_argument& e) {
     return Status::Error(e.what());

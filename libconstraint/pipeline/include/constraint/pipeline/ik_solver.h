@@ -36,6 +36,12 @@ struct IkResult {
   /// Solution boxes where Newton found no isolated root (a singular target, or a
   /// self-motion): solutions may be missing there, and `unreachable` is false.
   int unresolved_clusters = 0;
+  /// Components of the solution set of dimension 1 or more: the arm reaches the target
+  /// along a continuum (a self-motion, e.g. two coaxial joints), whose configurations
+  /// `solutions` does not list (it holds isolated ones only).
+  int self_motion_components = 0;
+  /// A solution was found: an isolated one, or a self-motion.
+  bool reachable() const { return !solutions.empty() || self_motion_components > 0; }
   std::int64_t boxes = 0;  ///< Boxes processed (both phases).
   double time_s = 0.0;
 };
