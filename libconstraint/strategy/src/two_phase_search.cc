@@ -149,12 +149,15 @@ bool Inside(const Box& inner, const Box& outer) {
 // the reduced equations (every full root's kept values are a root of those, so none is
 // lost), a box shown to hold no root of them dropped, and narrowed boxes that meet joined
 // (the σ-boxes around one simple root shrink onto it). Boxes that could not be narrowed
-// (singular or near-singular ones) stay as they are and are never joined: a hull of a
-// cluster would only be wider. A narrowed box inside one of those is already covered.
+// to below σ/8 on every side (singular or near-singular ones, or a curve's boxes, which
+// shrink across the curve only) stay as they are and are never joined: a hull of a
+// cluster would only be wider, and joining a curve's thousands of boxes pairwise would
+// take quadratic time. A narrowed box inside one of those is already covered.
 // Without eliminated variables (a loop's pairs at once, §6.2.1) phase 2 checks the same
 // boxes in the full system, which prunes them as well, and the contraction of its many
 // redundant equations would cost more than phase 2: the boxes are taken as they are.
-std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::vector<SolutionBox>& boxes) {
+std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::vector<SolutionBox>& boxes,
+                               double sigma) {
   if (eliminated.eliminated == 0) {
     std::vector<Box> seeds;
     for (const SolutionBox& s : boxes) seeds.push_back(s.box);
@@ -167,7 +170,7 @@ std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::ve
     Box box = s.box;
     const Contraction c = contractor.Contract(&box);
     if (c == Contraction::kEmpty) continue;
-    if (c == Contraction::kUnchanged) {
+    if (c == Contraction::kUnchanged || !(box.MaxWidth() <= sigma / 8)) {
       kept.push_back(std::move(box));
       continue;
     }
@@ -232,7 +235,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   // Each phase-1 seed as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.
   std::vector<Box> bases;
-  for (const Box& seed : PhaseOneSeeds(eliminated, result.reduced.solution_boxes)) {
+  for (const Box& seed : PhaseOneSeeds(eliminated, result.reduced.solution_boxes, options.sigma)) {
     Box base;
     base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
     base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);
