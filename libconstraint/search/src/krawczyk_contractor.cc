@@ -106,6 +106,42 @@ PruneOutcome KrawczykContractor::DoContract(BoxView view, Monomial /*changed*/) 
   return PruneOutcome::kReduced;
 }
 
+void KrawczykContractor::EvaluateRow(const ChartEquation& e, int n, const double* centre, const double* centre_mag,
+                                     const double* box_mag, double* value_out, double* value_error, double* jr,
+                                     double* rr) {
+  std::array<int, kMaxVariables> vars;
+  std::array<double, kMaxVariables> at_centre, at_centre_mag, at_box_mag;
+  double value = 0.0, value_abs = 0.0;
+  for (const Term& t : e.polynomial) {
+    const double whole = ProductsLeavingOneOut(t.monomial, centre, vars.data(), at_centre.data());
+    ProductsLeavingOneOut(t.monomial, centre_mag, vars.data(), at_centre_mag.data());
+    const double whole_mag = ProductsLeavingOneOut(t.monomial, box_mag, vars.data(), at_box_mag.data());
+    const double a = std::abs(t.coefficient);
+    value += t.coefficient * whole;
+    value_abs += a * whole_mag;
+    const int s = std::popcount(t.monomial);
+    // f is affine in x_k: ∂f/∂x_k is its coefficient polynomial, and over X it lies
+    // within |a|(Π(|x̃|+r) − Π|x̃|) of its value at x̃ for each term.
+    for (int p = 0; p < s; ++p) {
+      jr[vars[p]] += t.coefficient * at_centre[p];
+      rr[vars[p]] += a * (at_box_mag[p] - at_centre_mag[p]) + 2 * e.evaluation_error * a * at_box_mag[p];
+    }
+  }
+  double mag_box = 0.0;
+  std::array<double, kMaxVariables> mag_derivative{};
+  for (const Term& t : e.magnitudes) {
+    mag_box += t.coefficient * ProductsLeavingOneOut(t.monomial, box_mag, vars.data(), at_box_mag.data());
+    const int s = std::popcount(t.monomial);
+    for (int p = 0; p < s; ++p) mag_derivative[static_cast<size_t>(vars[p])] += t.coefficient * at_box_mag[p];
+  }
+  // γ·M bounds two errors: the coefficients' (expansion, constants' radii), at x̃, and
+  // what elimination leaves at a root (the residue, a function of the eliminated
+  // values, so only a bound at each root x* ∈ X). Both are below γ·M(|X|).
+  *value_out = value;
+  *value_error = Above(e.evaluation_error * value_abs + 2 * e.coefficient_error * mag_box);
+  for (int k = 0; k < n; ++k) rr[k] = Above(rr[k] + e.coefficient_error * mag_derivative[static_cast<size_t>(k)]);
+}
+
 Contraction KrawczykContractor::Contract(Box* box) const {
   const int n = system_.num_variables();
   const int m = system_.num_equations();
@@ -126,8 +162,6 @@ Contraction KrawczykContractor::Contract(Box* box) const {
   std::vector<double>& radius = scratch.radius;
   std::vector<double>& centre_mag = scratch.centre_mag;
   std::vector<double>& box_mag = scratch.box_mag;
-  std::array<int, kMaxVariables> vars;
-  std::array<double, kMaxVariables> at_centre, at_centre_mag, at_box_mag;
   Contraction outcome = Contraction::kUnchanged;
   constexpr int kMaxPasses = 8;
   for (int pass = 0; pass < kMaxPasses; ++pass) {
@@ -142,38 +176,8 @@ Contraction KrawczykContractor::Contract(Box* box) const {
     std::fill(jac.begin(), jac.end(), 0.0);
     std::fill(jac_rad.begin(), jac_rad.end(), 0.0);
     for (int j = 0; j < m; ++j) {
-      const ChartEquation& e = equations[static_cast<size_t>(j)];
-      double* jr = &jac[static_cast<size_t>(j * n)];
-      double* rr = &jac_rad[static_cast<size_t>(j * n)];
-      double value = 0.0, value_abs = 0.0;
-      for (const Term& t : e.polynomial) {
-        const double whole = ProductsLeavingOneOut(t.monomial, centre.data(), vars.data(), at_centre.data());
-        ProductsLeavingOneOut(t.monomial, centre_mag.data(), vars.data(), at_centre_mag.data());
-        const double whole_mag = ProductsLeavingOneOut(t.monomial, box_mag.data(), vars.data(), at_box_mag.data());
-        const double a = std::abs(t.coefficient);
-        value += t.coefficient * whole;
-        value_abs += a * whole_mag;
-        const int s = std::popcount(t.monomial);
-        // f is affine in x_k: ∂f/∂x_k is its coefficient polynomial, and over X it lies
-        // within |a|(Π(|x̃|+r) − Π|x̃|) of its value at x̃ for each term.
-        for (int p = 0; p < s; ++p) {
-          jr[vars[p]] += t.coefficient * at_centre[p];
-          rr[vars[p]] += a * (at_box_mag[p] - at_centre_mag[p]) + 2 * e.evaluation_error * a * at_box_mag[p];
-        }
-      }
-      double mag_box = 0.0;
-      std::array<double, kMaxVariables> mag_derivative{};
-      for (const Term& t : e.magnitudes) {
-        mag_box += t.coefficient * ProductsLeavingOneOut(t.monomial, box_mag.data(), vars.data(), at_box_mag.data());
-        const int s = std::popcount(t.monomial);
-        for (int p = 0; p < s; ++p) mag_derivative[static_cast<size_t>(vars[p])] += t.coefficient * at_box_mag[p];
-      }
-      // γ·M bounds two errors: the coefficients' (expansion, constants' radii), at x̃, and
-      // what elimination leaves at a root (the residue, a function of the eliminated
-      // values, so only a bound at each root x* ∈ X). Both are below γ·M(|X|).
-      f[j] = value;
-      f_err[j] = Above(e.evaluation_error * value_abs + 2 * e.coefficient_error * mag_box);
-      for (int k = 0; k < n; ++k) rr[k] = Above(rr[k] + e.coefficient_error * mag_derivative[static_cast<size_t>(k)]);
+      EvaluateRow(equations[static_cast<size_t>(j)], n, centre.data(), centre_mag.data(), box_mag.data(), &f[j],
+                  &f_err[j], &jac[static_cast<size_t>(j * n)], &jac_rad[static_cast<size_t>(j * n)]);
     }
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     const Eigen::Map<const RowMajor> middle(jac.data(), m, n);

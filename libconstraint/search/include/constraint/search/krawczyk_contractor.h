@@ -59,6 +59,10 @@ class KrawczykContractor final : public Contractor {
   };
   PruneOutcome DoContract(BoxView box, Monomial changed) const override;
   const std::vector<ChartEquation>& InCharts(Monomial far_charts) const;
+  // Row f_j of the operator: its value at the centre within `value_error`, and its
+  // gradient's enclosure over the box (`jr` ± `rr`, added to; n entries each).
+  static void EvaluateRow(const ChartEquation& e, int n, const double* centre, const double* centre_mag,
+                          const double* box_mag, double* value, double* value_error, double* jr, double* rr);
 
   const EquationSystem& system_;
   double width_;
