@@ -81,6 +81,32 @@ TEST(IkSolverTest, RobotsAndRandomArmsLoseNoSolution) {
   }
 }
 
+// The Stanford arm with its prismatic joint 2.3 mm from the singular d3 = 0: the eight
+// roots are regular but ill-conditioned, so Newton's steps stop shrinking above its step
+// tolerance. Each must still be refined and certified, not left as an unresolved cluster.
+TEST(IkSolverTest, ANearSingularPoseLosesNoCertificate) {
+  const DhChain arm = Arm("stanford-arm-ik");
+  StatusOr<IkSolver> solver = IkSolver::Create(arm);
+  ASSERT_TRUE(solver.ok()) << solver.status().message();
+  const std::vector<double> planted{-0.737908305928916, -0.20765950550464618, -0.0023118189460673566,
+                                    0.054963041730006434, -2.2080459162913773, -0.9353697043402658};
+  const Eigen::Matrix4d target = ForwardKinematics(arm, planted);
+  StatusOr<IkResult> r = solver->Solve(target);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->unresolved_clusters, 0);
+  ASSERT_EQ(r->solutions.size(), 8u);
+  bool planted_found = false;
+  for (const IkSolution& s : r->solutions) {
+    EXPECT_TRUE(s.certified);
+    EXPECT_LT(s.residual, 1e-9);
+    planted_found |= testing::IkDistance(arm, s.joints, planted) < 1e-7;
+    const std::optional<std::vector<double>> polished = testing::NewtonIk(arm, target, s.joints);
+    ASSERT_TRUE(polished.has_value());
+    EXPECT_LT(testing::IkDistance(arm, s.joints, *polished), 1e-9);
+  }
+  EXPECT_TRUE(planted_found);
+}
+
 TEST(IkSolverTest, AFarTargetIsProvenOutOfReach) {
   const DhChain arm = Arm("ur5-ik");
   StatusOr<IkSolver> solver = IkSolver::Create(arm);

@@ -24,6 +24,8 @@ NewtonResult Iterate(const Vector& start, int m, Linearize&& linearize, Residual
   Eigen::CompleteOrthogonalDecomposition<Matrix> cod(m, n);
   cod.setThreshold(1e-8);
   Vector step(n);
+  double previous = INFINITY;
+  bool stagnated = false;
   for (int it = 0; it < options.max_iterations; ++it) {
     linearize(x, &f, &jacobian);
     cod.compute(jacobian);
@@ -37,14 +39,23 @@ NewtonResult Iterate(const Vector& start, int m, Linearize&& linearize, Residual
         (x - start).cwiseAbs().maxCoeff() > options.max_distance) {
       break;
     }
-    if (step.cwiseAbs().maxCoeff() <= options.step_tolerance * (1 + x.cwiseAbs().maxCoeff())) {
+    const double size = step.cwiseAbs().maxCoeff(), scale = 1 + x.cwiseAbs().maxCoeff();
+    if (size <= options.step_tolerance * scale) {
       result.converged = true;
       break;
     }
+    // An ill-conditioned root: the steps stop shrinking at the rounding floor, J⁻¹
+    // times the rounding of f, which can lie above step_tolerance.
+    if (it > 0 && size > 0.5 * previous && size <= options.stagnation_tolerance * scale) {
+      stagnated = true;
+      break;
+    }
+    previous = size;
   }
   if (x.allFinite()) {
     residuals(x, &f);
     result.residual = m ? f.cwiseAbs().maxCoeff() : 0.0;
+    if (stagnated) result.converged = result.residual <= options.stagnation_residual;
   } else {
     result.converged = false;
   }

@@ -14,6 +14,11 @@ struct NewtonOptions {
   int max_iterations = 20;
   /// Converged when a step is below this, relative to 1 + |x|∞.
   double step_tolerance = 1e-13;
+  /// Also converged when the steps stop shrinking below this (relative to 1 + |x|∞)
+  /// and the residual is at most stagnation_residual: near a singularity, J⁻¹ times
+  /// the rounding of f keeps the steps above step_tolerance at the root itself.
+  double stagnation_tolerance = 1e-9;
+  double stagnation_residual = 1e-12;
   /// Give up when an iterate leaves this bound (the chart coordinates are O(1)).
   double divergence_bound = 1e6;
   /// Give up when an iterate is farther than this from x0 (max norm): a caller that
