@@ -71,6 +71,7 @@ TEST(IkSolverTest, RobotsAndRandomArmsLoseNoSolution) {
     if (arm.links.size() != 6 || arm.links[2].joint != DhJoint::kRevolute) continue;  // 6R only
     StatusOr<IkSolver> solver = IkSolver::Create(arm);
     ASSERT_TRUE(solver.ok()) << solver.status().message();
+    EXPECT_TRUE(solver->refills_target()) << solver->plan();  // the path a batch takes
     ExpectComplete(arm, *solver, 2, 40, &rng);
   }
   for (int a = 0; a < 2; ++a) {

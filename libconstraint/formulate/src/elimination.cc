@@ -1,5 +1,7 @@
 #include "constraint/formulate/elimination.h"
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdlib>
 #include <cmath>
@@ -47,7 +49,17 @@ LoopClosure Renamed(const LoopClosure& loop, const std::vector<int>& index) {
 
 }  // namespace
 
-StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimination& elimination) {
+namespace {
+
+// A loop cut for an elimination: its left side L (the kept part) and right side R (the
+// eliminated run), with each left factor's index in the loop.
+struct LoopSplit {
+  std::vector<LoopFactor> left, right;
+  std::vector<int> left_index;
+  Monomial right_vars = 0;
+};
+
+StatusOr<LoopSplit> SplitLoop(const EquationSystem& full, const LoopElimination& elimination) {
   const int loop = elimination.loop;
   const Monomial variables = elimination.variables;
   const EliminationSplit split = elimination.split;
@@ -88,7 +100,6 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
   }
   // Right side: factors first..last; left side: the rest, from last + 1 around to
   // first − 1 (a cyclic permutation of the loop, which still equals c).
-  std::vector<LoopFactor> right, left;
   // The constants beside the run can join the right side (Eq. 6.6 keeps the one after
   // the last eliminated joint there). The conditions are the same; their linear
   // combinations, and so the trapezoid method's pruning, differ a lot (thesis §6.2.1).
@@ -102,19 +113,23 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
   if (trailing && is_constant(last + 1) && last + 1 < first + n - 1) last += 1;
   if (leading && is_constant(first - 1) && first - 1 > last - n + 1) first -= 1;
   if (first < 0) first += n, last += n;
-  for (int i = first; i <= last; ++i) right.push_back(factors[static_cast<size_t>(i % n)]);
-  for (int i = last + 1; i < first + n; ++i) left.push_back(factors[static_cast<size_t>(i % n)]);
-  Monomial left_vars = 0, right_vars = 0;
-  for (const LoopFactor& f : left) {
+  LoopSplit out;
+  for (int i = first; i <= last; ++i) out.right.push_back(factors[static_cast<size_t>(i % n)]);
+  for (int i = last + 1; i < first + n; ++i) {
+    out.left.push_back(factors[static_cast<size_t>(i % n)]);
+    out.left_index.push_back(i % n);
+  }
+  Monomial left_vars = 0;
+  for (const LoopFactor& f : out.left) {
     if (f.kind != LoopFactor::Kind::kConstant) left_vars |= Monomial{1} << f.variable;
   }
-  for (const LoopFactor& f : right) {
-    if (f.kind != LoopFactor::Kind::kConstant) right_vars |= Monomial{1} << f.variable;
+  for (const LoopFactor& f : out.right) {
+    if (f.kind != LoopFactor::Kind::kConstant) out.right_vars |= Monomial{1} << f.variable;
   }
-  if (left_vars == 0 || right_vars == 0) {
+  if (left_vars == 0 || out.right_vars == 0) {
     return Status::Error("elimination: each side needs a variable");
   }
-  for (const LoopFactor& f : right) {
+  for (const LoopFactor& f : out.right) {
     if (f.kind == LoopFactor::Kind::kTranslationZ) {
       return Status::Error("elimination: only angles can be eliminated (a length's monomials "
                            "are not bounded by 1)");
@@ -127,13 +142,23 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
     }
   }
   for (size_t l = 0; l < full.loops().size(); ++l) {
-    if (static_cast<int>(l) != loop && (full.loops()[l].variables() & right_vars)) {
+    if (static_cast<int>(l) != loop && (full.loops()[l].variables() & out.right_vars)) {
       return Status::Error("elimination: another loop shares the eliminated variables");
     }
   }
+  return out;
+}
 
-  LoopReduction result{elimination, LoopClosure(left), {}, std::nullopt};
+// What the right side decides: the rows Q₂ᵀ (each a weight per component), the residue
+// they leave in units of the unit roundoff, and Eq. 6.20's recovery when it applies
+// (its left side not yet set).
+struct RightSideReduction {
+  std::vector<std::array<double, 8>> rows;
+  double eta = 0.0;
+  std::optional<PairRecovery> recovery;
+};
 
+StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& right, Monomial right_vars) {
   // The right side's constants are known within their radii, so the exact C_r lies
   // within δC_r of the computed one (the growth of its magnitudes when each constant is
   // widened by its radius), which adds Σ|Q₂ᵀ|·δC_r to the residue.
@@ -183,10 +208,7 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
       cr_delta(c, columns[term.monomial]) = std::max(0.0, grown) + 2 * gamma * term.coefficient;
     }
   }
-  // The left side is expanded only now: a right side that spans every component (three
-  // axes that do not meet) is refused before the larger expansion.
-  const DualQuaternion<MultiAffinePolynomial> l = result.left.Expand();
-  const DualQuaternion<MultiAffinePolynomial> l_mag = result.left.ExpandMagnitudes();
+  RightSideReduction out;
   if (std::popcount(right_vars) == 2 && next == 4 && rank == 4) {
     // Eq. 6.20 with C_r⁺ for R⁻¹Q₁ᵀ; the columns are the monomials 1, t_a, t_b, t_a t_b.
     const Eigen::MatrixXd pinv = cr.completeOrthogonalDecomposition().pseudoInverse();
@@ -197,14 +219,13 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
                          (pinv.cwiseAbs() * cr_delta).rowwise().sum().maxCoeff();
     if (pinv.allFinite() && error < 0.25) {
       PairRecovery recovery;
-      recovery.left = result.left;
       recovery.a = std::countr_zero(right_vars);
       recovery.b = 63 - std::countl_zero(right_vars);
       for (int i = 0; i < 4; ++i) {
         for (int c = 0; c < 8; ++c) recovery.pseudo_inverse[static_cast<size_t>(8 * i + c)] = pinv(i, c);
       }
       recovery.inverse_error = error;
-      result.recovery = std::move(recovery);
+      out.recovery = std::move(recovery);
     }
   }
   const Eigen::MatrixXd q = qr.householderQ();
@@ -216,19 +237,82 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
   // combination, enter the magnitude bound as multiples of the unit roundoff.
   const double residue = (q2.transpose() * cr).cwiseAbs().sum() +
                          (q2.transpose().cwiseAbs() * cr_delta).sum();
-  const double eta = residue / kUnit + 32.0;
+  out.eta = residue / kUnit + 32.0;
   for (int row = 0; row < 8 - rank; ++row) {
+    std::array<double, 8> w{};
+    for (int c = 0; c < 8; ++c) w[static_cast<size_t>(c)] = q2(c, row);
+    out.rows.push_back(w);
+  }
+  return out;
+}
+
+// The reduced equations Q₂ᵀ L = 0 (`rows`, with residue `eta`) from the left side's
+// expansion `l`, its magnitudes and its rounding bound.
+StatusOr<std::vector<Equation>> ReducedEquations(const DualQuaternion<MultiAffinePolynomial>& l,
+                                                 const DualQuaternion<MultiAffinePolynomial>& l_mag,
+                                                 double left_gamma, const std::vector<std::array<double, 8>>& rows,
+                                                 double eta) {
+  std::vector<Equation> equations;
+  for (const std::array<double, 8>& w : rows) {
     MultiAffinePolynomial p, mag;
     for (int c = 0; c < 8; ++c) {
-      const double w = q2(c, row);
-      if (w != 0.0) p += Scaled(l.component(c), w);
-      mag += Scaled(l_mag.component(c), std::abs(w) + eta);
+      const double weight = w[static_cast<size_t>(c)];
+      if (weight != 0.0) p += Scaled(l.component(c), weight);
+      mag += Scaled(l_mag.component(c), std::abs(weight) + eta);
     }
     // A combination that is zero within its own rounding bound vanishes identically.
-    if (VanishesWithinRounding(p, mag, result.left.ExpansionRounding())) continue;
-    result.equations.push_back({p, mag, 0, -1, false});
+    if (VanishesWithinRounding(p, mag, left_gamma)) continue;
+    equations.push_back({p, mag, 0, -1, false});
   }
-  if (result.equations.empty()) return Status::Error("elimination: no equation is left");
+  if (equations.empty()) return Status::Error("elimination: no equation is left");
+  return equations;
+}
+
+}  // namespace
+
+StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimination& elimination) {
+  StatusOr<LoopSplit> split = SplitLoop(full, elimination);
+  if (!split.ok()) return split.status();
+  StatusOr<RightSideReduction> right = ReduceRightSide(split->right, split->right_vars);
+  if (!right.ok()) return right.status();
+  // The left side is expanded only now: a right side that spans every component (three
+  // axes that do not meet) is refused before the larger expansion.
+  LoopReduction result{elimination, LoopClosure(split->left), {}, std::move(right->recovery)};
+  if (result.recovery) result.recovery->left = result.left;
+  StatusOr<std::vector<Equation>> equations = ReducedEquations(
+      result.left.Expand(), result.left.ExpandMagnitudes(), result.left.ExpansionRounding(), right->rows, right->eta);
+  if (!equations.ok()) return equations.status();
+  result.equations = std::move(equations).value();
+  return result;
+}
+
+StatusOr<SlottedLoopReduction> SlottedLoopReduction::Create(const EquationSystem& full,
+                                                           const LoopElimination& elimination, int slot) {
+  StatusOr<LoopSplit> split = SplitLoop(full, elimination);
+  if (!split.ok()) return split.status();
+  const auto at = std::find(split->left_index.begin(), split->left_index.end(), slot);
+  if (at == split->left_index.end()) {
+    return Status::Error("elimination: the slot is on the eliminated side");
+  }
+  StatusOr<RightSideReduction> right = ReduceRightSide(split->right, split->right_vars);
+  if (!right.ok()) return right.status();
+  SlottedLoopReduction out;
+  out.elimination_ = elimination;
+  out.left_ = ConstantSlotExpansion(split->left, static_cast<int>(at - split->left_index.begin()));
+  out.rows_ = std::move(right->rows);
+  out.eta_ = right->eta;
+  out.recovery_ = std::move(right->recovery);
+  return out;
+}
+
+StatusOr<LoopReduction> SlottedLoopReduction::Fill(const DualQuaternion<double>& value,
+                                                  const DualQuaternion<double>& radius) const {
+  LoopReduction result{elimination_, left_.Loop(value, radius), {}, recovery_};
+  if (result.recovery) result.recovery->left = result.left;
+  StatusOr<std::vector<Equation>> equations = ReducedEquations(
+      left_.Expand(value), left_.ExpandMagnitudes(value, radius), left_.ExpansionRounding(), rows_, eta_);
+  if (!equations.ok()) return equations.status();
+  result.equations = std::move(equations).value();
   return result;
 }
 

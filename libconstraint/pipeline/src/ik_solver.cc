@@ -101,13 +101,23 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   // the one with the fewest boxes in all kept. Box counts, not times, so the choice is
   // the same on every machine; a candidate past 4× the best so far on a sample stops
   // and counts as that many.
+  // The target as a slot of its own (not without cyclic permutations, which merge it
+  // into a neighbour): the race below and every solve use the same loop, so the plan's
+  // splits mean the same on both.
+  if (StatusOr<TargetedDhSystem> targeted = TargetedDhSystem::Create(arm, options.formulation); targeted.ok()) {
+    solver.targeted_ = std::move(targeted).value();
+  }
+  auto system_for = [&](const Eigen::Matrix4d& target, const DhChain& chain) {
+    return solver.targeted_ ? solver.targeted_->At(solver.targeted_->SlotOf(target))
+                            : BuildDhSystem(chain, options.formulation);
+  };
   std::mt19937 rng(20261217);
   std::vector<EliminationCandidate> candidates;
   std::vector<std::int64_t> score;
   for (int s = 0; s < options.plan_samples; ++s) {
     DhChain sample = arm;
     sample.target = ForwardKinematics(arm, RandomJoints(arm, &rng));
-    const EquationSystem system = BuildDhSystem(sample, options.formulation);
+    const EquationSystem system = system_for(*sample.target, sample);
     if (s == 0) {
       std::vector<std::string> rejected;
       for (EliminationCandidate& c : EliminationCandidates(system, &rejected)) {
@@ -148,8 +158,50 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   } else {
     solver.plan_reason_ = "no sample targets (plan_samples = 0)";
   }
+  // What the plan eliminates, reduced once with the target as a slot; a plan that
+  // eliminates the target's side reduces each target afresh.
+  const std::vector<LoopElimination>& reduce =
+      solver.redundant_pairs_.empty() ? solver.eliminations_ : solver.redundant_pairs_;
+  if (solver.targeted_ && !reduce.empty()) {
+    const EquationSystem sample = solver.targeted_->At(solver.targeted_->SlotOf(Eigen::Matrix4d::Identity()));
+    for (const LoopElimination& e : reduce) {
+      StatusOr<SlottedLoopReduction> r = SlottedLoopReduction::Create(sample, e, solver.targeted_->slot_index());
+      if (!r.ok()) {
+        solver.slotted_.clear();
+        break;
+      }
+      solver.slotted_.push_back(std::move(r).value());
+    }
+  }
   solver.arm_ = std::move(arm);
   return solver;
+}
+
+bool IkSolver::refills_target() const {
+  return targeted_ && ((eliminations_.empty() && redundant_pairs_.empty()) || !slotted_.empty());
+}
+
+StatusOr<IkSolver::TargetSystems> IkSolver::SystemsFor(const DhChain& chain) const {
+  std::optional<TargetSlot> slot;
+  if (targeted_) slot = targeted_->SlotOf(*chain.target);
+  TargetSystems out{slot ? targeted_->At(*slot) : BuildDhSystem(chain, options_.formulation), std::nullopt};
+  if (eliminations_.empty() && redundant_pairs_.empty()) return out;
+  StatusOr<EliminatedSystem> reduced = Status::Error("not reduced");
+  if (!slotted_.empty()) {
+    std::vector<LoopReduction> reductions;
+    for (const SlottedLoopReduction& r : slotted_) {
+      StatusOr<LoopReduction> filled = r.Fill(slot->value, slot->radius);
+      if (!filled.ok()) return filled.status();
+      reductions.push_back(std::move(filled).value());
+    }
+    reduced = redundant_pairs_.empty() ? AssembleElimination(out.full, reductions)
+                                       : AssembleRedundantPairs(out.full, reductions);
+  } else {
+    reduced = Reduce(out.full, eliminations_, redundant_pairs_);
+  }
+  if (!reduced.ok()) return reduced.status();
+  out.reduced = std::move(reduced).value();
+  return out;
 }
 
 StatusOr<IkResult> IkSolver::Solve(const Eigen::Matrix4d& target) const {
@@ -159,16 +211,16 @@ StatusOr<IkResult> IkSolver::Solve(const Eigen::Matrix4d& target) const {
   chain.target = target;
   IkResult result;
   try {
-    const EquationSystem system = BuildDhSystem(chain, options_.formulation);
+    StatusOr<TargetSystems> systems = SystemsFor(chain);
+    if (!systems.ok()) return systems.status();
+    const EquationSystem& system = systems->full;
     SearchResult search;
-    if (eliminations_.empty() && redundant_pairs_.empty()) {
+    if (!systems->reduced) {
       search = constraint::Solve(system, options_.solver);
       result.complete = search.summary.complete();
       result.boxes = search.summary.processed_boxes;
     } else {
-      StatusOr<EliminatedSystem> reduced = Reduce(system, eliminations_, redundant_pairs_);
-      if (!reduced.ok()) return reduced.status();
-      TwoPhaseResult phases = SolveTwoPhase(system, *reduced, options_.solver);
+      TwoPhaseResult phases = SolveTwoPhase(system, *systems->reduced, options_.solver);
       result.complete = phases.reduced.summary.complete() && phases.full.summary.complete();
       result.boxes = phases.reduced.summary.processed_boxes + phases.full.summary.processed_boxes;
       search = std::move(phases.full);

@@ -88,6 +88,31 @@ double LengthUnit(const std::vector<LoopClosure>& loops) {
   return std::exp2(std::round(std::log2(longest)));
 }
 
+void AppendClosureEquations(int loop, const DualQuaternion<MultiAffinePolynomial>& product,
+                            const DualQuaternion<MultiAffinePolynomial>& magnitudes, double gamma, bool implied,
+                            bool with_redundant_equation, std::vector<Equation>* equations) {
+  auto add = [&](int component, bool redundant) {
+    const MultiAffinePolynomial& p = product.component(component);
+    // Only a component that is zero within its own rounding bound may vanish
+    // identically; one that is merely small beside the others is an equation.
+    if (VanishesWithinRounding(p, magnitudes.component(component), gamma)) return;
+    equations->push_back({p, magnitudes.component(component), loop, component, redundant});
+  };
+  for (int c : kPrimaryComponents) add(c, implied);
+  if (with_redundant_equation) add(kRedundantComponent, true);
+}
+
+LoopClosure InLengthUnit(const LoopClosure& loop, double length_unit) {
+  std::vector<LoopFactor> factors = loop.factors();
+  for (LoopFactor& f : factors) {
+    if (f.kind != LoopFactor::Kind::kConstant) continue;
+    for (Quaternion<double>* d : {&f.constant.dual, &f.radius.dual}) {
+      *d = {d->w / length_unit, d->x / length_unit, d->y / length_unit, d->z / length_unit};
+    }
+  }
+  return LoopClosure(std::move(factors));
+}
+
 EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
                                   bool with_redundant_equation, int independent_loops) {
   // Before anything is expanded: a loop's equations have 2^n terms, and corner tables
@@ -105,16 +130,7 @@ EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<L
   // A power of two scales every translation and length variable exactly.
   const double length = LengthUnit(loops);
   if (length != 1.0) {
-    for (LoopClosure& loop : loops) {
-      std::vector<LoopFactor> factors = loop.factors();
-      for (LoopFactor& f : factors) {
-        if (f.kind != LoopFactor::Kind::kConstant) continue;
-        for (Quaternion<double>* d : {&f.constant.dual, &f.radius.dual}) {
-          *d = {d->w / length, d->x / length, d->y / length, d->z / length};
-        }
-      }
-      loop = LoopClosure(std::move(factors));
-    }
+    for (LoopClosure& loop : loops) loop = InLengthUnit(loop, length);
     for (Variable& v : variables) {
       if (v.kind == VariableKind::kLength) v.scale = length;
     }
@@ -123,19 +139,8 @@ EquationSystem BuildClosureSystem(std::vector<Variable> variables, std::vector<L
   if (independent_loops < 0) independent_loops = static_cast<int>(loops.size());
   for (size_t l = 0; l < loops.size(); ++l) {
     const bool implied = static_cast<int>(l) >= independent_loops;
-    const DualQuaternion<MultiAffinePolynomial> product = loops[l].Expand();
-    const DualQuaternion<MultiAffinePolynomial> magnitudes = loops[l].ExpandMagnitudes();
-    const double gamma = loops[l].ExpansionRounding();
-    auto add = [&](int component, bool redundant) {
-      const MultiAffinePolynomial& p = product.component(component);
-      // Only a component that is zero within its own rounding bound may vanish
-      // identically; one that is merely small beside the others is an equation.
-      if (VanishesWithinRounding(p, magnitudes.component(component), gamma)) return;
-      equations.push_back({p, magnitudes.component(component), static_cast<int>(l), component,
-                           redundant});
-    };
-    for (int c : kPrimaryComponents) add(c, implied);
-    if (with_redundant_equation) add(kRedundantComponent, true);
+    AppendClosureEquations(static_cast<int>(l), loops[l].Expand(), loops[l].ExpandMagnitudes(),
+                           loops[l].ExpansionRounding(), implied, with_redundant_equation, &equations);
   }
   return EquationSystem(std::move(variables), std::move(loops), std::move(equations), length);
 }

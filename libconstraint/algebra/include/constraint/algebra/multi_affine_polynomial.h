@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace constraint {
@@ -30,6 +31,9 @@ class MultiAffinePolynomial {
   MultiAffinePolynomial(double constant);  // NOLINT: constants embed implicitly
   /// The polynomial x_index. @throws std::invalid_argument if index is not in 0..63.
   static MultiAffinePolynomial Variable(int index);
+  /// Σ of the terms: sorted by monomial, equal monomials summed in that order, zero
+  /// coefficients dropped.
+  static MultiAffinePolynomial FromTerms(std::vector<Term> terms) { return MultiAffinePolynomial(std::move(terms)); }
 
   const std::vector<Term>& terms() const { return terms_; }
   bool IsZero() const { return terms_.empty(); }

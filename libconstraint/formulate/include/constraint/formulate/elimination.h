@@ -7,6 +7,7 @@
 
 #include "constraint/algebra/multi_affine_polynomial.h"
 
+#include "constraint/system/constant_slot.h"
 #include "constraint/system/equation_system.h"
 #include "constraint/status.h"
 
@@ -70,6 +71,30 @@ struct LoopReduction {
 
 /// Reduces one loop as EliminateVariables does, with the same errors.
 StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimination& elimination);
+
+/// ReduceLoop for a loop whose one constant factor, the slot, changes from solve to
+/// solve (a robot's target; docs/ARCHITECTURE.md, "IK: refilling the target"). The
+/// split, the right side's QR and its residue are computed once; a value costs the
+/// left side's refill (ConstantSlotExpansion) and the combination of its rows.
+/// Copyable value type.
+class SlottedLoopReduction {
+ public:
+  /// `slot` indexes a constant factor of `elimination.loop` in `full`, whose value there
+  /// is ignored. Errors: as ReduceLoop, or the slot on the eliminated side (R's QR would
+  /// depend on it).
+  static StatusOr<SlottedLoopReduction> Create(const EquationSystem& full, const LoopElimination& elimination,
+                                               int slot);
+  /// ReduceLoop's result on the loop with `value` (within `radius`) in the slot.
+  /// Errors: no equation is left.
+  StatusOr<LoopReduction> Fill(const DualQuaternion<double>& value, const DualQuaternion<double>& radius) const;
+
+ private:
+  LoopElimination elimination_;
+  ConstantSlotExpansion left_;
+  std::vector<std::array<double, 8>> rows_;  ///< Q₂ᵀ, one weight per component.
+  double eta_ = 0.0;                         ///< Their residue, in unit roundoffs.
+  std::optional<PairRecovery> recovery_;     ///< Its left side set by Fill.
+};
 
 /// The system EliminateVariables returns for these loops' reductions (one per loop, in
 /// this order). Errors: no reduction, or a loop named twice.

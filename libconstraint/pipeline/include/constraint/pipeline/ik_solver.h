@@ -12,6 +12,7 @@
 
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/formulate/elimination.h"
+#include "constraint/formulate/targeted_dh_system.h"
 #include "constraint/model/dh_chain.h"
 #include "constraint/search/solver_options.h"
 #include "constraint/search/solver_summary.h"
@@ -78,9 +79,11 @@ struct IkOptions {
 };
 
 /// An inverse-kinematics solver compiled once per arm (README, "Robot inverse
-/// kinematics"): the choice of what to eliminate is made when it is built, so a target
-/// costs one formulation and one search, never a race. Copyable; Solve and SolveBatch are
-/// const and may run on several threads at once.
+/// kinematics"): the choice of what to eliminate is made when it is built, and so is
+/// everything the target does not change (the chain's expansion, the eliminated side's
+/// QR), so a target costs refilling its constants and one search, never a race
+/// (docs/ARCHITECTURE.md, "IK: refilling the target"). Copyable; Solve and SolveBatch
+/// are const and may run on several threads at once.
 class IkSolver {
  public:
   /// `arm`'s own target, if any, is ignored. @returns an error for an empty chain, a
@@ -112,15 +115,27 @@ class IkSolver {
   /// theta4, theta5, theta6"…), and the boxes that chose it.
   const std::string& plan() const { return plan_; }
   const std::string& plan_reason() const { return plan_reason_; }
+  /// Whether a target's system is refilled (true) or formulated and reduced afresh:
+  /// false with cyclic permutations, or when the plan eliminates the target's side.
+  bool refills_target() const;
 
  private:
+  struct TargetSystems {
+    EquationSystem full;
+    std::optional<EliminatedSystem> reduced;  // with an elimination in the plan
+  };
   IkSolver() = default;
+  // The full system and (with an elimination) the reduced one for `chain`'s target.
+  StatusOr<TargetSystems> SystemsFor(const DhChain& chain) const;
+
   DhChain arm_;
   IkOptions options_;
   std::vector<LoopElimination> eliminations_;  // empty: the plain system
   std::vector<LoopElimination> redundant_pairs_;  // the §6.2.1 pairs at once, when chosen
   std::string plan_ = "plain system";
   std::string plan_reason_;
+  std::optional<TargetedDhSystem> targeted_;   // the arm with its target as a slot
+  std::vector<SlottedLoopReduction> slotted_;  // per elimination (or pair), when refilled
 };
 
 }  // namespace constraint

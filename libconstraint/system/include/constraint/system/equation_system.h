@@ -90,6 +90,16 @@ inline constexpr int kMaxClosureVariables = 20;
 /// rounding radius (1 if there is none).
 double LengthUnit(const std::vector<LoopClosure>& loops);
 
+/// Appends loop `loop`'s closure equations, from its expansion and magnitudes, to
+/// `equations` as BuildClosureSystem does (`implied`: all of them redundant).
+void AppendClosureEquations(int loop, const DualQuaternion<MultiAffinePolynomial>& product,
+                            const DualQuaternion<MultiAffinePolynomial>& magnitudes, double gamma, bool implied,
+                            bool with_redundant_equation, std::vector<Equation>* equations);
+
+/// `loop` with its constants' translations (and their radii) divided by `length_unit`,
+/// a power of two, so exactly.
+LoopClosure InLengthUnit(const LoopClosure& loop, double length_unit);
+
 /// Builds the closure equations of `loops`, with lengths in units of their
 /// LengthUnit (the constants' translations divided by it, and the length
 /// variables' Variable::scale set to it, both exactly): components i, j, k, εi, εj, εk of each
