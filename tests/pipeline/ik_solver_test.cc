@@ -135,10 +135,36 @@ TEST(IkSolverTest, ASelfMotionIsReportedNotLost) {
   const std::vector<double> q = {0.4, -0.9, 0.6};
   StatusOr<IkResult> r = solver->Solve(ForwardKinematics(arm, q));
   ASSERT_TRUE(r.ok()) << r.status().message();
-  EXPECT_TRUE(r->complete);
+  EXPECT_TRUE(r->complete) << r->boxes << " boxes";  // about 150,000: within the coaxial joints' limit
   EXPECT_FALSE(r->unreachable);
   EXPECT_GE(r->self_motion_components, 1);
   EXPECT_TRUE(r->reachable());
+}
+
+// A 6R arm whose first two joints are coaxial: every sample target of the plan is reached
+// along a continuum. Building its solver once ran the first candidate's search to the end
+// on each (minutes, gigabytes); it now stops at a box limit and says so.
+TEST(IkSolverTest, ASelfMotionArmIsPlannedWithinTheProbeLimit) {
+  std::mt19937 rng(23);
+  DhChain arm = testing::RandomArm(&rng);
+  arm.links[0] = DhLink::Revolute(0.0, 0.0, 0.0);
+  StatusOr<IkSolver> solver = IkSolver::Create(arm);
+  ASSERT_TRUE(solver.ok()) << solver.status().message();
+  EXPECT_NE(solver->plan_reason().find("stopped at 20000 boxes"), std::string::npos) << solver->plan_reason();
+  EXPECT_NE(solver->plan_reason().find("theta1 and theta2 are coaxial"), std::string::npos) << solver->plan_reason();
+  EXPECT_NE(solver->plan_reason().find("each target stops at 400000 boxes"), std::string::npos);
+  // A target then stops at the box limit (it took minutes), incomplete and not claimed out
+  // of reach; a lower limit of the caller's own is kept.
+  IkOptions options;
+  options.solver.max_boxes = 20000;
+  StatusOr<IkSolver> limited = IkSolver::Create(arm, options);
+  ASSERT_TRUE(limited.ok());
+  EXPECT_NE(limited->plan_reason().find("each target stops at 20000 boxes"), std::string::npos);
+  StatusOr<IkResult> r = limited->Solve(ForwardKinematics(arm, RandomAngles(6, &rng)));
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->complete);
+  EXPECT_FALSE(r->unreachable);
+  EXPECT_LE(r->boxes, 2 * 20000 + 100);
 }
 
 TEST(IkSolverTest, ABatchOnTwoThreadsEqualsTheTargetsOneByOne) {

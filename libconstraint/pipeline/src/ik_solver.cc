@@ -27,6 +27,32 @@
 namespace constraint {
 namespace {
 
+// The box limit of the first candidate's search on each sample target (see Create).
+constexpr std::int64_t kFirstProbeBoxes = 20000;
+// A target's box limit on an arm with coaxial joints, unless the caller sets one.
+constexpr std::int64_t kSelfMotionBoxes = 400000;
+
+// The first two consecutive revolute joints about one axis (link i's x step is zero and
+// its twist 0 or π), as "theta1 and theta2"; empty if none. Only their sum (or
+// difference) moves the end effector, so every target reached is reached along a
+// continuum.
+std::string CoaxialJoints(const DhChain& arm) {
+  const std::vector<std::string> names = arm.VariableNames();
+  double scale = 0.0;
+  for (const DhLink& link : arm.links) scale = std::max({scale, std::abs(link.a), std::abs(link.d)});
+  size_t next = 0;  // index of link i's first variable
+  for (size_t i = 0; i + 1 < arm.links.size(); ++i) {
+    const DhLink& link = arm.links[i];
+    const size_t theta_i = next;
+    next += static_cast<size_t>(link.theta_varies()) + static_cast<size_t>(link.d_varies());
+    if (!link.theta_varies() || !arm.links[i + 1].theta_varies()) continue;
+    if (std::abs(std::sin(link.alpha)) <= 1e-12 && std::abs(link.a) <= 1e-12 * scale) {
+      return names[theta_i] + " and " + names[next];
+    }
+  }
+  return {};
+}
+
 // Joint values drawn within the arm's ranges (angles over a turn without one).
 std::vector<double> RandomJoints(const DhChain& arm, std::mt19937* rng) {
   std::vector<double> q;
@@ -100,7 +126,10 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   // system and each set of loop eliminations) searched to the end on each sample, and
   // the one with the fewest boxes in all kept. Box counts, not times, so the choice is
   // the same on every machine; a candidate past 4× the best so far on a sample stops
-  // and counts as that many.
+  // and counts as that many. None goes past kFirstProbeBoxes, and a sample on which
+  // every candidate reaches it ends the race: on an arm with a self-motion (two coaxial
+  // joints) every search follows a continuum, and unbounded probes took minutes and
+  // gigabytes.
   // The target as a slot of its own (not without cyclic permutations, which merge it
   // into a neighbour): the race below and every solve use the same loop, so the plan's
   // splits mean the same on both.
@@ -114,6 +143,7 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   std::mt19937 rng(20261217);
   std::vector<EliminationCandidate> candidates;
   std::vector<std::int64_t> score;
+  int capped = 0;  // a sample on which every candidate reached kFirstProbeBoxes
   for (int s = 0; s < options.plan_samples; ++s) {
     DhChain sample = arm;
     sample.target = ForwardKinematics(arm, RandomJoints(arm, &rng));
@@ -133,7 +163,8 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
     for (size_t c = 0; c < candidates.size(); ++c) {
       SolverOptions probe = options.solver;
       probe.progress = nullptr;
-      probe.max_boxes = best > 0 ? 4 * best : 0;
+      probe.max_boxes = best > 0 ? std::min(4 * best, kFirstProbeBoxes) : kFirstProbeBoxes;
+      if (options.solver.max_boxes > 0) probe.max_boxes = std::min(probe.max_boxes, options.solver.max_boxes);
       std::int64_t boxes = 0;
       if (candidates[c].eliminations.empty() && candidates[c].redundant_pairs.empty()) {
         boxes = constraint::Solve(system, probe).summary.processed_boxes;
@@ -147,6 +178,10 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
       score[c] += boxes;
       if (best == 0 || boxes < best) best = boxes;
     }
+    if (best >= kFirstProbeBoxes) {
+      ++capped;
+      break;
+    }
   }
   if (!candidates.empty()) {
     const size_t best = static_cast<size_t>(std::min_element(score.begin(), score.end()) - score.begin());
@@ -155,8 +190,22 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
     solver.plan_ = candidates[best].description;
     solver.plan_reason_ = fmt::format("fewest boxes on {} sample targets ({} in all, of {} candidates)",
                                       options.plan_samples, score[best], candidates.size());
+    if (capped > 0) {
+      solver.plan_reason_ = fmt::format("fewest boxes ({} of {} candidates) until every candidate stopped at {} "
+                                        "boxes on a sample target (a self-motion?)",
+                                        score[best], candidates.size(), kFirstProbeBoxes);
+    }
   } else {
     solver.plan_reason_ = "no sample targets (plan_samples = 0)";
+  }
+  // Coaxial joints: a search per target would follow the continuum down to σ (minutes
+  // on a 6R arm), so it stops at a box limit, its result incomplete and the motion
+  // reported (IkResult::self_motion_components).
+  if (const std::string coaxial = CoaxialJoints(arm); !coaxial.empty()) {
+    if (solver.options_.solver.max_boxes == 0) solver.options_.solver.max_boxes = kSelfMotionBoxes;
+    solver.plan_reason_ += fmt::format("; joints {} are coaxial (a self-motion at every target): each target "
+                                       "stops at {} boxes",
+                                       coaxial, solver.options_.solver.max_boxes);
   }
   // What the plan eliminates, reduced once with the target as a slot; a plan that
   // eliminates the target's side reduces each target afresh.
