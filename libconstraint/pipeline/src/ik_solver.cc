@@ -122,14 +122,6 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   } catch (const std::invalid_argument& e) {
     return Status::Error(e.what());
   }
-  // The plan, from targets the arm reaches: every candidate of the planner (the plain
-  // system and each set of loop eliminations) searched to the end on each sample, and
-  // the one with the fewest boxes in all kept. Box counts, not times, so the choice is
-  // the same on every machine; a candidate past 4× the best so far on a sample stops
-  // and counts as that many. None goes past kFirstProbeBoxes, and a sample on which
-  // every candidate reaches it ends the race: on an arm with a self-motion (two coaxial
-  // joints) every search follows a continuum, and unbounded probes took minutes and
-  // gigabytes.
   // The target as a slot of its own (not without cyclic permutations, which merge it
   // into a neighbour): the race below and every solve use the same loop, so the plan's
   // splits mean the same on both.
@@ -140,6 +132,14 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
     return solver.targeted_ ? solver.targeted_->At(solver.targeted_->SlotOf(target))
                             : BuildDhSystem(chain, options.formulation);
   };
+  // The plan, from targets the arm reaches: every candidate of the planner (the plain
+  // system and each set of loop eliminations) searched to the end on each sample, and
+  // the one with the fewest boxes in all kept. Box counts, not times, so the choice is
+  // the same on every machine; a candidate past 4× the best so far on a sample stops
+  // and counts as that many. None goes past kFirstProbeBoxes, and a sample on which
+  // every candidate reaches it ends the race: on an arm with a self-motion (two coaxial
+  // joints) every search follows a continuum, and unbounded probes took minutes and
+  // gigabytes.
   std::mt19937 rng(20261217);
   std::vector<EliminationCandidate> candidates;
   std::vector<std::int64_t> score;
