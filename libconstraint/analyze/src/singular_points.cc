@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -187,24 +188,40 @@ std::vector<SingularPoint> FindSingularPoints(const EquationSystem& system,
     if (!near) chosen.push_back({b, std::move(values)});
   }
 
-  Eigen::VectorXd f;
-  Eigen::MatrixXd jacobian;
-  for (const Candidate& c : chosen) {
-    const Box& box = search.solution_boxes[c.box].box;
-    const std::vector<DenseMultiAffine>& eqs = equations(box.far_charts);
+  // Each candidate refined on its own (in parallel with threads), then kept in the
+  // candidates' order, so that the points do not depend on the threads.
+  std::vector<std::optional<SingularPoint>> refined(chosen.size());
+  auto refine = [&](size_t i) {
+    const Box& box = search.solution_boxes[chosen[i].box].box;
+    const std::vector<DenseMultiAffine>& eqs = formed(box.far_charts);
     const std::vector<double> centre = box.Center();
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(centre.data(), n);
-    if (!Refine(eqs, dimension + 1, &x)) continue;
+    if (!Refine(eqs, dimension + 1, &x)) return;
+    Eigen::VectorXd f;
+    Eigen::MatrixXd jacobian;
     EvaluateWithJacobian(eqs, x, &f, &jacobian);
     SingularPoint p;
     p.singular_value_ratio = Ratio(jacobian, r, &p.rank);
     p.residual = f.cwiseAbs().maxCoeff();
-    if (p.singular_value_ratio > kExactRatio || p.residual > kExactResidual) continue;
+    if (p.singular_value_ratio > kExactRatio || p.residual > kExactResidual) return;
     p.values = JointValues(system, box.far_charts, std::span<const double>(x.data(), n));
+    refined[i] = std::move(p);
+  };
+#ifdef CONSTRAINT_HAVE_TBB
+  if (threads > 1) {
+    tbb::task_arena(threads).execute([&] { tbb::parallel_for(size_t{0}, chosen.size(), refine); });
+  } else {
+    for (size_t i = 0; i < chosen.size(); ++i) refine(i);
+  }
+#else
+  for (size_t i = 0; i < chosen.size(); ++i) refine(i);
+#endif
+  for (std::optional<SingularPoint>& p : refined) {
+    if (!p) continue;
     const bool known = std::any_of(points.begin(), points.end(), [&](const SingularPoint& q) {
-      return JointDistance(system, q.values, p.values) < 1e-7;
+      return JointDistance(system, q.values, p->values) < 1e-7;
     });
-    if (!known) points.push_back(std::move(p));
+    if (!known) points.push_back(std::move(*p));
   }
   std::sort(points.begin(), points.end(),
             [](const SingularPoint& a, const SingularPoint& b) { return a.values < b.values; });
