@@ -143,7 +143,7 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
   std::mt19937 rng(20261217);
   std::vector<EliminationCandidate> candidates;
   std::vector<std::int64_t> score;
-  int capped = 0;  // a sample on which every candidate reached kFirstProbeBoxes
+  bool capped = false;  // every candidate reached kFirstProbeBoxes on a sample
   for (int s = 0; s < options.plan_samples; ++s) {
     DhChain sample = arm;
     sample.target = ForwardKinematics(arm, RandomJoints(arm, &rng));
@@ -179,7 +179,7 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
       if (best == 0 || boxes < best) best = boxes;
     }
     if (best >= kFirstProbeBoxes) {
-      ++capped;
+      capped = true;
       break;
     }
   }
@@ -190,7 +190,7 @@ StatusOr<IkSolver> IkSolver::Create(DhChain arm, IkOptions options) {
     solver.plan_ = candidates[best].description;
     solver.plan_reason_ = fmt::format("fewest boxes on {} sample targets ({} in all, of {} candidates)",
                                       options.plan_samples, score[best], candidates.size());
-    if (capped > 0) {
+    if (capped) {
       solver.plan_reason_ = fmt::format("fewest boxes ({} of {} candidates) until every candidate stopped at {} "
                                         "boxes on a sample target (a self-motion?)",
                                         score[best], candidates.size(), kFirstProbeBoxes);

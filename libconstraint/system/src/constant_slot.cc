@@ -1,7 +1,5 @@
 #include "constraint/system/constant_slot.h"
 
-#include <cmath>
-#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -43,15 +41,9 @@ DualQuaternion<MultiAffinePolynomial> ConstantSlotExpansion::Expand(const DualQu
 
 DualQuaternion<MultiAffinePolynomial> ConstantSlotExpansion::ExpandMagnitudes(
     const DualQuaternion<double>& value, const DualQuaternion<double>& radius) const {
-  // As LoopClosure::ExpandMagnitudes takes a constant: its absolute value, raised by
-  // its radius over γ.
-  constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
+  const DualQuaternion<double> m = ConstantMagnitude(value, radius, gamma_);
   std::array<double, 8> w{};
-  for (int k = 0; k < 8; ++k) {
-    double m = std::abs(value.component(k));
-    if (radius.component(k) > 0) m += radius.component(k) / gamma_ * (1 + 4 * kUnitRoundoff);
-    w[static_cast<size_t>(k)] = m;
-  }
+  for (int k = 0; k < 8; ++k) w[static_cast<size_t>(k)] = m.component(k);
   return Combine(magnitudes_, w);
 }
 

@@ -68,12 +68,7 @@ DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool mag
     switch (f.kind) {
       case LoopFactor::Kind::kConstant:
         if (magnitudes) {
-          DualQuaternion<double> m = Abs(f.constant);
-          for (int c = 0; c < 8; ++c) {
-            const double r = f.radius.component(c);
-            if (r > 0) m.component(c) += r / gamma * (1 + 4 * kUnitRoundoff);
-          }
-          g = Cast<P>(m);
+          g = Cast<P>(ConstantMagnitude(f.constant, f.radius, gamma));
         } else {
           g = Cast<P>(f.constant);
         }
@@ -256,6 +251,16 @@ template std::vector<DualQuaternion<double>> LoopClosure::EvaluateCorners(
     std::span<const double>, std::span<const double>, Monomial) const;
 template std::vector<DualQuaternion<Interval>> LoopClosure::EvaluateCorners(
     std::span<const Interval>, std::span<const Interval>, Monomial) const;
+
+DualQuaternion<double> ConstantMagnitude(const DualQuaternion<double>& constant, const DualQuaternion<double>& radius,
+                                         double gamma) {
+  DualQuaternion<double> m = Abs(constant);
+  for (int c = 0; c < 8; ++c) {
+    const double r = radius.component(c);
+    if (r > 0) m.component(c) += r / gamma * (1 + 4 * kUnitRoundoff);
+  }
+  return m;
+}
 
 DualQuaternion<MultiAffinePolynomial> LoopClosure::Expand() const {
   return ExpandFactors(factors_, false, 1.0);

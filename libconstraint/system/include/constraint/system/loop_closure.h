@@ -92,6 +92,12 @@ class LoopClosure {
   Monomial variables_ = 0;
 };
 
+/// A constant (within `radius` of the exact one) as ExpandMagnitudes takes it, for a loop
+/// of rounding bound `gamma` (ExpansionRounding): its absolute value, raised by
+/// radius / γ so that γ times the magnitudes also bounds the error the radius causes.
+DualQuaternion<double> ConstantMagnitude(const DualQuaternion<double>& constant, const DualQuaternion<double>& radius,
+                                         double gamma);
+
 /// True if every coefficient of `p` lies within `gamma` times the same coefficient of
 /// `magnitudes` (e.g. LoopClosure::ExpansionRounding and ExpandMagnitudes), so that the
 /// exact polynomial may be zero.
