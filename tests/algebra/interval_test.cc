@@ -27,5 +27,15 @@ TEST(IntervalTest, ExactZeroAnnihilates) {
   EXPECT_EQ(p.hi(), 0.0);
 }
 
+TEST(IntervalTest, SqrtEnclosesTheRootsOfTheNonnegativePart) {
+  const Interval r = Sqrt(Interval(2.0, 9.0));
+  EXPECT_LT(r.lo(), 1.4142135623730951);  // √2 rounds up to this double
+  EXPECT_GE(r.hi(), 3.0);
+  EXPECT_LT(r.hi() - r.lo(), 1.6);
+  const Interval clipped = Sqrt(Interval(-1.0, 4.0));  // only [0, 4] has roots
+  EXPECT_EQ(clipped.lo(), 0.0);
+  EXPECT_GE(clipped.hi(), 2.0);
+}
+
 }  // namespace
 }  // namespace constraint

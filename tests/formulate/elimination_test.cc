@@ -111,6 +111,44 @@ TEST(EliminationTest, RandomInverseKinematicsAgreesWithThePlainSearch) {
   }
 }
 
+// Arms with a spherical wrist of random twists (a₄ = a₅ = d₅ = 0), posed by forward
+// kinematics, the wrist eliminated: phase 2 from the wrist's closed form finds what phase
+// 2 over every chart combination finds (and, on the first arm, what the plain search
+// finds), the posing configuration among them.
+TEST(EliminationTest, RandomWristsFromTheirClosedFormAgreeWithEveryChart) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1), twist(0.2, 2.9);
+  for (int trial = 0; trial < 6; ++trial) {
+    DhChain chain;
+    for (int i = 0; i < 3; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    chain.links.push_back(DhLink::Revolute(u(rng), twist(rng), 0.0));
+    chain.links.push_back(DhLink::Revolute(0.0, trial == 0 ? M_PI / 2 : twist(rng), 0.0));
+    chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    std::vector<double> q;
+    for (int i = 0; i < 6; ++i) q.push_back(3 * u(rng));
+    chain.target = ForwardKinematics(chain, q);
+    if (trial == 0) ExpectSameSolutions(SolveBoth(chain, Mask({3, 4, 5}), SolverOptions{}));
+
+    const EquationSystem full = BuildDhSystem(chain);
+    StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, Mask({3, 4, 5}));
+    ASSERT_TRUE(e.ok());
+    ASSERT_TRUE(e->triple_recoveries[0].has_value());
+    AnalysisOptions analysis;
+    analysis.closure_residual = [&](std::span<const double> x) { return ClosureResidual(chain, x); };
+    Compared c;
+    c.phases = SolveTwoPhase(full, *e, SolverOptions{});
+    c.eliminated = AnalyzeSolutions(full, c.phases.full, analysis);
+    e->triple_recoveries[0].reset();  // every chart combination of the wrist instead
+    const TwoPhaseResult combinations = SolveTwoPhase(full, *e, SolverOptions{});
+    c.plain = AnalyzeSolutions(full, combinations.full, analysis);
+    ExpectSameSolutions(c);
+    bool posed = false;
+    for (const Solution& s : c.eliminated.solutions) posed |= AngleDistance(s.values, q) < 1e-7;
+    EXPECT_TRUE(posed) << "trial " << trial;
+    EXPECT_LT(c.phases.full.summary.processed_boxes, combinations.full.summary.processed_boxes);
+  }
+}
+
 TEST(EliminationTest, RefusesWhatItCannotEliminate) {
   DhChain chain;
   chain.links = {DhLink::Revolute(0.1, 0.5, 1), DhLink::Prismatic(0.2, 0.3, 0.4, Range{-1, 1}),

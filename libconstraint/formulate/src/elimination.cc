@@ -156,7 +156,34 @@ struct RightSideReduction {
   std::vector<std::array<double, 8>> rows;
   double eta = 0.0;
   std::optional<PairRecovery> recovery;
+  std::optional<TripleRecovery> triple_recovery;
 };
+
+// A constant's rotation part as intervals that hold the exact one (its radius).
+Quaternion<Interval> RotationPart(const LoopFactor& f) {
+  const Quaternion<double>& c = f.constant.real;
+  const Quaternion<double>& r = f.radius.real;
+  auto widened = [](double x, double e) { return Interval(x) + Interval(-e, e); };
+  return {widened(c.w, r.w), widened(c.x, r.x), widened(c.y, r.y), widened(c.z, r.z)};
+}
+
+// The right side of three angles as TripleRecovery takes it (its left side not yet set).
+TripleRecovery TripleRecoveryOf(const std::vector<LoopFactor>& right) {
+  TripleRecovery out;
+  Quaternion<Interval> between{Interval(1.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+  size_t angle = 0;
+  for (const LoopFactor& f : right) {
+    if (f.kind == LoopFactor::Kind::kConstant) {
+      between = between * RotationPart(f);
+    } else {
+      out.constants[angle] = between;
+      out.angles[angle++] = f.variable;
+      between = {Interval(1.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+    }
+  }
+  out.constants[3] = between;
+  return out;
+}
 
 StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& right, Monomial right_vars) {
   // The right side's constants are known within their radii, so the exact C_r lies
@@ -228,6 +255,8 @@ StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& righ
       out.recovery = std::move(recovery);
     }
   }
+  // SplitLoop has refused lengths, so three variables are three angles.
+  if (std::popcount(right_vars) == 3) out.triple_recovery = TripleRecoveryOf(right);
   const Eigen::MatrixXd q = qr.householderQ();
   const Eigen::MatrixXd q2 = q.rightCols(8 - rank);
   // At a solution, Q₂ᵀ L = c′ Q₂ᵀ C_r t_r, which vanishes only in exact arithmetic. Its
@@ -277,8 +306,10 @@ StatusOr<LoopReduction> ReduceLoop(const EquationSystem& full, const LoopElimina
   if (!right.ok()) return right.status();
   // The left side is expanded only now: a right side that spans every component (three
   // axes that do not meet) is refused before the larger expansion.
-  LoopReduction result{elimination, LoopClosure(split->left), {}, std::move(right->recovery)};
+  LoopReduction result{elimination, LoopClosure(split->left), {}, std::move(right->recovery),
+                       std::move(right->triple_recovery)};
   if (result.recovery) result.recovery->left = result.left;
+  if (result.triple_recovery) result.triple_recovery->left = result.left;
   StatusOr<std::vector<Equation>> equations = ReducedEquations(
       result.left.Expand(), result.left.ExpandMagnitudes(), result.left.ExpansionRounding(), right->rows, right->eta);
   if (!equations.ok()) return equations.status();
@@ -302,13 +333,15 @@ StatusOr<SlottedLoopReduction> SlottedLoopReduction::Create(const EquationSystem
   out.rows_ = std::move(right->rows);
   out.eta_ = right->eta;
   out.recovery_ = std::move(right->recovery);
+  out.triple_recovery_ = std::move(right->triple_recovery);
   return out;
 }
 
 StatusOr<LoopReduction> SlottedLoopReduction::Fill(const DualQuaternion<double>& value,
                                                   const DualQuaternion<double>& radius) const {
-  LoopReduction result{elimination_, left_.Loop(value, radius), {}, recovery_};
+  LoopReduction result{elimination_, left_.Loop(value, radius), {}, recovery_, triple_recovery_};
   if (result.recovery) result.recovery->left = result.left;
+  if (result.triple_recovery) result.triple_recovery->left = result.left;
   StatusOr<std::vector<Equation>> equations = ReducedEquations(
       left_.Expand(value), left_.ExpandMagnitudes(value, radius), left_.ExpansionRounding(), rows_, eta_);
   if (!equations.ok()) return equations.status();
@@ -349,8 +382,11 @@ StatusOr<EliminatedSystem> AssembleElimination(const EquationSystem& full,
     eliminations.push_back(r.elimination);
   }
   // Reduced numbering: the kept variables in order.
-  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated, std::move(eliminations), {}};
-  for (const LoopReduction& r : reductions) result.recoveries.push_back(r.recovery);
+  EliminatedSystem result{EquationSystem({}, {}, {}), {}, eliminated, std::move(eliminations), {}, {}};
+  for (const LoopReduction& r : reductions) {
+    result.recoveries.push_back(r.recovery);
+    result.triple_recoveries.push_back(r.triple_recovery);
+  }
   std::vector<int> index(static_cast<size_t>(full.num_variables()), -1);
   std::vector<Variable> kept_variables;
   for (int i = 0; i < full.num_variables(); ++i) {
@@ -427,7 +463,7 @@ StatusOr<EliminatedSystem> AssembleRedundantPairs(const EquationSystem& full,
   }
   EliminatedSystem result{EquationSystem(full.variables(), std::move(closures), std::move(equations),
                                          full.length_unit()),
-                          {}, 0, {}, {}};
+                          {}, 0, {}, {}, {}};
   for (int i = 0; i < full.num_variables(); ++i) result.kept.push_back(i);
   return result;
 }

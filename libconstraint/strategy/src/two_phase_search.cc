@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "constraint/algebra/interval.h"
+#include "constraint/algebra/rotation_triple.h"
 #include "constraint/search/krawczyk_contractor.h"
 #include "constraint/system/angle_chart.h"
 
@@ -65,6 +66,14 @@ std::optional<Interval> Ratio(Interval num, Interval den, bool negate) {
   return negate ? -(num / den) : num / den;
 }
 
+// The part of piece p that t allows (all of it when t is unbounded; none).
+std::optional<Piece> Narrowed(const Piece& p, const std::optional<Interval>& t) {
+  if (!t) return p;
+  const double lo = std::max(p.lo, t->lo()), hi = std::min(p.hi, t->hi());
+  if (!(lo <= hi)) return std::nullopt;
+  return Piece{lo, hi, p.far};
+}
+
 // Eq. 6.20 over a phase-1 box: v = C_r⁺ L(box) (widened by the pseudo-inverse's
 // defect) holds c′(1, t_a, t_b, t_a t_b) in the near charts, so t_a = v₁/v₀ = v₃/v₂ and,
 // in the far chart (t′ = −1/t), t′_a = −v₀/v₁ = −v₂/v₃; likewise for t_b. Each chart
@@ -89,17 +98,11 @@ void AppendRecoveredRoots(const Box& base, const PairRecovery& r, const std::vec
   const std::optional<Interval> a_far = Meet(Ratio(v[0], v[1], true), Ratio(v[2], v[3], true));
   const std::optional<Interval> b_near = Meet(Ratio(v[2], v[0], false), Ratio(v[3], v[1], false));
   const std::optional<Interval> b_far = Meet(Ratio(v[0], v[2], true), Ratio(v[1], v[3], true));
-  auto narrowed = [](const Piece& p, const std::optional<Interval>& t) -> std::optional<Piece> {
-    if (!t) return p;
-    const double lo = std::max(p.lo, t->lo()), hi = std::min(p.hi, t->hi());
-    if (!(lo <= hi)) return std::nullopt;
-    return Piece{lo, hi, p.far};
-  };
   for (const Piece& qa : pa) {
-    const std::optional<Piece> na = narrowed(qa, qa.far ? a_far : a_near);
+    const std::optional<Piece> na = Narrowed(qa, qa.far ? a_far : a_near);
     if (!na) continue;
     for (const Piece& qb : pb) {
-      const std::optional<Piece> nb = narrowed(qb, qb.far ? b_far : b_near);
+      const std::optional<Piece> nb = Narrowed(qb, qb.far ? b_far : b_near);
       if (!nb) continue;
       Box box = base;
       box.lo[r.a] = na->lo, box.hi[r.a] = na->hi;
@@ -111,22 +114,15 @@ void AppendRecoveredRoots(const Box& base, const PairRecovery& r, const std::vec
   }
 }
 
-// The phase-2 roots of one elimination on top of `base`: by Eq. 6.20 when it applies,
-// else every chart combination of the eliminated variables.
-void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial variables,
-                         const std::optional<PairRecovery>& recovery, std::vector<Box>* out) {
-  std::vector<int> dropped;
-  std::vector<std::vector<Piece>> pieces;
-  for (int i = 0; i < full.num_variables(); ++i) {
-    if (!(variables >> i & 1)) continue;
-    dropped.push_back(i);
-    pieces.push_back(DomainPieces(full.variables()[i]));
-  }
-  if (recovery) {
-    AppendRecoveredRoots(base, *recovery, pieces[0], pieces[1], out);
-  } else {
-    AppendCombinations(base, dropped, pieces, out);
-  }
+// The chart coordinate of an angle in the near chart, t = tan(θ/2) = sin θ / (1 + cos θ),
+// or in the far one, t′ = tan((θ − π)/2) = −sin θ / (1 − cos θ) (unbounded where the
+// denominator may vanish).
+std::optional<Interval> ChartCoordinate(const AngleEnclosure& e, bool far) {
+  if (e.free) return std::nullopt;
+  const Interval one(1.0);
+  const Interval den = far ? one - e.cos : one + e.cos;
+  if (!den.IsPositive()) return std::nullopt;
+  return far ? -(e.sin / den) : e.sin / den;
 }
 
 bool Intersect(const Box& a, const Box& b) {
@@ -143,6 +139,86 @@ bool Inside(const Box& inner, const Box& outer) {
     if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
   }
   return true;
+}
+
+// Adds `box` to `boxes` joined with every box it meets, through their hulls (a hull can
+// meet boxes the box alone did not), so that no two of `boxes` meet.
+void AddJoined(Box box, std::vector<Box>* boxes) {
+  bool grew = true;
+  while (grew) {
+    grew = false;
+    for (size_t i = 0; i < boxes->size(); ++i) {
+      const Box& other = (*boxes)[i];
+      if (!Intersect(other, box)) continue;
+      for (int k = 0; k < box.size(); ++k) {
+        box.lo[k] = std::min(box.lo[k], other.lo[k]);
+        box.hi[k] = std::max(box.hi[k], other.hi[k]);
+      }
+      boxes->erase(boxes->begin() + static_cast<std::ptrdiff_t>(i));
+      grew = true;
+      break;
+    }
+  }
+  boxes->push_back(std::move(box));
+}
+
+// The closed form of a wrist (TripleRecovery) over a phase-1 box: each root of the
+// rotation's equations becomes the chart pieces its angles allow, and boxes that meet
+// are joined, so one solution is never searched twice. Without a closed form (parallel
+// axes, or the left side's rotation may vanish), every chart combination.
+void AppendWristRoots(const EquationSystem& full, const Box& base, const TripleRecovery& r,
+                      std::vector<Box>* out) {
+  std::vector<Interval> x(base.lo.size(), Interval(0.0));
+  for (size_t i = 0; i < x.size(); ++i) x[i] = Interval(base.lo[i], base.hi[i]);
+  const Quaternion<Interval> l = r.left.Evaluate<Interval>(x, base.far_charts).real;
+  // c₀ R′ c₃ ∝ l̄ with R′ = r_z c₁ r_z c₂ r_z, so R′ ∝ c̄₀ l̄ c̄₃.
+  const Quaternion<Interval> h = r.constants[0].Conjugate() * l.Conjugate() * r.constants[3].Conjugate();
+  const auto roots = EncloseRotationTriple(r.constants[1], r.constants[2], h);
+  std::array<std::vector<Piece>, 3> pieces;
+  for (int k = 0; k < 3; ++k) pieces[k] = DomainPieces(full.variables()[r.angles[k]]);
+  if (!roots) {
+    const std::vector<int> dropped(r.angles.begin(), r.angles.end());
+    AppendCombinations(base, dropped, {pieces.begin(), pieces.end()}, out);
+    return;
+  }
+  std::vector<Box> boxes;
+  for (const std::array<AngleEnclosure, 3>& root : *roots) {
+    std::array<std::vector<Piece>, 3> allowed;
+    for (int k = 0; k < 3; ++k) {
+      for (const Piece& p : pieces[k]) {
+        if (const std::optional<Piece> n = Narrowed(p, ChartCoordinate(root[k], p.far))) allowed[k].push_back(*n);
+      }
+    }
+    const std::vector<int> dropped(r.angles.begin(), r.angles.end());
+    if (std::any_of(allowed.begin(), allowed.end(), [](const auto& a) { return a.empty(); })) continue;
+    AppendCombinations(base, dropped, {allowed.begin(), allowed.end()}, &boxes);
+  }
+  std::vector<Box> joined;
+  for (Box& box : boxes) AddJoined(std::move(box), &joined);
+  for (Box& box : joined) out->push_back(std::move(box));
+}
+
+// The phase-2 roots of one elimination on top of `base`: by Eq. 6.20 or a wrist's closed
+// form when one applies, else every chart combination of the eliminated variables.
+void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial variables,
+                         const std::optional<PairRecovery>& recovery,
+                         const std::optional<TripleRecovery>& triple, std::vector<Box>* out) {
+  if (triple) {
+    AppendWristRoots(full, base, *triple, out);
+    return;
+  }
+  std::vector<int> dropped;
+  std::vector<std::vector<Piece>> pieces;
+  for (int i = 0; i < full.num_variables(); ++i) {
+    if (!(variables >> i & 1)) continue;
+    dropped.push_back(i);
+    pieces.push_back(DomainPieces(full.variables()[i]));
+  }
+  if (recovery) {
+    AppendRecoveredRoots(base, *recovery, pieces[0], pieces[1], out);
+  } else {
+    AppendCombinations(base, dropped, pieces, out);
+  }
 }
 
 // The phase-1 boxes as phase 2 starts from them: each narrowed by Krawczyk's operator on
@@ -174,21 +250,7 @@ std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::ve
       kept.push_back(std::move(box));
       continue;
     }
-    bool joined = true;
-    while (joined) {  // a hull can meet boxes that the narrowed box alone did not
-      joined = false;
-      for (size_t i = 0; i < narrowed.size(); ++i) {
-        if (!Intersect(narrowed[i], box)) continue;
-        for (int k = 0; k < box.size(); ++k) {
-          box.lo[k] = std::min(box.lo[k], narrowed[i].lo[k]);
-          box.hi[k] = std::max(box.hi[k], narrowed[i].hi[k]);
-        }
-        narrowed.erase(narrowed.begin() + static_cast<std::ptrdiff_t>(i));
-        joined = true;
-        break;
-      }
-    }
-    narrowed.push_back(std::move(box));
+    AddJoined(std::move(box), &narrowed);
   }
   for (Box& box : narrowed) {
     if (std::none_of(kept.begin(), kept.end(), [&](const Box& k) { return Inside(box, k); })) {
@@ -268,7 +330,8 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       })) {
     std::vector<Box> roots;
     for (const Box& base : bases) {
-      AppendPhaseTwoRoots(full, base, eliminated.eliminated, eliminated.recoveries[0], &roots);
+      AppendPhaseTwoRoots(full, base, eliminated.eliminated, eliminated.recoveries[0],
+                          eliminated.triple_recoveries[0], &roots);
     }
     SolverOptions one = options;
     one.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
@@ -310,7 +373,8 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       stage(&loop_options);
       if (ended) continue;
       std::vector<Box> roots;
-      AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g], &roots);
+      AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g],
+                          eliminated.triple_recoveries[g], &roots);
       if (roots.empty()) continue;
       SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
       stats.AddCounts(loop_search.summary);

@@ -54,6 +54,11 @@ class Interval {
     const double q1 = a.lo_ / b.lo_, q2 = a.lo_ / b.hi_, q3 = a.hi_ / b.lo_, q4 = a.hi_ / b.hi_;
     return {Down(std::min({q1, q2, q3, q4})), Up(std::max({q1, q2, q3, q4}))};
   }
+  /// The square root of the interval's nonnegative part (sqrt is correctly rounded).
+  /// @pre hi ≥ 0.
+  friend Interval Sqrt(Interval a) {
+    return {std::max(0.0, Down(std::sqrt(std::max(0.0, a.lo_)))), Up(std::sqrt(a.hi_))};
+  }
   Interval& operator+=(Interval b) { return *this = *this + b; }
   Interval& operator-=(Interval b) { return *this = *this - b; }
   Interval& operator*=(Interval b) { return *this = *this * b; }

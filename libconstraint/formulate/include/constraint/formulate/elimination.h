@@ -5,7 +5,9 @@
 #include <optional>
 #include <vector>
 
+#include "constraint/algebra/interval.h"
 #include "constraint/algebra/multi_affine_polynomial.h"
+#include "constraint/algebra/quaternion.h"
 
 #include "constraint/system/constant_slot.h"
 #include "constraint/system/equation_system.h"
@@ -44,6 +46,20 @@ struct PairRecovery {
   double inverse_error = 0.0;
 };
 
+/// Phase 2 of a loop that loses three angles (a spherical wrist: the planner eliminates
+/// three only where their axes meet). The right side's rotation is
+/// c₀ r_z(θ₀) c₁ r_z(θ₁) c₂ r_z(θ₂) c₃, and it equals that of the left side's conjugate
+/// up to scale; over a phase-1 box the three angles follow in closed form
+/// (EncloseRotationTriple), so phase 2 starts from narrow boxes instead of every chart
+/// combination (docs/ARCHITECTURE.md, "Phase 2 of a wrist").
+struct TripleRecovery {
+  LoopClosure left;  ///< The left side, in full-system variables.
+  std::array<int, 3> angles{};  ///< Full-system indices, in the right side's order.
+  /// c₀ … c₃: the rotation parts of the constants around the angles (products of the
+  /// factors between them, 1 where there are none), enclosing the exact ones.
+  std::array<Quaternion<Interval>, 4> constants{};
+};
+
 /// A system with some variables eliminated (thesis §6.1), and the way back.
 struct EliminatedSystem {
   /// Necessary conditions in the kept variables only: every solution of the full
@@ -55,6 +71,8 @@ struct EliminatedSystem {
   std::vector<LoopElimination> eliminations;
   /// Per elimination, Eq. 6.20's recovery when it applies (two angles, R full rank).
   std::vector<std::optional<PairRecovery>> recoveries;
+  /// Per elimination, the closed form of three eliminated angles when it applies.
+  std::vector<std::optional<TripleRecovery>> triple_recoveries;
 };
 
 /// One loop's share of an elimination: the loop's left side L and the equations
@@ -67,6 +85,7 @@ struct LoopReduction {
   LoopClosure left;
   std::vector<Equation> equations;
   std::optional<PairRecovery> recovery;  ///< Eq. 6.20, when it applies.
+  std::optional<TripleRecovery> triple_recovery;  ///< Three angles' closed form, when it applies.
 };
 
 /// Reduces one loop as EliminateVariables does, with the same errors.
@@ -94,6 +113,7 @@ class SlottedLoopReduction {
   std::vector<std::array<double, 8>> rows_;  ///< Q₂ᵀ, one weight per component.
   double eta_ = 0.0;                         ///< Their residue, in unit roundoffs.
   std::optional<PairRecovery> recovery_;     ///< Its left side set by Fill.
+  std::optional<TripleRecovery> triple_recovery_;  ///< Likewise.
 };
 
 /// The system EliminateVariables returns for these loops' reductions (one per loop, in

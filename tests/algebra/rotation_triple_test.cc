@@ -1,0 +1,120 @@
+#include "constraint/algebra/rotation_triple.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace constraint {
+namespace {
+
+using Q = Quaternion<Interval>;
+
+Q Point(double w, double x, double y, double z) { return {Interval(w), Interval(x), Interval(y), Interval(z)}; }
+
+Q TurnZ(double theta) { return Point(std::cos(theta / 2), 0, 0, std::sin(theta / 2)); }
+Q TurnX(double alpha) { return Point(std::cos(alpha / 2), std::sin(alpha / 2), 0, 0); }
+
+Q Widened(const Q& q, double e) {
+  const Interval w(-e, e);
+  return {q.w + w, q.x + w, q.y + w, q.z + w};
+}
+
+Q RandomRotation(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  double q[4], norm = 0;
+  for (double& c : q) c = n(rng), norm += c * c;
+  norm = std::sqrt(norm);
+  return Point(q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm);
+}
+
+bool Meets(Interval a, double x, double tolerance) { return a.lo() - tolerance <= x && x <= a.hi() + tolerance; }
+
+bool Holds(const AngleEnclosure& e, double theta) {
+  // θ's own cosine and sine are within an ulp of these; the enclosure is wider.
+  return e.free || (Meets(e.cos, std::cos(theta), 1e-15) && Meets(e.sin, std::sin(theta), 1e-15));
+}
+
+// 4×4 matrices are not needed here: a rotation's angle triple is checked by turning
+// the axes back, independently of the closed form, in quaternions of doubles.
+double Mid(Interval x) { return x.mid(); }
+
+TEST(RotationTripleTest, EveryPlantedTripleIsEnclosedByOneRoot) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  int two_roots = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Q k1 = RandomRotation(rng), k2 = RandomRotation(rng);
+    const double a = angle(rng), b = angle(rng), c = angle(rng);
+    const double width = trial % 2 ? 0.0 : 1e-9;  // a phase-1 box's spread, or a point
+    const Q h = Widened(TurnZ(a) * k1 * TurnZ(b) * k2 * TurnZ(c), width);
+    const auto roots = EncloseRotationTriple(k1, k2, h);
+    ASSERT_TRUE(roots.has_value()) << trial;
+    ASSERT_LE(roots->size(), 2u);
+    two_roots += roots->size() == 2;
+    bool held = false;
+    for (const auto& root : *roots) held |= Holds(root[0], a) && Holds(root[1], b) && Holds(root[2], c);
+    EXPECT_TRUE(held) << "trial " << trial << ": a " << a << " b " << b << " c " << c;
+    // Every root is a solution: its middle values turn k1, k2 into h (up to sign).
+    for (const auto& root : *roots) {
+      if (root[0].free || root[2].free) continue;
+      const double ra = std::atan2(Mid(root[0].sin), Mid(root[0].cos));
+      const double rb = std::atan2(Mid(root[1].sin), Mid(root[1].cos));
+      const double rc = std::atan2(Mid(root[2].sin), Mid(root[2].cos));
+      const Q back = TurnZ(ra) * k1 * TurnZ(rb) * k2 * TurnZ(rc);
+      const double dot = Mid(back.w) * Mid(h.w) + Mid(back.x) * Mid(h.x) + Mid(back.y) * Mid(h.y) +
+                         Mid(back.z) * Mid(h.z);
+      EXPECT_NEAR(std::abs(dot), 1.0, 1e-6) << trial;
+    }
+  }
+  EXPECT_GT(two_roots, 1900);  // two wrist solutions, except near the singular ones
+}
+
+TEST(RotationTripleTest, AWideTargetStillHoldsItsTriple) {
+  // Constants known within 1e-6 and a target spread over 1e-4: the enclosures widen
+  // but never lose the triple.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Q k1 = RandomRotation(rng), k2 = RandomRotation(rng);
+    const double a = angle(rng), b = angle(rng), c = angle(rng);
+    const Q h = Widened(TurnZ(a) * k1 * TurnZ(b) * k2 * TurnZ(c), 1e-4);
+    const auto roots = EncloseRotationTriple(Widened(k1, 1e-6), Widened(k2, 1e-6), h);
+    if (!roots) continue;  // allowed: h may then be too wide to bound anything
+    bool held = false;
+    for (const auto& root : *roots) held |= Holds(root[0], a) && Holds(root[1], b) && Holds(root[2], c);
+    EXPECT_TRUE(held) << trial;
+  }
+}
+
+TEST(RotationTripleTest, ASingularWristFreesItsOuterAngles) {
+  // Twists of ±90°: with b = 0 the outer axes line up, and only a + c is fixed.
+  const Q k1 = TurnX(M_PI / 2), k2 = TurnX(-M_PI / 2);
+  const Q h = TurnZ(0.3) * k1 * TurnZ(0.0) * k2 * TurnZ(0.4);
+  const auto roots = EncloseRotationTriple(k1, k2, h);
+  ASSERT_TRUE(roots.has_value());
+  ASSERT_EQ(roots->size(), 1u);  // the two roots of b meet at 0
+  EXPECT_TRUE(Holds((*roots)[0][1], 0.0));
+  EXPECT_TRUE((*roots)[0][0].free);
+  EXPECT_TRUE((*roots)[0][2].free);
+}
+
+TEST(RotationTripleTest, AnUnreachableTiltHasNoRoot) {
+  // Twists of 0.3 rad each: a's and c's axes stay within 0.6 rad of each other, so a
+  // target that tilts c's axis by 1.5 rad from a's has no triple.
+  const Q k = TurnX(0.3);
+  const auto roots = EncloseRotationTriple(k, k, TurnX(1.5));
+  ASSERT_TRUE(roots.has_value());
+  EXPECT_TRUE(roots->empty());
+}
+
+TEST(RotationTripleTest, AMiddleAxisParallelToAnOuterOneHasNoClosedForm) {
+  std::mt19937 rng(3);
+  const Q k = RandomRotation(rng);
+  EXPECT_FALSE(EncloseRotationTriple(TurnZ(0.7), k, k).has_value());
+  EXPECT_FALSE(EncloseRotationTriple(k, Point(0, 1, 0, 0) * TurnZ(0.2), k).has_value());  // z to −z
+  EXPECT_FALSE(EncloseRotationTriple(k, k, Point(0, 0, 0, 0)).has_value());
+}
+
+}  // namespace
+}  // namespace constraint
