@@ -116,5 +116,66 @@ TEST(RotationTripleTest, AMiddleAxisParallelToAnOuterOneHasNoClosedForm) {
   EXPECT_FALSE(EncloseRotationTriple(k, k, Point(0, 0, 0, 0)).has_value());
 }
 
+using D = DualQuaternion<Interval>;
+
+// A rigid motion: rotation q, then translation (x, y, z): q + ε ½ p q.
+D Motion(const Q& q, double x, double y, double z) {
+  const Q p{Interval(0.0), Interval(x), Interval(y), Interval(z)};
+  const Q half{Interval(0.5), Interval(0.0), Interval(0.0), Interval(0.0)};
+  return {q, half * p * q};
+}
+
+D Turn(double theta) { return {TurnZ(theta), Q{}}; }
+
+D WidenedMotion(const D& g, double e) { return {Widened(g.real, e), Widened(g.dual, e)}; }
+
+TEST(RotationTripleTest, EveryPlantedPlanarTripleIsEnclosedByOneRoot) {
+  // Three parallel axes: links turning about z by a constant, with lengths across the
+  // axes and offsets along them; the target is the chain's motion (within 1e-9, or not).
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), length(-2, 2);
+  int two_roots = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const D k1 = Motion(TurnZ(angle(rng)), length(rng), length(rng), length(rng));
+    const D k2 = Motion(TurnZ(angle(rng)), length(rng), length(rng), length(rng));
+    const double a = angle(rng), b = angle(rng), c = angle(rng);
+    const D h = WidenedMotion(Turn(a) * k1 * Turn(b) * k2 * Turn(c), trial % 2 ? 0.0 : 1e-9);
+    const auto roots = EncloseParallelTriple(k1, k2, h);
+    ASSERT_TRUE(roots.has_value()) << trial;
+    ASSERT_LE(roots->size(), 2u);
+    two_roots += roots->size() == 2;
+    bool held = false;
+    for (const auto& root : *roots) held |= Holds(root[0], a) && Holds(root[1], b) && Holds(root[2], c);
+    EXPECT_TRUE(held) << "trial " << trial << ": a " << a << " b " << b << " c " << c;
+    for (const auto& root : *roots) {  // every root is a solution: it closes the chain
+      if (root[0].free || root[2].free) continue;
+      const double ra = std::atan2(Mid(root[0].sin), Mid(root[0].cos));
+      const double rb = std::atan2(Mid(root[1].sin), Mid(root[1].cos));
+      const double rc = std::atan2(Mid(root[2].sin), Mid(root[2].cos));
+      const D back = Turn(ra) * k1 * Turn(rb) * k2 * Turn(rc);
+      double dot = 0;  // the same motion is ±back
+      for (int i = 0; i < 4; ++i) dot += Mid(back.component(i)) * Mid(h.component(i));
+      const double sign = dot < 0 ? -1.0 : 1.0;
+      for (int i = 0; i < 8; ++i) EXPECT_NEAR(sign * Mid(back.component(i)), Mid(h.component(i)), 1e-5) << trial;
+    }
+  }
+  EXPECT_GT(two_roots, 1900);  // elbow up and down, except near the stretched ones
+}
+
+TEST(RotationTripleTest, APlanarTripleNeedsExactlyParallelAxesAndLengths) {
+  const D k = Motion(TurnZ(0.4), 1.0, 0.5, 0.2);
+  const D h = Turn(0.1) * k * Turn(0.2) * k * Turn(0.3);
+  EXPECT_TRUE(EncloseParallelTriple(k, k, h).has_value());
+  const D tilted = Motion(TurnX(1e-9) * TurnZ(0.4), 1.0, 0.5, 0.2);  // not about z exactly
+  EXPECT_FALSE(EncloseParallelTriple(tilted, k, h).has_value());
+  const D along = Motion(TurnZ(0.4), 0.0, 0.0, 0.7);  // no length across the axes
+  EXPECT_FALSE(EncloseParallelTriple(along, k, Turn(0.1) * along * Turn(0.2) * k * Turn(0.3)).has_value());
+  // Out of reach: links of lengths 1 and 1 cannot put c's axis 3 away from a's.
+  const D unit = Motion(TurnZ(0.0), 1.0, 0.0, 0.0);
+  const auto none = EncloseParallelTriple(unit, unit, Motion(TurnZ(0.5), 3.0, 0.0, 0.0));
+  ASSERT_TRUE(none.has_value());
+  EXPECT_TRUE(none->empty());
+}
+
 }  // namespace
 }  // namespace constraint

@@ -159,26 +159,29 @@ struct RightSideReduction {
   std::optional<TripleRecovery> triple_recovery;
 };
 
-// A constant's rotation part as intervals that hold the exact one (its radius).
-Quaternion<Interval> RotationPart(const LoopFactor& f) {
-  const Quaternion<double>& c = f.constant.real;
-  const Quaternion<double>& r = f.radius.real;
-  auto widened = [](double x, double e) { return Interval(x) + Interval(-e, e); };
-  return {widened(c.w, r.w), widened(c.x, r.x), widened(c.y, r.y), widened(c.z, r.z)};
+// A constant as intervals that hold the exact one (its radius).
+DualQuaternion<Interval> Enclosure(const LoopFactor& f) {
+  DualQuaternion<Interval> out;
+  for (int c = 0; c < 8; ++c) {
+    const double e = f.radius.component(c);
+    out.component(c) = Interval(f.constant.component(c)) + Interval(-e, e);
+  }
+  return out;
 }
 
 // The right side of three angles as TripleRecovery takes it (its left side not yet set).
 TripleRecovery TripleRecoveryOf(const std::vector<LoopFactor>& right) {
   TripleRecovery out;
-  Quaternion<Interval> between{Interval(1.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+  const DualQuaternion<Interval> one{{Interval(1.0), Interval(0.0), Interval(0.0), Interval(0.0)}, {}};
+  DualQuaternion<Interval> between = one;
   size_t angle = 0;
   for (const LoopFactor& f : right) {
     if (f.kind == LoopFactor::Kind::kConstant) {
-      between = between * RotationPart(f);
+      between = between * Enclosure(f);
     } else {
       out.constants[angle] = between;
       out.angles[angle++] = f.variable;
-      between = {Interval(1.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+      between = one;
     }
   }
   out.constants[3] = between;

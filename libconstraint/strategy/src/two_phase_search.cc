@@ -162,18 +162,19 @@ void AddJoined(Box box, std::vector<Box>* boxes) {
   boxes->push_back(std::move(box));
 }
 
-// The closed form of a wrist (TripleRecovery) over a phase-1 box: each root of the
-// rotation's equations becomes the chart pieces its angles allow, and boxes that meet
-// are joined, so one solution is never searched twice. Without a closed form (parallel
-// axes, or the left side's rotation may vanish), every chart combination.
+// The closed form of three angles (TripleRecovery) over a phase-1 box, for axes through
+// one point or parallel ones: each root becomes the chart pieces its angles allow, and
+// boxes that meet are joined, so one solution is never searched twice. Without a closed
+// form (other axes, a link without length, L may vanish), every chart combination.
 void AppendWristRoots(const EquationSystem& full, const Box& base, const TripleRecovery& r,
                       std::vector<Box>* out) {
   std::vector<Interval> x(base.lo.size(), Interval(0.0));
   for (size_t i = 0; i < x.size(); ++i) x[i] = Interval(base.lo[i], base.hi[i]);
-  const Quaternion<Interval> l = r.left.Evaluate<Interval>(x, base.far_charts).real;
-  // c₀ R′ c₃ ∝ l̄ with R′ = r_z c₁ r_z c₂ r_z, so R′ ∝ c̄₀ l̄ c̄₃.
-  const Quaternion<Interval> h = r.constants[0].Conjugate() * l.Conjugate() * r.constants[3].Conjugate();
-  const auto roots = EncloseRotationTriple(r.constants[1], r.constants[2], h);
+  const DualQuaternion<Interval> l = r.left.Evaluate<Interval>(x, base.far_charts);
+  // c₀ R′ c₃ ∝ l̄ with R′ = r_z c₁ r_z c₂ r_z, so R′ ∝ c̄₀ l̄ c̄₃ (rigid motions: c̄ ∝ c⁻¹).
+  const DualQuaternion<Interval> h = r.constants[0].Conjugate() * l.Conjugate() * r.constants[3].Conjugate();
+  auto roots = EncloseRotationTriple(r.constants[1].real, r.constants[2].real, h.real);
+  if (!roots) roots = EncloseParallelTriple(r.constants[1], r.constants[2], h);
   std::array<std::vector<Piece>, 3> pieces;
   for (int k = 0; k < 3; ++k) pieces[k] = DomainPieces(full.variables()[r.angles[k]]);
   if (!roots) {

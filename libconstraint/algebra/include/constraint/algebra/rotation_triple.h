@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "constraint/algebra/dual_quaternion.h"
 #include "constraint/algebra/interval.h"
 #include "constraint/algebra/quaternion.h"
 
@@ -32,6 +33,18 @@ struct AngleEnclosure {
 std::optional<std::vector<std::array<AngleEnclosure, 3>>> EncloseRotationTriple(const Quaternion<Interval>& k1,
                                                                                 const Quaternion<Interval>& k2,
                                                                                 const Quaternion<Interval>& h);
+
+/// The same for three parallel axes (a planar 3R chain, UR5's shoulder, elbow and wrist
+/// 1), r_z(a) k₁ r_z(b) k₂ r_z(c) = h as rigid motions: b from the distance of c's axis to
+/// a's, a from where c's axis goes, c from the rotation that is left. k₁, k₂ and h are
+/// taken within their intervals and on the Study quadric (h need not be unit).
+/// - std::nullopt unless k₁ and k₂ turn about z exactly (their rotations' x and y
+///   components exact zeros), where a link has no length across the axes, or where h's
+///   rotation may be zero.
+/// - Otherwise as EncloseRotationTriple; a is free where c's axis may be a's (the chain
+///   folded onto its first axis).
+std::optional<std::vector<std::array<AngleEnclosure, 3>>> EncloseParallelTriple(
+    const DualQuaternion<Interval>& k1, const DualQuaternion<Interval>& k2, const DualQuaternion<Interval>& h);
 
 }  // namespace constraint
 

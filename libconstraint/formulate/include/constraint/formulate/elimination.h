@@ -46,18 +46,18 @@ struct PairRecovery {
   double inverse_error = 0.0;
 };
 
-/// Phase 2 of a loop that loses three angles (a spherical wrist: the planner eliminates
-/// three only where their axes meet). The right side's rotation is
-/// c₀ r_z(θ₀) c₁ r_z(θ₁) c₂ r_z(θ₂) c₃, and it equals that of the left side's conjugate
-/// up to scale; over a phase-1 box the three angles follow in closed form
-/// (EncloseRotationTriple), so phase 2 starts from narrow boxes instead of every chart
-/// combination (docs/ARCHITECTURE.md, "Phase 2 of a wrist").
+/// Phase 2 of a loop that loses three angles: a spherical wrist or joint (the planner
+/// eliminates three only where their axes meet), or three parallel axes. The right side
+/// is c₀ r_z(θ₀) c₁ r_z(θ₁) c₂ r_z(θ₂) c₃, and it equals the left side's conjugate up to
+/// scale; over a phase-1 box the three angles follow in closed form
+/// (EncloseRotationTriple, EncloseParallelTriple), so phase 2 starts from narrow boxes
+/// instead of every chart combination (docs/ARCHITECTURE.md, "Phase 2 of a wrist").
 struct TripleRecovery {
   LoopClosure left;  ///< The left side, in full-system variables.
   std::array<int, 3> angles{};  ///< Full-system indices, in the right side's order.
-  /// c₀ … c₃: the rotation parts of the constants around the angles (products of the
-  /// factors between them, 1 where there are none), enclosing the exact ones.
-  std::array<Quaternion<Interval>, 4> constants{};
+  /// c₀ … c₃: the constants around the angles (products of the factors between them, 1
+  /// where there are none), enclosing the exact ones.
+  std::array<DualQuaternion<Interval>, 4> constants{};
 };
 
 /// A system with some variables eliminated (thesis §6.1), and the way back.
