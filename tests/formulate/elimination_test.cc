@@ -149,6 +149,41 @@ TEST(EliminationTest, RandomWristsFromTheirClosedFormAgreeWithEveryChart) {
   }
 }
 
+// Arms with three parallel axes (θ2, θ3, θ4 with α₂ = α₃ = 0, as UR5's), likewise
+// (without the plain search, which takes seconds on them).
+TEST(EliminationTest, RandomParallelTriplesFromTheirClosedFormAgreeWithEveryChart) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 6; ++trial) {
+    DhChain chain;
+    chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    chain.links.push_back(DhLink::Revolute(u(rng), 0.0, 2 * u(rng)));
+    chain.links.push_back(DhLink::Revolute(u(rng), 0.0, 2 * u(rng)));
+    for (int i = 0; i < 3; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    std::vector<double> q;
+    for (int i = 0; i < 6; ++i) q.push_back(3 * u(rng));
+    chain.target = ForwardKinematics(chain, q);
+
+    const EquationSystem full = BuildDhSystem(chain);
+    StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, Mask({1, 2, 3}));
+    ASSERT_TRUE(e.ok());
+    ASSERT_TRUE(e->triple_recoveries[0].has_value());
+    AnalysisOptions analysis;
+    analysis.closure_residual = [&](std::span<const double> x) { return ClosureResidual(chain, x); };
+    Compared c;
+    c.phases = SolveTwoPhase(full, *e, SolverOptions{});
+    c.eliminated = AnalyzeSolutions(full, c.phases.full, analysis);
+    e->triple_recoveries[0].reset();  // every chart combination of the wrist instead
+    const TwoPhaseResult combinations = SolveTwoPhase(full, *e, SolverOptions{});
+    c.plain = AnalyzeSolutions(full, combinations.full, analysis);
+    ExpectSameSolutions(c);
+    bool posed = false;
+    for (const Solution& s : c.eliminated.solutions) posed |= AngleDistance(s.values, q) < 1e-7;
+    EXPECT_TRUE(posed) << "trial " << trial;
+    EXPECT_LT(c.phases.full.summary.processed_boxes, combinations.full.summary.processed_boxes);
+  }
+}
+
 TEST(EliminationTest, RefusesWhatItCannotEliminate) {
   DhChain chain;
   chain.links = {DhLink::Revolute(0.1, 0.5, 1), DhLink::Prismatic(0.2, 0.3, 0.4, Range{-1, 1}),
