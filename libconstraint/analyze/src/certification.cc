@@ -9,6 +9,11 @@
 #include "constraint/search/krawczyk.h"
 
 namespace constraint {
+namespace {
+
+constexpr double kUnit = 0x1p-53;  // the unit roundoff of double
+
+}  // namespace
 
 Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
                         const std::vector<double>& x) {
@@ -91,6 +96,8 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   }
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
   std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
+  std::vector<double> mid(n), rad(n);  // one corner's f, as midpoints and radii
+  const double gamma_n = n * kUnit / (1 - n * kUnit);
   for (double radius = first_radius; radius <= 1e-4; radius *= 10) {
     Box box;
     box.far_charts = far_charts;
@@ -113,27 +120,43 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
       std::vector<Interval> lo(box.lo.begin(), box.lo.end()), hi(box.hi.begin(), box.hi.end());
       loop_corners[l] = system.loops()[l].EvaluateCorners<Interval>(lo, hi, far_charts);
     }
+    bool finite = true;
     for (int c = 0; c < (1 << n); ++c) {
       for (int r = 0; r < n; ++r) {
         const Equation& eq = system.equations()[primary[r]];
         const std::vector<int>& vars = loop_variables[eq.loop];
         int local = 0;
         for (size_t a = 0; a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
-        f[r] = loop_corners[eq.loop][static_cast<size_t>(local)].component(eq.component);
+        const Interval& v = loop_corners[eq.loop][static_cast<size_t>(local)].component(eq.component);
+        mid[r] = 0.5 * (v.lo() + v.hi());
+        rad[r] = std::max(mid[r] - v.lo(), v.hi() - mid[r]);
       }
       for (int i = 0; i < n; ++i) {
-        Interval sum(0.0);
-        for (int r = 0; r < n; ++r) sum += Interval(precondition(i, r)) * f[r];
+        // G_i = Σ P(i, r) f_r in midpoint-radius form: the sum over the midpoints in
+        // double lies within γₙ Σ|P||mid| of the exact one (a dot product of n terms),
+        // and the radii add Σ|P| rad. The bound's own roundings (nonnegative terms, at
+        // most 21 of them: below 10⁻¹⁴ relative) and those of sum ± bound (2u of each)
+        // are added on top, so [lo, hi] holds G_i at every point of the corner's f.
+        double sum = 0.0, bound = 0.0;
+        for (int r = 0; r < n; ++r) {
+          const double p = precondition(i, r);
+          sum += p * mid[r];
+          bound += std::abs(p) * (rad[r] + gamma_n * std::abs(mid[r]));
+        }
+        bound = bound * (1 + 1e-14) + 0x1p-1070;
+        bound += 2 * kUnit * (std::abs(sum) + bound);
+        finite = finite && std::isfinite(sum) && std::isfinite(bound);
+        const double lo = sum - bound, hi = sum + bound;
         if ((c >> i) & 1) {
-          hi_face_min[i] = std::min(hi_face_min[i], sum.lo());
-          hi_face_max[i] = std::max(hi_face_max[i], sum.hi());
+          hi_face_min[i] = std::min(hi_face_min[i], lo);
+          hi_face_max[i] = std::max(hi_face_max[i], hi);
         } else {
-          lo_face_min[i] = std::min(lo_face_min[i], sum.lo());
-          lo_face_max[i] = std::max(lo_face_max[i], sum.hi());
+          lo_face_min[i] = std::min(lo_face_min[i], lo);
+          lo_face_max[i] = std::max(lo_face_max[i], hi);
         }
       }
     }
-    bool holds = true;
+    bool holds = finite;
     for (int i = 0; i < n && holds; ++i) {
       const bool increasing = lo_face_max[i] < 0 && hi_face_min[i] > 0;
       const bool decreasing = lo_face_min[i] > 0 && hi_face_max[i] < 0;
