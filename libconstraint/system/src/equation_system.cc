@@ -12,11 +12,17 @@ namespace {
 // Every far-chart angle of the equation's loop flips, including those the polynomial
 // does not contain: the loop product carries the factor cos(θ/2) of each of its
 // angles, so an f₀ free of t is −t'·f₀ in the far chart (zero at θ = π), not f₀.
-MultiAffinePolynomial FlipCharts(MultiAffinePolynomial p, Monomial far_charts) {
-  for (Monomial m = far_charts; m != 0; m &= m - 1) {
-    p = p.FlipChart(std::countr_zero(m));
+// All at once (MultiAffinePolynomial::FlipChart's rule for each): a term's far-chart
+// variables leave it, the absent ones join it, each joining one flipping the sign.
+MultiAffinePolynomial FlipCharts(const MultiAffinePolynomial& p, Monomial far_charts) {
+  if (far_charts == 0) return p;
+  std::vector<MultiAffinePolynomial::Term> out;
+  out.reserve(p.terms().size());
+  for (const MultiAffinePolynomial::Term& t : p.terms()) {
+    const bool negate = std::popcount(far_charts & ~t.monomial) & 1;
+    out.push_back({t.monomial ^ far_charts, negate ? -t.coefficient : t.coefficient});
   }
-  return p;
+  return MultiAffinePolynomial::FromTerms(std::move(out));
 }
 
 }  // namespace
