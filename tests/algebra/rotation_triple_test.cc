@@ -35,9 +35,18 @@ bool Holds(const AngleEnclosure& e, double theta) {
   return e.free || (Meets(e.cos, std::cos(theta), 1e-15) && Meets(e.sin, std::sin(theta), 1e-15));
 }
 
-// 4×4 matrices are not needed here: a rotation's angle triple is checked by turning
-// the axes back, independently of the closed form, in quaternions of doubles.
+bool OneRootHolds(const std::vector<std::array<AngleEnclosure, 3>>& roots, double a, double b, double c) {
+  for (const auto& root : roots) {
+    if (Holds(root[0], a) && Holds(root[1], b) && Holds(root[2], c)) return true;
+  }
+  return false;
+}
+
+// A root is checked independently of the closed form: its middle angles, composed in
+// quaternions of doubles, must give the target back.
 double Mid(Interval x) { return x.mid(); }
+
+double MidAngle(const AngleEnclosure& e) { return std::atan2(Mid(e.sin), Mid(e.cos)); }
 
 TEST(RotationTripleTest, EveryPlantedTripleIsEnclosedByOneRoot) {
   std::mt19937 rng(11);
@@ -52,15 +61,11 @@ TEST(RotationTripleTest, EveryPlantedTripleIsEnclosedByOneRoot) {
     ASSERT_TRUE(roots.has_value()) << trial;
     ASSERT_LE(roots->size(), 2u);
     two_roots += roots->size() == 2;
-    bool held = false;
-    for (const auto& root : *roots) held |= Holds(root[0], a) && Holds(root[1], b) && Holds(root[2], c);
-    EXPECT_TRUE(held) << "trial " << trial << ": a " << a << " b " << b << " c " << c;
+    EXPECT_TRUE(OneRootHolds(*roots, a, b, c)) << "trial " << trial << ": a " << a << " b " << b << " c " << c;
     // Every root is a solution: its middle values turn k1, k2 into h (up to sign).
     for (const auto& root : *roots) {
       if (root[0].free || root[2].free) continue;
-      const double ra = std::atan2(Mid(root[0].sin), Mid(root[0].cos));
-      const double rb = std::atan2(Mid(root[1].sin), Mid(root[1].cos));
-      const double rc = std::atan2(Mid(root[2].sin), Mid(root[2].cos));
+      const double ra = MidAngle(root[0]), rb = MidAngle(root[1]), rc = MidAngle(root[2]);
       const Q back = TurnZ(ra) * k1 * TurnZ(rb) * k2 * TurnZ(rc);
       const double dot = Mid(back.w) * Mid(h.w) + Mid(back.x) * Mid(h.x) + Mid(back.y) * Mid(h.y) +
                          Mid(back.z) * Mid(h.z);
@@ -81,9 +86,7 @@ TEST(RotationTripleTest, AWideTargetStillHoldsItsTriple) {
     const Q h = Widened(TurnZ(a) * k1 * TurnZ(b) * k2 * TurnZ(c), 1e-4);
     const auto roots = EncloseRotationTriple(Widened(k1, 1e-6), Widened(k2, 1e-6), h);
     if (!roots) continue;  // allowed: h may then be too wide to bound anything
-    bool held = false;
-    for (const auto& root : *roots) held |= Holds(root[0], a) && Holds(root[1], b) && Holds(root[2], c);
-    EXPECT_TRUE(held) << trial;
+    EXPECT_TRUE(OneRootHolds(*roots, a, b, c)) << trial;
   }
 }
 
@@ -144,14 +147,10 @@ TEST(RotationTripleTest, EveryPlantedPlanarTripleIsEnclosedByOneRoot) {
     ASSERT_TRUE(roots.has_value()) << trial;
     ASSERT_LE(roots->size(), 2u);
     two_roots += roots->size() == 2;
-    bool held = false;
-    for (const auto& root : *roots) held |= Holds(root[0], a) && Holds(root[1], b) && Holds(root[2], c);
-    EXPECT_TRUE(held) << "trial " << trial << ": a " << a << " b " << b << " c " << c;
+    EXPECT_TRUE(OneRootHolds(*roots, a, b, c)) << "trial " << trial << ": a " << a << " b " << b << " c " << c;
     for (const auto& root : *roots) {  // every root is a solution: it closes the chain
       if (root[0].free || root[2].free) continue;
-      const double ra = std::atan2(Mid(root[0].sin), Mid(root[0].cos));
-      const double rb = std::atan2(Mid(root[1].sin), Mid(root[1].cos));
-      const double rc = std::atan2(Mid(root[2].sin), Mid(root[2].cos));
+      const double ra = MidAngle(root[0]), rb = MidAngle(root[1]), rc = MidAngle(root[2]);
       const D back = Turn(ra) * k1 * Turn(rb) * k2 * Turn(rc);
       double dot = 0;  // the same motion is ±back
       for (int i = 0; i < 4; ++i) dot += Mid(back.component(i)) * Mid(h.component(i));

@@ -111,6 +111,29 @@ TEST(EliminationTest, RandomInverseKinematicsAgreesWithThePlainSearch) {
   }
 }
 
+// With three angles eliminated, phase 2 from their closed form (TripleRecovery) finds
+// the solutions that phase 2 over every chart combination finds, among them the posing
+// configuration q, and processes fewer boxes.
+void ExpectClosedFormAgreesWithEveryChart(const DhChain& chain, Monomial triple, const std::vector<double>& q) {
+  const EquationSystem full = BuildDhSystem(chain);
+  StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, triple);
+  ASSERT_TRUE(e.ok());
+  ASSERT_TRUE(e->triple_recoveries[0].has_value());
+  AnalysisOptions analysis;
+  analysis.closure_residual = [&](std::span<const double> x) { return ClosureResidual(chain, x); };
+  Compared c;
+  c.phases = SolveTwoPhase(full, *e, SolverOptions{});
+  c.eliminated = AnalyzeSolutions(full, c.phases.full, analysis);
+  e->triple_recoveries[0].reset();  // every chart combination instead
+  const TwoPhaseResult combinations = SolveTwoPhase(full, *e, SolverOptions{});
+  c.plain = AnalyzeSolutions(full, combinations.full, analysis);
+  ExpectSameSolutions(c);
+  bool posed = false;
+  for (const Solution& s : c.eliminated.solutions) posed |= AngleDistance(s.values, q) < 1e-7;
+  EXPECT_TRUE(posed);
+  EXPECT_LT(c.phases.full.summary.processed_boxes, combinations.full.summary.processed_boxes);
+}
+
 // Arms with a spherical wrist of random twists (a₄ = a₅ = d₅ = 0), posed by forward
 // kinematics, the wrist eliminated: phase 2 from the wrist's closed form finds what phase
 // 2 over every chart combination finds (and, on the first arm, what the plain search
@@ -129,23 +152,8 @@ TEST(EliminationTest, RandomWristsFromTheirClosedFormAgreeWithEveryChart) {
     chain.target = ForwardKinematics(chain, q);
     if (trial == 0) ExpectSameSolutions(SolveBoth(chain, Mask({3, 4, 5}), SolverOptions{}));
 
-    const EquationSystem full = BuildDhSystem(chain);
-    StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, Mask({3, 4, 5}));
-    ASSERT_TRUE(e.ok());
-    ASSERT_TRUE(e->triple_recoveries[0].has_value());
-    AnalysisOptions analysis;
-    analysis.closure_residual = [&](std::span<const double> x) { return ClosureResidual(chain, x); };
-    Compared c;
-    c.phases = SolveTwoPhase(full, *e, SolverOptions{});
-    c.eliminated = AnalyzeSolutions(full, c.phases.full, analysis);
-    e->triple_recoveries[0].reset();  // every chart combination of the wrist instead
-    const TwoPhaseResult combinations = SolveTwoPhase(full, *e, SolverOptions{});
-    c.plain = AnalyzeSolutions(full, combinations.full, analysis);
-    ExpectSameSolutions(c);
-    bool posed = false;
-    for (const Solution& s : c.eliminated.solutions) posed |= AngleDistance(s.values, q) < 1e-7;
-    EXPECT_TRUE(posed) << "trial " << trial;
-    EXPECT_LT(c.phases.full.summary.processed_boxes, combinations.full.summary.processed_boxes);
+    SCOPED_TRACE(trial);
+    ExpectClosedFormAgreesWithEveryChart(chain, Mask({3, 4, 5}), q);
   }
 }
 
@@ -164,23 +172,8 @@ TEST(EliminationTest, RandomParallelTriplesFromTheirClosedFormAgreeWithEveryChar
     for (int i = 0; i < 6; ++i) q.push_back(3 * u(rng));
     chain.target = ForwardKinematics(chain, q);
 
-    const EquationSystem full = BuildDhSystem(chain);
-    StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, Mask({1, 2, 3}));
-    ASSERT_TRUE(e.ok());
-    ASSERT_TRUE(e->triple_recoveries[0].has_value());
-    AnalysisOptions analysis;
-    analysis.closure_residual = [&](std::span<const double> x) { return ClosureResidual(chain, x); };
-    Compared c;
-    c.phases = SolveTwoPhase(full, *e, SolverOptions{});
-    c.eliminated = AnalyzeSolutions(full, c.phases.full, analysis);
-    e->triple_recoveries[0].reset();  // every chart combination of the wrist instead
-    const TwoPhaseResult combinations = SolveTwoPhase(full, *e, SolverOptions{});
-    c.plain = AnalyzeSolutions(full, combinations.full, analysis);
-    ExpectSameSolutions(c);
-    bool posed = false;
-    for (const Solution& s : c.eliminated.solutions) posed |= AngleDistance(s.values, q) < 1e-7;
-    EXPECT_TRUE(posed) << "trial " << trial;
-    EXPECT_LT(c.phases.full.summary.processed_boxes, combinations.full.summary.processed_boxes);
+    SCOPED_TRACE(trial);
+    ExpectClosedFormAgreesWithEveryChart(chain, Mask({1, 2, 3}), q);
   }
 }
 
