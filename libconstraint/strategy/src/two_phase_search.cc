@@ -175,10 +175,10 @@ void AppendWristRoots(const EquationSystem& full, const Box& base, const TripleR
   const DualQuaternion<Interval> h = r.constants[0].Conjugate() * l.Conjugate() * r.constants[3].Conjugate();
   auto roots = EncloseRotationTriple(r.constants[1].real, r.constants[2].real, h.real);
   if (!roots) roots = EncloseParallelTriple(r.constants[1], r.constants[2], h);
+  const std::vector<int> dropped(r.angles.begin(), r.angles.end());
   std::array<std::vector<Piece>, 3> pieces;
   for (int k = 0; k < 3; ++k) pieces[k] = DomainPieces(full.variables()[r.angles[k]]);
   if (!roots) {
-    const std::vector<int> dropped(r.angles.begin(), r.angles.end());
     AppendCombinations(base, dropped, {pieces.begin(), pieces.end()}, out);
     return;
   }
@@ -190,7 +190,6 @@ void AppendWristRoots(const EquationSystem& full, const Box& base, const TripleR
         if (const std::optional<Piece> n = Narrowed(p, ChartCoordinate(root[k], p.far))) allowed[k].push_back(*n);
       }
     }
-    const std::vector<int> dropped(r.angles.begin(), r.angles.end());
     if (std::any_of(allowed.begin(), allowed.end(), [](const auto& a) { return a.empty(); })) continue;
     AppendCombinations(base, dropped, {allowed.begin(), allowed.end()}, &boxes);
   }
