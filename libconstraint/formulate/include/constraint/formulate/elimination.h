@@ -5,9 +5,9 @@
 #include <optional>
 #include <vector>
 
+#include "constraint/algebra/dual_quaternion.h"
 #include "constraint/algebra/interval.h"
 #include "constraint/algebra/multi_affine_polynomial.h"
-#include "constraint/algebra/quaternion.h"
 
 #include "constraint/system/constant_slot.h"
 #include "constraint/system/equation_system.h"
