@@ -96,15 +96,17 @@ MultiAffinePolynomial MultiAffinePolynomial::Derivative(int index) const {
 }
 
 MultiAffinePolynomial MultiAffinePolynomial::FlipChart(int index) const {
-  const Monomial bit = Monomial{1} << index;
+  return FlipCharts(Monomial{1} << index);
+}
+
+MultiAffinePolynomial MultiAffinePolynomial::FlipCharts(Monomial variables) const {
+  if (variables == 0) return *this;
   std::vector<Term> out;
   out.reserve(terms_.size());
   for (const Term& t : terms_) {
-    if (t.monomial & bit) {
-      out.push_back({t.monomial & ~bit, t.coefficient});  // f₁ becomes the constant part
-    } else {
-      out.push_back({t.monomial | bit, -t.coefficient});  // −f₀ multiplies t'
-    }
+    // f₁ becomes the constant part, −f₀ multiplies t′: per variable that joins, a sign.
+    const bool negate = std::popcount(variables & ~t.monomial) & 1;
+    out.push_back({t.monomial ^ variables, negate ? -t.coefficient : t.coefficient});
   }
   return MultiAffinePolynomial(std::move(out));
 }

@@ -185,6 +185,10 @@ TripleRecovery TripleRecoveryOf(const std::vector<LoopFactor>& right) {
     }
   }
   out.constants[3] = between;
+  auto turns_about_z = [](const DualQuaternion<Interval>& c) {
+    return c.real.x.IsExactZero() && c.real.y.IsExactZero();
+  };
+  out.parallel_axes = turns_about_z(out.constants[1]) && turns_about_z(out.constants[2]);
   return out;
 }
 

@@ -173,8 +173,8 @@ void AppendWristRoots(const EquationSystem& full, const Box& base, const TripleR
   const DualQuaternion<Interval> l = r.left.Evaluate<Interval>(x, base.far_charts);
   // c₀ R′ c₃ ∝ l̄ with R′ = r_z c₁ r_z c₂ r_z, so R′ ∝ c̄₀ l̄ c̄₃ (rigid motions: c̄ ∝ c⁻¹).
   const DualQuaternion<Interval> h = r.constants[0].Conjugate() * l.Conjugate() * r.constants[3].Conjugate();
-  auto roots = EncloseRotationTriple(r.constants[1].real, r.constants[2].real, h.real);
-  if (!roots) roots = EncloseParallelTriple(r.constants[1], r.constants[2], h);
+  const auto roots = r.parallel_axes ? EncloseParallelTriple(r.constants[1], r.constants[2], h)
+                                     : EncloseRotationTriple(r.constants[1].real, r.constants[2].real, h.real);
   const std::vector<int> dropped(r.angles.begin(), r.angles.end());
   std::array<std::vector<Piece>, 3> pieces;
   for (int k = 0; k < 3; ++k) pieces[k] = DomainPieces(full.variables()[r.angles[k]]);

@@ -7,25 +7,6 @@
 #include <string>
 
 namespace constraint {
-namespace {
-
-// Every far-chart angle of the equation's loop flips, including those the polynomial
-// does not contain: the loop product carries the factor cos(θ/2) of each of its
-// angles, so an f₀ free of t is −t'·f₀ in the far chart (zero at θ = π), not f₀.
-// All at once (MultiAffinePolynomial::FlipChart's rule for each): a term's far-chart
-// variables leave it, the absent ones join it, each joining one flipping the sign.
-MultiAffinePolynomial FlipCharts(const MultiAffinePolynomial& p, Monomial far_charts) {
-  if (far_charts == 0) return p;
-  std::vector<MultiAffinePolynomial::Term> out;
-  out.reserve(p.terms().size());
-  for (const MultiAffinePolynomial::Term& t : p.terms()) {
-    const bool negate = std::popcount(far_charts & ~t.monomial) & 1;
-    out.push_back({t.monomial ^ far_charts, negate ? -t.coefficient : t.coefficient});
-  }
-  return MultiAffinePolynomial::FromTerms(std::move(out));
-}
-
-}  // namespace
 
 EquationSystem::EquationSystem(std::vector<Variable> variables, std::vector<LoopClosure> loops,
                                std::vector<Equation> equations, double length_unit)
@@ -63,12 +44,15 @@ std::vector<std::string> EquationSystem::VariableNames() const {
 
 MultiAffinePolynomial EquationSystem::ChartPolynomial(int index, Monomial far_charts) const {
   const Equation& e = equations_.at(index);
-  return FlipCharts(e.polynomial, far_charts & angles_ & loops_[e.loop].variables());
+  // Every far-chart angle of the equation's loop flips, including those the polynomial
+  // does not contain: the loop product carries the factor cos(θ/2) of each of its
+  // angles, so an f₀ free of t is −t'·f₀ in the far chart (zero at θ = π), not f₀.
+  return e.polynomial.FlipCharts(far_charts & angles_ & loops_[e.loop].variables());
 }
 
 MultiAffinePolynomial EquationSystem::ChartMagnitudes(int index, Monomial far_charts) const {
   const Equation& e = equations_.at(index);
-  return FlipCharts(e.magnitudes, far_charts & angles_ & loops_[e.loop].variables()).Abs();
+  return e.magnitudes.FlipCharts(far_charts & angles_ & loops_[e.loop].variables()).Abs();
 }
 
 double LengthUnit(const std::vector<LoopClosure>& loops) {

@@ -51,6 +51,10 @@ class MultiAffinePolynomial {
   /// The polynomial in the other chart of angle variable `index` (docs/ARCHITECTURE.md, "Variables and
   /// charts"): f₀ + f₁ t becomes f₁ − f₀ t. Exact: coefficients only move and flip sign.
   MultiAffinePolynomial FlipChart(int index) const;
+  /// FlipChart for every variable in `variables` at once (the flips commute): a term's
+  /// flipped variables leave it, the absent ones join it, each joining one flipping
+  /// its sign. One sort instead of one per variable.
+  MultiAffinePolynomial FlipCharts(Monomial variables) const;
   /// The polynomial with every coefficient replaced by its magnitude.
   MultiAffinePolynomial Abs() const;
   /// The same polynomial with variable i renamed index[i] (distinct indices 0..63).

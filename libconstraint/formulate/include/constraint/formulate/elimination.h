@@ -58,6 +58,9 @@ struct TripleRecovery {
   /// c₀ … c₃: the constants around the angles (products of the factors between them, 1
   /// where there are none), enclosing the exact ones.
   std::array<DualQuaternion<Interval>, 4> constants{};
+  /// c₁ and c₂ turn about z exactly (their rotations' x and y parts exact zeros): the
+  /// axes are parallel and EncloseParallelTriple applies; else EncloseRotationTriple.
+  bool parallel_axes = false;
 };
 
 /// A system with some variables eliminated (thesis §6.1), and the way back.
