@@ -60,6 +60,86 @@ TEST(LoopClosureTest, MergedConstantsEncloseTheExactProduct) {
   }
 }
 
+// EvaluateCornersBounded against the exact product at each corner, formed here in long
+// double from the exact constants: each constant is taken at its nominal value or at an
+// end of its radius, each variable at the corner's end in its chart. The exact product
+// must lie within the bound of the value, and the value must be the plain double
+// evaluation's. A third of the loops have exact constants (radius 0), so that only the
+// evaluation's own rounding is bounded; the others carry radii from rounding's size to
+// 10⁻⁷ relative.
+TEST(LoopClosureTest, BoundedCornersHoldTheExactProduct) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-3.1, 3.1), length(-2, 2), unit(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int variables = 2 + trial % 5;
+    std::vector<LoopFactor> factors;
+    std::vector<LongDualQuaternion> exact_constants;  // per factor; unused for variables
+    std::vector<double> lo(variables), hi(variables);
+    Monomial far = 0;
+    double widest = 0;  // the largest planted radius, relative
+    for (int v = 0; v < variables; ++v) {
+      // A constant: a rotation about x and a translation, its radius planted.
+      const DualQuaternion<double> g =
+          ConstantRotationX(angle(rng)) * ConstantTranslation(length(rng), length(rng), length(rng));
+      const bool exact_constants_only = trial % 3 == 0;
+      DualQuaternion<double> radius = exact_constants_only ? DualQuaternion<double>{} : RoundingRadius(g, 2);
+      LongDualQuaternion exact{};
+      const double planted = exact_constants_only ? 0.0 : std::pow(10.0, -7.0 - 8 * unit(rng));
+      widest = std::max(widest, planted);
+      for (int c = 0; c < 8; ++c) {
+        radius.component(c) += planted * std::abs(g.component(c));
+        const int side = static_cast<int>(rng() % 3) - 1;
+        exact.component(c) = static_cast<long double>(g.component(c)) +
+                             side * static_cast<long double>(radius.component(c));
+      }
+      factors.push_back({LoopFactor::Kind::kConstant, g, -1, radius});
+      exact_constants.push_back(exact);
+      const bool translation = v % 3 == 2;
+      factors.push_back({translation ? LoopFactor::Kind::kTranslationZ : LoopFactor::Kind::kRotationZ, {}, v, {}});
+      exact_constants.push_back({});
+      if (!translation && rng() % 2) far |= Monomial{1} << v;
+      const double scale = translation ? 5.0 : 1.5;
+      const double a = scale * (2 * unit(rng) - 1), b = scale * (2 * unit(rng) - 1);
+      lo[v] = std::min(a, b);
+      hi[v] = std::max(a, b);
+    }
+    const LoopClosure loop(factors);
+    const std::vector<LoopClosure::BoundedProduct> bounded = loop.EvaluateCornersBounded(lo, hi, far);
+    const std::vector<DualQuaternion<double>> plain = loop.EvaluateCorners<double>(lo, hi, far);
+    ASSERT_EQ(bounded.size(), size_t{1} << variables);
+    for (size_t corner = 0; corner < bounded.size(); ++corner) {
+      LongDualQuaternion exact{LongQuaternion{1, 0, 0, 0}, LongQuaternion{0, 0, 0, 0}};
+      for (size_t k = 0; k < factors.size(); ++k) {
+        const LoopFactor& f = factors[k];
+        if (f.kind == LoopFactor::Kind::kConstant) {
+          exact = exact * exact_constants[k];
+          continue;
+        }
+        const long double t = (corner >> f.variable & 1) ? hi[f.variable] : lo[f.variable];
+        LongDualQuaternion g{LongQuaternion{1, 0, 0, 0}, LongQuaternion{0, 0, 0, 0}};
+        if (f.kind == LoopFactor::Kind::kTranslationZ) {
+          g.dual.z = t / 2;
+        } else if (far >> f.variable & 1) {
+          g.real = {-t, 0, 0, 1};
+        } else {
+          g.real = {1, 0, 0, t};
+        }
+        exact = exact * g;
+      }
+      for (int c = 0; c < 8; ++c) {
+        const double value = bounded[corner].value.component(c);
+        const double error = bounded[corner].error.component(c);
+        EXPECT_EQ(value, plain[corner].component(c));
+        // The long double product's own error is below a thousandth of the bound.
+        EXPECT_LE(std::abs(static_cast<long double>(value) - exact.component(c)), 1.001L * error)
+            << "trial " << trial << " corner " << corner << " component " << c;
+        // Linear in the radii, so tight enough to certify with.
+        EXPECT_LT(error, 1e4 * (widest + 1e-12));
+      }
+    }
+  }
+}
+
 // The radius of a computed constant covers `ulps` units in the last place of each
 // component, and an exact zero stays exact.
 TEST(LoopClosureTest, RoundingRadiusIsInUnitsInTheLastPlace) {

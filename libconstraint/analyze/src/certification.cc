@@ -96,7 +96,6 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   }
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
   std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
-  std::vector<double> mid(n), rad(n);  // one corner's f, as midpoints and radii
   const double gamma_n = n * kUnit / (1 - n * kUnit);
   for (double radius = first_radius; radius <= 1e-4; radius *= 10) {
     Box box;
@@ -113,37 +112,38 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     std::fill(hi_face_max.begin(), hi_face_max.end(), -INFINITY);
     // A loop's product depends only on its own variables' corner bits: evaluate it on
     // those 2^n_l corners once, instead of on all 2^n corners of the box.
-    std::vector<std::vector<DualQuaternion<Interval>>> loop_corners(system.loops().size());
+    std::vector<std::vector<LoopClosure::BoundedProduct>> loop_corners(system.loops().size());
     for (int r = 0; r < n; ++r) {
       const int l = system.equations()[primary[r]].loop;
-      if (!loop_corners[l].empty()) continue;
-      std::vector<Interval> lo(box.lo.begin(), box.lo.end()), hi(box.hi.begin(), box.hi.end());
-      loop_corners[l] = system.loops()[l].EvaluateCorners<Interval>(lo, hi, far_charts);
+      if (loop_corners[l].empty()) loop_corners[l] = system.loops()[l].EvaluateCornersBounded(box.lo, box.hi, far_charts);
     }
-    bool finite = true;
-    for (int c = 0; c < (1 << n); ++c) {
-      for (int r = 0; r < n; ++r) {
-        const Equation& eq = system.equations()[primary[r]];
-        const std::vector<int>& vars = loop_variables[eq.loop];
+    // Per equation r and corner c: f_r's value, and its error bound plus γₙ|value|.
+    const int corners = 1 << n;
+    Eigen::MatrixXd values(n, corners), spreads(n, corners);
+    for (int r = 0; r < n; ++r) {
+      const Equation& eq = system.equations()[primary[r]];
+      const std::vector<int>& vars = loop_variables[eq.loop];
+      const std::vector<LoopClosure::BoundedProduct>& at = loop_corners[eq.loop];
+      for (int c = 0; c < corners; ++c) {
         int local = 0;
         for (size_t a = 0; a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
-        const Interval& v = loop_corners[eq.loop][static_cast<size_t>(local)].component(eq.component);
-        mid[r] = 0.5 * (v.lo() + v.hi());
-        rad[r] = std::max(mid[r] - v.lo(), v.hi() - mid[r]);
+        const double v = at[static_cast<size_t>(local)].value.component(eq.component);
+        values(r, c) = v;
+        spreads(r, c) = at[static_cast<size_t>(local)].error.component(eq.component) + gamma_n * std::abs(v);
       }
+    }
+    // G_i = Σ P(i, r) f_r in midpoint-radius form: the sum over the values in double
+    // lies within γₙ Σ|P||value| of the exact one (a dot product of n terms, in any
+    // order), and the errors add Σ|P| error. The bound's own roundings (nonnegative
+    // terms, at most n + 2 ≤ 22 per term: below 10⁻¹⁴ relative) and those of sum ± bound
+    // (2u of each) are added on top, so [lo, hi] holds G_i at every point of the corner's f.
+    const Eigen::MatrixXd sums = precondition * values;
+    const Eigen::MatrixXd bounds = precondition.cwiseAbs() * spreads;
+    bool finite = true;
+    for (int c = 0; c < corners; ++c) {
       for (int i = 0; i < n; ++i) {
-        // G_i = Σ P(i, r) f_r in midpoint-radius form: the sum over the midpoints in
-        // double lies within γₙ Σ|P||mid| of the exact one (a dot product of n terms),
-        // and the radii add Σ|P| rad. The bound's own roundings (nonnegative terms, at
-        // most 21 of them: below 10⁻¹⁴ relative) and those of sum ± bound (2u of each)
-        // are added on top, so [lo, hi] holds G_i at every point of the corner's f.
-        double sum = 0.0, bound = 0.0;
-        for (int r = 0; r < n; ++r) {
-          const double p = precondition(i, r);
-          sum += p * mid[r];
-          bound += std::abs(p) * (rad[r] + gamma_n * std::abs(mid[r]));
-        }
-        bound = bound * (1 + 1e-14) + 0x1p-1070;
+        const double sum = sums(i, c);
+        double bound = bounds(i, c) * (1 + 1e-14) + 0x1p-1070;
         bound += 2 * kUnit * (std::abs(sum) + bound);
         finite = finite && std::isfinite(sum) && std::isfinite(bound);
         const double lo = sum - bound, hi = sum + bound;

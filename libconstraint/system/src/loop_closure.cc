@@ -141,51 +141,135 @@ DualQuaternion<T> LoopClosure::Evaluate(std::span<const T> x, Monomial far_chart
 
 namespace {
 
-template <typename T>
+template <typename Q>
 struct CornerProduct {
-  DualQuaternion<T> product;
+  Q product;
   int corner;  // bits of the loop variables at hi
 };
 
-// The products of factors [begin, end) at every corner of their variables, breadth first.
-// A run of constants is multiplied out once and folded into the next variable's two
-// factors, so no partial product is multiplied by a constant except by the run after
-// the last variable.
-template <typename T>
-std::vector<CornerProduct<T>> CornersOfRun(std::span<const LoopFactor> factors, Monomial loop_variables,
-                                           std::span<const T> lo, std::span<const T> hi,
-                                           Monomial far_charts) {
-  const DualQuaternion<T> one{{T(1.0), T(0.0), T(0.0), T(0.0)}, {T(0.0), T(0.0), T(0.0), T(0.0)}};
-  std::vector<CornerProduct<T>> partial = {{one, 0}};
-  std::vector<CornerProduct<T>> next;
-  DualQuaternion<T> constants = one;
+// The products of factors [begin, end) at every corner of their variables, breadth first,
+// for a product type Q (DualQuaternion<T>, NormBoundedProduct): `factor_at(f, side)` is
+// factor f as Q, a constant's with side −1, a joint's at its lo (0) or hi (1) end. A run
+// of constants is multiplied out once and folded into the next variable's two factors,
+// so no partial product is multiplied by a constant except by the run after the last
+// variable.
+template <typename Q, typename FactorAt>
+std::vector<CornerProduct<Q>> CornersOfRun(std::span<const LoopFactor> factors, Monomial loop_variables,
+                                           const Q& one, const FactorAt& factor_at) {
+  std::vector<CornerProduct<Q>> partial = {{one, 0}};
+  std::vector<CornerProduct<Q>> next;
+  Q constants = one;
   bool pending = false;
   for (const LoopFactor& f : factors) {
     if (f.kind == LoopFactor::Kind::kConstant) {
-      constants = pending ? constants * ConstantAs<T>(f) : ConstantAs<T>(f);
+      constants = pending ? constants * factor_at(f, -1) : factor_at(f, -1);
       pending = true;
       continue;
     }
     // The corner bit of a variable is its rank among the loop's variables.
     const int bit = std::popcount(loop_variables & ((Monomial{1} << f.variable) - 1));
-    DualQuaternion<T> at_lo = FactorAt(f, lo[f.variable], far_charts);
-    DualQuaternion<T> at_hi = FactorAt(f, hi[f.variable], far_charts);
+    Q at_lo = factor_at(f, 0);
+    Q at_hi = factor_at(f, 1);
     if (pending) {
       at_lo = constants * at_lo;
       at_hi = constants * at_hi;
       pending = false;
     }
     next.clear();
-    for (const CornerProduct<T>& p : partial) {
+    for (const CornerProduct<Q>& p : partial) {
       next.push_back({p.product * at_lo, p.corner});
       next.push_back({p.product * at_hi, p.corner | 1 << bit});
     }
     partial.swap(next);
   }
   if (pending) {
-    for (CornerProduct<T>& p : partial) p.product = p.product * constants;
+    for (CornerProduct<Q>& p : partial) p.product = p.product * constants;
   }
   return partial;
+}
+
+// The loop's products at every corner (as LoopClosure::EvaluateCorners) for a product
+// type Q. Split in the middle of the variables: each half's 2^(n/2) corner products, then
+// one product per corner, instead of the constants after the middle applied to every
+// corner of the first half. Interval products enclose the exact one in any grouping, and
+// a NormBoundedProduct bounds its own error in any grouping.
+template <typename Q, typename FactorAt>
+std::vector<Q> CornerProducts(const std::vector<LoopFactor>& factors, Monomial variables, const Q& one,
+                              const FactorAt& factor_at) {
+  const int n = std::popcount(variables);
+  size_t split = 0;
+  for (int seen = 0; split < factors.size(); ++split) {
+    if (factors[split].kind == LoopFactor::Kind::kConstant) continue;
+    if (seen++ == n / 2) break;
+  }
+  const std::span<const LoopFactor> all(factors);
+  const std::vector<CornerProduct<Q>> left = CornersOfRun(all.first(split), variables, one, factor_at);
+  const std::vector<CornerProduct<Q>> right = CornersOfRun(all.subspan(split), variables, one, factor_at);
+  std::vector<Q> corners(left.size() * right.size());
+  for (const CornerProduct<Q>& a : left) {
+    for (const CornerProduct<Q>& b : right) {
+      corners[static_cast<size_t>(a.corner | b.corner)] = a.product * b.product;
+    }
+  }
+  return corners;
+}
+
+constexpr double kUnit = kUnitRoundoff;
+
+// A bound on the 2-norm of (w, x, y, z) computed in double: the sum of squares rounds
+// down by at most γ₄ and the square root by u, which (1 + 8u) outweighs; 2⁻⁵⁰⁰ covers
+// squares that underflow.
+double NormUp(const Quaternion<double>& q) {
+  return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z) * (1 + 8 * kUnit) + 0x1p-500;
+}
+
+// A dual quaternion computed in double, with bounds on the 2-norms of the exact value's
+// parts and of their distance from the computed ones. Quaternion norms multiply
+// (‖pq‖ = ‖p‖‖q‖), so the bounds follow a product without the growth of componentwise
+// magnitudes, and each component's error is at most its part's error norm
+// (ARCHITECTURE.md, "Rounding").
+struct NormBoundedProduct {
+  DualQuaternion<double> value;
+  double real_norm = 0.0, dual_norm = 0.0;    // ≥ ‖exact.real‖, ‖exact.dual‖
+  double real_error = 0.0, dual_error = 0.0;  // ≥ ‖value.real − exact.real‖, dual alike
+
+  friend NormBoundedProduct operator*(const NormBoundedProduct& a, const NormBoundedProduct& b) {
+    // A component of a real part sums 4 products (γ₄ of their magnitudes, which sum to
+    // at most ‖a.real‖‖b.real‖ by Cauchy–Schwarz), of a dual part 8 (γ₅); over the 4
+    // components the 2-norm is at most twice that. The computed operands' norms are at
+    // most the exact ones' plus their errors. The bounds' own roundings: each formula
+    // below rounds a term at most 12 times, and (1 + 16u) outweighs that and its own
+    // rounding. An underflowed result is off by at most 2⁻¹⁰⁷⁵ absolute, and a product
+    // has fewer than 128 operations: 2⁻¹⁰⁰⁰ covers them, and keeps the bounds normal.
+    constexpr double gamma4 = 4 * kUnit / (1 - 4 * kUnit), gamma5 = 5 * kUnit / (1 - 5 * kUnit);
+    constexpr double up = 1 + 16 * kUnit, underflow = 0x1p-1000;
+    const double ar = a.real_norm + a.real_error, ad = a.dual_norm + a.dual_error;
+    const double br = b.real_norm + b.real_error, bd = b.dual_norm + b.dual_error;
+    NormBoundedProduct p;
+    p.value = a.value * b.value;
+    p.real_norm = a.real_norm * b.real_norm * up;
+    p.dual_norm = (a.real_norm * b.dual_norm + a.dual_norm * b.real_norm) * up;
+    p.real_error = (a.real_error * br + a.real_norm * b.real_error + 2 * gamma4 * ar * br) * up + underflow;
+    p.dual_error = (a.real_error * bd + a.real_norm * b.dual_error + a.dual_error * br + a.dual_norm * b.real_error +
+                    2 * gamma5 * (ar * bd + ad * br)) * up + underflow;
+    return p;
+  }
+};
+
+// Factor f as a NormBoundedProduct: a constant within its radius (whose 1-norm bounds the
+// 2-norm of its error), a joint at `v` exactly.
+NormBoundedProduct BoundedFactor(const LoopFactor& f, double v, Monomial far_charts) {
+  NormBoundedProduct g;
+  g.value = FactorAt(f, v, far_charts);
+  if (f.kind == LoopFactor::Kind::kConstant) {
+    const Quaternion<double>& rr = f.radius.real;
+    const Quaternion<double>& rd = f.radius.dual;
+    g.real_error = (rr.w + rr.x + rr.y + rr.z) * (1 + 4 * kUnit);
+    g.dual_error = (rd.w + rd.x + rd.y + rd.z) * (1 + 4 * kUnit);
+  }
+  g.real_norm = NormUp(g.value.real) + g.real_error;
+  g.dual_norm = NormUp(g.value.dual) + g.dual_error;
+  return g;
 }
 
 }  // namespace
@@ -194,28 +278,28 @@ template <typename T>
 std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> lo,
                                                             std::span<const T> hi,
                                                             Monomial far_charts) const {
-  // Split in the middle of the variables: each half's 2^(n/2) corner products, then one
-  // product per corner, instead of the constants after the middle applied to every
-  // corner of the first half. With Interval every product encloses the exact one, so
-  // grouping the factors otherwise keeps the enclosure.
-  const int n = std::popcount(variables_);
-  size_t split = 0;
-  for (int seen = 0; split < factors_.size(); ++split) {
-    if (factors_[split].kind == LoopFactor::Kind::kConstant) continue;
-    if (seen++ == n / 2) break;
+  const DualQuaternion<T> one{{T(1.0), T(0.0), T(0.0), T(0.0)}, {T(0.0), T(0.0), T(0.0), T(0.0)}};
+  return CornerProducts(factors_, variables_, one, [&](const LoopFactor& f, int side) {
+    return side < 0 ? ConstantAs<T>(f) : FactorAt(f, side ? hi[f.variable] : lo[f.variable], far_charts);
+  });
+}
+
+std::vector<LoopClosure::BoundedProduct> LoopClosure::EvaluateCornersBounded(std::span<const double> lo,
+                                                                              std::span<const double> hi,
+                                                                              Monomial far_charts) const {
+  NormBoundedProduct one;
+  one.value = {{1, 0, 0, 0}, {0, 0, 0, 0}};
+  one.real_norm = 1;
+  const std::vector<NormBoundedProduct> corners =
+      CornerProducts(factors_, variables_, one, [&](const LoopFactor& f, int side) {
+        return BoundedFactor(f, side < 0 ? 0.0 : side ? hi[f.variable] : lo[f.variable], far_charts);
+      });
+  std::vector<BoundedProduct> out(corners.size());
+  for (size_t k = 0; k < corners.size(); ++k) {
+    out[k].value = corners[k].value;
+    for (int c = 0; c < 8; ++c) out[k].error.component(c) = c < 4 ? corners[k].real_error : corners[k].dual_error;
   }
-  const std::span<const LoopFactor> all(factors_);
-  const std::vector<CornerProduct<T>> left =
-      CornersOfRun<T>(all.first(split), variables_, lo, hi, far_charts);
-  const std::vector<CornerProduct<T>> right =
-      CornersOfRun<T>(all.subspan(split), variables_, lo, hi, far_charts);
-  std::vector<DualQuaternion<T>> corners(left.size() * right.size());
-  for (const CornerProduct<T>& a : left) {
-    for (const CornerProduct<T>& b : right) {
-      corners[static_cast<size_t>(a.corner | b.corner)] = a.product * b.product;
-    }
-  }
-  return corners;
+  return out;
 }
 
 void LoopClosure::EvaluateWithGradient(std::span<const double> x, Monomial far_charts,

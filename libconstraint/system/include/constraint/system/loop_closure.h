@@ -74,6 +74,21 @@ class LoopClosure {
   std::vector<DualQuaternion<T>> EvaluateCorners(std::span<const T> lo, std::span<const T> hi,
                                                  Monomial far_charts) const;
 
+  /// A product in double and a bound on its error, per component.
+  struct BoundedProduct {
+    DualQuaternion<double> value;
+    DualQuaternion<double> error;
+  };
+  /// EvaluateCorners in double, each corner with a bound on its error: the exact
+  /// product at that corner, with every constant anywhere within its radius, lies within
+  /// `error` of `value` in each component. The bound is the same for the four components
+  /// of each part (real, dual): a bound on the 2-norm of that part's error, carried
+  /// through the products with bounds on the parts' norms (ARCHITECTURE.md, "Rounding").
+  /// About a tenth of the interval evaluation's cost; the bounds are about as wide as
+  /// intervals' radii (a component much smaller than its part's others gets a wider one).
+  std::vector<BoundedProduct> EvaluateCornersBounded(std::span<const double> lo, std::span<const double> hi,
+                                                     Monomial far_charts) const;
+
   /// The product with the variables kept symbolic (near charts).
   DualQuaternion<MultiAffinePolynomial> Expand() const;
   /// The same product with every constant replaced by its absolute value, i.e. a
