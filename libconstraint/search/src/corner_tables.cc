@@ -13,6 +13,27 @@ namespace {
 
 constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
 
+// The coefficients of p over the table's variables `vars`, densely: entry Σ 2^a (a ∈ m)
+// holds the coefficient of monomial m.
+std::vector<double> Densify(const MultiAffinePolynomial& p, const std::vector<int>& vars, int n, int j) {
+  std::vector<int> local(static_cast<size_t>(n), -1);
+  for (size_t a = 0; a < vars.size(); ++a) local[static_cast<size_t>(vars[a])] = static_cast<int>(a);
+  std::vector<double> dense(size_t{1} << vars.size(), 0.0);
+  for (const auto& term : p.terms()) {
+    int index = 0;
+    for (Monomial m = term.monomial; m != 0; m &= m - 1) {
+      const int a = local[static_cast<size_t>(std::countr_zero(m))];
+      if (a < 0) {
+        throw std::logic_error("CornerTableLayout: equation " + std::to_string(j) +
+                               " uses a variable outside its corner table");
+      }
+      index |= 1 << a;
+    }
+    dense[static_cast<size_t>(index)] += term.coefficient;
+  }
+  return dense;
+}
+
 }  // namespace
 
 CornerTableLayout::CornerTableLayout(const EquationSystem& system) : n_(system.num_variables()) {
@@ -33,6 +54,8 @@ CornerTableLayout::CornerTableLayout(const EquationSystem& system) : n_(system.n
     }
     offsets_.push_back(offset);
     offset += 2 * static_cast<int>(vars.size()) + 3 + (1 << vars.size());
+    coefficients_.push_back(Densify(eq.polynomial, vars, n_, j));
+    magnitudes_.push_back(Densify(eq.magnitudes, vars, n_, j));
     variables_.push_back(std::move(vars));
   }
   block_size_ = offset;
@@ -90,25 +113,6 @@ void ComputeAllFaceBounds(const double* values, int n, FaceBounds* out, double* 
 
 namespace {
 
-// The coefficients of p over the table's variables, densely: entry Σ 2^a (a ∈ m) holds
-// the coefficient of monomial m. `local` maps system variables to table axes.
-void Densify(const MultiAffinePolynomial& p, const std::vector<int>& local, int j, CornerTable t,
-             double* dense) {
-  std::fill(dense, dense + t.size(), 0.0);
-  for (const auto& term : p.terms()) {
-    int index = 0;
-    for (Monomial m = term.monomial; m != 0; m &= m - 1) {
-      const int a = local[std::countr_zero(m)];
-      if (a < 0) {
-        throw std::logic_error("InitializeTables: equation " + std::to_string(j) +
-                               " uses a variable outside its corner table");
-      }
-      index |= 1 << a;
-    }
-    dense[index] += term.coefficient;
-  }
-}
-
 // Turns dense coefficients into corner values over the box, with their error bound:
 // one pass per axis maps (f₀, f₁) to (f₀ + l f₁, f₀ + u f₁), in O(n_j 2^n_j).
 void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, double* bound) {
@@ -162,23 +166,22 @@ void FlipDense(double* dense, int size, int stride, bool magnitudes) {
 }  // namespace
 
 void InitializeTables(const EquationSystem& system, BoxView box) {
-  std::vector<int> local(system.num_variables(), -1);
-  std::vector<double> bound;
+  thread_local std::vector<double> bound;  // reused: a search fills one table set per root
   const Monomial far = box.far_charts() & system.angle_variables();
+  const CornerTableLayout& layout = box.layout();
   for (int j = 0; j < box.num_equations(); ++j) {
     CornerTable t = box.table(j);
-    std::fill(local.begin(), local.end(), -1);
-    for (size_t a = 0; a < t.variables.size(); ++a) local[t.variables[a]] = static_cast<int>(a);
-    bound.resize(t.size());
+    const std::span<const double> coefficients = layout.coefficients(j), magnitudes = layout.magnitudes(j);
+    std::copy(coefficients.begin(), coefficients.end(), t.values);
+    bound.assign(magnitudes.begin(), magnitudes.end());
     const Equation& eq = system.equations()[j];
-    Densify(eq.polynomial, local, j, t, t.values);
-    Densify(eq.magnitudes, local, j, t, bound.data());
     // As EquationSystem::ChartPolynomial: every far-chart angle of the loop flips, also
     // one the polynomial does not contain (f₀ becomes −t'·f₀, which vanishes at θ = π).
     const Monomial flip = far & system.loops()[eq.loop].variables();
-    for (Monomial m = flip; m != 0; m &= m - 1) {
-      FlipDense(t.values, t.size(), 1 << local[std::countr_zero(m)], false);
-      FlipDense(bound.data(), t.size(), 1 << local[std::countr_zero(m)], true);
+    for (size_t a = 0; a < t.variables.size(); ++a) {
+      if (!(flip >> t.variables[a] & 1)) continue;
+      FlipDense(t.values, t.size(), 1 << a, false);
+      FlipDense(bound.data(), t.size(), 1 << a, true);
     }
     for (int c = 0; c < t.size(); ++c) bound[c] = std::abs(bound[c]);
     FillTable(system, j, box, t, bound.data());

@@ -31,12 +31,18 @@ class CornerTableLayout {
   /// The variables of equation j, in table-axis order.
   std::span<const int> variables(int j) const { return variables_[j]; }
   int offset(int j) const { return offsets_[j]; }
+  /// Equation j's near-chart coefficients over its table's axes, densely (entry Σ 2^a
+  /// holds the coefficient of the monomial of axes a), and those of its magnitude bound:
+  /// formed once here, so that each root box only copies them into its charts.
+  std::span<const double> coefficients(int j) const { return coefficients_[j]; }
+  std::span<const double> magnitudes(int j) const { return magnitudes_[j]; }
 
  private:
   int n_ = 0;
   int block_size_ = 0;
   std::vector<std::vector<int>> variables_;
   std::vector<int> offsets_;
+  std::vector<std::vector<double>> coefficients_, magnitudes_;
 };
 
 /// The corner table of one equation inside a box block.
@@ -56,6 +62,7 @@ class BoxView {
  public:
   BoxView(const CornerTableLayout& layout, double* block) : layout_(&layout), block_(block) {}
 
+  const CornerTableLayout& layout() const { return *layout_; }
   int num_variables() const { return layout_->num_variables(); }
   int num_equations() const { return layout_->num_equations(); }
   Monomial far_charts() const;
@@ -112,8 +119,8 @@ FaceBounds ComputeFaceBounds(const double* values, int n, int k);
 void ComputeAllFaceBounds(const double* values, int n, FaceBounds* out, double* scratch);
 
 /// Fills the tables of a root box from the system's near-chart equations, put in the
-/// box's charts on the dense coefficients (as EquationSystem::ChartPolynomial, with no
-/// polynomial built). Values are computed in floating point and given a rigorous error
+/// box's charts on the layout's dense coefficients (as EquationSystem::ChartPolynomial,
+/// with no polynomial built); `box`'s layout must be `system`'s. Values are computed in floating point and given a rigorous error
 /// bound from the magnitude polynomials (error ≤ γ_K Σ|a_m||x^m|, K from the number of
 /// loop factors).
 void InitializeTables(const EquationSystem& system, BoxView box);
