@@ -2,10 +2,10 @@
 
 #include <bit>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Dense>
 
-#include "constraint/algebra/interval.h"
 #include "constraint/search/krawczyk.h"
 
 namespace constraint {
@@ -65,33 +65,28 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   const Eigen::MatrixXd precondition = lu.inverse();
   if (!precondition.allFinite()) return certificate;
 
-  std::vector<Interval> f(n);
   std::vector<std::vector<int>> loop_variables(system.loops().size());
   for (size_t l = 0; l < system.loops().size(); ++l) {
     for (Monomial m = system.loops()[l].variables(); m != 0; m &= m - 1) {
       loop_variables[l].push_back(std::countr_zero(m));
     }
   }
-  // The first radius tried: G_i at x itself, evaluated as below, is an interval that
-  // the values on x_i's faces, about ±radius (1 + |x_i|) away, must clear; smaller
+  // The first radius tried: G_i at x itself, evaluated as below, lies within a bound
+  // that the values on x_i's faces, about ±radius (1 + |x_i|) away, must clear; smaller
   // radii (below its magnitude) would fail and are skipped.
   double first_radius = 1e-12;
   {
-    std::vector<Interval> at_x(x.begin(), x.end());
-    std::vector<DualQuaternion<Interval>> loop_at_x(system.loops().size());
-    std::vector<bool> evaluated(system.loops().size(), false);
+    std::vector<std::optional<LoopClosure::BoundedProduct>> loop_at_x(system.loops().size());
+    Eigen::VectorXd value(n), error(n);
     for (int r = 0; r < n; ++r) {
-      const int l = system.equations()[primary[r]].loop;
-      if (!evaluated[l]) loop_at_x[l] = system.loops()[l].Evaluate<Interval>(at_x, far_charts);
-      evaluated[l] = true;
-      f[r] = loop_at_x[l].component(system.equations()[primary[r]].component);
+      const Equation& eq = system.equations()[primary[r]];
+      if (!loop_at_x[eq.loop]) loop_at_x[eq.loop] = system.loops()[eq.loop].EvaluateBounded(x, far_charts);
+      value[r] = loop_at_x[eq.loop]->value.component(eq.component);
+      error[r] = loop_at_x[eq.loop]->error.component(eq.component);
     }
+    const Eigen::VectorXd magnitude = (precondition * value).cwiseAbs() + precondition.cwiseAbs() * error;
     for (int i = 0; i < n; ++i) {
-      Interval sum(0.0);
-      for (int r = 0; r < n; ++r) sum += Interval(precondition(i, r)) * f[r];
-      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < sum.mag()) {
-        first_radius *= 10;
-      }
+      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < magnitude[i]) first_radius *= 10;
     }
   }
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
@@ -124,9 +119,10 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
       const Equation& eq = system.equations()[primary[r]];
       const std::vector<int>& vars = loop_variables[eq.loop];
       const std::vector<LoopClosure::BoundedProduct>& at = loop_corners[eq.loop];
+      const bool every_variable = static_cast<int>(vars.size()) == n;  // its corners are the box's
       for (int c = 0; c < corners; ++c) {
-        int local = 0;
-        for (size_t a = 0; a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
+        int local = every_variable ? c : 0;
+        for (size_t a = 0; !every_variable && a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
         const double v = at[static_cast<size_t>(local)].value.component(eq.component);
         values(r, c) = v;
         spreads(r, c) = at[static_cast<size_t>(local)].error.component(eq.component) + gamma_n * std::abs(v);

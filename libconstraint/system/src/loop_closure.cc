@@ -284,6 +284,18 @@ std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> l
   });
 }
 
+LoopClosure::BoundedProduct LoopClosure::EvaluateBounded(std::span<const double> x, Monomial far_charts) const {
+  NormBoundedProduct product;
+  product.value = {{1, 0, 0, 0}, {0, 0, 0, 0}};
+  product.real_norm = 1;
+  for (const LoopFactor& f : factors_) {
+    product = product * BoundedFactor(f, f.variable >= 0 ? x[f.variable] : 0.0, far_charts);
+  }
+  BoundedProduct out{product.value, {}};
+  for (int c = 0; c < 8; ++c) out.error.component(c) = c < 4 ? product.real_error : product.dual_error;
+  return out;
+}
+
 std::vector<LoopClosure::BoundedProduct> LoopClosure::EvaluateCornersBounded(std::span<const double> lo,
                                                                               std::span<const double> hi,
                                                                               Monomial far_charts) const {
