@@ -115,7 +115,7 @@ namespace {
 
 // Turns dense coefficients into corner values over the box, with their error bound:
 // one pass per axis maps (f₀, f₁) to (f₀ + l f₁, f₀ + u f₁), in O(n_j 2^n_j).
-CONSTRAINT_KERNEL void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, double* bound) {
+void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, double* bound) {
   const int nj = static_cast<int>(t.variables.size());
   for (int a = 0; a < nj; ++a) {
     const double l = box.lo()[t.variables[a]], u = box.hi()[t.variables[a]];
@@ -153,7 +153,7 @@ CONSTRAINT_KERNEL void FillTable(const EquationSystem& system, int j, BoxView bo
 
 // The far chart of the axes in `mask`, on dense coefficients: f₀ + f₁ t becomes
 // f₁ − f₀ t (MultiAffinePolynomial::FlipChart); on magnitudes, |f₁| + |f₀| t.
-CONSTRAINT_KERNEL void FlipDense(double* dense, int size, int stride, bool magnitudes) {
+void FlipDense(double* dense, int size, int stride, bool magnitudes) {
   for (int base = 0; base < size; base += 2 * stride) {
     for (int i = base; i < base + stride; ++i) {
       const double f0 = dense[i], f1 = dense[i + stride];
@@ -165,7 +165,6 @@ CONSTRAINT_KERNEL void FlipDense(double* dense, int size, int stride, bool magni
 
 }  // namespace
 
-CONSTRAINT_HOT_CLONES
 void InitializeTables(const EquationSystem& system, BoxView box) {
   thread_local std::vector<double> bound;  // reused: a search fills one table set per root
   const Monomial far = box.far_charts() & system.angle_variables();
