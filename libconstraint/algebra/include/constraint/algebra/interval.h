@@ -13,7 +13,8 @@ namespace constraint {
 /// operation applied to any members of its operands: each computed bound is moved
 /// about two units in the last place outward, which covers the (at most half-ulp)
 /// error of a correctly rounded IEEE operation without changing the rounding mode. This is
-/// what makes a sign decision on an interval a proof (certification, Miranda).
+/// what makes a sign decision on an interval a proof (Krawczyk's test, the closed forms
+/// of phase 2).
 /// Copyable value type.
 class Interval {
  public:

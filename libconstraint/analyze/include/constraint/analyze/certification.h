@@ -18,9 +18,10 @@ struct Certificate {
 /// angles in `far_charts` in the far chart): Miranda's test (§3.3.1) on boxes of
 /// growing radius around x for the preconditioned system G = A F, A ≈ J(x)⁻¹.
 /// G is multi-affine, so its extremes on each face are at the face's corners; the
-/// corner values are enclosed by evaluating the loop products in outward-rounded
-/// interval arithmetic. A success is therefore a proof for the system whose
-/// constants are the loop factors as stored (double precision).
+/// corner values are the loop products in double with rigorous bounds on their error
+/// (LoopClosure::EvaluateCornersBounded, each constant anywhere within its radius), and
+/// the sums of G carry a dot-product bound. A success is therefore a proof for the
+/// system whose constants are the loop factors within their radii.
 /// Only square systems (as many primary equations as variables) can be certified. With
 /// couplings the square system counts them too, and the proof is KrawczykProves's.
 Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
