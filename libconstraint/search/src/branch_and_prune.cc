@@ -40,22 +40,32 @@ constexpr std::int64_t kMaxRootBoxes = std::int64_t{1} << 22;
 constexpr std::int64_t kProgressInterval = 4096;
 
 // The primary equations in one chart combination, for Newton on solution boxes; built
-// the first time a worker needs them, since most combinations never hold one.
+// the first time a worker needs them, since most combinations never hold one. From the
+// layout's dense coefficients where they fit a DenseMultiAffine.
 class PrimaryChartCache {
  public:
-  explicit PrimaryChartCache(const EquationSystem& system) : system_(system) {}
+  PrimaryChartCache(const EquationSystem& system, const CornerTableLayout& layout)
+      : system_(system), layout_(layout) {}
   const std::vector<DenseMultiAffine>& Get(Monomial far_charts) {
     auto it = cache_.find(far_charts);
     if (it != cache_.end()) return it->second;
     std::vector<DenseMultiAffine> primary;
+    primary.reserve(system_.primary_equations().size());
     for (int j : system_.primary_equations()) {
-      primary.emplace_back(system_.ChartPolynomial(j, far_charts));
+      const std::span<const int> vars = layout_.variables(j);
+      if (static_cast<int>(vars.size()) <= DenseMultiAffine::kMaxDenseVariables) {
+        primary.emplace_back(std::vector<int>(vars.begin(), vars.end()),
+                             ChartCoefficients(system_, layout_, j, far_charts));
+      } else {
+        primary.emplace_back(system_.ChartPolynomial(j, far_charts));
+      }
     }
     return cache_.emplace(far_charts, std::move(primary)).first->second;
   }
 
  private:
   const EquationSystem& system_;
+  const CornerTableLayout& layout_;
   std::map<Monomial, std::vector<DenseMultiAffine>> cache_;
 };
 
@@ -277,9 +287,9 @@ void Release(SearchContext& ctx, std::int64_t bytes) {
 
 // One worker's state: its own stack, counts and solution boxes (merged at the end).
 struct Worker {
-  Worker(const EquationSystem& system, int block)
-      : stack(block), before_lo(system.num_variables()), before_hi(system.num_variables()),
-        primary(system) {}
+  Worker(const EquationSystem& system, const CornerTableLayout& layout)
+      : stack(layout.block_size()), before_lo(system.num_variables()), before_hi(system.num_variables()),
+        primary(system, layout) {}
   BlockStack stack;
   std::vector<double> before_lo, before_hi;
   PrimaryChartCache primary;
@@ -618,7 +628,6 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
 
   const int n = system.num_variables();
   const CornerTableLayout layout(system);
-  const int block = layout.block_size();
   for (const Box& root : roots) {
     if (root.size() != n || root.hi.size() != root.lo.size()) {
       throw std::invalid_argument("SolveFrom: a root box has the wrong number of variables");
@@ -640,7 +649,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   bool parallel = options.threads > 1;
 #if CONSTRAINT_HAVE_TBB
   if (parallel) {
-    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, block); });
+    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, layout); });
     RunParallel(ctx, roots, workers);
     // The largest worker's boxes are adopted whole and the others appended, so that a
     // large search does not move every box into a new vector.
@@ -668,7 +677,7 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   }
 #endif
   if (!parallel) {
-    Worker w(system, block);
+    Worker w(system, layout);
     RunSequential(ctx, roots, w);
     stats.AddCounts(w.stats);
     stats.resolved_share += w.stats.resolved_share;

@@ -163,26 +163,40 @@ void FlipDense(double* dense, int size, int stride, bool magnitudes) {
   }
 }
 
+// As EquationSystem::ChartPolynomial on dense coefficients over `variables`: every
+// far-chart angle of the loop flips, also one the polynomial does not contain (f₀
+// becomes −t'·f₀, which vanishes at θ = π).
+void PutInCharts(const EquationSystem& system, std::span<const int> variables, int j, Monomial far_charts,
+                 double* dense, double* magnitudes) {
+  const Monomial flip = far_charts & system.angle_variables() & system.loops()[system.equations()[j].loop].variables();
+  const int size = 1 << variables.size();
+  for (size_t a = 0; a < variables.size(); ++a) {
+    if (!(flip >> variables[a] & 1)) continue;
+    FlipDense(dense, size, 1 << a, false);
+    if (magnitudes) FlipDense(magnitudes, size, 1 << a, true);
+  }
+}
+
 }  // namespace
+
+std::vector<double> ChartCoefficients(const EquationSystem& system, const CornerTableLayout& layout, int j,
+                                      Monomial far_charts) {
+  const std::span<const double> near = layout.coefficients(j);
+  std::vector<double> dense(near.begin(), near.end());
+  PutInCharts(system, layout.variables(j), j, far_charts, dense.data(), nullptr);
+  return dense;
+}
 
 void InitializeTables(const EquationSystem& system, BoxView box) {
   thread_local std::vector<double> bound;  // reused: a search fills one table set per root
-  const Monomial far = box.far_charts() & system.angle_variables();
+  const Monomial far = box.far_charts();
   const CornerTableLayout& layout = box.layout();
   for (int j = 0; j < box.num_equations(); ++j) {
     CornerTable t = box.table(j);
     const std::span<const double> coefficients = layout.coefficients(j), magnitudes = layout.magnitudes(j);
     std::copy(coefficients.begin(), coefficients.end(), t.values);
     bound.assign(magnitudes.begin(), magnitudes.end());
-    const Equation& eq = system.equations()[j];
-    // As EquationSystem::ChartPolynomial: every far-chart angle of the loop flips, also
-    // one the polynomial does not contain (f₀ becomes −t'·f₀, which vanishes at θ = π).
-    const Monomial flip = far & system.loops()[eq.loop].variables();
-    for (size_t a = 0; a < t.variables.size(); ++a) {
-      if (!(flip >> t.variables[a] & 1)) continue;
-      FlipDense(t.values, t.size(), 1 << a, false);
-      FlipDense(bound.data(), t.size(), 1 << a, true);
-    }
+    PutInCharts(system, t.variables, j, far, t.values, bound.data());
     for (int c = 0; c < t.size(); ++c) bound[c] = std::abs(bound[c]);
     FillTable(system, j, box, t, bound.data());
   }

@@ -214,13 +214,11 @@ std::vector<Q> CornerProducts(const std::vector<LoopFactor>& factors, Monomial v
   return corners;
 }
 
-constexpr double kUnit = kUnitRoundoff;
-
 // A bound on the 2-norm of (w, x, y, z) computed in double: the sum of squares rounds
 // down by at most γ₄ and the square root by u, which (1 + 8u) outweighs; 2⁻⁵⁰⁰ covers
 // squares that underflow.
 double NormUp(const Quaternion<double>& q) {
-  return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z) * (1 + 8 * kUnit) + 0x1p-500;
+  return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z) * (1 + 8 * kUnitRoundoff) + 0x1p-500;
 }
 
 // A dual quaternion computed in double, with bounds on the 2-norms of the exact value's
@@ -241,8 +239,8 @@ struct NormBoundedProduct {
     // below rounds a term at most 12 times, and (1 + 16u) outweighs that and its own
     // rounding. An underflowed result is off by at most 2⁻¹⁰⁷⁵ absolute, and a product
     // has fewer than 128 operations: 2⁻¹⁰⁰⁰ covers them, and keeps the bounds normal.
-    constexpr double gamma4 = 4 * kUnit / (1 - 4 * kUnit), gamma5 = 5 * kUnit / (1 - 5 * kUnit);
-    constexpr double up = 1 + 16 * kUnit, underflow = 0x1p-1000;
+    constexpr double gamma4 = 4 * kUnitRoundoff / (1 - 4 * kUnitRoundoff), gamma5 = 5 * kUnitRoundoff / (1 - 5 * kUnitRoundoff);
+    constexpr double up = 1 + 16 * kUnitRoundoff, underflow = 0x1p-1000;
     const double ar = a.real_norm + a.real_error, ad = a.dual_norm + a.dual_error;
     const double br = b.real_norm + b.real_error, bd = b.dual_norm + b.dual_error;
     NormBoundedProduct p;
@@ -264,8 +262,8 @@ NormBoundedProduct BoundedFactor(const LoopFactor& f, double v, Monomial far_cha
   if (f.kind == LoopFactor::Kind::kConstant) {
     const Quaternion<double>& rr = f.radius.real;
     const Quaternion<double>& rd = f.radius.dual;
-    g.real_error = (rr.w + rr.x + rr.y + rr.z) * (1 + 4 * kUnit);
-    g.dual_error = (rd.w + rd.x + rd.y + rd.z) * (1 + 4 * kUnit);
+    g.real_error = (rr.w + rr.x + rr.y + rr.z) * (1 + 4 * kUnitRoundoff);
+    g.dual_error = (rd.w + rd.x + rd.y + rd.z) * (1 + 4 * kUnitRoundoff);
   }
   g.real_norm = NormUp(g.value.real) + g.real_error;
   g.dual_norm = NormUp(g.value.dual) + g.dual_error;

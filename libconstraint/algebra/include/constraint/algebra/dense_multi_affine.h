@@ -22,6 +22,11 @@ class DenseMultiAffine {
 
   DenseMultiAffine() = default;
   explicit DenseMultiAffine(const MultiAffinePolynomial& p);
+  /// From dense coefficients already: entry c belongs to the monomial of the variables
+  /// variables[a] whose bit a is set in c. @pre coefficients.size() == 2^variables.size()
+  /// and variables.size() ≤ kMaxDenseVariables.
+  DenseMultiAffine(std::vector<int> variables, std::vector<double> coefficients)
+      : variables_(std::move(variables)), coefficients_(std::move(coefficients)) {}
 
   /// Value at x (x[i] is variable i). @pre x.size() > every variable index.
   double Evaluate(std::span<const double> x) const;

@@ -118,11 +118,17 @@ FaceBounds ComputeFaceBounds(const double* values, int n, int k);
 /// `scratch` must hold 2^n doubles.
 void ComputeAllFaceBounds(const double* values, int n, FaceBounds* out, double* scratch);
 
+/// Equation j's coefficients over layout.variables(j), densely as
+/// CornerTableLayout::coefficients, put in the charts `far_charts` (as
+/// EquationSystem::ChartPolynomial). `layout` must be `system`'s.
+std::vector<double> ChartCoefficients(const EquationSystem& system, const CornerTableLayout& layout, int j,
+                                      Monomial far_charts);
+
 /// Fills the tables of a root box from the system's near-chart equations, put in the
 /// box's charts on the layout's dense coefficients (as EquationSystem::ChartPolynomial,
-/// with no polynomial built); `box`'s layout must be `system`'s. Values are computed in floating point and given a rigorous error
-/// bound from the magnitude polynomials (error ≤ γ_K Σ|a_m||x^m|, K from the number of
-/// loop factors).
+/// with no polynomial built); `box`'s layout must be `system`'s. Values are computed in
+/// floating point and given a rigorous error bound from the magnitude polynomials
+/// (error ≤ γ_K Σ|a_m||x^m|, K from the number of loop factors).
 void InitializeTables(const EquationSystem& system, BoxView box);
 
 }  // namespace constraint

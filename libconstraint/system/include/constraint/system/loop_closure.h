@@ -86,10 +86,10 @@ class LoopClosure {
   /// through the products with bounds on the parts' norms (ARCHITECTURE.md, "Rounding").
   /// About a tenth of the interval evaluation's cost; the bounds are about as wide as
   /// intervals' radii (a component much smaller than its part's others gets a wider one).
-  /// The same at the point x: Evaluate in double, with the bound on its error.
-  BoundedProduct EvaluateBounded(std::span<const double> x, Monomial far_charts) const;
   std::vector<BoundedProduct> EvaluateCornersBounded(std::span<const double> lo, std::span<const double> hi,
                                                      Monomial far_charts) const;
+  /// The same at the point x: Evaluate in double, with the bound on its error.
+  BoundedProduct EvaluateBounded(std::span<const double> x, Monomial far_charts) const;
 
   /// The product with the variables kept symbolic (near charts).
   DualQuaternion<MultiAffinePolynomial> Expand() const;
