@@ -1,9 +1,12 @@
 #include "constraint/search/corner_tables.h"
 
+#include <cmath>
 #include <random>
+#include <span>
 
 #include <gtest/gtest.h>
 
+#include "constraint/algebra/dense_multi_affine.h"
 #include "constraint/formulate/dh_closure.h"
 #include "solve/random_systems.h"
 #include "test_support.h"
@@ -80,6 +83,41 @@ TEST(CornerTablesTest, FarChartTablesMatchTheChartPolynomials) {
         }
         EXPECT_NEAR(t.values[c], chart.Evaluate(x), box.ErrorBound(j) + 1e-15)
             << "trial " << trial << ", equation " << j << ", corner " << c;
+      }
+    }
+  }
+}
+
+// Newton's equations in a chart combination are built from the layout's dense
+// coefficients (ChartCoefficients); they must be the chart polynomials, coefficient for
+// coefficient (a flip only swaps and negates), and evaluate as they do.
+TEST(CornerTablesTest, ChartCoefficientsAreTheChartPolynomials) {
+  for (const char* name : {"6r-16-solutions", "puma560-ik"}) {
+    const Problem m = testing::LoadMechanism(name);
+    const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+    const int n = system.num_variables();
+    const CornerTableLayout layout(system);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-2, 2);
+    for (int trial = 0; trial < 20; ++trial) {
+      const Monomial far = static_cast<Monomial>(rng()) & ((Monomial{1} << n) - 1);
+      std::vector<double> x(n);
+      for (double& v : x) v = u(rng);
+      for (int j = 0; j < system.num_equations(); ++j) {
+        const MultiAffinePolynomial chart = system.ChartPolynomial(j, far);
+        const std::span<const int> vars = layout.variables(j);
+        const std::vector<double> dense = ChartCoefficients(system, layout, j, far);
+        ASSERT_EQ(dense.size(), size_t{1} << vars.size());
+        for (size_t c = 0; c < dense.size(); ++c) {
+          Monomial monomial = 0;
+          for (size_t a = 0; a < vars.size(); ++a) {
+            if (c >> a & 1) monomial |= Monomial{1} << vars[a];
+          }
+          EXPECT_EQ(dense[c], chart.Coefficient(monomial)) << name << " equation " << j << " entry " << c;
+        }
+        const DenseMultiAffine newton(std::vector<int>(vars.begin(), vars.end()), dense);
+        const double expected = chart.Evaluate(x);
+        EXPECT_NEAR(newton.Evaluate(x), expected, 1e-12 * (1 + std::abs(expected))) << name << " equation " << j;
       }
     }
   }
