@@ -282,33 +282,43 @@ std::vector<DualQuaternion<T>> LoopClosure::EvaluateCorners(std::span<const T> l
   });
 }
 
+namespace {
+
+// The identity, exact.
+NormBoundedProduct BoundedOne() {
+  NormBoundedProduct one;
+  one.value = {{1, 0, 0, 0}, {0, 0, 0, 0}};
+  one.real_norm = 1;
+  return one;
+}
+
+// A part's error-norm bound bounds each of its four components.
+LoopClosure::BoundedProduct PerComponent(const NormBoundedProduct& p) {
+  LoopClosure::BoundedProduct out{p.value, {}};
+  for (int c = 0; c < 8; ++c) out.error.component(c) = c < 4 ? p.real_error : p.dual_error;
+  return out;
+}
+
+}  // namespace
+
 LoopClosure::BoundedProduct LoopClosure::EvaluateBounded(std::span<const double> x, Monomial far_charts) const {
-  NormBoundedProduct product;
-  product.value = {{1, 0, 0, 0}, {0, 0, 0, 0}};
-  product.real_norm = 1;
+  NormBoundedProduct product = BoundedOne();
   for (const LoopFactor& f : factors_) {
     product = product * BoundedFactor(f, f.variable >= 0 ? x[f.variable] : 0.0, far_charts);
   }
-  BoundedProduct out{product.value, {}};
-  for (int c = 0; c < 8; ++c) out.error.component(c) = c < 4 ? product.real_error : product.dual_error;
-  return out;
+  return PerComponent(product);
 }
 
 std::vector<LoopClosure::BoundedProduct> LoopClosure::EvaluateCornersBounded(std::span<const double> lo,
                                                                               std::span<const double> hi,
                                                                               Monomial far_charts) const {
-  NormBoundedProduct one;
-  one.value = {{1, 0, 0, 0}, {0, 0, 0, 0}};
-  one.real_norm = 1;
   const std::vector<NormBoundedProduct> corners =
-      CornerProducts(factors_, variables_, one, [&](const LoopFactor& f, int side) {
+      CornerProducts(factors_, variables_, BoundedOne(), [&](const LoopFactor& f, int side) {
         return BoundedFactor(f, side < 0 ? 0.0 : side ? hi[f.variable] : lo[f.variable], far_charts);
       });
-  std::vector<BoundedProduct> out(corners.size());
-  for (size_t k = 0; k < corners.size(); ++k) {
-    out[k].value = corners[k].value;
-    for (int c = 0; c < 8; ++c) out[k].error.component(c) = c < 4 ? corners[k].real_error : corners[k].dual_error;
-  }
+  std::vector<BoundedProduct> out;
+  out.reserve(corners.size());
+  for (const NormBoundedProduct& p : corners) out.push_back(PerComponent(p));
   return out;
 }
 
