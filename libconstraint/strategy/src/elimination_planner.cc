@@ -391,12 +391,19 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       break;
     }
     // Its slice: the favourite's doubles its lead over the runner next behind it; a
-    // challenger's only catches up, so that it never spends more than its share.
-    double others = -1;
-    for (size_t i = 0; i < runners.size(); ++i) {
-      if (i != c) others = others < 0 ? runners[i].Normalized() : std::min(others, runners[i].Normalized());
+    // challenger's catches up with the favourite, so that it never spends more than its
+    // share. (Catching up with the other challenger instead took hundreds of slices of
+    // the smallest size, each a search of its own, on Dietmaier's loop.)
+    double goal = 0.0;
+    if (c == 0) {
+      double behind = -1;
+      for (size_t i = 1; i < runners.size(); ++i) {
+        behind = behind < 0 ? runners[i].Normalized() : std::min(behind, runners[i].Normalized());
+      }
+      if (behind >= 0) goal = 2 * behind - r.Normalized();
+    } else {
+      goal = runners[0].Normalized() - r.Normalized();
     }
-    const double goal = others < 0 ? 0.0 : (c == 0 ? 2 * others : others) - r.Normalized();
     std::int64_t slice = std::max<std::int64_t>(
         static_cast<std::int64_t>(std::ceil(kMinimumSlice * r.weight)),
         static_cast<std::int64_t>(goal * r.weight));
