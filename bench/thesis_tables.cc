@@ -5,8 +5,9 @@
 //                 [--cyclic] [--elimination] [--max-boxes N] [NAME...]
 //
 // Variants per case: the trapezoid method with the basic six equations per loop and
-// with the redundant ε equation (§5.1, our default), and the default on --threads
-// workers (2 unless given); with --hybrid, the trapezoid method followed by the LP
+// with the redundant ε equation (§5.1), the default (the planner's choice) on one
+// thread, and both on --threads workers (2 unless given; the default's row gives its
+// whole solve's speed-up); with --hybrid, the trapezoid method followed by the LP
 // pruner on its solution boxes (§4.2.2; slow on motion sets, whose solution boxes
 // number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
 // column takes 4–65 s per case, C5R 1237 s), on --lp-threads workers (1 unless given),
@@ -139,7 +140,12 @@ int main(int argc, char** argv) {
     planner.strategy = "auto";
     variants.push_back(planner);
   }
-  if (threads > 1) variants.push_back({fmt::format("trapezoid, + ε eq., {} threads", threads), true, threads});
+  if (threads > 1) {
+    variants.push_back({fmt::format("trapezoid, + ε eq., {} threads", threads), true, threads});
+    Variant planner{fmt::format("default: planner, {} threads", threads), true, threads};
+    planner.strategy = "auto";
+    variants.push_back(planner);
+  }
   if (lp_only) variants.clear();
   const std::string on_lp_threads = lp_threads > 1 ? fmt::format(", {} threads", lp_threads) : "";
   if (lp && with_hybrid) {
@@ -171,6 +177,7 @@ int main(int argc, char** argv) {
   fmt::print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& path : files) {
     const std::string name = path.stem().string();
+    double default_total = 0.0;  // the default's whole solve on one thread, for the speed-up
     const bool named = std::any_of(filters.begin(), filters.end(), [&](const std::string& f) {
       return name.find(f) != std::string::npos;
     });
@@ -247,8 +254,17 @@ int main(int argc, char** argv) {
                                        : fmt::format("eliminates {}", fmt::join(last->eliminated, ", ")),
                                    last->reduced_summary.processed_boxes,
                                    last->summary.processed_boxes);
-        label += fmt::format("; race {} boxes, {:.2f} ms)", last->planner_boxes,
-                             1000 * last->planner_time_s);
+        // The planner's own cost: its race but for the winner's search, which the solve
+        // would run anyway (phase 1, or the plain search).
+        const double winner = last->two_phase() ? last->reduced_summary.time_s : last->summary.time_s;
+        label += fmt::format("; race {} boxes, {:.2f} ms; planner {:.0f} % of the total", last->planner_boxes,
+                             1000 * last->planner_time_s,
+                             100 * std::max(0.0, last->planner_time_s - winner) / best_total);
+        if (v.threads == 1) default_total = best_total;
+        if (v.threads > 1 && default_total > 0) {
+          label += fmt::format("; whole solve {:.2f}x one thread's", default_total / best_total);
+        }
+        label += ")";
       }
       fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.3g} | {:.0f} |\n",
                  name, label, s.processed_boxes, s.box_reductions, s.bisections, s.empty_boxes,

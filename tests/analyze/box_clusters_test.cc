@@ -18,7 +18,7 @@ std::vector<std::vector<int>> BruteForceClusters(const std::vector<Box>& boxes) 
   std::vector<int> parent(boxes.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int a) {
-    while (parent[a] != a) a = parent[a];
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
     return a;
   };
   for (size_t a = 0; a < boxes.size(); ++a) {
@@ -30,13 +30,11 @@ std::vector<std::vector<int>> BruteForceClusters(const std::vector<Box>& boxes) 
       if (touch) parent[find(static_cast<int>(a))] = find(static_cast<int>(b));
     }
   }
+  std::vector<std::vector<int>> by_root(boxes.size());
+  for (size_t b = 0; b < boxes.size(); ++b) by_root[static_cast<size_t>(find(static_cast<int>(b)))].push_back(static_cast<int>(b));
   std::vector<std::vector<int>> clusters;
-  for (size_t root = 0; root < boxes.size(); ++root) {
-    std::vector<int> members;
-    for (size_t b = 0; b < boxes.size(); ++b) {
-      if (find(static_cast<int>(b)) == static_cast<int>(root)) members.push_back(static_cast<int>(b));
-    }
-    if (!members.empty()) clusters.push_back(members);
+  for (std::vector<int>& members : by_root) {
+    if (!members.empty()) clusters.push_back(std::move(members));
   }
   std::sort(clusters.begin(), clusters.end());
   return clusters;
@@ -61,7 +59,8 @@ TEST(BoxClustersTest, ToleranceBridgesSmallGaps) {
   EXPECT_EQ(TouchingClusters(boxes, 0.001).size(), 1u);
 }
 
-TEST(BoxClustersTest, ManyVariablesUseTheSweep) {
+// Twenty variables: CGAL sees three, the callback checks the others (here axis 5).
+TEST(BoxClustersTest, ManyVariablesAreCheckedBeyondCgalsAxes) {
   std::vector<Box> boxes;
   for (int i = 0; i < 3; ++i) {
     std::vector<double> lo(20, 0.0), hi(20, 1.0);
@@ -139,6 +138,30 @@ TEST(BoxClustersTest, ChartsJoinedInParallelGiveTheSameClusters) {
     ASSERT_GT(expected.size(), 8u) << "trial " << trial;
     EXPECT_EQ(TouchingClusters(boxes, 0.0, 1), expected) << "trial " << trial;
     EXPECT_EQ(TouchingClusters(boxes, 0.0, 2), expected) << "trial " << trial;
+  }
+}
+
+// A chart of thousands of boxes (a motion set's) is joined on several threads at once,
+// CGAL reporting pairs from each: the clusters are still those of comparing every pair.
+TEST(BoxClustersTest, OneLargeChartJoinedInParallelGivesTheBruteForceClusters) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> cell(0, 15);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 2; ++trial) {
+    const int n = 3 + trial;
+    std::vector<Box> boxes;
+    for (int b = 0; b < 6000; ++b) {
+      std::vector<double> lo(n), hi(n);
+      for (int i = 0; i < n; ++i) {
+        lo[i] = 2.0 * cell(rng);  // a unit box, or one that reaches the next cell's
+        hi[i] = lo[i] + (unit(rng) < 0.3 ? 2.0 : 1.0);
+      }
+      boxes.push_back(MakeBox(lo, hi));
+    }
+    const std::vector<std::vector<int>> expected = BruteForceClusters(boxes);
+    ASSERT_GT(expected.size(), 100u) << "trial " << trial;
+    EXPECT_EQ(TouchingClusters(boxes, 0.0, 2), expected) << "trial " << trial;
+    EXPECT_EQ(TouchingClusters(boxes, 0.0, 1), expected) << "trial " << trial;
   }
 }
 
