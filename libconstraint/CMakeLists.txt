@@ -58,8 +58,7 @@ target_link_libraries(constraint_stage_io PRIVATE constraint_json_fields)
 if(CONSTRAINT_WITH_TBB)
   target_compile_definitions(constraint_stage_search PRIVATE CONSTRAINT_HAVE_TBB=1)
   target_compile_definitions(constraint_stage_pipeline PRIVATE CONSTRAINT_HAVE_TBB=1)
-  # CGAL's parallel box intersection (what CGAL::TBB_support would define; TBB is linked).
-  target_compile_definitions(constraint_stage_analyze PRIVATE CONSTRAINT_HAVE_TBB=1 CGAL_LINKED_WITH_TBB)
+  target_compile_definitions(constraint_stage_analyze PRIVATE CONSTRAINT_HAVE_TBB=1)
 endif()
 
 add_library(constraint)

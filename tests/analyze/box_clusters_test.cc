@@ -59,8 +59,7 @@ TEST(BoxClustersTest, ToleranceBridgesSmallGaps) {
   EXPECT_EQ(TouchingClusters(boxes, 0.001).size(), 1u);
 }
 
-// Twenty variables: CGAL sees three, the callback checks the others (here axis 5).
-TEST(BoxClustersTest, ManyVariablesAreCheckedBeyondCgalsAxes) {
+TEST(BoxClustersTest, ManyVariablesUseTheSweep) {
   std::vector<Box> boxes;
   for (int i = 0; i < 3; ++i) {
     std::vector<double> lo(20, 0.0), hi(20, 1.0);
@@ -141,9 +140,9 @@ TEST(BoxClustersTest, ChartsJoinedInParallelGiveTheSameClusters) {
   }
 }
 
-// A chart of thousands of boxes (a motion set's) is joined on several threads at once,
-// CGAL reporting pairs from each: the clusters are still those of comparing every pair.
-TEST(BoxClustersTest, OneLargeChartJoinedInParallelGivesTheBruteForceClusters) {
+// A chart of thousands of boxes (a motion set's), on one thread and on two: the
+// clusters are those of comparing every pair.
+TEST(BoxClustersTest, OneLargeChartGivesTheBruteForceClusters) {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> cell(0, 15);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

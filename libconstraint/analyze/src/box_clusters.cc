@@ -11,7 +11,6 @@
 #include <CGAL/box_intersection_d.h>
 
 #ifdef CONSTRAINT_HAVE_TBB
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #endif
@@ -42,89 +41,81 @@ std::vector<std::vector<int>> Groups(UnionFind* components, int count) {
   return clusters;
 }
 
-// The axes by how many distinct lower bounds the group's boxes have on them, most first.
-// Boxes of a motion set often share one interval on an axis (a joint pinned at 0 or π
-// along a branch, 16k boxes of the C5R on one interval).
-std::vector<int> AxesBySpread(const std::vector<Box>& boxes, const std::vector<int>& group) {
-  const int n = boxes[static_cast<size_t>(group[0])].size();
-  std::vector<int> distinct(static_cast<size_t>(n));
+// The axes in the order CGAL should see them. Its segment tree splits on the last
+// dimension first and ends in a scan sorted along dimension 0, which compares every
+// pair of boxes that overlap there. Boxes of a motion set often share one interval
+// on an axis (a joint pinned at 0 or π along a branch, 16k boxes of the C5R on one
+// interval): as dimension 0 that made the scan quadratic. So the axis with the most
+// distinct lower bounds goes to dimension 0, the next to the top, and so on down.
+template <int D>
+std::array<int, D> AxisOrder(const std::vector<Box>& boxes, const std::vector<int>& group) {
+  std::array<int, D> distinct{};
   std::vector<double> values(group.size());
-  for (int i = 0; i < n; ++i) {
-    for (size_t g = 0; g < group.size(); ++g) values[g] = boxes[static_cast<size_t>(group[g])].lo[i];
+  for (int i = 0; i < D; ++i) {
+    for (size_t g = 0; g < group.size(); ++g) values[g] = boxes[group[g]].lo[i];
     std::sort(values.begin(), values.end());
-    distinct[static_cast<size_t>(i)] = static_cast<int>(std::unique(values.begin(), values.end()) - values.begin());
+    distinct[i] = static_cast<int>(std::unique(values.begin(), values.end()) - values.begin());
   }
-  std::vector<int> axes(static_cast<size_t>(n));
-  std::iota(axes.begin(), axes.end(), 0);
-  std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return distinct[a] > distinct[b]; });
-  return axes;
+  std::array<int, D> by_spread;
+  std::iota(by_spread.begin(), by_spread.end(), 0);
+  std::stable_sort(by_spread.begin(), by_spread.end(),
+                   [&](int a, int b) { return distinct[a] > distinct[b]; });
+  std::array<int, D> order;  // order[dimension] = axis
+  order[0] = by_spread[0];
+  for (int r = 1; r < D; ++r) order[D - r] = by_spread[r];
+  return order;
 }
 
-// CGAL sees at most this many axes, the best spread; the callback checks the others.
-// Its segment tree recurses once per axis, and on a motion set's σ-boxes (a curve)
-// three axes already leave few false pairs: with all seven of the C5R's it took 3× as
-// long.
-constexpr int kCgalAxes = 3;
-// A chart with this many boxes is joined on several threads (a motion set's: 200k boxes
-// of the C5R).
-constexpr size_t kParallelJoinBoxes = 4096;
-
-// Joins the group's boxes that touch (closed boxes, each widened by `tolerance`).
 template <int D>
 void JoinTouching(const std::vector<Box>& boxes, const std::vector<int>& group, double tolerance,
-                  int threads, UnionFind* components) {
+                  UnionFind* components) {
   using CgalBox = CGAL::Box_intersection_d::Box_with_info_d<double, D, int>;
-  // CGAL splits on its last dimension first and ends in a scan sorted along dimension 0,
-  // which compares every pair of boxes that overlap there: an axis where many boxes
-  // share one interval as dimension 0 made it quadratic. So the best spread axis goes to
-  // dimension 0, the next to the top, and so on down.
-  const std::vector<int> axes = AxesBySpread(boxes, group);
-  std::array<int, D> order;  // order[dimension] = axis
-  order[0] = axes[0];
-  for (int r = 1; r < D; ++r) order[D - r] = axes[static_cast<size_t>(r)];
-  const std::vector<int> rest(axes.begin() + D, axes.end());
-  const auto touch_elsewhere = [&](int a, int b) {
-    const Box& x = boxes[static_cast<size_t>(a)];
-    const Box& y = boxes[static_cast<size_t>(b)];
-    for (int i : rest) {
-      if (!(x.lo[i] <= y.hi[i] + 2 * tolerance && y.lo[i] <= x.hi[i] + 2 * tolerance)) return false;
-    }
-    return true;
-  };
+  const std::array<int, D> order = AxisOrder<D>(boxes, group);
   std::vector<CgalBox> cgal;
   cgal.reserve(group.size());
   double lo[D], hi[D];
   for (int index : group) {
     for (int d = 0; d < D; ++d) {
-      lo[d] = boxes[static_cast<size_t>(index)].lo[order[d]] - tolerance;
-      hi[d] = boxes[static_cast<size_t>(index)].hi[order[d]] + tolerance;
+      lo[d] = boxes[index].lo[order[d]] - tolerance;
+      hi[d] = boxes[index].hi[order[d]] + tolerance;
     }
     cgal.emplace_back(lo, hi, index);
   }
-#ifdef CONSTRAINT_HAVE_TBB
-  if (threads > 1 && group.size() >= kParallelJoinBoxes) {
-    // CGAL reports pairs from several threads at once: each thread joins into its own
-    // union-find over the group, and the threads' joins are merged afterwards.
-    std::vector<int> local(boxes.size(), -1);  // box index -> its place in the group
-    for (size_t g = 0; g < group.size(); ++g) local[static_cast<size_t>(group[g])] = static_cast<int>(g);
-    const int size = static_cast<int>(group.size());
-    tbb::enumerable_thread_specific<UnionFind> joins([size] { return UnionFind(size); });
-    tbb::task_arena(threads).execute([&] {
-      CGAL::box_self_intersection_d<CGAL::Parallel_tag>(
-          cgal.begin(), cgal.end(), [&](const CgalBox& a, const CgalBox& b) {
-            if (touch_elsewhere(a.info(), b.info())) joins.local().Join(local[a.info()], local[b.info()]);
-          });
-    });
-    for (UnionFind& j : joins) {
-      for (int g = 0; g < size; ++g) components->Join(group[g], group[j.Find(g)]);
-    }
-    return;
-  }
-#endif
-  (void)threads;
   CGAL::box_self_intersection_d(cgal.begin(), cgal.end(), [&](const CgalBox& a, const CgalBox& b) {
-    if (touch_elsewhere(a.info(), b.info())) components->Join(a.info(), b.info());
+    components->Join(a.info(), b.info());
   });
+}
+
+// For more variables than the instantiated dimensions: a sweep along axis 0.
+void JoinTouchingBySweep(const std::vector<Box>& boxes, std::vector<int> group, double tolerance,
+                         UnionFind* components) {
+  std::sort(group.begin(), group.end(), [&](int a, int b) { return boxes[a].lo[0] < boxes[b].lo[0]; });
+  for (size_t p = 0; p < group.size(); ++p) {
+    const Box& a = boxes[group[p]];
+    for (size_t q = p + 1; q < group.size(); ++q) {
+      const Box& b = boxes[group[q]];
+      if (b.lo[0] > a.hi[0] + 2 * tolerance) break;
+      bool touch = true;
+      for (int i = 1; i < a.size() && touch; ++i) {
+        touch = b.lo[i] <= a.hi[i] + 2 * tolerance && a.lo[i] <= b.hi[i] + 2 * tolerance;
+      }
+      if (touch) components->Join(group[p], group[q]);
+    }
+  }
+}
+
+template <int D>
+bool Dispatch(int n, const std::vector<Box>& boxes, const std::vector<int>& group, double tolerance,
+              UnionFind* components) {
+  if constexpr (D > 16) {
+    return false;
+  } else {
+    if (n == D) {
+      JoinTouching<D>(boxes, group, tolerance, components);
+      return true;
+    }
+    return Dispatch<D + 1>(n, boxes, group, tolerance, components);
+  }
 }
 
 }  // namespace
@@ -146,9 +137,9 @@ std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, do
   // A chart's joins touch only its own boxes' entries of `components`, so charts can
   // be joined at once.
   auto join = [&](const std::vector<int>& group) {
-    if (n == 1) JoinTouching<1>(boxes, group, tolerance, threads, &components);
-    else if (n == 2) JoinTouching<2>(boxes, group, tolerance, threads, &components);
-    else JoinTouching<kCgalAxes>(boxes, group, tolerance, threads, &components);
+    if (!Dispatch<1>(n, boxes, group, tolerance, &components)) {
+      JoinTouchingBySweep(boxes, group, tolerance, &components);
+    }
   };
 #ifdef CONSTRAINT_HAVE_TBB
   if (threads > 1 && groups.size() > 1) {

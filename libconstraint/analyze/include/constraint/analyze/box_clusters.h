@@ -10,11 +10,9 @@ namespace constraint {
 /// The connected components of the "touches or overlaps" relation among `boxes`
 /// (sides enlarged by `tolerance`), as lists of indices in increasing order. Boxes
 /// in different charts never touch (their coordinates are not comparable). Uses
-/// CGAL's box intersection on the three axes where the boxes spread most (O(b log³ b +
-/// k) for b boxes and k pairs that overlap there), the other axes checked per pair.
-/// With `threads` > 1 the charts are joined in parallel, and a chart of thousands of
-/// boxes on several threads itself (on oneTBB; the components do not depend on the
-/// order of the joins, so the result is the same).
+/// CGAL's box intersection (O(b log^d b + k) for b boxes and k touching pairs) up to
+/// 16 variables, a sweep beyond. With `threads` > 1 the charts' boxes are joined in
+/// parallel (on oneTBB; boxes of different charts never meet, so the result is the same).
 std::vector<std::vector<int>> TouchingClusters(const std::vector<Box>& boxes, double tolerance,
                                                int threads = 1);
 
