@@ -192,6 +192,31 @@ TripleRecovery TripleRecoveryOf(const std::vector<LoopFactor>& right) {
   return out;
 }
 
+// The rank of C_r (as below: threshold 1e-12) from the loop's values at the corners of
+// {0, 1}ᵏ in its k variables: over each axis in turn, (f(0), f(1)) becomes (f₀, f₁) of
+// f₀ + f₁ t, which leaves the coefficient of every monomial.
+int NumericRank(const LoopClosure& loop, Monomial vars) {
+  std::vector<int> index;
+  for (Monomial m = vars; m != 0; m &= m - 1) index.push_back(std::countr_zero(m));
+  const int k = static_cast<int>(index.size());
+  const int size = 1 << k;
+  std::vector<double> x(static_cast<size_t>(index.empty() ? 0 : index.back() + 1), 0.0);
+  Eigen::MatrixXd c(8, size);
+  for (int corner = 0; corner < size; ++corner) {
+    for (int a = 0; a < k; ++a) x[static_cast<size_t>(index[a])] = (corner >> a) & 1;
+    const DualQuaternion<double> value = loop.Evaluate<double>(x, 0);
+    for (int r = 0; r < 8; ++r) c(r, corner) = value.component(r);
+  }
+  for (int a = 0; a < k; ++a) {
+    for (int corner = 0; corner < size; ++corner) {
+      if ((corner >> a) & 1) c.col(corner) -= c.col(corner ^ (1 << a));
+    }
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(c);
+  qr.setThreshold(1e-12);
+  return static_cast<int>(qr.rank());
+}
+
 StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& right, Monomial right_vars) {
   // The right side's constants are known within their radii, so the exact C_r lies
   // within δC_r of the computed one (the growth of its magnitudes when each constant is
@@ -205,6 +230,13 @@ StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& righ
     bare[i].radius = widened[i].radius = {};
   }
   const LoopClosure bare_loop(bare), widened_loop(widened);
+  // Most right sides the planner tries are refused (three axes that do not meet: every
+  // triple of a general 6R loop, five of PUMA's six): C_r's rank from the product's
+  // values at the corners t ∈ {0, 1}ᵏ, which determine its multi-affine coefficients,
+  // refuses them before the symbolic expansion below (a sixth of the cost).
+  if (NumericRank(bare_loop, right_vars) >= 8) {
+    return Status::Error("elimination: the right side spans every component");
+  }
   // C_r: the eight components of R̄ over the monomials of the right-hand variables
   // (with those the radii reach, which the magnitudes show).
   const DualQuaternion<MultiAffinePolynomial> r = LoopClosure(Conjugated(right)).Expand();
