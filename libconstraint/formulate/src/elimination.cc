@@ -233,7 +233,8 @@ StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& righ
   // Most right sides the planner tries are refused (three axes that do not meet: every
   // triple of a general 6R loop, five of PUMA's six): C_r's rank from the product's
   // values at the corners t ∈ {0, 1}ᵏ, which determine its multi-affine coefficients,
-  // refuses them before the symbolic expansion below (a sixth of the cost).
+  // refuses them before the symbolic expansion below (230k instructions per triple on
+  // PUMA 560, most of a one-off solve's planner).
   if (NumericRank(bare_loop, right_vars) >= 8) {
     return Status::Error("elimination: the right side spans every component");
   }
