@@ -31,7 +31,9 @@ std::vector<std::vector<int>> BruteForceClusters(const std::vector<Box>& boxes) 
     }
   }
   std::vector<std::vector<int>> by_root(boxes.size());
-  for (size_t b = 0; b < boxes.size(); ++b) by_root[static_cast<size_t>(find(static_cast<int>(b)))].push_back(static_cast<int>(b));
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    by_root[static_cast<size_t>(find(static_cast<int>(b)))].push_back(static_cast<int>(b));
+  }
   std::vector<std::vector<int>> clusters;
   for (std::vector<int>& members : by_root) {
     if (!members.empty()) clusters.push_back(std::move(members));

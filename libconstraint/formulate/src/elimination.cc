@@ -193,23 +193,20 @@ TripleRecovery TripleRecoveryOf(const std::vector<LoopFactor>& right) {
 }
 
 // The rank of C_r (as below: threshold 1e-12) from the loop's values at the corners of
-// {0, 1}ᵏ in its k variables: over each axis in turn, (f(0), f(1)) becomes (f₀, f₁) of
-// f₀ + f₁ t, which leaves the coefficient of every monomial.
-int NumericRank(const LoopClosure& loop, Monomial vars) {
-  std::vector<int> index;
-  for (Monomial m = vars; m != 0; m &= m - 1) index.push_back(std::countr_zero(m));
-  const int k = static_cast<int>(index.size());
-  const int size = 1 << k;
-  std::vector<double> x(static_cast<size_t>(index.empty() ? 0 : index.back() + 1), 0.0);
-  Eigen::MatrixXd c(8, size);
-  for (int corner = 0; corner < size; ++corner) {
-    for (int a = 0; a < k; ++a) x[static_cast<size_t>(index[a])] = (corner >> a) & 1;
-    const DualQuaternion<double> value = loop.Evaluate<double>(x, 0);
-    for (int r = 0; r < 8; ++r) c(r, corner) = value.component(r);
+// {0, 1}ᵏ in its k variables (EvaluateCorners): over each axis in turn, (f(0), f(1))
+// becomes (f₀, f₁) of f₀ + f₁ t, which leaves the coefficient of every monomial.
+int NumericRank(const LoopClosure& loop) {
+  const Monomial vars = loop.variables();
+  const size_t size = vars == 0 ? 0 : static_cast<size_t>(64 - std::countl_zero(vars));
+  const std::vector<double> lo(size, 0.0), hi(size, 1.0);
+  const std::vector<DualQuaternion<double>> corners = loop.EvaluateCorners<double>(lo, hi, 0);
+  Eigen::MatrixXd c(8, static_cast<Eigen::Index>(corners.size()));
+  for (size_t corner = 0; corner < corners.size(); ++corner) {
+    for (int r = 0; r < 8; ++r) c(r, static_cast<Eigen::Index>(corner)) = corners[corner].component(r);
   }
-  for (int a = 0; a < k; ++a) {
-    for (int corner = 0; corner < size; ++corner) {
-      if ((corner >> a) & 1) c.col(corner) -= c.col(corner ^ (1 << a));
+  for (int a = 0; a < std::popcount(vars); ++a) {
+    for (Eigen::Index corner = 0; corner < c.cols(); ++corner) {
+      if ((corner >> a) & 1) c.col(corner) -= c.col(corner ^ (Eigen::Index{1} << a));
     }
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(c);
@@ -235,7 +232,7 @@ StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& righ
   // values at the corners t ∈ {0, 1}ᵏ, which determine its multi-affine coefficients,
   // refuses them before the symbolic expansion below (230k instructions per triple on
   // PUMA 560, most of a one-off solve's planner).
-  if (NumericRank(bare_loop, right_vars) >= 8) {
+  if (NumericRank(bare_loop) >= 8) {
     return Status::Error("elimination: the right side spans every component");
   }
   // C_r: the eight components of R̄ over the monomials of the right-hand variables

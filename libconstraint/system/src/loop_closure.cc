@@ -239,7 +239,8 @@ struct NormBoundedProduct {
     // below rounds a term at most 12 times, and (1 + 16u) outweighs that and its own
     // rounding. An underflowed result is off by at most 2⁻¹⁰⁷⁵ absolute, and a product
     // has fewer than 128 operations: 2⁻¹⁰⁰⁰ covers them, and keeps the bounds normal.
-    constexpr double gamma4 = 4 * kUnitRoundoff / (1 - 4 * kUnitRoundoff), gamma5 = 5 * kUnitRoundoff / (1 - 5 * kUnitRoundoff);
+    constexpr double gamma4 = 4 * kUnitRoundoff / (1 - 4 * kUnitRoundoff);
+    constexpr double gamma5 = 5 * kUnitRoundoff / (1 - 5 * kUnitRoundoff);
     constexpr double up = 1 + 16 * kUnitRoundoff, underflow = 0x1p-1000;
     const double ar = a.real_norm + a.real_error, ad = a.dual_norm + a.dual_error;
     const double br = b.real_norm + b.real_error, bd = b.dual_norm + b.dual_error;
