@@ -1,6 +1,7 @@
 #include "constraint/system/loop_closure.h"
 
 #include <cmath>
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -136,6 +137,77 @@ TEST(LoopClosureTest, BoundedCornersHoldTheExactProduct) {
         // Linear in the radii, so tight enough to certify with.
         EXPECT_LT(error, 1e4 * (widest + 1e-12));
       }
+    }
+  }
+}
+
+// The product of the loop's factors as sparse polynomials, one factor at a time: the
+// reference the dense expansion must reproduce. In magnitudes every sign of Hamilton's
+// product is +, and a constant is its ConstantMagnitude.
+Quaternion<MultiAffinePolynomial> MagnitudeProductOf(const Quaternion<MultiAffinePolynomial>& a,
+                                                     const Quaternion<MultiAffinePolynomial>& b) {
+  return {a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z + a.z * b.y,
+          a.w * b.y + a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y + a.y * b.x + a.z * b.w};
+}
+
+DualQuaternion<MultiAffinePolynomial> SparseProduct(const std::vector<LoopFactor>& factors, bool magnitudes,
+                                                    double gamma) {
+  using P = MultiAffinePolynomial;
+  DualQuaternion<P> product{{P(1.0), P(), P(), P()}, {}};
+  for (const LoopFactor& f : factors) {
+    DualQuaternion<P> g;
+    if (f.kind == LoopFactor::Kind::kConstant) {
+      const DualQuaternion<double> c = magnitudes ? ConstantMagnitude(f.constant, f.radius, gamma) : f.constant;
+      for (int k = 0; k < 8; ++k) g.component(k) = P(c.component(k));
+    } else if (f.kind == LoopFactor::Kind::kRotationZ) {
+      g.real = {P(1.0), P(), P(), P::Variable(f.variable)};
+    } else {
+      g.real = {P(1.0), P(), P(), P()};
+      g.dual = {P(), P(), P(), P(0.5) * P::Variable(f.variable)};
+    }
+    product = magnitudes ? DualQuaternion<P>{MagnitudeProductOf(product.real, g.real),
+                                             MagnitudeProductOf(product.real, g.dual) +
+                                                 MagnitudeProductOf(product.dual, g.real)}
+                         : product * g;
+  }
+  return product;
+}
+
+// The expansion and its magnitudes are the products of the sparse polynomials bit for
+// bit (the same roundings in the same order), on random loops of revolute and prismatic
+// joints with variables in any order, constants with radii, constants of every scale
+// (and exact zeros), and joints next to each other.
+TEST(LoopClosureTest, ExpansionIsTheProductOfTheFactorsBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-3.1, 3.1), length(-2, 2), exponent(-30, 30);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int joints = 1 + trial % 9;
+    std::vector<int> variables;
+    for (int v = 0; v < joints; ++v) variables.push_back(3 * v + trial % 3);
+    std::shuffle(variables.begin(), variables.end(), rng);
+    std::vector<LoopFactor> factors;
+    for (int k = 0; k < joints; ++k) {
+      if (rng() % 4 != 0) {  // a constant between the joints (not always)
+        const double scale = std::ldexp(1.0, static_cast<int>(exponent(rng)));
+        const DualQuaternion<double> g = ConstantRotationX(angle(rng)) *
+                                         ConstantTranslation(scale * length(rng), rng() % 2 ? 0.0 : length(rng), 0) *
+                                         ConstantRotationZ(rng() % 5 == 0 ? 0.0 : angle(rng));
+        AppendConstant(&factors, g, RoundingRadius(g, 2));
+      }
+      LoopFactor joint;
+      joint.kind = rng() % 3 == 0 ? LoopFactor::Kind::kTranslationZ : LoopFactor::Kind::kRotationZ;
+      joint.variable = variables[static_cast<size_t>(k)];
+      factors.push_back(joint);
+    }
+    if (trial % 2) AppendConstant(&factors, ConstantRotationZ(angle(rng)) * ConstantTranslation(length(rng), 0, 1));
+    const LoopClosure loop(factors);
+    const DualQuaternion<MultiAffinePolynomial> values = loop.Expand(), magnitudes = loop.ExpandMagnitudes();
+    const DualQuaternion<MultiAffinePolynomial> want_values = SparseProduct(factors, false, 1.0);
+    const DualQuaternion<MultiAffinePolynomial> want_magnitudes =
+        SparseProduct(factors, true, loop.ExpansionRounding());
+    for (int c = 0; c < 8; ++c) {
+      EXPECT_EQ(values.component(c), want_values.component(c)) << "trial " << trial << ", component " << c;
+      EXPECT_EQ(magnitudes.component(c), want_magnitudes.component(c)) << "trial " << trial << ", component " << c;
     }
   }
 }

@@ -1,5 +1,6 @@
 #include "constraint/system/loop_closure.h"
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -46,44 +47,119 @@ DualQuaternion<T> ConstantAs(const LoopFactor& f) {
 
 // Hamilton's product with every sign made +: on non-negative operands, a bound on the
 // sum of magnitudes of the products that form each component of a * b.
-Quaternion<P> MagnitudeProduct(const Quaternion<P>& a, const Quaternion<P>& b) {
+template <typename T>
+Quaternion<T> MagnitudeProduct(const Quaternion<T>& a, const Quaternion<T>& b) {
   return {a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z,
           a.w * b.x + a.x * b.w + a.y * b.z + a.z * b.y,
           a.w * b.y + a.x * b.z + a.y * b.w + a.z * b.x,
           a.w * b.z + a.x * b.y + a.y * b.x + a.z * b.w};
 }
 
-DualQuaternion<P> MagnitudeProduct(const DualQuaternion<P>& a, const DualQuaternion<P>& b) {
-  return {MagnitudeProduct(a.real, b.real),
-          MagnitudeProduct(a.real, b.dual) + MagnitudeProduct(a.dual, b.real)};
+// The product r' of r = (w, x, y, z) and a joint's factor 1 + t k, where t is a variable
+// new to the product (bit `b` of the dense index): r + t (r k) = (w − t z, x + t y,
+// y − t x, z + t w); in magnitudes (every sign +) (w + t z, x + t y, y + t x, z + t w).
+// Coefficients only move into the monomials with t, so nothing is rounded.
+void MultiplyByRotation(std::array<std::vector<double>, 4>& q, size_t b, bool magnitudes) {
+  const double sign = magnitudes ? 1.0 : -1.0;
+  std::vector<double>& w = q[0];
+  std::vector<double>& x = q[1];
+  std::vector<double>& y = q[2];
+  std::vector<double>& z = q[3];
+  for (size_t m = 0; m < w.size(); ++m) {
+    if (m & b) continue;
+    w[m | b] = sign * z[m];
+    x[m | b] = y[m];
+    y[m | b] = sign * x[m];
+    z[m | b] = w[m];
+  }
 }
 
 // `gamma` is LoopClosure::ExpansionRounding, by which a constant's radius is divided
 // in the magnitudes.
+//
+// The expansion runs on dense coefficients over the loop's own variables (entry Σ 2^a
+// holds the coefficient of the monomial of the loop's a-th variables, in increasing
+// index order, so the entries are in monomial order too). Each coefficient goes through
+// the same roundings, in the same order, as in the product of the sparse polynomials
+// (a joint's factor only moves coefficients, a constant's sums the same products left
+// to right, and a missing term is an exact zero there): the result is the same, bit for
+// bit, without a polynomial allocated per product (about a tenth of the instructions).
 DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool magnitudes,
                                 double gamma) {
-  DualQuaternion<P> product{{P(1.0), P(), P(), P()}, {}};
+  std::array<int, kMaxVariables> bit{};
+  int count = 0;
+  Monomial loop_variables = 0;
   for (const LoopFactor& f : factors) {
-    DualQuaternion<P> g;
+    if (f.kind != LoopFactor::Kind::kConstant) loop_variables |= Monomial{1} << f.variable;
+  }
+  std::vector<int> variable_of;
+  for (Monomial m = loop_variables; m != 0; m &= m - 1) {
+    bit[static_cast<size_t>(std::countr_zero(m))] = count++;
+    variable_of.push_back(std::countr_zero(m));
+  }
+  const size_t size = size_t{1} << count;
+  std::array<std::vector<double>, 4> real, dual;
+  for (int c = 0; c < 4; ++c) {
+    real[c].assign(size, 0.0);
+    dual[c].assign(size, 0.0);
+  }
+  real[0][0] = 1.0;
+  for (const LoopFactor& f : factors) {
     switch (f.kind) {
-      case LoopFactor::Kind::kConstant:
-        if (magnitudes) {
-          g = Cast<P>(ConstantMagnitude(f.constant, f.radius, gamma));
-        } else {
-          g = Cast<P>(f.constant);
+      case LoopFactor::Kind::kConstant: {
+        const DualQuaternion<double> g =
+            magnitudes ? ConstantMagnitude(f.constant, f.radius, gamma) : f.constant;
+        for (size_t m = 0; m < size; ++m) {
+          const DualQuaternion<double> a{{real[0][m], real[1][m], real[2][m], real[3][m]},
+                                         {dual[0][m], dual[1][m], dual[2][m], dual[3][m]}};
+          const DualQuaternion<double> r =
+              magnitudes ? DualQuaternion<double>{MagnitudeProduct(a.real, g.real),
+                                                  MagnitudeProduct(a.real, g.dual) + MagnitudeProduct(a.dual, g.real)}
+                         : a * g;
+          for (int c = 0; c < 4; ++c) {
+            real[c][m] = r.component(c);
+            dual[c][m] = r.component(4 + c);
+          }
         }
         break;
-      case LoopFactor::Kind::kRotationZ:
-        g.real = {P(1.0), P(), P(), P::Variable(f.variable)};
+      }
+      case LoopFactor::Kind::kRotationZ: {
+        const size_t b = size_t{1} << bit[static_cast<size_t>(f.variable)];
+        MultiplyByRotation(real, b, magnitudes);
+        MultiplyByRotation(dual, b, magnitudes);
         break;
-      case LoopFactor::Kind::kTranslationZ:
-        g.real = {P(1.0), P(), P(), P()};
-        g.dual = {P(), P(), P(), P(0.5) * P::Variable(f.variable)};
+      }
+      case LoopFactor::Kind::kTranslationZ: {
+        // (r, d) (1 + ε (v/2) k) = (r, d + (v/2) r k), with r k = (−z, y, −x, w) (every
+        // sign + in magnitudes): halves of r's coefficients in the monomials with v.
+        const size_t b = size_t{1} << bit[static_cast<size_t>(f.variable)];
+        const double sign = magnitudes ? 1.0 : -1.0;
+        for (size_t m = 0; m < size; ++m) {
+          if (m & b) continue;
+          dual[0][m | b] = sign * (real[3][m] * 0.5);
+          dual[1][m | b] = real[2][m] * 0.5;
+          dual[2][m | b] = sign * (real[1][m] * 0.5);
+          dual[3][m | b] = real[0][m] * 0.5;
+        }
         break;
+      }
     }
-    product = magnitudes ? MagnitudeProduct(product, g) : product * g;
   }
-  return product;
+  // Back to sparse polynomials: the nonzero coefficients, already in monomial order.
+  auto sparse = [&](const std::vector<double>& dense) {
+    std::vector<P::Term> terms;
+    for (size_t m = 0; m < size; ++m) {
+      if (dense[m] == 0.0) continue;
+      Monomial monomial = 0;
+      for (size_t a = 0; a < variable_of.size(); ++a) {
+        if (m >> a & 1) monomial |= Monomial{1} << variable_of[a];
+      }
+      terms.push_back({monomial, dense[m]});
+    }
+    return P::FromTerms(std::move(terms));
+  };
+  return {{sparse(real[0]), sparse(real[1]), sparse(real[2]), sparse(real[3])},
+          {sparse(dual[0]), sparse(dual[1]), sparse(dual[2]), sparse(dual[3])}};
 }
 
 }  // namespace
