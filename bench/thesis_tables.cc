@@ -7,7 +7,8 @@
 // Variants per case: the trapezoid method with the basic six equations per loop and
 // with the redundant ε equation (§5.1), the default (the planner's choice) on one
 // thread, and both on --threads workers (2 unless given; the default's row gives its
-// whole solve's speed-up); with --hybrid, the trapezoid method followed by the LP
+// whole solve's speed-up, and the planner's share of the total: its race but the
+// winner's search, and the whole solve beside the same with the planner's choice given); with --hybrid, the trapezoid method followed by the LP
 // pruner on its solution boxes (§4.2.2; slow on motion sets, whose solution boxes
 // number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
 // column takes 4–65 s per case, C5R 1237 s), on --lp-threads workers (1 unless given),
@@ -202,6 +203,13 @@ int main(int argc, char** argv) {
       if (max_boxes > 0) options.max_boxes = max_boxes;
       double best_search = 1e300, best_total = 1e300;
       std::optional<SolveReport> last;
+      // The planner's cost beside the same solve with its choice given (the eliminated
+      // variables, or the plain system), run after each of its own: what choosing
+      // costs, formulating the chosen reduction being part of both. A loop's pairs at
+      // once cannot be given.
+      std::optional<Problem> given;
+      double best_given = 1e300;
+      std::int64_t given_boxes = 0;
       for (int r = 0; r < repeat; ++r) {
         const auto start = std::chrono::steady_clock::now();
         StatusOr<SolveReport> report = SolveMechanism(m, options, {v.pruner, v.filter});
@@ -210,6 +218,21 @@ int main(int argc, char** argv) {
         if (!report.ok()) {
           fmt::print(stderr, "{}\n", report.status().message());
           break;
+        }
+        if (v.strategy == "auto" && r == 0 && (!report->two_phase() || !report->eliminated.empty())) {
+          given = m;
+          given->strategy = "plain";
+          if (report->two_phase()) given->eliminate = report->eliminated;
+        }
+        if (given) {
+          const auto given_start = std::chrono::steady_clock::now();
+          StatusOr<SolveReport> plain = SolveMechanism(*given, options, {v.pruner, v.filter});
+          const double given_total =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - given_start).count();
+          if (plain.ok()) {
+            best_given = std::min(best_given, given_total);
+            given_boxes = plain->summary.processed_boxes + plain->reduced_summary.processed_boxes;
+          }
         }
         double search = report->summary.time_s;
         if (v.filter) search += report->filter_summary.time_s;
@@ -260,6 +283,13 @@ int main(int argc, char** argv) {
         label += fmt::format("; race {} boxes, {:.2f} ms; planner {:.0f} % of the total", last->planner_boxes,
                              1000 * last->planner_time_s,
                              100 * std::max(0.0, last->planner_time_s - winner) / best_total);
+        if (best_given < 1e300) {
+          // The same boxes, or the given plan is not the planner's choice.
+          const std::int64_t boxes = last->summary.processed_boxes + last->reduced_summary.processed_boxes;
+          label += fmt::format(", {:.0f} % beside its choice given ({:.2f} ms{})",
+                               100 * (best_total - best_given) / best_total, 1000 * best_given,
+                               given_boxes == boxes ? "" : fmt::format(", {} boxes", given_boxes));
+        }
         if (v.threads == 1) default_total = best_total;
         if (v.threads > 1 && default_total > 0) {
           label += fmt::format("; whole solve {:.2f}x one thread's", default_total / best_total);

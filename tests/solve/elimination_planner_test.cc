@@ -126,10 +126,13 @@ TEST(EliminationPlannerTest, AgreesWithThePlainSearchOnTheRobots) {
 }
 
 // The structure decides, and the race against it costs a fifth of the search: the
-// challengers (the next candidate and the plain system) process at most a fifth of the
-// favourite's boxes, plus one minimum slice each. Before, every candidate raced to the
-// winner's cost (6r-16: 5,582 boxes for a 278-box search). The choices are the thesis's
-// (Tables 6.1, 6.2) and §6.2.1's pairs at once where the pairs are alike (Dietmaier).
+// challengers (the next candidate and the plain system) do at most a fifth of the
+// favourite's work (boxes times BoxWork), plus one minimum slice and one box each.
+// Before, every candidate raced to the winner's cost (6r-16: 5,582 boxes for a 278-box
+// search), and then the challengers had a fifth of its boxes, whatever they cost (6r-16:
+// 68 boxes of 7 × 64 and 16 × 64 corner values beside 278 of 4 × 16). The choices are
+// the thesis's (Tables 6.1, 6.2) and §6.2.1's pairs at once where the pairs are alike
+// (Dietmaier).
 TEST(EliminationPlannerTest, TheRaceCostsAFifthOfTheSearch) {
   struct Case {
     const char* name;
@@ -146,9 +149,24 @@ TEST(EliminationPlannerTest, TheRaceCostsAFifthOfTheSearch) {
     const EliminationPlan plan = PlanElimination(system, m.solver);
     ASSERT_TRUE(plan.search.summary.complete()) << plan.reason;
     EXPECT_EQ(plan.chosen.description.rfind(c.chosen, 0), 0u) << plan.reason;
-    const std::int64_t search = plan.search.summary.processed_boxes;
-    const std::int64_t challengers = plan.probe_boxes - search;
-    EXPECT_LE(challengers, search / 5 + 2 * 7) << plan.reason;  // 7: a challenger's minimum slice
+    ASSERT_GE(plan.race.size(), 2u) << plan.reason;  // the favourite and the plain system at least
+    const RaceEntry& favourite = plan.race[0];
+    EXPECT_EQ(favourite.boxes, plan.search.summary.processed_boxes);
+    std::int64_t boxes = 0;
+    double work = 0.0, slack = 0.0;
+    for (size_t k = 1; k < plan.race.size(); ++k) {
+      const RaceEntry& r = plan.race[k];
+      if (r.description == "plain system") {
+        EXPECT_EQ(r.box_work, BoxWork(system));
+      }
+      EXPECT_GT(r.box_work, 256.0);
+      boxes += r.boxes;
+      work += static_cast<double>(r.boxes) * r.box_work;
+      // A minimum slice of its weight (the challengers share 0.2), and a box.
+      slack += 64 * 0.2 / static_cast<double>(plan.race.size() - 1) * favourite.box_work + r.box_work;
+    }
+    EXPECT_EQ(plan.probe_boxes, favourite.boxes + boxes);
+    EXPECT_LE(work, 0.2 * static_cast<double>(favourite.boxes) * favourite.box_work + slack) << plan.reason;
   }
 }
 

@@ -13,11 +13,20 @@
 namespace constraint {
 namespace {
 
-// The challengers' share of the race: together they process at most this many boxes
-// per box of the favourite (README, "Method": the planner).
+// The challengers' share of the race: together they do at most this much work per unit
+// of the favourite's (README, "Method": the planner), work counted as BoxWork.
 constexpr double kChallengerShare = 0.2;
 // A slice of a search between two turns of the race, in boxes of the favourite.
 constexpr std::int64_t kMinimumSlice = 64;
+// What a box costs besides its corner values (its stack entry, split and the pruner's
+// passes), in corner values: fitted to the time per box of the Bricard loops' plain
+// system (7 × 64 values, 2.8 µs) and reduced triples (2 × 8, 1.05 µs), and of
+// Dietmaier's pairs at once (24 × 64, 7.7 µs). Counting boxes alone let a challenger on
+// dearer boxes spend several times its share (6r-16: 68 boxes beside a 278-box search,
+// twice its time).
+constexpr double kBoxOverhead = 256.0;
+
+
 constexpr double kPhaseTwoBoxesPerRoot = 3.0;
 // A pair's separation this many times the next one's: the structure decides for it.
 constexpr double kClearSeparation = 2.0;
@@ -297,6 +306,14 @@ std::vector<size_t> PredictedOrder(const std::vector<CandidateOutline>& outlines
 
 }  // namespace
 
+double BoxWork(const EquationSystem& system) {
+  double work = kBoxOverhead;
+  for (const Equation& e : system.equations()) {
+    work += std::ldexp(1.0, std::popcount(e.polynomial.variables() | e.magnitudes.variables()));
+  }
+  return work;
+}
+
 EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions& options,
                                 const Pruner* pruner) {
   const auto start = std::chrono::steady_clock::now();
@@ -309,20 +326,21 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   const std::vector<size_t> order = PredictedOrder(candidates);
 
   // The favourite, the structure's first choice, races the next one and the plain
-  // system (the challengers), which may process kChallengerShare boxes per box of the
-  // favourite between them. Each search goes on where its last slice stopped (the
-  // search's unfinished boxes), so the race wastes nothing but the losers' slices. A
-  // challenger wins only by finishing first (its phase 2 estimated), i.e. by needing at
-  // most a tenth of the favourite's phase-1 boxes: it then saves the favourite's search.
-  // So the race costs at most a fifth of the favourite's boxes when the structure is
-  // right, and bounds the loss to about ten times the best challenger's boxes when it
-  // is wrong.
+  // system (the challengers), which may do kChallengerShare units of work per unit of
+  // the favourite's between them (work: boxes times BoxWork). Each search goes on where
+  // its last slice stopped (the search's unfinished boxes), so the race wastes nothing
+  // but the losers' slices. A challenger wins only by finishing first (its phase 2
+  // estimated), i.e. by needing at most a tenth of the favourite's phase-1 work: it then
+  // saves the favourite's search. So the race costs at most a fifth of the favourite's
+  // work when the structure is right, and bounds the loss to about ten times the best
+  // challenger's when it is wrong.
   std::vector<size_t> racing = {order[0]};
   if (order.size() > 1) racing.push_back(order[1]);
   if (std::find(racing.begin(), racing.end(), size_t{0}) == racing.end()) racing.push_back(0);
   struct Runner {
     size_t candidate = 0;
-    double weight = 1.0;  // the share of the race's boxes it may process
+    double weight = 1.0;  // the share of the race's work it may do
+    double box_work = 1.0;  // BoxWork of its (reduced) system
     std::optional<EliminatedSystem> reduced;
     std::vector<Box> roots;
     // The boxes left to search: the roots, then a slice's unfinished boxes. All go to
@@ -330,17 +348,19 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     std::vector<Box> pending;
     bool done = false;  // phase 1 (or the plain search) complete
     SearchResult result;
-    std::int64_t cost = 0;  // boxes processed, plus phase 2's estimate once phase 1 is done
+    double cost = 0.0;  // work done (boxes × box_work), plus phase 2's estimate once phase 1 is done
     bool phase2_counted = false;
     std::int64_t phase2_pieces = 0;  // chart combinations of the eliminated variables
-    // Phase 2 of an elimination: a few boxes per root (3 on the thesis's cases), one
-    // root per phase-1 box and chart piece of the eliminated variables.
-    double PhaseTwoEstimate() const {
+    // Phase 2 of an elimination: a few boxes of the full system per root (3 on the
+    // thesis's cases), one root per phase-1 box and chart piece of the eliminated
+    // variables.
+    double PhaseTwoEstimate(double full_box_work) const {
       return kPhaseTwoBoxesPerRoot * static_cast<double>(phase2_pieces) *
-             static_cast<double>(result.solution_boxes.size());
+             static_cast<double>(result.solution_boxes.size()) * full_box_work;
     }
-    double Normalized() const { return static_cast<double>(cost) / weight; }
+    double Normalized() const { return cost / weight; }
   };
+  const double full_box_work = BoxWork(full);
   std::vector<Runner> runners(racing.size());
   for (size_t k = 0; k < racing.size(); ++k) {
     Runner& r = runners[k];
@@ -349,6 +369,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     Assemble(full, outlines, &candidates[r.candidate]);  // only the racers' systems
     r.reduced = candidates[r.candidate].candidate.reduced;
     r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
+    r.box_work = r.reduced ? BoxWork(r.reduced->reduced) : full_box_work;
     r.pending = r.roots;
     if (r.reduced) {
       r.phase2_pieces = 1;  // 1 for redundant pairs: phase 2 checks the same boxes
@@ -383,7 +404,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       // reduced system whose many solution boxes make phase 2 dear does not beat the
       // favourite; the favourite's phase 2 is the search's own cost, not the race's.
       if (c != 0 && r.reduced && !r.phase2_counted) {
-        r.cost += static_cast<std::int64_t>(r.PhaseTwoEstimate());
+        r.cost += r.PhaseTwoEstimate(full_box_work);
         r.phase2_counted = true;
         continue;
       }
@@ -404,9 +425,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     } else {
       goal = runners[0].Normalized() - r.Normalized();
     }
-    std::int64_t slice = std::max<std::int64_t>(
-        static_cast<std::int64_t>(std::ceil(kMinimumSlice * r.weight)),
-        static_cast<std::int64_t>(goal * r.weight));
+    // In boxes of its own: at least kMinimumSlice boxes' work of the favourite, by its
+    // weight, and at least one box.
+    const double slice_work = std::max(kMinimumSlice * runners[0].box_work * r.weight, goal * r.weight);
+    std::int64_t slice = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(slice_work / r.box_work)));
     if (runners.size() == 1) slice = 0;  // alone: no slices
     SolverOptions slice_options = options;  // its cancel token too
     slice_options.progress = nullptr;
@@ -435,7 +457,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     const std::vector<Box> from = std::move(r.pending);
     SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, from, slice_options, pruner);
     plan.probe_boxes += one.summary.processed_boxes;
-    r.cost += one.summary.processed_boxes;
+    r.cost += static_cast<double>(one.summary.processed_boxes) * r.box_work;
     SolverSummary& s = r.result.summary;
     s.AddCounts(one.summary);
     s.time_s += one.summary.time_s;
@@ -457,6 +479,12 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
                       : one.summary.message;
       r.result.unfinished = std::move(one.unfinished);
       winner = static_cast<int>(c);
+    }
+  }
+  if (runners.size() > 1) {
+    for (const Runner& r : runners) {
+      plan.race.push_back({candidates[r.candidate].candidate.description, r.result.summary.processed_boxes,
+                           r.box_work});
     }
   }
   Runner& won = runners[static_cast<size_t>(winner)];

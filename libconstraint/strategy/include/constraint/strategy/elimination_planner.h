@@ -39,10 +39,26 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
                                                         std::vector<std::string>* rejected);
 
 /// The planner's choice, with the race that made it.
+/// The race's measure of what a box of `system` costs, in corner values: those of its
+/// corner tables (2^n_j per equation of n_j variables), which filling and pruning a box
+/// visit, plus a fixed 256 for the rest of its handling (fitted to the time per box of
+/// systems from 2 × 8 to 24 × 64 values). The challengers' budget is in boxes times this.
+double BoxWork(const EquationSystem& system);
+
+/// One search of the race: the candidate, the boxes it processed, and BoxWork of its
+/// system (the reduced one of an elimination).
+struct RaceEntry {
+  std::string description;
+  std::int64_t boxes = 0;
+  double box_work = 0.0;
+};
+
 struct EliminationPlan {
   EliminationCandidate chosen;   ///< Empty eliminations: the plain system.
   std::string reason;            ///< One line for the summary.
   std::int64_t probe_boxes = 0;  ///< Boxes processed by the race, the winner's included.
+  /// The race's searches, the favourite first (empty when only one candidate ran).
+  std::vector<RaceEntry> race;
   double probe_time_s = 0.0;
   /// The winner's completed search (the reduced system's, i.e. phase 1, if it
   /// eliminates), so that the caller need not repeat it.
@@ -53,7 +69,7 @@ struct EliminationPlan {
 /// Chooses by structure and races where structure may be wrong (README, "Method"): the
 /// candidates and the plain system are ordered by what their structure predicts; the
 /// first (the favourite) races the second and the plain system, which together may
-/// process a fifth of the favourite's boxes; the first to complete wins. Each search
+/// do a fifth of the favourite's work (boxes times BoxWork); the first to complete wins. Each search
 /// resumes where its slice stopped, so the winner's search is never repeated. Every
 /// candidate is a correct formulation (the reduced systems are necessary conditions,
 /// and the chosen one is followed by phase 2 on the full system), so the race only
