@@ -142,6 +142,12 @@ void KrawczykContractor::EvaluateRow(const ChartEquation& e, int n, const double
   for (int k = 0; k < n; ++k) rr[k] = Above(rr[k] + e.coefficient_error * mag_derivative[static_cast<size_t>(k)]);
 }
 
+// A pass is kept only if it shrinks some side to below this share of its width. Where
+// rounding stops the operator (about 10⁻⁷ wide on a wrist's reduced system) a pass only
+// moves bounds by a few ulps, and each such move had the search prune the box again and
+// call this again: a third of an IK target's calls.
+constexpr double kKeptShrink = 15.0 / 16.0;
+
 Contraction KrawczykContractor::Contract(Box* box) const {
   const int n = system_.num_variables();
   const int m = system_.num_equations();
@@ -221,7 +227,7 @@ Contraction KrawczykContractor::Contract(Box* box) const {
       next.lo[i] = std::max(box->lo[i], k.lo());
       next.hi[i] = std::min(box->hi[i], k.hi());
       if (!(next.lo[i] <= next.hi[i])) return Contraction::kEmpty;
-      narrower = narrower || next.lo[i] > box->lo[i] || next.hi[i] < box->hi[i];
+      narrower = narrower || next.hi[i] - next.lo[i] < kKeptShrink * (box->hi[i] - box->lo[i]);
       old_width = std::max(old_width, box->hi[i] - box->lo[i]);
       new_width = std::max(new_width, next.hi[i] - next.lo[i]);
     }
