@@ -24,12 +24,10 @@ double Above(double x) { return x * kBoundMargin + std::numeric_limits<double>::
 // γ_k = k u / (1 − k u), a little above.
 double Gamma(double k) { return 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff); }
 
-// Products of x over a monomial's variables, with each variable left out in turn:
-// out[p] = Π_{q ≠ p} x[v_q] for the p-th variable v_p, and the whole product returned.
-// Prefix and suffix products, so O(|monomial|).
-double ProductsLeavingOneOut(Monomial monomial, const double* x, int* vars, double* out) {
-  int s = 0;
-  for (Monomial m = monomial; m != 0; m &= m - 1) vars[s++] = std::countr_zero(m);
+// Products of x over a term's variables `vars` (s of them), with each left out in turn:
+// out[p] = Π_{q ≠ p} x[vars[q]], and the whole product returned. Prefix and suffix
+// products, so O(s).
+double ProductsLeavingOneOut(const int* vars, int s, const double* x, double* out) {
   double prefix = 1.0;
   for (int p = 0; p < s; ++p) {
     out[p] = prefix;
@@ -79,8 +77,15 @@ const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InChar
     ChartEquation& e = equations[static_cast<size_t>(j)];
     const MultiAffinePolynomial p = system_.ChartPolynomial(j, far_charts);
     const MultiAffinePolynomial mag = system_.ChartMagnitudes(j, far_charts);
-    for (const auto& t : p.terms()) e.polynomial.push_back({t.monomial, t.coefficient});
-    for (const auto& t : mag.terms()) e.magnitudes.push_back({t.monomial, t.coefficient});
+    auto add = [&e](const MultiAffinePolynomial& from, std::vector<Term>* to) {
+      for (const auto& t : from.terms()) {
+        const int first = static_cast<int>(e.variables.size());
+        for (Monomial m = t.monomial; m != 0; m &= m - 1) e.variables.push_back(std::countr_zero(m));
+        to->push_back({t.coefficient, first, static_cast<int>(e.variables.size()) - first});
+      }
+    };
+    add(p, &e.polynomial);
+    add(mag, &e.magnitudes);
     e.coefficient_error = 2 * system_.loops()[static_cast<size_t>(eq.loop)].ExpansionRounding();
     // Each product a·Π x has at most n roundings and the sum one per term; a derivative's
     // radius below also subtracts two such products.
@@ -109,17 +114,17 @@ PruneOutcome KrawczykContractor::DoContract(BoxView view, Monomial /*changed*/) 
 void KrawczykContractor::EvaluateRow(const ChartEquation& e, int n, const double* centre, const double* centre_mag,
                                      const double* box_mag, double* value_out, double* value_error, double* jr,
                                      double* rr) {
-  std::array<int, kMaxVariables> vars;
   std::array<double, kMaxVariables> at_centre, at_centre_mag, at_box_mag;
   double value = 0.0, value_abs = 0.0;
   for (const Term& t : e.polynomial) {
-    const double whole = ProductsLeavingOneOut(t.monomial, centre, vars.data(), at_centre.data());
-    ProductsLeavingOneOut(t.monomial, centre_mag, vars.data(), at_centre_mag.data());
-    const double whole_mag = ProductsLeavingOneOut(t.monomial, box_mag, vars.data(), at_box_mag.data());
+    const int* vars = e.variables.data() + t.first;
+    const int s = t.count;
+    const double whole = ProductsLeavingOneOut(vars, s, centre, at_centre.data());
+    ProductsLeavingOneOut(vars, s, centre_mag, at_centre_mag.data());
+    const double whole_mag = ProductsLeavingOneOut(vars, s, box_mag, at_box_mag.data());
     const double a = std::abs(t.coefficient);
     value += t.coefficient * whole;
     value_abs += a * whole_mag;
-    const int s = std::popcount(t.monomial);
     // f is affine in x_k: ∂f/∂x_k is its coefficient polynomial, and over X it lies
     // within |a|(Π(|x̃|+r) − Π|x̃|) of its value at x̃ for each term.
     for (int p = 0; p < s; ++p) {
@@ -130,9 +135,9 @@ void KrawczykContractor::EvaluateRow(const ChartEquation& e, int n, const double
   double mag_box = 0.0;
   std::array<double, kMaxVariables> mag_derivative{};
   for (const Term& t : e.magnitudes) {
-    mag_box += t.coefficient * ProductsLeavingOneOut(t.monomial, box_mag, vars.data(), at_box_mag.data());
-    const int s = std::popcount(t.monomial);
-    for (int p = 0; p < s; ++p) mag_derivative[static_cast<size_t>(vars[p])] += t.coefficient * at_box_mag[p];
+    const int* vars = e.variables.data() + t.first;
+    mag_box += t.coefficient * ProductsLeavingOneOut(vars, t.count, box_mag, at_box_mag.data());
+    for (int p = 0; p < t.count; ++p) mag_derivative[static_cast<size_t>(vars[p])] += t.coefficient * at_box_mag[p];
   }
   // γ·M bounds two errors: the coefficients' (expansion, constants' radii), at x̃, and
   // what elimination leaves at a root (the residue, a function of the eliminated

@@ -48,12 +48,16 @@ class KrawczykContractor final : public Contractor {
   std::string name() const override { return "krawczyk"; }
 
  private:
+  // A term's variables are `count` entries of its equation's `variables` from `first`
+  // (increasing), listed once so that each evaluation need not decode the monomial.
   struct Term {
-    Monomial monomial;
     double coefficient;
+    int first;
+    int count;
   };
   struct ChartEquation {
     std::vector<Term> polynomial, magnitudes;
+    std::vector<int> variables;
     double coefficient_error;  // γ: |exact − computed coefficient| ≤ γ · magnitude
     double evaluation_error;   // γ of evaluating the polynomial term by term in double
   };
