@@ -66,28 +66,36 @@ std::string ComposedPruner::name() const {
 
 PruneOutcome ComposedPruner::DoPrune(BoxView box) const {
   const int n = box.num_variables();
-  std::vector<double> lo(static_cast<size_t>(n)), hi(static_cast<size_t>(n));
-  // What changed since the contractors last saw this box is unknown on entry (it may
-  // have been bisected): every variable.
-  Monomial changed = ~Monomial{0};
+  thread_local std::vector<double> lo, hi;  // reused: this runs on every box of a search
+  // Per contractor, the variables changed since it last ran: on entry every one (the box
+  // may have been bisected). A contractor's own narrowing does not call it again: it
+  // runs to its own fixpoint (Krawczyk's operator while a pass halves the box), and a
+  // second call on the box it left was most of an IK search's attempts that narrowed
+  // nothing.
+  thread_local std::vector<Monomial> pending;
+  pending.assign(contractors_.size(), ~Monomial{0});
   for (int round = 0; round < max_rounds_; ++round) {
     lo.assign(box.lo(), box.lo() + n);
     hi.assign(box.hi(), box.hi() + n);
     if (base_->Prune(box) == PruneOutcome::kEmpty) return PruneOutcome::kEmpty;
-    changed |= ChangedMask(box.lo(), box.hi(), lo, hi);
+    const Monomial by_base = ChangedMask(box.lo(), box.hi(), lo, hi);
+    for (Monomial& p : pending) p |= by_base;
     Monomial by_contractors = 0;
-    for (const auto& c : contractors_) {
-      if ((c->variables() & changed) == 0) continue;
+    for (size_t k = 0; k < contractors_.size(); ++k) {
+      const Contractor& c = *contractors_[k];
+      if ((c.variables() & pending[k]) == 0) continue;
       lo.assign(box.lo(), box.lo() + n);
       hi.assign(box.hi(), box.hi() + n);
-      if (c->Contract(box, changed) == PruneOutcome::kEmpty) return PruneOutcome::kEmpty;
+      if (c.Contract(box, pending[k]) == PruneOutcome::kEmpty) return PruneOutcome::kEmpty;
       const Monomial now = ChangedMask(box.lo(), box.hi(), lo, hi);
-      changed |= now;
+      pending[k] = 0;
+      for (size_t other = 0; other < pending.size(); ++other) {
+        if (other != k) pending[other] |= now;
+      }
       by_contractors |= now;
     }
     // The base pruner has seen every bound but those the contractors just moved.
     if (by_contractors == 0) break;
-    changed = by_contractors;
   }
   return PruneOutcome::kReduced;
 }

@@ -71,8 +71,10 @@ struct IkOptions {
   /// Replaces solver.krawczyk_width in the search of the reduced system (phase 1 with
   /// an elimination, the whole search without): its boxes at most this wide are also
   /// narrowed by Krawczyk's operator, so each isolated root ends as one box. Random 6R
-  /// arms: about 1.9× faster, with a different elimination chosen. 0: never.
-  double krawczyk_width = 0.3;
+  /// arms: about 1.9× faster than without (0.3 then); 0.05 ran 28–32 % fewer
+  /// instructions per target than 0.3 on four random arms (most attempts on wider boxes
+  /// narrowed nothing), 1–4 % on the robots. 0: never.
+  double krawczyk_width = 0.05;
   /// Track: the largest change of a joint (radians or length units) between two targets
   /// of a path that still counts as the same branch.
   double max_track_jump = 0.5;
