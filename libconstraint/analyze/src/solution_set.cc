@@ -9,6 +9,11 @@
 #include "constraint/analyze/certification.h"
 #include "constraint/system/angle_chart.h"
 
+#ifdef CONSTRAINT_HAVE_TBB
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
 namespace constraint {
 namespace {
 
@@ -202,9 +207,10 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     }
     set.unresolved_clusters += !found;
   }
-  for (size_t s = 0; s < distinct.size(); ++s) {
+  set.solutions.resize(distinct.size());
+  auto certify = [&](size_t s) {
     const Refined& r = distinct[s];
-    Solution solution;
+    Solution& solution = set.solutions[s];
     solution.values = r.values;
     solution.equation_residual = r.residual;
     solution.boxes = r.boxes;
@@ -217,8 +223,21 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
                            InRanges(system, solution.certified_box.hi);
     }
     if (options.closure_residual) solution.residual = options.closure_residual(solution.values);
-    set.solutions.push_back(std::move(solution));
+  };
+  // Each certificate is its own (about 0.13 ms for a 6R loop's), so on several threads
+  // they are shared out: Dietmaier's 40 took half a millisecond of a solve otherwise
+  // spread over both threads.
+#ifdef CONSTRAINT_HAVE_TBB
+  if (options.threads > 1 && distinct.size() > 1) {
+    tbb::task_arena(options.threads).execute([&] {
+      tbb::parallel_for(size_t{0}, distinct.size(), [&](size_t s) { certify(s); });
+    });
+  } else {
+    for (size_t s = 0; s < distinct.size(); ++s) certify(s);
   }
+#else
+  for (size_t s = 0; s < distinct.size(); ++s) certify(s);
+#endif
   std::sort(set.solutions.begin(), set.solutions.end(),
             [](const Solution& a, const Solution& b) { return a.values < b.values; });
   return set;

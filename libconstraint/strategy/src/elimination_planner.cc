@@ -432,6 +432,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     if (runners.size() == 1) slice = 0;  // alone: no slices
     SolverOptions slice_options = options;  // its cancel token too
     slice_options.progress = nullptr;
+    // A reduced system's boxes are phase 1's, which phase 2 verifies (SolveTwoPhase).
+    if (r.reduced) slice_options.verify_solution_boxes = false;
     // The favourite's progress: each slice's share of what was left, on top of what was
     // reported before it.
     const double before = reported;

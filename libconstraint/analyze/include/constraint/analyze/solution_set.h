@@ -62,11 +62,12 @@ struct SolutionSet {
 
 struct AnalysisOptions {
   /// Closure residual of joint values, computed independently of the equations
-  /// (e.g. ClosureResidual on 4×4 matrices). Optional.
+  /// (e.g. ClosureResidual on 4×4 matrices). Optional; with threads > 1 it is called
+  /// from several threads at once.
   std::function<double(std::span<const double>)> closure_residual;
   /// Two refined solutions closer than this (per joint, angles modulo 2π) are one.
   double duplicate_tolerance = 1e-7;
-  /// Worker threads for the clustering (oneTBB), as the search's.
+  /// Worker threads for the clustering and the certificates (oneTBB), as the search's.
   int threads = 1;
 };
 
