@@ -481,6 +481,11 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
                       : one.summary.message;
       r.result.unfinished = std::move(one.unfinished);
       winner = static_cast<int>(c);
+    } else if (c == 0) {
+      // The favourite finished first. (The challengers, half its normalized cost behind
+      // after its last slice, used to catch up to it: twice their spending, for a win
+      // that would have needed a twentieth of its work instead of a tenth.)
+      winner = 0;
     }
   }
   if (runners.size() > 1) {
