@@ -130,7 +130,7 @@ TEST(EliminationPlannerTest, AgreesWithThePlainSearchOnTheRobots) {
 // favourite's work (boxes times BoxWork), plus one minimum slice and one box each.
 // Before, every candidate raced to the winner's cost (6r-16: 5,582 boxes for a 278-box
 // search), and then the challengers had a fifth of its boxes, whatever they cost (6r-16:
-// 68 boxes of 7 × 64 and 16 × 64 corner values beside 278 of 4 × 16). The choices are
+// 68 boxes of 7 × 64 and 16 × 16 corner values beside 278 of 4 × 16). The choices are
 // the thesis's (Tables 6.1, 6.2) and §6.2.1's pairs at once where the pairs are alike
 // (Dietmaier).
 TEST(EliminationPlannerTest, TheRaceCostsAFifthOfTheSearch) {

@@ -20,12 +20,10 @@ constexpr double kChallengerShare = 0.2;
 constexpr std::int64_t kMinimumSlice = 64;
 // What a box costs besides its corner values (its stack entry, split and the pruner's
 // passes), in corner values: fitted to the time per box of the Bricard loops' plain
-// system (7 × 64 values, 2.8 µs) and reduced triples (2 × 8, 1.05 µs), and of
-// Dietmaier's pairs at once (24 × 64, 7.7 µs). Counting boxes alone let a challenger on
-// dearer boxes spend several times its share (6r-16: 68 boxes beside a 278-box search,
-// twice its time).
+// system (7 × 64 values, 2.8 µs) and reduced triples (2 × 8, 1.05 µs). Counting boxes
+// alone let a challenger on dearer boxes spend several times its share (6r-16: 68
+// boxes of 7 × 64 and 16 × 16 values beside a 278-box search of 4 × 16, twice its time).
 constexpr double kBoxOverhead = 256.0;
-
 
 constexpr double kPhaseTwoBoxesPerRoot = 3.0;
 // A pair's separation this many times the next one's: the structure decides for it.
@@ -330,9 +328,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   // the favourite's between them (work: boxes times BoxWork). Each search goes on where
   // its last slice stopped (the search's unfinished boxes), so the race wastes nothing
   // but the losers' slices. A challenger wins only by finishing first (its phase 2
-  // estimated), i.e. by needing at most a tenth of the favourite's phase-1 work: it then
-  // saves the favourite's search. So the race costs at most a fifth of the favourite's
-  // work when the structure is right, and bounds the loss to about ten times the best
+  // estimated), i.e. by needing at most a tenth to a twentieth of the favourite's
+  // phase-1 work (the favourite's slices run up to twice ahead): it then saves the
+  // favourite's search. So the race costs at most a fifth of the favourite's work when
+  // the structure is right, and bounds the loss to about twenty times the best
   // challenger's when it is wrong.
   std::vector<size_t> racing = {order[0]};
   if (order.size() > 1) racing.push_back(order[1]);

@@ -42,7 +42,7 @@ std::vector<EliminationCandidate> EliminationCandidates(const EquationSystem& fu
 /// The race's measure of what a box of `system` costs, in corner values: those of its
 /// corner tables (2^n_j per equation of n_j variables), which filling and pruning a box
 /// visit, plus a fixed 256 for the rest of its handling (fitted to the time per box of
-/// systems from 2 × 8 to 24 × 64 values). The challengers' budget is in boxes times this.
+/// systems of 2 × 8 and 7 × 64 values). The challengers' budget is in boxes times this.
 double BoxWork(const EquationSystem& system);
 
 /// One search of the race: the candidate, the boxes it processed, and BoxWork of its
