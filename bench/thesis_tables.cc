@@ -8,9 +8,10 @@
 // with the redundant ε equation (§5.1), the default (the planner's choice) on one
 // thread, and both on --threads workers (2 unless given; the default's row gives its
 // whole solve's speed-up, and the planner's share of the total: its race but the
-// winner's search, and the whole solve beside the same with the planner's choice given); with --hybrid, the trapezoid method followed by the LP
-// pruner on its solution boxes (§4.2.2; slow on motion sets, whose solution boxes
-// number in the thousands); with --lp, the LP method alone (slow: the thesis's LP
+// winner's search, and the whole solve beside the same with the planner's choice
+// given); with --hybrid, the trapezoid method followed by the LP pruner on its solution
+// boxes (§4.2.2; slow on motion sets, whose solution boxes number in the thousands);
+// with --lp, the LP method alone (slow: the thesis's LP
 // column takes 4–65 s per case, C5R 1237 s), on --lp-threads workers (1 unless given),
 // and with --lp-only without the trapezoid variants; with --cyclic, the cyclic permutations of §5.2 (of the
 // variables, and of all factors). The assemblies of data/assemblies are solved too (the

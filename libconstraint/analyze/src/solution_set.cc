@@ -224,9 +224,9 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     }
     if (options.closure_residual) solution.residual = options.closure_residual(solution.values);
   };
-  // Each certificate is its own (about 0.13 ms for a 6R loop's), so on several threads
-  // they are shared out: Dietmaier's 40 took half a millisecond of a solve otherwise
-  // spread over both threads.
+  // Each certificate is its own (about 0.13 M instructions for a 6R loop's root), so on
+  // several threads they are shared out (6r-16's 16: 2.1 M instructions, a sixth of
+  // its whole solve).
 #ifdef CONSTRAINT_HAVE_TBB
   if (options.threads > 1 && distinct.size() > 1) {
     tbb::task_arena(options.threads).execute([&] {

@@ -66,14 +66,12 @@ std::string ComposedPruner::name() const {
 
 PruneOutcome ComposedPruner::DoPrune(BoxView box) const {
   const int n = box.num_variables();
-  thread_local std::vector<double> lo, hi;  // reused: this runs on every box of a search
+  std::vector<double> lo(static_cast<size_t>(n)), hi(static_cast<size_t>(n));
   // Per contractor, the variables changed since it last ran: on entry every one (the box
   // may have been bisected). A contractor's own narrowing does not call it again: it
-  // runs to its own fixpoint (Krawczyk's operator while a pass halves the box), and a
-  // second call on the box it left was most of an IK search's attempts that narrowed
-  // nothing.
-  thread_local std::vector<Monomial> pending;
-  pending.assign(contractors_.size(), ~Monomial{0});
+  // runs to its own fixpoint (Krawczyk's operator while a pass halves the box), and the
+  // second calls on the box it left narrowed nothing most of the time.
+  std::vector<Monomial> pending(contractors_.size(), ~Monomial{0});
   for (int round = 0; round < max_rounds_; ++round) {
     lo.assign(box.lo(), box.lo() + n);
     hi.assign(box.hi(), box.hi() + n);
