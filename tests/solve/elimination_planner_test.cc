@@ -170,6 +170,36 @@ TEST(EliminationPlannerTest, TheRaceCostsAFifthOfTheSearch) {
   }
 }
 
+// On two threads the race chooses as on one, and its two challengers, searching their
+// slices at once (one thread each), both run and still keep to their fifth of the work.
+// The favourite's slices run on both threads, so the boxes may differ a little from
+// one thread's (a parallel slice can overshoot its budget).
+TEST(EliminationPlannerTest, TheRaceOnTwoThreadsChoosesAsOnOne) {
+  for (const char* name : {"6r-16-solutions", "dietmaier-6r", "bennett-4r"}) {
+    SCOPED_TRACE(name);
+    const Problem m = testing::LoadMechanism(name);
+    const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+    SolverOptions one = m.solver, two = m.solver;
+    two.threads = 2;
+    const EliminationPlan a = PlanElimination(system, one);
+    const EliminationPlan b = PlanElimination(system, two);
+    ASSERT_TRUE(b.search.summary.complete()) << b.reason;
+    EXPECT_EQ(a.chosen.description, b.chosen.description) << b.reason;
+    ASSERT_EQ(a.race.size(), 3u);
+    ASSERT_EQ(b.race.size(), 3u);
+    double work = 0.0;
+    for (size_t k = 1; k < 3; ++k) {
+      EXPECT_GT(b.race[k].boxes, 0) << b.race[k].description;  // both challengers ran
+      work += static_cast<double>(b.race[k].boxes) * b.race[k].box_work;
+    }
+    const RaceEntry& favourite = b.race[0];
+    EXPECT_LE(work, 0.2 * static_cast<double>(favourite.boxes) * favourite.box_work +
+                        2 * (64 * 0.1 * favourite.box_work) + b.race[1].box_work + b.race[2].box_work)
+        << b.reason;
+    EXPECT_EQ(b.search.solution_boxes.empty(), a.search.solution_boxes.empty());
+  }
+}
+
 // The race reports progress (the candidate furthest ahead), never backwards, up to 1
 // when the winner completes: 6r-16 races six formulations and eliminates theta1, theta6.
 TEST(EliminationPlannerTest, TheRaceReportsProgressUpToOne) {

@@ -10,6 +10,11 @@
 
 #include "constraint/system/angle_chart.h"
 
+#ifdef CONSTRAINT_HAVE_TBB
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
+#endif
+
 namespace constraint {
 namespace {
 
@@ -390,6 +395,105 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
   };
   int winner = -1;
+  // One slice of a runner's search: the favourite's doubles its lead over the runner
+  // next behind it; a challenger's catches up with the favourite, so that it never
+  // spends more than its share. (Catching up with the other challenger instead took 160
+  // slices of the smallest size, each a search of its own, on Dietmaier's loop: 18 now.)
+  struct Slice {
+    size_t runner = 0;
+    SolverOptions options;
+    bool caller_limit = false;  // the slice stops at the caller's max_boxes, not the race's
+    double before = 0.0;        // the progress reported before it
+    std::vector<Box> from;
+    SearchResult result;
+  };
+  auto prepare = [&](size_t c) {
+    Runner& r = runners[c];
+    Slice slice;
+    slice.runner = c;
+    double goal = 0.0;
+    if (c == 0) {
+      double behind = -1;
+      for (size_t i = 1; i < runners.size(); ++i) {
+        behind = behind < 0 ? runners[i].Normalized() : std::min(behind, runners[i].Normalized());
+      }
+      if (behind >= 0) goal = 2 * behind - r.Normalized();
+    } else {
+      goal = runners[0].Normalized() - r.Normalized();
+    }
+    // In boxes of its own: at least kMinimumSlice boxes' work of the favourite, by its
+    // weight, and at least one box.
+    const double slice_work = std::max(kMinimumSlice * runners[0].box_work * r.weight, goal * r.weight);
+    std::int64_t boxes = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(slice_work / r.box_work)));
+    if (runners.size() == 1) boxes = 0;  // alone: no slices
+    SolverOptions& o = slice.options;
+    o = options;  // its cancel token too
+    o.progress = nullptr;
+    // A reduced system's boxes are phase 1's, which phase 2 verifies (SolveTwoPhase).
+    if (r.reduced) o.verify_solution_boxes = false;
+    // The favourite's progress: each slice's share of what was left, on top of what was
+    // reported before it.
+    slice.before = reported;
+    if (options.progress && c == 0) {
+      o.progress = [&report, before = slice.before](double share) { report(before + share * (1 - before)); };
+    }
+    o.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+    o.max_boxes = boxes;
+    if (options.max_boxes > 0) {
+      // At least 1: 0 would mean no limit (a parallel slice may overshoot its budget).
+      const std::int64_t left = std::max<std::int64_t>(1, options.max_boxes - r.result.summary.processed_boxes);
+      if (boxes == 0 || left <= boxes) o.max_boxes = left, slice.caller_limit = true;
+    }
+    // The memory limit covers the solution boxes the race keeps, too.
+    if (options.max_memory_bytes > 0) {
+      std::int64_t kept = 0;
+      for (const Runner& q : runners) {
+        kept += SolutionBoxesBytes(q.result.solution_boxes.size(), full.num_variables());
+      }
+      o.max_memory_bytes = std::max<std::int64_t>(1, options.max_memory_bytes - kept);
+    }
+    slice.from = std::move(r.pending);
+    return slice;
+  };
+  auto run = [&](Slice& slice) {
+    const Runner& r = runners[slice.runner];
+    slice.result = SolveFrom(r.reduced ? r.reduced->reduced : full, slice.from, slice.options, pruner);
+  };
+  // Counts a slice's boxes to its runner; sets `winner` when the race ends with it.
+  auto finish = [&](Slice& slice) {
+    const size_t c = slice.runner;
+    Runner& r = runners[c];
+    SearchResult& one = slice.result;
+    plan.probe_boxes += one.summary.processed_boxes;
+    r.cost += static_cast<double>(one.summary.processed_boxes) * r.box_work;
+    SolverSummary& s = r.result.summary;
+    s.AddCounts(one.summary);
+    s.time_s += one.summary.time_s;
+    for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
+    if (one.summary.termination == Termination::kBoxLimit && !slice.caller_limit) {
+      // The slice is over: the search goes on from its unfinished boxes next turn.
+      if (c == 0) report(std::min(0.99, slice.before + one.summary.resolved_share * (1 - slice.before)));
+      r.pending = std::move(one.unfinished);
+      return;
+    }
+    r.done = true;
+    if (!one.summary.complete()) {  // the caller's limit or cancel: return what it allowed
+      s.termination = one.summary.termination;
+      // A stop under the share of a limit the race left: report the caller's limit.
+      s.message = one.summary.termination == Termination::kMemoryLimit
+                      ? MemoryLimitMessage(options.max_memory_bytes)
+                  : one.summary.termination == Termination::kTimeLimit
+                      ? TimeLimitMessage(options.time_limit_s)
+                      : one.summary.message;
+      r.result.unfinished = std::move(one.unfinished);
+      winner = static_cast<int>(c);
+    } else if (c == 0) {
+      // The favourite finished first. (The challengers, half its normalized cost behind
+      // after its last slice, used to catch up to it: twice their spending, for a win
+      // that would have needed a twentieth of its work instead of a tenth.)
+      winner = 0;
+    }
+  };
   while (winner < 0) {
     // The runner furthest behind its share goes next (the favourite on ties).
     size_t c = 0;
@@ -410,81 +514,36 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       winner = static_cast<int>(c);
       break;
     }
-    // Its slice: the favourite's doubles its lead over the runner next behind it; a
-    // challenger's catches up with the favourite, so that it never spends more than its
-    // share. (Catching up with the other challenger instead took 160 slices of the
-    // smallest size, each a search of its own, on Dietmaier's loop: 18 now.)
-    double goal = 0.0;
-    if (c == 0) {
-      double behind = -1;
-      for (size_t i = 1; i < runners.size(); ++i) {
-        behind = behind < 0 ? runners[i].Normalized() : std::min(behind, runners[i].Normalized());
+    std::vector<Slice> slices = {prepare(c)};
+    // On several threads, when the other challenger is behind the favourite too, it
+    // would go right after this one, to the same goal: both search at once, each on
+    // one thread (their slices of tens to hundreds of boxes gained nothing from a
+    // second thread, Dietmaier's 6–400).
+    if (c != 0 && options.threads > 1 && runners.size() == 3) {
+      const size_t other = c == 1 ? 2 : 1;
+      if (!runners[other].done && runners[other].Normalized() < runners[0].Normalized()) {
+        slices.push_back(prepare(other));
       }
-      if (behind >= 0) goal = 2 * behind - r.Normalized();
+    }
+    if (slices.size() == 1) {
+      run(slices[0]);
     } else {
-      goal = runners[0].Normalized() - r.Normalized();
-    }
-    // In boxes of its own: at least kMinimumSlice boxes' work of the favourite, by its
-    // weight, and at least one box.
-    const double slice_work = std::max(kMinimumSlice * runners[0].box_work * r.weight, goal * r.weight);
-    std::int64_t slice = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(slice_work / r.box_work)));
-    if (runners.size() == 1) slice = 0;  // alone: no slices
-    SolverOptions slice_options = options;  // its cancel token too
-    slice_options.progress = nullptr;
-    // A reduced system's boxes are phase 1's, which phase 2 verifies (SolveTwoPhase).
-    if (r.reduced) slice_options.verify_solution_boxes = false;
-    // The favourite's progress: each slice's share of what was left, on top of what was
-    // reported before it.
-    const double before = reported;
-    if (options.progress && c == 0) {
-      slice_options.progress = [&report, before](double share) { report(before + share * (1 - before)); };
-    }
-    slice_options.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
-    slice_options.max_boxes = slice;
-    bool caller_limit = false;
-    if (options.max_boxes > 0) {
-      // At least 1: 0 would mean no limit (a parallel slice may overshoot its budget).
-      const std::int64_t left = std::max<std::int64_t>(1, options.max_boxes - r.result.summary.processed_boxes);
-      if (slice == 0 || left <= slice) slice_options.max_boxes = left, caller_limit = true;
-    }
-    // The memory limit covers the solution boxes the race keeps, too.
-    if (options.max_memory_bytes > 0) {
-      std::int64_t kept = 0;
-      for (const Runner& q : runners) {
-        kept += SolutionBoxesBytes(q.result.solution_boxes.size(), full.num_variables());
+      for (Slice& slice : slices) {
+        slice.options.threads = 1;
+        // They share what the memory limit leaves.
+        if (slice.options.max_memory_bytes > 0) {
+          slice.options.max_memory_bytes = std::max<std::int64_t>(1, slice.options.max_memory_bytes / 2);
+        }
       }
-      slice_options.max_memory_bytes = std::max<std::int64_t>(1, options.max_memory_bytes - kept);
+#ifdef CONSTRAINT_HAVE_TBB
+      tbb::task_arena(2).execute([&] { tbb::parallel_invoke([&] { run(slices[0]); }, [&] { run(slices[1]); }); });
+#else
+      for (Slice& slice : slices) run(slice);
+#endif
     }
-    const std::vector<Box> from = std::move(r.pending);
-    SearchResult one = SolveFrom(r.reduced ? r.reduced->reduced : full, from, slice_options, pruner);
-    plan.probe_boxes += one.summary.processed_boxes;
-    r.cost += static_cast<double>(one.summary.processed_boxes) * r.box_work;
-    SolverSummary& s = r.result.summary;
-    s.AddCounts(one.summary);
-    s.time_s += one.summary.time_s;
-    for (SolutionBox& b : one.solution_boxes) r.result.solution_boxes.push_back(std::move(b));
-    if (one.summary.termination == Termination::kBoxLimit && !caller_limit) {
-      // The slice is over: the search goes on from its unfinished boxes next turn.
-      if (c == 0) report(std::min(0.99, before + one.summary.resolved_share * (1 - before)));
-      r.pending = std::move(one.unfinished);
-      continue;
-    }
-    r.done = true;
-    if (!one.summary.complete()) {  // the caller's limit or cancel: return what it allowed
-      s.termination = one.summary.termination;
-      // A stop under the share of a limit the race left: report the caller's limit.
-      s.message = one.summary.termination == Termination::kMemoryLimit
-                      ? MemoryLimitMessage(options.max_memory_bytes)
-                  : one.summary.termination == Termination::kTimeLimit
-                      ? TimeLimitMessage(options.time_limit_s)
-                      : one.summary.message;
-      r.result.unfinished = std::move(one.unfinished);
-      winner = static_cast<int>(c);
-    } else if (c == 0) {
-      // The favourite finished first. (The challengers, half its normalized cost behind
-      // after its last slice, used to catch up to it: twice their spending, for a win
-      // that would have needed a twentieth of its work instead of a tenth.)
-      winner = 0;
+    for (Slice& slice : slices) {
+      finish(slice);
+      if (winner >= 0) break;
     }
   }
   if (runners.size() > 1) {
