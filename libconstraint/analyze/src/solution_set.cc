@@ -227,17 +227,19 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
   // Each certificate is its own (about 0.13 M instructions for a 6R loop's root), so on
   // several threads they are shared out (6r-16's 16: 2.1 M instructions, a sixth of
   // its whole solve).
+  bool parallel = options.threads > 1 && distinct.size() > 1;
 #ifdef CONSTRAINT_HAVE_TBB
-  if (options.threads > 1 && distinct.size() > 1) {
+  if (parallel) {
     tbb::task_arena(options.threads).execute([&] {
       tbb::parallel_for(size_t{0}, distinct.size(), [&](size_t s) { certify(s); });
     });
-  } else {
-    for (size_t s = 0; s < distinct.size(); ++s) certify(s);
   }
 #else
-  for (size_t s = 0; s < distinct.size(); ++s) certify(s);
+  parallel = false;
 #endif
+  if (!parallel) {
+    for (size_t s = 0; s < distinct.size(); ++s) certify(s);
+  }
   std::sort(set.solutions.begin(), set.solutions.end(),
             [](const Solution& a, const Solution& b) { return a.values < b.values; });
   return set;

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "constraint/strategy/two_phase_search.h"
 #include "constraint/system/angle_chart.h"
 
 #ifdef CONSTRAINT_HAVE_TBB
@@ -427,10 +428,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     std::int64_t boxes = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(slice_work / r.box_work)));
     if (runners.size() == 1) boxes = 0;  // alone: no slices
     SolverOptions& o = slice.options;
-    o = options;  // its cancel token too
+    o = r.reduced ? PhaseOneOptions(options) : options;  // its cancel token too
     o.progress = nullptr;
-    // A reduced system's boxes are phase 1's, which phase 2 verifies (SolveTwoPhase).
-    if (r.reduced) o.verify_solution_boxes = false;
     // The favourite's progress: each slice's share of what was left, on top of what was
     // reported before it.
     slice.before = reported;

@@ -267,14 +267,17 @@ bool Ended(const SolverSummary& s) {
 
 }  // namespace
 
+SolverOptions PhaseOneOptions(const SolverOptions& options) {
+  SolverOptions phase1 = options;
+  phase1.verify_solution_boxes = false;
+  return phase1;
+}
+
 TwoPhaseResult SolveTwoPhase(const EquationSystem& full, const EliminatedSystem& eliminated,
                              const SolverOptions& options, const Pruner* pruner) {
   const auto start = std::chrono::steady_clock::now();
-  SolverOptions phase1 = options;
+  SolverOptions phase1 = PhaseOneOptions(options);
   phase1.progress = ProgressStage(options.progress, 0.0, kPhaseOneProgress);
-  // Phase 1's boxes only seed phase 2, which verifies its own: Miranda's test and
-  // Newton on each of them was a quarter of Dietmaier's solve (24 equations).
-  phase1.verify_solution_boxes = false;
   SearchResult reduced = Solve(eliminated.reduced, phase1, pruner);
   SolverOptions phase2 = options;
   phase2.progress = ProgressStage(options.progress, kPhaseOneProgress, 1.0);

@@ -47,8 +47,7 @@ DualQuaternion<T> ConstantAs(const LoopFactor& f) {
 
 // Hamilton's product with every sign made +: on non-negative operands, a bound on the
 // sum of magnitudes of the products that form each component of a * b.
-template <typename T>
-Quaternion<T> MagnitudeProduct(const Quaternion<T>& a, const Quaternion<T>& b) {
+Quaternion<double> MagnitudeProduct(const Quaternion<double>& a, const Quaternion<double>& b) {
   return {a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z,
           a.w * b.x + a.x * b.w + a.y * b.z + a.z * b.y,
           a.w * b.y + a.x * b.z + a.y * b.w + a.z * b.x,

@@ -12,8 +12,9 @@ namespace constraint {
 
 /// A pruner followed by contractors, repeated to a fixpoint (docs/ARCHITECTURE.md,
 /// "Where to add things"): each pass runs the pruner, then each contractor whose
-/// variables changed (told which did), and stops when the contractors narrow nothing or
-/// after `max_rounds` passes. Owns its parts; const and thread-safe when they are.
+/// variables changed since it last ran, by the pruner or another contractor (told which
+/// did; its own narrowing does not call it again), and stops when the contractors narrow
+/// nothing or after `max_rounds` passes. Owns its parts; const and thread-safe when they are.
 /// Keeps every root its parts keep, so a root of all their constraints.
 class ComposedPruner final : public Pruner {
  public:

@@ -15,6 +15,11 @@ struct TwoPhaseResult {
   SearchResult full;
 };
 
+/// A reduced system's search options from the caller's: its solution boxes only seed
+/// phase 2, which verifies its own, so they are not verified (Miranda's test and Newton
+/// on each were a quarter of Dietmaier's solve). SolveTwoPhase and the planner's race.
+SolverOptions PhaseOneOptions(const SolverOptions& options);
+
 /// Phase 1 then phase 2, each under `options` (and `pruner`). If phase 1 is incomplete,
 /// phase 2 still runs on what it found, and full.summary is marked incomplete; after a
 /// cancel or at the time limit (counted from the start of the call over both phases)
