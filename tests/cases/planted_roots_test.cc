@@ -59,5 +59,21 @@ TEST(PlantedRootsTest, NearSingularRootsLieInABox) { CheckFamily("near-singular"
 
 TEST(PlantedRootsTest, SmallPlanarAndSpatialChains) { CheckFamily("small-chains", 80); }
 
+// Found by a run ten times the default (bench/planted_roots --cases 9000 --seed 7): the
+// structure's choice, theta1, theta6, has a reduced system with a curve, whose boxes
+// filled the box limit in phase 1, while the other candidates complete in a few
+// thousand. The race goes on without a candidate that reaches the limit.
+TEST(PlantedRootsTest, ADegenerateFavouriteLeavesTheRaceAtTheBoxLimit) {
+  const Family* family = nullptr;
+  for (const Family& f : Families()) {
+    if (std::string(f.name) == "twists-6r") family = &f;
+  }
+  ASSERT_NE(family, nullptr);
+  const PlantedCase c = MakeCase(*family, 7, 912);
+  const CaseResult r = CheckPlantedCase(c);
+  EXPECT_TRUE(r.passed) << c.label << ": " << r.reason << "\n" << MechanismJson(c, kDefaultMaxBoxes);
+  EXPECT_EQ(r.certified, r.solutions);
+}
+
 }  // namespace
 }  // namespace constraint::planted

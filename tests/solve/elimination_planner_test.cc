@@ -216,6 +216,23 @@ TEST(EliminationPlannerTest, TheRaceReportsProgressUpToOne) {
   EXPECT_TRUE(log.ReachedOne());
 }
 
+// max_boxes bounds each candidate's search: one that reaches it leaves the race, and when
+// every one has, the answer is the favourite's incomplete search (6r-16 needs 278 boxes
+// with its favourite, theta1, theta6).
+TEST(EliminationPlannerTest, EachCandidateStopsAtTheBoxLimit) {
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  SolverOptions options = m.solver;
+  options.max_boxes = 40;
+  const EliminationPlan plan = PlanElimination(system, options);
+  EXPECT_EQ(plan.search.summary.termination, Termination::kBoxLimit) << plan.reason;
+  ASSERT_EQ(plan.race.size(), 3u);
+  EXPECT_EQ(plan.chosen.description, plan.race[0].description) << plan.reason;
+  EXPECT_EQ(plan.search.summary.processed_boxes, plan.race[0].boxes);
+  for (const RaceEntry& r : plan.race) EXPECT_EQ(r.boxes, 40) << r.description;
+  EXPECT_FALSE(plan.search.unfinished.empty());
+}
+
 // The trihedral Bricard loop at σ = 1e-5: seven candidates, a race of seconds (3 s at
 // 1e-4). A cancel from another thread and a time limit each end it soon, saying why.
 TEST(EliminationPlannerTest, TheRaceStopsAtACancelOrTheTimeLimit) {

@@ -352,6 +352,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     // each slice, so that a slice on several threads has work for each.
     std::vector<Box> pending;
     bool done = false;  // phase 1 (or the plain search) complete
+    // Stopped at the caller's max_boxes: out of the race, which the others go on with
+    // (a degenerate favourite's phase 1 can fill the limit with a curve's boxes where
+    // the plain system completes), its incomplete search kept in case all stop.
+    bool stopped = false;
     SearchResult result;
     double cost = 0.0;  // work done (boxes × box_work), plus phase 2's estimate once phase 1 is done
     bool phase2_counted = false;
@@ -416,9 +420,12 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     if (c == 0) {
       double behind = -1;
       for (size_t i = 1; i < runners.size(); ++i) {
+        if (runners[i].stopped) continue;
         behind = behind < 0 ? runners[i].Normalized() : std::min(behind, runners[i].Normalized());
       }
       if (behind >= 0) goal = 2 * behind - r.Normalized();
+    } else if (runners[0].stopped) {
+      goal = r.Normalized();  // no favourite to catch up with: each slice doubles its work
     } else {
       goal = runners[0].Normalized() - r.Normalized();
     }
@@ -476,7 +483,17 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       return;
     }
     r.done = true;
-    if (!one.summary.complete()) {  // the caller's limit or cancel: return what it allowed
+    if (one.summary.termination == Termination::kBoxLimit) {
+      // The caller's box limit: the others may still complete within theirs. When every
+      // runner has stopped, the favourite's incomplete search is the answer.
+      r.stopped = true;
+      s.termination = one.summary.termination;
+      s.message = one.summary.message;
+      r.result.unfinished = std::move(one.unfinished);
+      if (std::all_of(runners.begin(), runners.end(), [](const Runner& q) { return q.stopped; })) winner = 0;
+      return;
+    }
+    if (!one.summary.complete()) {  // cancel, the time or memory limit: return what it allowed
       s.termination = one.summary.termination;
       // A stop under the share of a limit the race left: report the caller's limit.
       s.message = one.summary.termination == Termination::kMemoryLimit
@@ -494,10 +511,15 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
   };
   while (winner < 0) {
-    // The runner furthest behind its share goes next (the favourite on ties).
-    size_t c = 0;
-    for (size_t i = 1; i < runners.size(); ++i) {
-      if (runners[i].Normalized() < runners[c].Normalized()) c = i;
+    // The runner furthest behind its share goes next (the favourite on ties), of those
+    // not stopped at the box limit.
+    size_t c = runners.size();
+    for (size_t i = 0; i < runners.size(); ++i) {
+      if (!runners[i].stopped && (c == runners.size() || runners[i].Normalized() < runners[c].Normalized())) c = i;
+    }
+    if (c == runners.size()) {  // every runner stopped (finish sets the favourite then)
+      winner = 0;
+      break;
     }
     Runner& r = runners[c];
     if (r.done) {
@@ -520,7 +542,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     // second thread, Dietmaier's 6–400).
     if (c != 0 && options.threads > 1 && runners.size() == 3) {
       const size_t other = c == 1 ? 2 : 1;
-      if (!runners[other].done && runners[other].Normalized() < runners[0].Normalized()) {
+      if (!runners[other].done && !runners[0].stopped && runners[other].Normalized() < runners[0].Normalized()) {
         slices.push_back(prepare(other));
       }
     }
@@ -563,7 +585,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   } else {
     plan.reason = fmt::format(
         "{}: {} ({} boxes; {} in the race of {} of {} formulations)", plan.chosen.description,
-        winner == 0 ? "the structure's choice" : "won the race against the structure's choice, " + favourite,
+        winner == 0 ? "the structure's choice"
+        : runners[0].stopped
+            ? "won the race against the structure's choice, " + favourite + ", which stopped at the box limit"
+            : "won the race against the structure's choice, " + favourite,
         plan.search.summary.processed_boxes, plan.probe_boxes, runners.size(), candidates.size());
   }
   plan.probe_time_s =

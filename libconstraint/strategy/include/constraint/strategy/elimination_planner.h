@@ -75,9 +75,12 @@ struct EliminationPlan {
 /// and the chosen one is followed by phase 2 on the full system), so the race only
 /// decides speed, never the answer. A plan depends only on the system: a caller
 /// solving it again may keep it.
-/// The race honours options.cancel, max_boxes, max_memory_bytes and time_limit_s (from
-/// the planner's start) as one search would: stopped, `search` is the candidate's
-/// incomplete search so far, with the reason. options.progress gets the share of the
+/// The race honours options.cancel, max_memory_bytes and time_limit_s (from the
+/// planner's start) as one search would: stopped, `search` is the candidate's
+/// incomplete search so far, with the reason. max_boxes bounds each candidate's search:
+/// one that reaches it leaves the race and the others go on (a degenerate favourite can
+/// fill it with a curve's boxes in phase 1), and when all have reached it, `search` is
+/// the favourite's incomplete one. options.progress gets the share of the
 /// favourite's root boxes done, 1 when the winner completes.
 EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions& options,
                                 const Pruner* pruner = nullptr);
