@@ -47,7 +47,10 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   }
 
   // The preconditioner only needs to be near J(x)⁻¹: J from the loop products in double.
-  Eigen::MatrixXd jacobian(n, n);
+  // Matrices of at most 20 × 20 (the limit above) live on the stack.
+  using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 20, 20>;
+  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 20, 1>;
+  Square jacobian(n, n);
   {
     std::vector<std::vector<DualQuaternion<double>>> gradient(system.loops().size());
     for (int r = 0; r < n; ++r) {
@@ -60,10 +63,11 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
       }
     }
   }
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(jacobian);
+  const Eigen::FullPivLU<Square> lu(jacobian);
   if (!lu.isInvertible() || lu.rcond() < 1e-15) return certificate;
-  const Eigen::MatrixXd precondition = lu.inverse();
+  const Square precondition = lu.inverse();
   if (!precondition.allFinite()) return certificate;
+  const Square magnitude_of_precondition = precondition.cwiseAbs();
 
   std::vector<std::vector<int>> loop_variables(system.loops().size());
   for (size_t l = 0; l < system.loops().size(); ++l) {
@@ -77,14 +81,14 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   double first_radius = 1e-12;
   {
     std::vector<std::optional<LoopClosure::BoundedProduct>> loop_at_x(system.loops().size());
-    Eigen::VectorXd value(n), error(n);
+    Column value(n), error(n);
     for (int r = 0; r < n; ++r) {
       const Equation& eq = system.equations()[primary[r]];
       if (!loop_at_x[eq.loop]) loop_at_x[eq.loop] = system.loops()[eq.loop].EvaluateBounded(x, far_charts);
       value[r] = loop_at_x[eq.loop]->value.component(eq.component);
       error[r] = loop_at_x[eq.loop]->error.component(eq.component);
     }
-    const Eigen::VectorXd magnitude = (precondition * value).cwiseAbs() + precondition.cwiseAbs() * error;
+    const Column magnitude = (precondition * value).cwiseAbs() + magnitude_of_precondition * error;
     for (int i = 0; i < n; ++i) {
       while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < magnitude[i]) first_radius *= 10;
     }
@@ -92,6 +96,11 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
   std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
   const double gamma_n = n * kUnit / (1 - n * kUnit);
+  std::vector<LoopClosure::BoundedProduct> const* at[20];
+  // Per equation r and corner c (r major): f_r's value, and its error bound plus
+  // γₙ|value|; per corner, G_i's sum and bound.
+  std::vector<double> values(static_cast<size_t>(n) << n), spreads(values.size());
+  std::vector<double> sums(size_t{1} << n), bounds(sums.size());
   for (double radius = first_radius; radius <= 1e-4; radius *= 10) {
     Box box;
     box.far_charts = far_charts;
@@ -111,35 +120,49 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     for (int r = 0; r < n; ++r) {
       const int l = system.equations()[primary[r]].loop;
       if (loop_corners[l].empty()) loop_corners[l] = system.loops()[l].EvaluateCornersBounded(box.lo, box.hi, far_charts);
+      at[r] = &loop_corners[l];
     }
-    // Per equation r and corner c: f_r's value, and its error bound plus γₙ|value|.
+    // G_i = Σ P(i, r) f_r in midpoint-radius form: the sum over the values in double lies
+    // within γₙ Σ|P||value| of the exact one (a dot product of n terms, in any order), and
+    // the errors add Σ|P| error. The bound's own roundings (nonnegative terms, at most
+    // n + 2 ≤ 22 per term: below 10⁻¹⁴ relative) and those of sum ± bound (2u of each)
+    // are added on top, so [lo, hi] holds G_i at every point of the corner's f.
     const int corners = 1 << n;
-    Eigen::MatrixXd values(n, corners), spreads(n, corners);
+    const size_t stride = static_cast<size_t>(corners);
     for (int r = 0; r < n; ++r) {
       const Equation& eq = system.equations()[primary[r]];
       const std::vector<int>& vars = loop_variables[eq.loop];
-      const std::vector<LoopClosure::BoundedProduct>& at = loop_corners[eq.loop];
-      const bool every_variable = static_cast<int>(vars.size()) == n;  // its corners are the box's
+      const std::vector<LoopClosure::BoundedProduct>& products = *at[r];
+      double* value = &values[static_cast<size_t>(r) * stride];
+      double* spread = &spreads[static_cast<size_t>(r) * stride];
       for (int c = 0; c < corners; ++c) {
-        int local = every_variable ? c : 0;
-        for (size_t a = 0; !every_variable && a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
-        const double v = at[static_cast<size_t>(local)].value.component(eq.component);
-        values(r, c) = v;
-        spreads(r, c) = at[static_cast<size_t>(local)].error.component(eq.component) + gamma_n * std::abs(v);
+        int local = 0;
+        if (static_cast<int>(vars.size()) == n) {
+          local = c;  // its corners are the box's
+        } else {
+          for (size_t a = 0; a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
+        }
+        const LoopClosure::BoundedProduct& p = products[static_cast<size_t>(local)];
+        value[c] = p.value.component(eq.component);
+        spread[c] = p.error.component(eq.component) + gamma_n * std::abs(value[c]);
       }
     }
-    // G_i = Σ P(i, r) f_r in midpoint-radius form: the sum over the values in double
-    // lies within γₙ Σ|P||value| of the exact one (a dot product of n terms, in any
-    // order), and the errors add Σ|P| error. The bound's own roundings (nonnegative
-    // terms, at most n + 2 ≤ 22 per term: below 10⁻¹⁴ relative) and those of sum ± bound
-    // (2u of each) are added on top, so [lo, hi] holds G_i at every point of the corner's f.
-    const Eigen::MatrixXd sums = precondition * values;
-    const Eigen::MatrixXd bounds = precondition.cwiseAbs() * spreads;
     bool finite = true;
-    for (int c = 0; c < corners; ++c) {
-      for (int i = 0; i < n; ++i) {
-        const double sum = sums(i, c);
-        double bound = bounds(i, c) * (1 + 1e-14) + 0x1p-1070;
+    for (int i = 0; i < n; ++i) {
+      std::fill(sums.begin(), sums.end(), 0.0);
+      std::fill(bounds.begin(), bounds.end(), 0.0);
+      for (int r = 0; r < n; ++r) {
+        const double weight = precondition(i, r), magnitude = std::abs(weight);
+        const double* value = &values[static_cast<size_t>(r) * stride];
+        const double* spread = &spreads[static_cast<size_t>(r) * stride];
+        for (size_t c = 0; c < stride; ++c) {
+          sums[c] += weight * value[c];
+          bounds[c] += magnitude * spread[c];
+        }
+      }
+      for (int c = 0; c < corners; ++c) {
+        const double sum = sums[static_cast<size_t>(c)];
+        double bound = bounds[static_cast<size_t>(c)] * (1 + 1e-14) + 0x1p-1070;
         bound += 2 * kUnit * (std::abs(sum) + bound);
         finite = finite && std::isfinite(sum) && std::isfinite(bound);
         const double lo = sum - bound, hi = sum + bound;

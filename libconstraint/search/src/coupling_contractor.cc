@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "constraint/search/composed_pruner.h"
-
 namespace constraint {
 namespace {
 
@@ -26,77 +24,7 @@ Interval LengthEnclosure(double lo, double hi, double scale) {
   return {(Interval(lo) * Interval(scale)).lo(), (Interval(hi) * Interval(scale)).hi()};
 }
 
-Monomial ChangedMask(const double* lo, const double* hi, const std::vector<double>& old_lo,
-                     const std::vector<double>& old_hi) {
-  Monomial changed = 0;
-  for (size_t i = 0; i < old_lo.size(); ++i) {
-    if (lo[i] != old_lo[i] || hi[i] != old_hi[i]) changed |= Monomial{1} << i;
-  }
-  return changed;
-}
-
 }  // namespace
-
-PruneOutcome Contractor::Contract(BoxView box, Monomial changed) const {
-  for (int i = 0; i < box.num_variables(); ++i) {
-    if (!(box.lo()[i] <= box.hi()[i])) {
-      throw std::invalid_argument("Contractor::Contract: box with lo > hi (or NaN) on axis " +
-                                  std::to_string(i));
-    }
-  }
-  if ((changed & variables()) == 0) return PruneOutcome::kReduced;
-  return DoContract(box, changed);
-}
-
-ComposedPruner::ComposedPruner(std::unique_ptr<Pruner> base,
-                               std::vector<std::unique_ptr<Contractor>> contractors, int max_rounds)
-    : base_(std::move(base)), contractors_(std::move(contractors)), max_rounds_(max_rounds) {
-  if (!base_) throw std::invalid_argument("ComposedPruner: base pruner is null");
-  for (const auto& c : contractors_) {
-    if (!c) throw std::invalid_argument("ComposedPruner: a contractor is null");
-  }
-  if (max_rounds_ < 1) throw std::invalid_argument("ComposedPruner: max_rounds must be at least 1");
-}
-
-std::string ComposedPruner::name() const {
-  std::string name = base_->name();
-  for (const auto& c : contractors_) name += "+" + c->name();
-  return name;
-}
-
-PruneOutcome ComposedPruner::DoPrune(BoxView box) const {
-  const int n = box.num_variables();
-  std::vector<double> lo(static_cast<size_t>(n)), hi(static_cast<size_t>(n));
-  // Per contractor, the variables changed since it last ran: on entry every one (the box
-  // may have been bisected). A contractor's own narrowing does not call it again: it
-  // runs to its own fixpoint (Krawczyk's operator while a pass halves the box), and the
-  // second calls on the box it left narrowed nothing most of the time.
-  std::vector<Monomial> pending(contractors_.size(), ~Monomial{0});
-  for (int round = 0; round < max_rounds_; ++round) {
-    lo.assign(box.lo(), box.lo() + n);
-    hi.assign(box.hi(), box.hi() + n);
-    if (base_->Prune(box) == PruneOutcome::kEmpty) return PruneOutcome::kEmpty;
-    const Monomial by_base = ChangedMask(box.lo(), box.hi(), lo, hi);
-    for (Monomial& p : pending) p |= by_base;
-    Monomial by_contractors = 0;
-    for (size_t k = 0; k < contractors_.size(); ++k) {
-      const Contractor& c = *contractors_[k];
-      if ((c.variables() & pending[k]) == 0) continue;
-      lo.assign(box.lo(), box.lo() + n);
-      hi.assign(box.hi(), box.hi() + n);
-      if (c.Contract(box, pending[k]) == PruneOutcome::kEmpty) return PruneOutcome::kEmpty;
-      const Monomial now = ChangedMask(box.lo(), box.hi(), lo, hi);
-      pending[k] = 0;
-      for (size_t other = 0; other < pending.size(); ++other) {
-        if (other != k) pending[other] |= now;
-      }
-      by_contractors |= now;
-    }
-    // The base pruner has seen every bound but those the contractors just moved.
-    if (by_contractors == 0) break;
-  }
-  return PruneOutcome::kReduced;
-}
 
 CouplingContractor::CouplingContractor(const EquationSystem& system, int coupling,
                                        CouplingContractorOptions options)

@@ -75,17 +75,23 @@ const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InChar
   for (int j = 0; j < system_.num_equations(); ++j) {
     const Equation& eq = system_.equations()[static_cast<size_t>(j)];
     ChartEquation& e = equations[static_cast<size_t>(j)];
-    const MultiAffinePolynomial p = system_.ChartPolynomial(j, far_charts);
-    const MultiAffinePolynomial mag = system_.ChartMagnitudes(j, far_charts);
-    auto add = [&e](const MultiAffinePolynomial& from, std::vector<Term>* to) {
+    // EquationSystem::ChartPolynomial and ChartMagnitudes term by term, without building
+    // the polynomials (this runs per search and chart combination): a flipped variable
+    // joins a term without it, with a sign, and leaves one with it.
+    const Monomial flip = far_charts & system_.angle_variables() & system_.loops()[static_cast<size_t>(eq.loop)].variables();
+    auto add = [&e, flip](const MultiAffinePolynomial& from, bool magnitudes, std::vector<Term>* to) {
+      to->reserve(from.terms().size());
       for (const auto& t : from.terms()) {
         const int first = static_cast<int>(e.variables.size());
-        for (Monomial m = t.monomial; m != 0; m &= m - 1) e.variables.push_back(std::countr_zero(m));
-        to->push_back({t.coefficient, first, static_cast<int>(e.variables.size()) - first});
+        for (Monomial m = t.monomial ^ flip; m != 0; m &= m - 1) e.variables.push_back(std::countr_zero(m));
+        const bool negate = !magnitudes && (std::popcount(flip & ~t.monomial) & 1);
+        const double coefficient = magnitudes ? std::abs(t.coefficient) : negate ? -t.coefficient : t.coefficient;
+        to->push_back({coefficient, first, static_cast<int>(e.variables.size()) - first});
       }
     };
-    add(p, &e.polynomial);
-    add(mag, &e.magnitudes);
+    e.variables.reserve(static_cast<size_t>(n) * (eq.polynomial.terms().size() + eq.magnitudes.terms().size()));
+    add(eq.polynomial, false, &e.polynomial);
+    add(eq.magnitudes, true, &e.magnitudes);
     e.coefficient_error = 2 * system_.loops()[static_cast<size_t>(eq.loop)].ExpansionRounding();
     // Each product a·Π x has at most n roundings and the sum one per term; a derivative's
     // radius below also subtracts two such products.
