@@ -115,12 +115,29 @@ namespace {
 
 // Turns dense coefficients into corner values over the box, with their error bound:
 // one pass per axis maps (f₀, f₁) to (f₀ + l f₁, f₀ + u f₁), in O(n_j 2^n_j).
-void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, double* bound) {
+CONSTRAINT_KERNEL void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, double* bound) {
   const int nj = static_cast<int>(t.variables.size());
   for (int a = 0; a < nj; ++a) {
     const double l = box.lo()[t.variables[a]], u = box.hi()[t.variables[a]];
     const double al = std::abs(l), au = std::abs(u);
     const int stride = 1 << a;
+    if (stride >= 4) {  // four at a time (the same operations, so the same roundings)
+      using kernels::V4;
+      const V4 vl = {l, l, l, l}, vu = {u, u, u, u}, val = {al, al, al, al}, vau = {au, au, au, au};
+      for (int base = 0; base < t.size(); base += 2 * stride) {
+        for (int i = base; i < base + stride; i += 4) {
+          const V4 f0 = kernels::Load(t.values + i), f1 = kernels::Load(t.values + i + stride);
+          kernels::Store(t.values + i, f0 + vl * f1);
+          kernels::Store(t.values + i + stride, f0 + vu * f1);
+          const V4 g0 = kernels::Load(bound + i), g1 = kernels::Load(bound + i + stride);
+          kernels::Store(bound + i, g0 + val * g1);
+          kernels::Store(bound + i + stride, g0 + vau * g1);
+        }
+      }
+      t.lo[a] = l;
+      t.hi[a] = u;
+      continue;
+    }
     for (int base = 0; base < t.size(); base += 2 * stride) {
       for (int i = base; i < base + stride; ++i) {
         const double f0 = t.values[i], f1 = t.values[i + stride];
@@ -142,7 +159,21 @@ void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, 
   const double k = 17.0 * factors + 4.0 * nj + 4;
   const double gamma = 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff);
   double max_error = 0.0, max_value = 0.0;
-  for (int c = 0; c < t.size(); ++c) {
+  int c = 0;
+  if (t.size() >= 4) {  // max is exact, so the grouping does not matter
+    using kernels::V4;
+    const V4 g = {gamma, gamma, gamma, gamma};
+    V4 errors = {0, 0, 0, 0}, values = {0, 0, 0, 0};
+    for (; c + 4 <= t.size(); c += 4) {
+      // New value first: a NaN is skipped, as std::max(acc, NaN) skips it.
+      errors = kernels::Max(g * kernels::Load(bound + c), errors);
+      const V4 v = kernels::Load(t.values + c);
+      values = kernels::Max(v < 0 ? -v : v, values);
+    }
+    max_error = kernels::HorizontalMax(errors);
+    max_value = kernels::HorizontalMax(values);
+  }
+  for (; c < t.size(); ++c) {
     max_error = std::max(max_error, gamma * bound[c]);
     max_value = std::max(max_value, std::abs(t.values[c]));
   }
@@ -153,7 +184,7 @@ void FillTable(const EquationSystem& system, int j, BoxView box, CornerTable t, 
 
 // The far chart of the axes in `mask`, on dense coefficients: f₀ + f₁ t becomes
 // f₁ − f₀ t (MultiAffinePolynomial::FlipChart); on magnitudes, |f₁| + |f₀| t.
-void FlipDense(double* dense, int size, int stride, bool magnitudes) {
+CONSTRAINT_KERNEL void FlipDense(double* dense, int size, int stride, bool magnitudes) {
   for (int base = 0; base < size; base += 2 * stride) {
     for (int i = base; i < base + stride; ++i) {
       const double f0 = dense[i], f1 = dense[i + stride];
@@ -166,7 +197,7 @@ void FlipDense(double* dense, int size, int stride, bool magnitudes) {
 // As EquationSystem::ChartPolynomial on dense coefficients over `variables`: every
 // far-chart angle of the loop flips, also one the polynomial does not contain (f₀
 // becomes −t'·f₀, which vanishes at θ = π).
-void PutInCharts(const EquationSystem& system, std::span<const int> variables, int j, Monomial far_charts,
+CONSTRAINT_KERNEL void PutInCharts(const EquationSystem& system, std::span<const int> variables, int j, Monomial far_charts,
                  double* dense, double* magnitudes) {
   const Monomial flip = far_charts & system.angle_variables() & system.loops()[system.equations()[j].loop].variables();
   const int size = 1 << variables.size();
@@ -187,6 +218,7 @@ std::vector<double> ChartCoefficients(const EquationSystem& system, const Corner
   return dense;
 }
 
+CONSTRAINT_HOT_CLONES
 void InitializeTables(const EquationSystem& system, BoxView box) {
   thread_local std::vector<double> bound;  // reused: a search fills one table set per root
   const Monomial far = box.far_charts();
