@@ -13,16 +13,18 @@ MultiAffinePolynomial::MultiAffinePolynomial(double constant) {
 }
 
 MultiAffinePolynomial::MultiAffinePolynomial(std::vector<Term> terms) {
-  std::sort(terms.begin(), terms.end(),
-            [](const Term& a, const Term& b) { return a.monomial < b.monomial; });
-  for (const Term& t : terms) {
-    if (!terms_.empty() && terms_.back().monomial == t.monomial) {
-      terms_.back().coefficient += t.coefficient;
-    } else {
-      terms_.push_back(t);
-    }
+  const auto by_monomial = [](const Term& a, const Term& b) { return a.monomial < b.monomial; };
+  // Most callers pass terms already in order (products, combinations of expansions).
+  if (!std::is_sorted(terms.begin(), terms.end(), by_monomial)) std::sort(terms.begin(), terms.end(), by_monomial);
+  // Equal monomials summed, zeros dropped, in place.
+  size_t kept = 0;
+  for (size_t i = 0; i < terms.size();) {
+    Term t = terms[i++];
+    while (i < terms.size() && terms[i].monomial == t.monomial) t.coefficient += terms[i++].coefficient;
+    if (t.coefficient != 0.0) terms[kept++] = t;
   }
-  std::erase_if(terms_, [](const Term& t) { return t.coefficient == 0.0; });
+  terms.resize(kept);
+  terms_ = std::move(terms);
 }
 
 MultiAffinePolynomial MultiAffinePolynomial::Variable(int index) {

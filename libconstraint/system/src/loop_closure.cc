@@ -251,6 +251,7 @@ std::vector<CornerProduct<Q>> CornersOfRun(std::span<const LoopFactor> factors, 
       pending = false;
     }
     next.clear();
+    next.reserve(2 * partial.size());
     for (const CornerProduct<Q>& p : partial) {
       next.push_back({p.product * at_lo, p.corner});
       next.push_back({p.product * at_hi, p.corner | 1 << bit});
@@ -268,9 +269,10 @@ std::vector<CornerProduct<Q>> CornersOfRun(std::span<const LoopFactor> factors, 
 // one product per corner, instead of the constants after the middle applied to every
 // corner of the first half. Interval products enclose the exact one in any grouping, and
 // a NormBoundedProduct bounds its own error in any grouping.
-template <typename Q, typename FactorAt>
-std::vector<Q> CornerProducts(const std::vector<LoopFactor>& factors, Monomial variables, const Q& one,
-                              const FactorAt& factor_at) {
+// Each corner's product goes to emit(corner, product), in no particular order of corners.
+template <typename Q, typename FactorAt, typename Emit>
+void ForEachCornerProduct(const std::vector<LoopFactor>& factors, Monomial variables, const Q& one,
+                          const FactorAt& factor_at, const Emit& emit) {
   const int n = std::popcount(variables);
   size_t split = 0;
   for (int seen = 0; split < factors.size(); ++split) {
@@ -280,12 +282,16 @@ std::vector<Q> CornerProducts(const std::vector<LoopFactor>& factors, Monomial v
   const std::span<const LoopFactor> all(factors);
   const std::vector<CornerProduct<Q>> left = CornersOfRun(all.first(split), variables, one, factor_at);
   const std::vector<CornerProduct<Q>> right = CornersOfRun(all.subspan(split), variables, one, factor_at);
-  std::vector<Q> corners(left.size() * right.size());
   for (const CornerProduct<Q>& a : left) {
-    for (const CornerProduct<Q>& b : right) {
-      corners[static_cast<size_t>(a.corner | b.corner)] = a.product * b.product;
-    }
+    for (const CornerProduct<Q>& b : right) emit(static_cast<size_t>(a.corner | b.corner), a.product * b.product);
   }
+}
+
+template <typename Q, typename FactorAt>
+std::vector<Q> CornerProducts(const std::vector<LoopFactor>& factors, Monomial variables, const Q& one,
+                              const FactorAt& factor_at) {
+  std::vector<Q> corners(size_t{1} << std::popcount(variables));
+  ForEachCornerProduct(factors, variables, one, factor_at, [&](size_t c, const Q& q) { corners[c] = q; });
   return corners;
 }
 
@@ -388,13 +394,13 @@ LoopClosure::BoundedProduct LoopClosure::EvaluateBounded(std::span<const double>
 std::vector<LoopClosure::BoundedProduct> LoopClosure::EvaluateCornersBounded(std::span<const double> lo,
                                                                               std::span<const double> hi,
                                                                               Monomial far_charts) const {
-  const std::vector<NormBoundedProduct> corners =
-      CornerProducts(factors_, variables_, BoundedOne(), [&](const LoopFactor& f, int side) {
+  std::vector<BoundedProduct> out(size_t{1} << std::popcount(variables_));
+  ForEachCornerProduct(
+      factors_, variables_, BoundedOne(),
+      [&](const LoopFactor& f, int side) {
         return BoundedFactor(f, side < 0 ? 0.0 : side ? hi[f.variable] : lo[f.variable], far_charts);
-      });
-  std::vector<BoundedProduct> out;
-  out.reserve(corners.size());
-  for (const NormBoundedProduct& p : corners) out.push_back(PerComponent(p));
+      },
+      [&](size_t c, const NormBoundedProduct& p) { out[c] = PerComponent(p); });
   return out;
 }
 
