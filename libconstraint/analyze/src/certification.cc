@@ -110,10 +110,6 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
       box.lo[i] = x[i] - radius * (1 + std::abs(x[i]));
       box.hi[i] = x[i] + radius * (1 + std::abs(x[i]));
     }
-    std::fill(lo_face_min.begin(), lo_face_min.end(), INFINITY);
-    std::fill(hi_face_min.begin(), hi_face_min.end(), INFINITY);
-    std::fill(lo_face_max.begin(), lo_face_max.end(), -INFINITY);
-    std::fill(hi_face_max.begin(), hi_face_max.end(), -INFINITY);
     // A loop's product depends only on its own variables' corner bits: evaluate it on
     // those 2^n_l corners once, instead of on all 2^n corners of the box.
     std::vector<std::vector<LoopClosure::BoundedProduct>> loop_corners(system.loops().size());
@@ -149,31 +145,45 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     }
     bool finite = true;
     for (int i = 0; i < n; ++i) {
-      std::fill(sums.begin(), sums.end(), 0.0);
-      std::fill(bounds.begin(), bounds.end(), 0.0);
+      double* __restrict sum = sums.data();
+      double* __restrict bound = bounds.data();
+      std::fill(sum, sum + stride, 0.0);
+      std::fill(bound, bound + stride, 0.0);
       for (int r = 0; r < n; ++r) {
         const double weight = precondition(i, r), magnitude = std::abs(weight);
-        const double* value = &values[static_cast<size_t>(r) * stride];
-        const double* spread = &spreads[static_cast<size_t>(r) * stride];
+        const double* __restrict value = &values[static_cast<size_t>(r) * stride];
+        const double* __restrict spread = &spreads[static_cast<size_t>(r) * stride];
         for (size_t c = 0; c < stride; ++c) {
-          sums[c] += weight * value[c];
-          bounds[c] += magnitude * spread[c];
+          sum[c] += weight * value[c];
+          bound[c] += magnitude * spread[c];
         }
       }
-      for (int c = 0; c < corners; ++c) {
-        const double sum = sums[static_cast<size_t>(c)];
-        double bound = bounds[static_cast<size_t>(c)] * (1 + 1e-14) + 0x1p-1070;
-        bound += 2 * kUnit * (std::abs(sum) + bound);
-        finite = finite && std::isfinite(sum) && std::isfinite(bound);
-        const double lo = sum - bound, hi = sum + bound;
-        if ((c >> i) & 1) {
-          hi_face_min[i] = std::min(hi_face_min[i], lo);
-          hi_face_max[i] = std::max(hi_face_max[i], hi);
-        } else {
-          lo_face_min[i] = std::min(lo_face_min[i], lo);
-          lo_face_max[i] = std::max(lo_face_max[i], hi);
+      // Each corner's interval [sum − bound, sum + bound]; `infinite` becomes NaN if a sum
+      // or bound is not finite (∞ · 0), which certifies nothing.
+      double infinite = 0.0;
+      for (size_t c = 0; c < stride; ++c) {
+        double b = bound[c] * (1 + 1e-14) + 0x1p-1070;
+        b += 2 * kUnit * (std::abs(sum[c]) + b);
+        infinite += (std::abs(sum[c]) + b) * 0.0;
+        const double lo = sum[c] - b, hi = sum[c] + b;
+        sum[c] = lo;  // in place: sum becomes the lower end, bound the upper
+        bound[c] = hi;
+      }
+      finite = finite && infinite == 0.0;
+      const double* lo = sum;
+      const double* hi = bound;
+      // The faces x_i = lo and x_i = hi: runs of 2^i corners, alternately.
+      const size_t run = size_t{1} << i;
+      double lo_min = INFINITY, lo_max = -INFINITY, hi_min = INFINITY, hi_max = -INFINITY;
+      for (size_t base = 0; base < stride; base += 2 * run) {
+        for (size_t c = base; c < base + run; ++c) {
+          lo_min = lo[c] < lo_min ? lo[c] : lo_min;
+          lo_max = hi[c] > lo_max ? hi[c] : lo_max;
+          hi_min = lo[c + run] < hi_min ? lo[c + run] : hi_min;
+          hi_max = hi[c + run] > hi_max ? hi[c + run] : hi_max;
         }
       }
+      lo_face_min[i] = lo_min, lo_face_max[i] = lo_max, hi_face_min[i] = hi_min, hi_face_max[i] = hi_max;
     }
     bool holds = finite;
     for (int i = 0; i < n && holds; ++i) {

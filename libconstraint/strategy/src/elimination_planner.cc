@@ -535,7 +535,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       winner = static_cast<int>(c);
       break;
     }
-    std::vector<Slice> slices = {prepare(c)};
+    std::vector<Slice> slices;  // not an initializer list, which would copy each slice
+    slices.push_back(prepare(c));
     // On several threads, when the other challenger is behind the favourite too, it
     // would go right after this one, to the same goal: both search at once, each on
     // one thread (their slices of tens to hundreds of boxes gained nothing from a
