@@ -319,12 +319,18 @@ StatusOr<std::vector<Equation>> ReducedEquations(const DualQuaternion<MultiAffin
                                                  double left_gamma, const std::vector<std::array<double, 8>>& rows,
                                                  double eta) {
   std::vector<Equation> equations;
+  // The bound is left_gamma · mag: the residue (eta unit roundoffs per unit of |L|)
+  // enters mag divided by left_gamma / u, so that the bound counts it once. (Counted
+  // as eta per unit of mag it came out left_gamma / u, some 120 to 250, times too wide:
+  // a wrist's reduced equations had bounds of 3e-9, and Krawczyk's operator stopped at
+  // boxes 1e-7 wide.)
+  const double residue_weight = eta * kUnit / left_gamma;
   for (const std::array<double, 8>& w : rows) {
     MultiAffinePolynomial p, mag;
     for (int c = 0; c < 8; ++c) {
       const double weight = w[static_cast<size_t>(c)];
       if (weight != 0.0) p += Scaled(l.component(c), weight);
-      mag += Scaled(l_mag.component(c), std::abs(weight) + eta);
+      mag += Scaled(l_mag.component(c), std::abs(weight) + residue_weight);
     }
     // A combination that is zero within its own rounding bound vanishes identically.
     if (VanishesWithinRounding(p, mag, left_gamma)) continue;
