@@ -224,8 +224,7 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
 // The phase-1 boxes as phase 2 starts from them: each narrowed by Krawczyk's operator on
 // the reduced equations (every full root's kept values are a root of those, so none is
 // lost), a box shown to hold no root of them dropped, and narrowed boxes that meet joined
-// (the σ-boxes around one simple root shrink onto it); a box already below σ/8 on every
-// side (KrawczykContractor in phase 1's search leaves them so) is joined as it is. Boxes that could not be narrowed
+// (the σ-boxes around one simple root shrink onto it). Boxes that could not be narrowed
 // to below σ/8 on every side (singular or near-singular ones, or a curve's boxes, which
 // shrink across the curve only) stay as they are and are never joined: a hull of a
 // cluster would only be wider, and joining a curve's thousands of boxes pairwise would
@@ -245,12 +244,6 @@ std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::ve
   const KrawczykContractor contractor(reduced);
   for (const SolutionBox& s : boxes) {
     Box box = s.box;
-    // Already narrowed (by KrawczykContractor in phase 1's search, as IkSolver's): another
-    // contraction would narrow it by little more than rounding.
-    if (box.MaxWidth() <= sigma / 8) {
-      AddJoined(std::move(box), &narrowed);
-      continue;
-    }
     const Contraction c = contractor.Contract(&box);
     if (c == Contraction::kEmpty) continue;
     if (c == Contraction::kUnchanged || !(box.MaxWidth() <= sigma / 8)) {
