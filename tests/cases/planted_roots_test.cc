@@ -4,7 +4,7 @@
 // singular root, inside a solution box; no certified solution may fail to close the loop.
 // bench/planted_roots runs the same generators on thousands of cases.
 //
-// 306 cases in all. Before the rigor fixes two families failed: shifted ranges with
+// 306 cases in all, and two that the bench found. Before the rigor fixes two families failed: shifted ranges with
 // |k| ≥ 4 (no search boxes past about ±23.5 rad) and lengths scaled by 1e4 or 1e5 (the
 // search ran into the box limit); both pass now, with the same checks.
 #include <string>
@@ -59,20 +59,31 @@ TEST(PlantedRootsTest, NearSingularRootsLieInABox) { CheckFamily("near-singular"
 
 TEST(PlantedRootsTest, SmallPlanarAndSpatialChains) { CheckFamily("small-chains", 80); }
 
-// Found by a run ten times the default (bench/planted_roots --cases 9000 --seed 7): the
-// structure's choice, theta1, theta6, has a reduced system with a curve, whose boxes
-// filled the box limit in phase 1, while the other candidates complete in a few
-// thousand. The race goes on without a candidate that reaches the limit.
-TEST(PlantedRootsTest, ADegenerateFavouriteLeavesTheRaceAtTheBoxLimit) {
-  const Family* family = nullptr;
-  for (const Family& f : Families()) {
-    if (std::string(f.name) == "twists-6r") family = &f;
+// Cases that bench/planted_roots runs found, each of which failed once:
+// - twists-6r#912 (--cases 9000 --seed 7): the structure's choice, theta1, theta6, has a
+//   reduced system with a curve, whose boxes filled the box limit in phase 1, while the
+//   other candidates complete in a few thousand. The race now goes on without a
+//   candidate that reaches the limit.
+// - near-singular#67 (the default run, seed 1): a wrist at theta5 = -0.001, where
+//   phase 2 needs phase 1's seeds narrowed by Krawczyk's operator. Skipping seeds
+//   already below sigma/8 stopped it at the box limit.
+TEST(PlantedRootsTest, CasesTheBenchFound) {
+  struct Found {
+    const char* family;
+    std::uint64_t seed;
+    int index;
+  };
+  for (const Found& f : {Found{"twists-6r", 7, 912}, Found{"near-singular", 1, 67}}) {
+    const Family* family = nullptr;
+    for (const Family& candidate : Families()) {
+      if (std::string(candidate.name) == f.family) family = &candidate;
+    }
+    ASSERT_NE(family, nullptr) << f.family;
+    const PlantedCase c = MakeCase(*family, f.seed, f.index);
+    const CaseResult r = CheckPlantedCase(c);
+    EXPECT_TRUE(r.passed) << c.label << ": " << r.reason << "\n" << MechanismJson(c, kDefaultMaxBoxes);
+    EXPECT_EQ(r.certified, r.solutions) << c.label;
   }
-  ASSERT_NE(family, nullptr);
-  const PlantedCase c = MakeCase(*family, 7, 912);
-  const CaseResult r = CheckPlantedCase(c);
-  EXPECT_TRUE(r.passed) << c.label << ": " << r.reason << "\n" << MechanismJson(c, kDefaultMaxBoxes);
-  EXPECT_EQ(r.certified, r.solutions);
 }
 
 }  // namespace
