@@ -150,11 +150,11 @@ StatusOr<LoopSplit> SplitLoop(const EquationSystem& full, const LoopElimination&
 }
 
 // What the right side decides: the rows Q₂ᵀ (each a weight per component), the residue
-// they leave in units of the unit roundoff, and Eq. 6.20's recovery when it applies
+// each leaves in units of the unit roundoff, and Eq. 6.20's recovery when it applies
 // (its left side not yet set).
 struct RightSideReduction {
   std::vector<std::array<double, 8>> rows;
-  double eta = 0.0;
+  std::vector<double> eta;  // per row
   std::optional<PairRecovery> recovery;
   std::optional<TripleRecovery> triple_recovery;
 };
@@ -299,33 +299,34 @@ StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& righ
   // At a solution, Q₂ᵀ L = c′ Q₂ᵀ C_r t_r, which vanishes only in exact arithmetic. Its
   // size is at most Σ|Q₂ᵀC_r| · |c′ t_r|, and |c′ t_r| ≤ |L|: every right-hand monomial
   // is at most 1 in a chart (|t| ≤ 1) and |c′| = |L₀|/|R₀| ≤ |L₀| for unit constants (the
-  // rotation parts' norms; |1 + t k| ≥ 1). That residue, and the roundings of the
-  // combination, enter the magnitude bound as multiples of the unit roundoff.
-  const double residue = (q2.transpose() * cr).cwiseAbs().sum() +
-                         (q2.transpose().cwiseAbs() * cr_delta).sum();
-  out.eta = residue / kUnit + 32.0;
+  // rotation parts' norms; |1 + t k| ≥ 1). That residue, a row's sum over the monomials,
+  // and the roundings of the combination enter its bound as multiples of the unit
+  // roundoff.
+  const Eigen::MatrixXd residue = (q2.transpose() * cr).cwiseAbs() + q2.transpose().cwiseAbs() * cr_delta;
   for (int row = 0; row < 8 - rank; ++row) {
     std::array<double, 8> w{};
     for (int c = 0; c < 8; ++c) w[static_cast<size_t>(c)] = q2(c, row);
     out.rows.push_back(w);
+    out.eta.push_back(residue.row(row).sum() / kUnit + 32.0);
   }
   return out;
 }
 
-// The reduced equations Q₂ᵀ L = 0 (`rows`, with residue `eta`) from the left side's
+// The reduced equations Q₂ᵀ L = 0 (`rows`, with residues `eta`) from the left side's
 // expansion `l`, its magnitudes and its rounding bound.
 StatusOr<std::vector<Equation>> ReducedEquations(const DualQuaternion<MultiAffinePolynomial>& l,
                                                  const DualQuaternion<MultiAffinePolynomial>& l_mag,
                                                  double left_gamma, const std::vector<std::array<double, 8>>& rows,
-                                                 double eta) {
+                                                 const std::vector<double>& eta) {
   std::vector<Equation> equations;
-  // The bound is left_gamma · mag: the residue (eta unit roundoffs per unit of |L|)
+  // The bound is left_gamma · mag: a row's residue (eta unit roundoffs per unit of |L|)
   // enters mag divided by left_gamma / u, so that the bound counts it once. (Counted
   // as eta per unit of mag it came out left_gamma / u, some 120 to 250, times too wide:
   // a wrist's reduced equations had bounds of 3e-9, and Krawczyk's operator stopped at
   // boxes 1e-7 wide.)
-  const double residue_weight = eta * kUnit / left_gamma;
-  for (const std::array<double, 8>& w : rows) {
+  for (size_t row = 0; row < rows.size(); ++row) {
+    const std::array<double, 8>& w = rows[row];
+    const double residue_weight = eta[row] * kUnit / left_gamma;
     MultiAffinePolynomial p, mag;
     for (int c = 0; c < 8; ++c) {
       const double weight = w[static_cast<size_t>(c)];

@@ -114,7 +114,7 @@ class SlottedLoopReduction {
   LoopElimination elimination_;
   ConstantSlotExpansion left_;
   std::vector<std::array<double, 8>> rows_;  ///< Q₂ᵀ, one weight per component.
-  double eta_ = 0.0;                         ///< Their residue, in unit roundoffs.
+  std::vector<double> eta_;                  ///< Each row's residue, in unit roundoffs.
   std::optional<PairRecovery> recovery_;     ///< Its left side set by Fill.
   std::optional<TripleRecovery> triple_recovery_;  ///< Likewise.
 };
