@@ -320,10 +320,8 @@ StatusOr<std::vector<Equation>> ReducedEquations(const DualQuaternion<MultiAffin
                                                  const std::vector<double>& eta) {
   std::vector<Equation> equations;
   // The bound is left_gamma · mag: a row's residue (eta unit roundoffs per unit of |L|)
-  // enters mag divided by left_gamma / u, so that the bound counts it once. (Counted
-  // as eta per unit of mag it came out left_gamma / u, some 120 to 250, times too wide:
-  // a wrist's reduced equations had bounds of 3e-9, and Krawczyk's operator stopped at
-  // boxes 1e-7 wide.)
+  // enters mag divided by left_gamma / u, so that the bound counts it once
+  // (docs/ARCHITECTURE.md, "Rounding").
   for (size_t row = 0; row < rows.size(); ++row) {
     const std::array<double, 8>& w = rows[row];
     const double residue_weight = eta[row] * kUnit / left_gamma;

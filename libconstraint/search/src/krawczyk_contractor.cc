@@ -154,7 +154,7 @@ void KrawczykContractor::EvaluateRow(const ChartEquation& e, int n, const double
 }
 
 // A pass is kept only if it shrinks some side to below this share of its width. Where
-// rounding stops the operator (about 2·10⁻⁹ wide on a wrist's reduced system) a pass only
+// rounding stops the operator (about 5·10⁻¹⁰ wide on a wrist's reduced system) a pass only
 // moves bounds by a few ulps, and each such move had the search prune the box again and
 // call this again (3 % of a PUMA target's instructions).
 constexpr double kKeptShrink = 15.0 / 16.0;
