@@ -105,11 +105,8 @@ MultiAffinePolynomial MultiAffinePolynomial::FlipCharts(Monomial variables) cons
   if (variables == 0) return *this;
   std::vector<Term> out;
   out.reserve(terms_.size());
-  for (const Term& t : terms_) {
-    // f₁ becomes the constant part, −f₀ multiplies t′: per variable that joins, a sign.
-    const bool negate = std::popcount(variables & ~t.monomial) & 1;
-    out.push_back({t.monomial ^ variables, negate ? -t.coefficient : t.coefficient});
-  }
+  // f₁ becomes the constant part, −f₀ multiplies t′: per variable that joins, a sign.
+  ForEachTermFlipped(variables, [&](Monomial m, double c) { out.push_back({m, c}); });
   return MultiAffinePolynomial(std::move(out));
 }
 

@@ -183,6 +183,63 @@ CONSTRAINT_KERNEL bool Clip(const FaceBounds& faces, double error, double* lo, d
   return true;
 }
 
+// One axis of a table's fill from dense coefficients (`stride` = 2^axis): (f₀, f₁) becomes
+// (f₀ + l f₁, f₀ + u f₁), and the magnitudes' (g₀, g₁) becomes (g₀ + |l| g₁, g₀ + |u| g₁).
+// Four at a time where the axis allows: the same operations, so the same values.
+CONSTRAINT_KERNEL void FillAxisKernel(double* values, double* bound, int size, int stride, double l, double u) {
+  const double al = std::abs(l), au = std::abs(u);
+  if (stride >= 4) {
+    const V4 vl = {l, l, l, l}, vu = {u, u, u, u}, val = {al, al, al, al}, vau = {au, au, au, au};
+    for (int base = 0; base < size; base += 2 * stride) {
+      for (int i = base; i < base + stride; i += 4) {
+        const V4 f0 = Load(values + i), f1 = Load(values + i + stride);
+        Store(values + i, f0 + vl * f1);
+        Store(values + i + stride, f0 + vu * f1);
+        const V4 g0 = Load(bound + i), g1 = Load(bound + i + stride);
+        Store(bound + i, g0 + val * g1);
+        Store(bound + i + stride, g0 + vau * g1);
+      }
+    }
+    return;
+  }
+  for (int base = 0; base < size; base += 2 * stride) {
+    for (int i = base; i < base + stride; ++i) {
+      const double f0 = values[i], f1 = values[i + stride];
+      values[i] = f0 + l * f1;
+      values[i + stride] = f0 + u * f1;
+      const double g0 = bound[i], g1 = bound[i + stride];
+      bound[i] = g0 + al * g1;
+      bound[i + stride] = g0 + au * g1;
+    }
+  }
+}
+
+// The largest γ·bound and |value| of a table (0 if none). Max is exact, so the grouping
+// does not matter; the new value goes first, so that a NaN is skipped as std::max(acc,
+// NaN) skips it.
+CONSTRAINT_KERNEL void MaxErrorAndValue(const double* values, const double* bound, int size, double gamma,
+                                        double* max_error, double* max_value) {
+  double error = 0.0, value = 0.0;
+  int c = 0;
+  if (size >= 4) {
+    const V4 g = {gamma, gamma, gamma, gamma};
+    V4 errors = {0, 0, 0, 0}, magnitudes = {0, 0, 0, 0};
+    for (; c + 4 <= size; c += 4) {
+      errors = Max(g * Load(bound + c), errors);
+      const V4 v = Load(values + c);
+      magnitudes = Max(v < 0 ? -v : v, magnitudes);
+    }
+    error = HorizontalMax(errors);
+    value = HorizontalMax(magnitudes);
+  }
+  for (; c < size; ++c) {
+    error = std::max(error, gamma * bound[c]);
+    value = std::max(value, std::abs(values[c]));
+  }
+  *max_error = error;
+  *max_value = value;
+}
+
 }  // namespace constraint::kernels
 
 #endif  // CONSTRAINT_SRC_SOLVE_CORNER_KERNELS_H_

@@ -119,35 +119,8 @@ CONSTRAINT_KERNEL void FillTable(const EquationSystem& system, int j, BoxView bo
   const int nj = static_cast<int>(t.variables.size());
   for (int a = 0; a < nj; ++a) {
     const double l = box.lo()[t.variables[a]], u = box.hi()[t.variables[a]];
-    const double al = std::abs(l), au = std::abs(u);
     const int stride = 1 << a;
-    if (stride >= 4) {  // four at a time (the same operations, so the same roundings)
-      using kernels::V4;
-      const V4 vl = {l, l, l, l}, vu = {u, u, u, u}, val = {al, al, al, al}, vau = {au, au, au, au};
-      for (int base = 0; base < t.size(); base += 2 * stride) {
-        for (int i = base; i < base + stride; i += 4) {
-          const V4 f0 = kernels::Load(t.values + i), f1 = kernels::Load(t.values + i + stride);
-          kernels::Store(t.values + i, f0 + vl * f1);
-          kernels::Store(t.values + i + stride, f0 + vu * f1);
-          const V4 g0 = kernels::Load(bound + i), g1 = kernels::Load(bound + i + stride);
-          kernels::Store(bound + i, g0 + val * g1);
-          kernels::Store(bound + i + stride, g0 + vau * g1);
-        }
-      }
-      t.lo[a] = l;
-      t.hi[a] = u;
-      continue;
-    }
-    for (int base = 0; base < t.size(); base += 2 * stride) {
-      for (int i = base; i < base + stride; ++i) {
-        const double f0 = t.values[i], f1 = t.values[i + stride];
-        t.values[i] = f0 + l * f1;
-        t.values[i + stride] = f0 + u * f1;
-        const double g0 = bound[i], g1 = bound[i + stride];
-        bound[i] = g0 + al * g1;
-        bound[i + stride] = g0 + au * g1;
-      }
-    }
+    kernels::FillAxisKernel(t.values, bound, t.size(), stride, l, u);
     t.lo[a] = l;
     t.hi[a] = u;
   }
@@ -159,24 +132,7 @@ CONSTRAINT_KERNEL void FillTable(const EquationSystem& system, int j, BoxView bo
   const double k = 17.0 * factors + 4.0 * nj + 4;
   const double gamma = 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff);
   double max_error = 0.0, max_value = 0.0;
-  int c = 0;
-  if (t.size() >= 4) {  // max is exact, so the grouping does not matter
-    using kernels::V4;
-    const V4 g = {gamma, gamma, gamma, gamma};
-    V4 errors = {0, 0, 0, 0}, values = {0, 0, 0, 0};
-    for (; c + 4 <= t.size(); c += 4) {
-      // New value first: a NaN is skipped, as std::max(acc, NaN) skips it.
-      errors = kernels::Max(g * kernels::Load(bound + c), errors);
-      const V4 v = kernels::Load(t.values + c);
-      values = kernels::Max(v < 0 ? -v : v, values);
-    }
-    max_error = kernels::HorizontalMax(errors);
-    max_value = kernels::HorizontalMax(values);
-  }
-  for (; c < t.size(); ++c) {
-    max_error = std::max(max_error, gamma * bound[c]);
-    max_value = std::max(max_value, std::abs(t.values[c]));
-  }
+  kernels::MaxErrorAndValue(t.values, bound, t.size(), gamma, &max_error, &max_value);
   *t.updates = 0;
   *t.initial_error = max_error;
   *t.scale = max_value + max_error;

@@ -76,18 +76,16 @@ const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InChar
     const Equation& eq = system_.equations()[static_cast<size_t>(j)];
     ChartEquation& e = equations[static_cast<size_t>(j)];
     // EquationSystem::ChartPolynomial and ChartMagnitudes term by term, without building
-    // the polynomials (this runs per search and chart combination): a flipped variable
-    // joins a term without it, with a sign, and leaves one with it.
+    // the polynomials (this runs per search and chart combination).
     const Monomial flip = far_charts & system_.angle_variables() & system_.loops()[static_cast<size_t>(eq.loop)].variables();
     auto add = [&e, flip](const MultiAffinePolynomial& from, bool magnitudes, std::vector<Term>* to) {
       to->reserve(from.terms().size());
-      for (const auto& t : from.terms()) {
+      from.ForEachTermFlipped(flip, [&](Monomial monomial, double coefficient) {
         const int first = static_cast<int>(e.variables.size());
-        for (Monomial m = t.monomial ^ flip; m != 0; m &= m - 1) e.variables.push_back(std::countr_zero(m));
-        const bool negate = !magnitudes && (std::popcount(flip & ~t.monomial) & 1);
-        const double coefficient = magnitudes ? std::abs(t.coefficient) : negate ? -t.coefficient : t.coefficient;
-        to->push_back({coefficient, first, static_cast<int>(e.variables.size()) - first});
-      }
+        for (Monomial m = monomial; m != 0; m &= m - 1) e.variables.push_back(std::countr_zero(m));
+        to->push_back({magnitudes ? std::abs(coefficient) : coefficient, first,
+                       static_cast<int>(e.variables.size()) - first});
+      });
     };
     e.variables.reserve(static_cast<size_t>(n) * (eq.polynomial.terms().size() + eq.magnitudes.terms().size()));
     add(eq.polynomial, false, &e.polynomial);

@@ -1,6 +1,7 @@
 #ifndef CONSTRAINT_ALGEBRA_MULTI_AFFINE_POLYNOMIAL_H_
 #define CONSTRAINT_ALGEBRA_MULTI_AFFINE_POLYNOMIAL_H_
 
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -55,6 +56,15 @@ class MultiAffinePolynomial {
   /// flipped variables leave it, the absent ones join it, each joining one flipping
   /// its sign. One sort instead of one per variable.
   MultiAffinePolynomial FlipCharts(Monomial variables) const;
+  /// The terms of FlipCharts(variables), each as emit(monomial, coefficient), in this
+  /// polynomial's order and without building it (for callers that lay terms out their own way).
+  template <typename Emit>
+  void ForEachTermFlipped(Monomial variables, Emit&& emit) const {
+    for (const Term& t : terms_) {
+      const bool negate = std::popcount(variables & ~t.monomial) & 1;
+      emit(t.monomial ^ variables, negate ? -t.coefficient : t.coefficient);
+    }
+  }
   /// The polynomial with every coefficient replaced by its magnitude.
   MultiAffinePolynomial Abs() const;
   /// The same polynomial with variable i renamed index[i] (distinct indices 0..63).
