@@ -150,7 +150,7 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
       std::fill(sum, sum + stride, 0.0);
       std::fill(bound, bound + stride, 0.0);
       for (int r = 0; r < n; ++r) {
-        const double weight = precondition(i, r), magnitude = std::abs(weight);
+        const double weight = precondition(i, r), magnitude = magnitude_of_precondition(i, r);
         const double* __restrict value = &values[static_cast<size_t>(r) * stride];
         const double* __restrict spread = &spreads[static_cast<size_t>(r) * stride];
         for (size_t c = 0; c < stride; ++c) {

@@ -351,11 +351,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     // The boxes left to search: the roots, then a slice's unfinished boxes. All go to
     // each slice, so that a slice on several threads has work for each.
     std::vector<Box> pending;
-    bool done = false;  // phase 1 (or the plain search) complete
-    // Stopped at the caller's max_boxes: out of the race, which the others go on with
-    // (a degenerate favourite's phase 1 can fill the limit with a curve's boxes where
-    // the plain system completes), its incomplete search kept in case all stop.
-    bool stopped = false;
+    bool done = false;  // phase 1 (or the plain search) complete, or stopped
     SearchResult result;
     double cost = 0.0;  // work done (boxes × box_work), plus phase 2's estimate once phase 1 is done
     bool phase2_counted = false;
@@ -368,6 +364,11 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
              static_cast<double>(result.solution_boxes.size()) * full_box_work;
     }
     double Normalized() const { return cost / weight; }
+    // Stopped at the caller's max_boxes: out of the race, which the others go on with
+    // (a degenerate favourite's phase 1 can fill the limit with a curve's boxes where
+    // the plain system completes), its incomplete search kept in case all stop. (Any
+    // other stop ends the race.)
+    bool Stopped() const { return done && result.summary.termination == Termination::kBoxLimit; }
   };
   const double full_box_work = BoxWork(full);
   std::vector<Runner> runners(racing.size());
@@ -420,11 +421,11 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     if (c == 0) {
       double behind = -1;
       for (size_t i = 1; i < runners.size(); ++i) {
-        if (runners[i].stopped) continue;
+        if (runners[i].Stopped()) continue;
         behind = behind < 0 ? runners[i].Normalized() : std::min(behind, runners[i].Normalized());
       }
       if (behind >= 0) goal = 2 * behind - r.Normalized();
-    } else if (runners[0].stopped) {
+    } else if (runners[0].Stopped()) {
       goal = r.Normalized();  // no favourite to catch up with: each slice doubles its work
     } else {
       goal = runners[0].Normalized() - r.Normalized();
@@ -484,13 +485,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     }
     r.done = true;
     if (one.summary.termination == Termination::kBoxLimit) {
-      // The caller's box limit: the others may still complete within theirs. When every
-      // runner has stopped, the favourite's incomplete search is the answer.
-      r.stopped = true;
+      // The caller's box limit: the others may still complete within theirs (Stopped).
       s.termination = one.summary.termination;
       s.message = one.summary.message;
       r.result.unfinished = std::move(one.unfinished);
-      if (std::all_of(runners.begin(), runners.end(), [](const Runner& q) { return q.stopped; })) winner = 0;
       return;
     }
     if (!one.summary.complete()) {  // cancel, the time or memory limit: return what it allowed
@@ -515,9 +513,9 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     // not stopped at the box limit.
     size_t c = runners.size();
     for (size_t i = 0; i < runners.size(); ++i) {
-      if (!runners[i].stopped && (c == runners.size() || runners[i].Normalized() < runners[c].Normalized())) c = i;
+      if (!runners[i].Stopped() && (c == runners.size() || runners[i].Normalized() < runners[c].Normalized())) c = i;
     }
-    if (c == runners.size()) {  // every runner stopped (finish sets the favourite then)
+    if (c == runners.size()) {  // every runner stopped: the favourite's incomplete search
       winner = 0;
       break;
     }
@@ -543,7 +541,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     // second thread, Dietmaier's 6–400).
     if (c != 0 && options.threads > 1 && runners.size() == 3) {
       const size_t other = c == 1 ? 2 : 1;
-      if (!runners[other].done && !runners[0].stopped && runners[other].Normalized() < runners[0].Normalized()) {
+      if (!runners[other].done && !runners[0].Stopped() && runners[other].Normalized() < runners[0].Normalized()) {
         slices.push_back(prepare(other));
       }
     }
@@ -587,7 +585,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     plan.reason = fmt::format(
         "{}: {} ({} boxes; {} in the race of {} of {} formulations)", plan.chosen.description,
         winner == 0 ? "the structure's choice"
-        : runners[0].stopped
+        : runners[0].Stopped()
             ? "won the race against the structure's choice, " + favourite + ", which stopped at the box limit"
             : "won the race against the structure's choice, " + favourite,
         plan.search.summary.processed_boxes, plan.probe_boxes, runners.size(), candidates.size());
