@@ -1,6 +1,7 @@
 #include "constraint/analyze/certification.h"
 
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +10,8 @@
 
 namespace constraint {
 namespace {
+
+constexpr double kPi = std::numbers::pi;
 
 DhChain TwistedChain() {
   DhChain chain;
@@ -33,11 +36,52 @@ TEST(CertificationTest, ProvesARootOfAReachedTarget) {
   ASSERT_TRUE(newton.converged);
   const Certificate c = CertifyRoot(system, 0, newton.x);
   ASSERT_TRUE(c.proven);
+  EXPECT_TRUE(c.unique);  // a regular root: Krawczyk's test
   for (int i = 0; i < 6; ++i) {
     EXPECT_LE(c.box.lo[i], std::tan(q[i] / 2));
     EXPECT_GE(c.box.hi[i], std::tan(q[i] / 2));
     EXPECT_LT(c.box.hi[i] - c.box.lo[i], 1e-6);
   }
+}
+
+// An arm whose spherical wrist is 10⁻⁵ from its singularity (θ5 = 0): J(x) is nearly
+// singular, and with its inverse as preconditioner the second derivatives' bound over
+// the box leaves Krawczyk's test short at every radius; Miranda's test on the corners
+// proves the root. (At θ5 = 10⁻³ Krawczyk's test holds.)
+TEST(CertificationTest, ProvesANearSingularRootOnTheCorners) {
+  DhChain chain;
+  chain.links = {DhLink::Revolute(0.3, 0.8, -0.5), DhLink::Revolute(-0.2, -1.4, 0.7),
+                 DhLink::Revolute(0.6, 2.1, 0.4), DhLink::Revolute(0.5, kPi / 2, 0.0),
+                 DhLink::Revolute(0.0, kPi / 2, 0.0), DhLink::Revolute(-0.4, 0.9, 0.3)};
+  const std::vector<double> q = {0.7, -1.1, 0.4, 1.3, 1e-5, -0.9};
+  chain.target = ForwardKinematics(chain, q);
+  const EquationSystem system = BuildDhSystem(chain);
+  std::vector<double> t(6);
+  for (int i = 0; i < 6; ++i) t[i] = std::tan(q[i] / 2);
+  std::vector<MultiAffinePolynomial> eqs;
+  for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, 0));
+  const NewtonResult newton = NewtonSolve(eqs, t);
+  ASSERT_TRUE(newton.converged);
+  const Certificate c = CertifyRoot(system, 0, newton.x);
+  ASSERT_TRUE(c.proven);
+  EXPECT_FALSE(c.unique);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LE(c.box.lo[i], std::tan(q[i] / 2));
+    EXPECT_GE(c.box.hi[i], std::tan(q[i] / 2));
+  }
+  // The same arm at θ5 = 10⁻³.
+  std::vector<double> regular = q;
+  regular[4] = 1e-3;
+  chain.target = ForwardKinematics(chain, regular);
+  const EquationSystem away = BuildDhSystem(chain);
+  for (int i = 0; i < 6; ++i) t[i] = std::tan(regular[i] / 2);
+  eqs.clear();
+  for (int j : away.primary_equations()) eqs.push_back(away.ChartPolynomial(j, 0));
+  const NewtonResult refined = NewtonSolve(eqs, t);
+  ASSERT_TRUE(refined.converged);
+  const Certificate d = CertifyRoot(away, 0, refined.x);
+  ASSERT_TRUE(d.proven);
+  EXPECT_TRUE(d.unique);
 }
 
 TEST(CertificationTest, RefusesAPointThatIsNotARoot) {

@@ -1,8 +1,9 @@
 #include "constraint/analyze/certification.h"
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
-#include <optional>
 
 #include <Eigen/Dense>
 
@@ -12,6 +13,192 @@ namespace constraint {
 namespace {
 
 constexpr double kUnit = 0x1p-53;  // the unit roundoff of double
+
+using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 20, 20>;
+using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 20, 1>;
+
+// Krawczyk's test on `box` around x for the primary equations F (ARCHITECTURE,
+// "Rounding"): K = x − Y F(x) + (I − Y J)(box − x) inside the box's interior proves
+// that F has exactly one root in it, for any Y, if J holds every derivative of F over
+// the box. F(x) and J(x) are the loops' bounded values and derivatives at x; elsewhere
+// in the box a derivative differs from J(x) by at most Σ_j ρ_j |∂²F/∂x_i∂x_j| (F is
+// affine in each variable, so a step along one axis at a time changes ∂F/∂x_i by the
+// step times ∂²F/∂x_i∂x_j somewhere in the box), bounded by the factors' norms
+// (LoopClosure::SecondDerivativeBounds). In midpoint-radius form: K_i lies within
+// w_i of x_i − (Y F(x))_i, with w_i = Σ_r |Y_ir| e_r + Σ_m (|I − Y J(x)|_im + (|Y| S)_im) ρ_m
+// (e: the values' error bounds, S: the derivatives' spreads), plus the roundings of the
+// sums in double: at most 3n + 10 ≤ 70 per term, below 10⁻¹² relative. About n³
+// operations, against the 2ⁿ corner products of Miranda's test below.
+bool KrawczykHolds(const EquationSystem& system, Monomial far_charts, const std::vector<double>& x,
+                   const Box& box, const Square& precondition,
+                   const std::vector<LoopClosure::BoundedProduct>& loop_at_x,
+                   const std::vector<std::vector<LoopClosure::BoundedProduct>>& gradient) {
+  const std::vector<int>& primary = system.primary_equations();
+  const int n = system.num_variables();
+  constexpr double kSafety = 1 + 1e-12, kTiny = 0x1p-1000;
+  // ρ_j: the farther face of x_j, rounded up; room_j: the nearer, rounded down.
+  Column reach(n), room(n);
+  for (int j = 0; j < n; ++j) {
+    const double below = x[j] - box.lo[j], above = box.hi[j] - x[j];
+    reach[j] = std::max(below, above) * (1 + 4 * kUnit);
+    room[j] = std::min(below, above) * (1 - 4 * kUnit);
+  }
+  std::vector<std::vector<std::array<double, 2>>> curvature(system.loops().size());
+  Column value(n), error(n);
+  Square derivative(n, n), spread(n, n);
+  for (int r = 0; r < n; ++r) {
+    const Equation& eq = system.equations()[static_cast<size_t>(primary[r])];
+    const size_t l = static_cast<size_t>(eq.loop);
+    if (curvature[l].empty()) curvature[l] = system.loops()[l].SecondDerivativeBounds(box.lo, box.hi, far_charts);
+    const size_t part = eq.component < 4 ? 0 : 1;
+    value[r] = loop_at_x[l].value.component(eq.component);
+    error[r] = loop_at_x[l].error.component(eq.component);
+    for (int i = 0; i < n; ++i) {
+      const LoopClosure::BoundedProduct& d = gradient[l][static_cast<size_t>(i)];
+      double s = d.error.component(eq.component);
+      for (int j = 0; j < n; ++j) s += reach[j] * curvature[l][static_cast<size_t>(i * n + j)][part];
+      derivative(r, i) = d.value.component(eq.component);
+      spread(r, i) = s;
+    }
+  }
+  const Square magnitude = precondition.cwiseAbs();
+  // Coefficient-wise products (lazyProduct): Eigen's blocked products cost more than the
+  // arithmetic at these sizes.
+  const Column shift = precondition.lazyProduct(value);  // (Y F(x))_i, within γₙ Σ_r |Y_ir||F_r|
+  const Square contraction = Square::Identity(n, n) - precondition.lazyProduct(derivative);
+  const Square contraction_error =
+      Square::Identity(n, n) + magnitude.lazyProduct(derivative.cwiseAbs());  // times γₙ₊₁
+  const Square widening =
+      contraction.cwiseAbs() + contraction_error * (2 * (n + 1) * kUnit) + magnitude.lazyProduct(spread);
+  const Column width = magnitude.lazyProduct(error) + magnitude.lazyProduct(value.cwiseAbs()) * (2 * n * kUnit) +
+                       widening.lazyProduct(reach);
+  for (int i = 0; i < n; ++i) {
+    const double needed = (std::abs(shift[i]) + width[i]) * kSafety + kTiny;
+    if (!(needed < room[i])) return false;  // NaN fails too
+  }
+  return true;
+}
+
+// The per-equation corner values and per-corner sums of Miranda's test, allocated once
+// per root and only if Krawczyk's test has failed.
+struct MirandaScratch {
+  std::vector<std::vector<int>> loop_variables;  // per loop, its variables in order
+  std::vector<double> values, spreads, sums, bounds;
+};
+
+// Miranda's test on `box` for the preconditioned system G = Y F (§3.3.1): each G_i of one
+// sign on the face x_i = lo and of the other on x_i = hi. G is multi-affine, so its range
+// on a face is that of the face's corners.
+bool MirandaHolds(const EquationSystem& system, Monomial far_charts, const Box& box, const Square& precondition,
+                  const Square& magnitude_of_precondition, MirandaScratch* scratch) {
+  const std::vector<int>& primary = system.primary_equations();
+  const int n = system.num_variables();
+  std::vector<std::vector<int>>& loop_variables = scratch->loop_variables;
+  if (loop_variables.empty()) {
+    loop_variables.resize(system.loops().size());
+    for (size_t l = 0; l < system.loops().size(); ++l) {
+      for (Monomial m = system.loops()[l].variables(); m != 0; m &= m - 1) {
+        loop_variables[l].push_back(std::countr_zero(m));
+      }
+    }
+    // Per equation r and corner c (r major): f_r's value, and its error bound plus
+    // γₙ|value|; per corner, G_i's sum and bound.
+    scratch->values.resize(static_cast<size_t>(n) << n);
+    scratch->spreads.resize(scratch->values.size());
+    scratch->sums.resize(size_t{1} << n);
+    scratch->bounds.resize(scratch->sums.size());
+  }
+  std::vector<double>& values = scratch->values;
+  std::vector<double>& spreads = scratch->spreads;
+  std::vector<double>& sums = scratch->sums;
+  std::vector<double>& bounds = scratch->bounds;
+  // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
+  std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
+  const double gamma_n = n * kUnit / (1 - n * kUnit);
+  std::vector<LoopClosure::BoundedProduct> const* at[20];
+  // A loop's product depends only on its own variables' corner bits: evaluate it on
+  // those 2^n_l corners once, instead of on all 2^n corners of the box.
+  std::vector<std::vector<LoopClosure::BoundedProduct>> loop_corners(system.loops().size());
+  for (int r = 0; r < n; ++r) {
+    const int l = system.equations()[primary[r]].loop;
+    if (loop_corners[l].empty()) loop_corners[l] = system.loops()[l].EvaluateCornersBounded(box.lo, box.hi, far_charts);
+    at[r] = &loop_corners[l];
+  }
+  // G_i = Σ P(i, r) f_r in midpoint-radius form: the sum over the values in double lies
+  // within γₙ Σ|P||value| of the exact one (a dot product of n terms, in any order), and
+  // the errors add Σ|P| error. The bound's own roundings (nonnegative terms, at most
+  // n + 2 ≤ 22 per term: below 10⁻¹⁴ relative) and those of sum ± bound (2u of each)
+  // are added on top, so [lo, hi] holds G_i at every point of the corner's f.
+  const int corners = 1 << n;
+  const size_t stride = static_cast<size_t>(corners);
+  for (int r = 0; r < n; ++r) {
+    const Equation& eq = system.equations()[primary[r]];
+    const std::vector<int>& vars = loop_variables[eq.loop];
+    const std::vector<LoopClosure::BoundedProduct>& products = *at[r];
+    double* value = &values[static_cast<size_t>(r) * stride];
+    double* spread = &spreads[static_cast<size_t>(r) * stride];
+    for (int c = 0; c < corners; ++c) {
+      int local = 0;
+      if (static_cast<int>(vars.size()) == n) {
+        local = c;  // its corners are the box's
+      } else {
+        for (size_t a = 0; a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
+      }
+      const LoopClosure::BoundedProduct& p = products[static_cast<size_t>(local)];
+      value[c] = p.value.component(eq.component);
+      spread[c] = p.error.component(eq.component) + gamma_n * std::abs(value[c]);
+    }
+  }
+  bool finite = true;
+  for (int i = 0; i < n; ++i) {
+    double* __restrict sum = sums.data();
+    double* __restrict bound = bounds.data();
+    std::fill(sum, sum + stride, 0.0);
+    std::fill(bound, bound + stride, 0.0);
+    for (int r = 0; r < n; ++r) {
+      const double weight = precondition(i, r), magnitude = magnitude_of_precondition(i, r);
+      const double* __restrict value = &values[static_cast<size_t>(r) * stride];
+      const double* __restrict spread = &spreads[static_cast<size_t>(r) * stride];
+      for (size_t c = 0; c < stride; ++c) {
+        sum[c] += weight * value[c];
+        bound[c] += magnitude * spread[c];
+      }
+    }
+    // Each corner's interval [sum − bound, sum + bound]; `infinite` becomes NaN if a sum
+    // or bound is not finite (∞ · 0), which certifies nothing.
+    double infinite = 0.0;
+    for (size_t c = 0; c < stride; ++c) {
+      double b = bound[c] * (1 + 1e-14) + 0x1p-1070;
+      b += 2 * kUnit * (std::abs(sum[c]) + b);
+      infinite += (std::abs(sum[c]) + b) * 0.0;
+      const double lo = sum[c] - b, hi = sum[c] + b;
+      sum[c] = lo;  // in place: sum becomes the lower end, bound the upper
+      bound[c] = hi;
+    }
+    finite = finite && infinite == 0.0;
+    const double* lo = sum;
+    const double* hi = bound;
+    // The faces x_i = lo and x_i = hi: runs of 2^i corners, alternately.
+    const size_t run = size_t{1} << i;
+    double lo_min = INFINITY, lo_max = -INFINITY, hi_min = INFINITY, hi_max = -INFINITY;
+    for (size_t base = 0; base < stride; base += 2 * run) {
+      for (size_t c = base; c < base + run; ++c) {
+        lo_min = lo[c] < lo_min ? lo[c] : lo_min;
+        lo_max = hi[c] > lo_max ? hi[c] : lo_max;
+        hi_min = lo[c + run] < hi_min ? lo[c + run] : hi_min;
+        hi_max = hi[c + run] > hi_max ? hi[c + run] : hi_max;
+      }
+    }
+    lo_face_min[i] = lo_min, lo_face_max[i] = lo_max, hi_face_min[i] = hi_min, hi_face_max[i] = hi_max;
+  }
+  bool holds = finite;
+  for (int i = 0; i < n && holds; ++i) {
+    const bool increasing = lo_face_max[i] < 0 && hi_face_min[i] > 0;
+    const bool decreasing = lo_face_min[i] > 0 && hi_face_max[i] < 0;
+    holds = increasing || decreasing;
+  }
+  return holds;
+}
 
 }  // namespace
 
@@ -31,7 +218,7 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
         box.hi.push_back(x[i] + radius * (1 + std::abs(x[i])));
       }
       if (KrawczykProves(system, box)) {
-        certificate.proven = true;
+        certificate.proven = certificate.unique = true;
         certificate.box = std::move(box);
         return certificate;
       }
@@ -46,61 +233,45 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     if (system.equations()[j].component < 0) return certificate;
   }
 
-  // The preconditioner only needs to be near J(x)⁻¹: J from the loop products in double.
-  // Matrices of at most 20 × 20 (the limit above) live on the stack.
-  using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 20, 20>;
-  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 20, 1>;
+  // Per loop: its product and derivatives at x in double with bounds on their errors,
+  // for Krawczyk's test; the preconditioner only needs to be near J(x)⁻¹. Matrices of at
+  // most 20 × 20 (the limit above) live on the stack.
+  const size_t loops = system.loops().size();
+  std::vector<LoopClosure::BoundedProduct> loop_at_x(loops);
+  std::vector<std::vector<LoopClosure::BoundedProduct>> gradient(loops);
   Square jacobian(n, n);
-  {
-    std::vector<std::vector<DualQuaternion<double>>> gradient(system.loops().size());
-    for (int r = 0; r < n; ++r) {
-      const Equation& eq = system.equations()[primary[r]];
-      if (gradient[eq.loop].empty()) {
-        system.loops()[eq.loop].EvaluateWithGradient(x, far_charts, nullptr, &gradient[eq.loop]);
-      }
-      for (int i = 0; i < n; ++i) {
-        jacobian(r, i) = gradient[eq.loop][static_cast<size_t>(i)].component(eq.component);
-      }
+  for (int r = 0; r < n; ++r) {
+    const Equation& eq = system.equations()[primary[r]];
+    if (gradient[eq.loop].empty()) {
+      system.loops()[eq.loop].EvaluateGradientBounded(x, far_charts, &loop_at_x[eq.loop], &gradient[eq.loop]);
+    }
+    for (int i = 0; i < n; ++i) {
+      jacobian(r, i) = gradient[eq.loop][static_cast<size_t>(i)].value.component(eq.component);
     }
   }
-  const Eigen::FullPivLU<Square> lu(jacobian);
-  if (!lu.isInvertible() || lu.rcond() < 1e-15) return certificate;
+  const Eigen::PartialPivLU<Square> lu(jacobian);
+  if (!(lu.rcond() >= 1e-15)) return certificate;  // singular or nearly so (NaN too)
   const Square precondition = lu.inverse();
   if (!precondition.allFinite()) return certificate;
   const Square magnitude_of_precondition = precondition.cwiseAbs();
 
-  std::vector<std::vector<int>> loop_variables(system.loops().size());
-  for (size_t l = 0; l < system.loops().size(); ++l) {
-    for (Monomial m = system.loops()[l].variables(); m != 0; m &= m - 1) {
-      loop_variables[l].push_back(std::countr_zero(m));
-    }
-  }
   // The first radius tried: G_i at x itself, evaluated as below, lies within a bound
   // that the values on x_i's faces, about ±radius (1 + |x_i|) away, must clear; smaller
   // radii (below its magnitude) would fail and are skipped.
   double first_radius = 1e-12;
   {
-    std::vector<std::optional<LoopClosure::BoundedProduct>> loop_at_x(system.loops().size());
     Column value(n), error(n);
     for (int r = 0; r < n; ++r) {
       const Equation& eq = system.equations()[primary[r]];
-      if (!loop_at_x[eq.loop]) loop_at_x[eq.loop] = system.loops()[eq.loop].EvaluateBounded(x, far_charts);
-      value[r] = loop_at_x[eq.loop]->value.component(eq.component);
-      error[r] = loop_at_x[eq.loop]->error.component(eq.component);
+      value[r] = loop_at_x[eq.loop].value.component(eq.component);
+      error[r] = loop_at_x[eq.loop].error.component(eq.component);
     }
     const Column magnitude = (precondition * value).cwiseAbs() + magnitude_of_precondition * error;
     for (int i = 0; i < n; ++i) {
       while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < magnitude[i]) first_radius *= 10;
     }
   }
-  // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
-  std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
-  const double gamma_n = n * kUnit / (1 - n * kUnit);
-  std::vector<LoopClosure::BoundedProduct> const* at[20];
-  // Per equation r and corner c (r major): f_r's value, and its error bound plus
-  // γₙ|value|; per corner, G_i's sum and bound.
-  std::vector<double> values(static_cast<size_t>(n) << n), spreads(values.size());
-  std::vector<double> sums(size_t{1} << n), bounds(sums.size());
+  MirandaScratch scratch;
   for (double radius = first_radius; radius <= 1e-4; radius *= 10) {
     Box box;
     box.far_charts = far_charts;
@@ -110,88 +281,11 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
       box.lo[i] = x[i] - radius * (1 + std::abs(x[i]));
       box.hi[i] = x[i] + radius * (1 + std::abs(x[i]));
     }
-    // A loop's product depends only on its own variables' corner bits: evaluate it on
-    // those 2^n_l corners once, instead of on all 2^n corners of the box.
-    std::vector<std::vector<LoopClosure::BoundedProduct>> loop_corners(system.loops().size());
-    for (int r = 0; r < n; ++r) {
-      const int l = system.equations()[primary[r]].loop;
-      if (loop_corners[l].empty()) loop_corners[l] = system.loops()[l].EvaluateCornersBounded(box.lo, box.hi, far_charts);
-      at[r] = &loop_corners[l];
-    }
-    // G_i = Σ P(i, r) f_r in midpoint-radius form: the sum over the values in double lies
-    // within γₙ Σ|P||value| of the exact one (a dot product of n terms, in any order), and
-    // the errors add Σ|P| error. The bound's own roundings (nonnegative terms, at most
-    // n + 2 ≤ 22 per term: below 10⁻¹⁴ relative) and those of sum ± bound (2u of each)
-    // are added on top, so [lo, hi] holds G_i at every point of the corner's f.
-    const int corners = 1 << n;
-    const size_t stride = static_cast<size_t>(corners);
-    for (int r = 0; r < n; ++r) {
-      const Equation& eq = system.equations()[primary[r]];
-      const std::vector<int>& vars = loop_variables[eq.loop];
-      const std::vector<LoopClosure::BoundedProduct>& products = *at[r];
-      double* value = &values[static_cast<size_t>(r) * stride];
-      double* spread = &spreads[static_cast<size_t>(r) * stride];
-      for (int c = 0; c < corners; ++c) {
-        int local = 0;
-        if (static_cast<int>(vars.size()) == n) {
-          local = c;  // its corners are the box's
-        } else {
-          for (size_t a = 0; a < vars.size(); ++a) local |= ((c >> vars[a]) & 1) << a;
-        }
-        const LoopClosure::BoundedProduct& p = products[static_cast<size_t>(local)];
-        value[c] = p.value.component(eq.component);
-        spread[c] = p.error.component(eq.component) + gamma_n * std::abs(value[c]);
-      }
-    }
-    bool finite = true;
-    for (int i = 0; i < n; ++i) {
-      double* __restrict sum = sums.data();
-      double* __restrict bound = bounds.data();
-      std::fill(sum, sum + stride, 0.0);
-      std::fill(bound, bound + stride, 0.0);
-      for (int r = 0; r < n; ++r) {
-        const double weight = precondition(i, r), magnitude = magnitude_of_precondition(i, r);
-        const double* __restrict value = &values[static_cast<size_t>(r) * stride];
-        const double* __restrict spread = &spreads[static_cast<size_t>(r) * stride];
-        for (size_t c = 0; c < stride; ++c) {
-          sum[c] += weight * value[c];
-          bound[c] += magnitude * spread[c];
-        }
-      }
-      // Each corner's interval [sum − bound, sum + bound]; `infinite` becomes NaN if a sum
-      // or bound is not finite (∞ · 0), which certifies nothing.
-      double infinite = 0.0;
-      for (size_t c = 0; c < stride; ++c) {
-        double b = bound[c] * (1 + 1e-14) + 0x1p-1070;
-        b += 2 * kUnit * (std::abs(sum[c]) + b);
-        infinite += (std::abs(sum[c]) + b) * 0.0;
-        const double lo = sum[c] - b, hi = sum[c] + b;
-        sum[c] = lo;  // in place: sum becomes the lower end, bound the upper
-        bound[c] = hi;
-      }
-      finite = finite && infinite == 0.0;
-      const double* lo = sum;
-      const double* hi = bound;
-      // The faces x_i = lo and x_i = hi: runs of 2^i corners, alternately.
-      const size_t run = size_t{1} << i;
-      double lo_min = INFINITY, lo_max = -INFINITY, hi_min = INFINITY, hi_max = -INFINITY;
-      for (size_t base = 0; base < stride; base += 2 * run) {
-        for (size_t c = base; c < base + run; ++c) {
-          lo_min = lo[c] < lo_min ? lo[c] : lo_min;
-          lo_max = hi[c] > lo_max ? hi[c] : lo_max;
-          hi_min = lo[c + run] < hi_min ? lo[c + run] : hi_min;
-          hi_max = hi[c + run] > hi_max ? hi[c + run] : hi_max;
-        }
-      }
-      lo_face_min[i] = lo_min, lo_face_max[i] = lo_max, hi_face_min[i] = hi_min, hi_face_max[i] = hi_max;
-    }
-    bool holds = finite;
-    for (int i = 0; i < n && holds; ++i) {
-      const bool increasing = lo_face_max[i] < 0 && hi_face_min[i] > 0;
-      const bool decreasing = lo_face_min[i] > 0 && hi_face_max[i] < 0;
-      holds = increasing || decreasing;
-    }
-    if (holds) {
+    // Krawczyk's test first: about a tenth of Miranda's cost, and it holds for regular
+    // roots; Miranda's, on the corners, where the spread bound is too coarse.
+    certificate.unique = KrawczykHolds(system, far_charts, x, box, precondition, loop_at_x, gradient);
+    if (certificate.unique ||
+        MirandaHolds(system, far_charts, box, precondition, magnitude_of_precondition, &scratch)) {
       certificate.proven = true;
       certificate.box = std::move(box);
       return certificate;

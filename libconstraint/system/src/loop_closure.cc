@@ -1,5 +1,6 @@
 #include "constraint/system/loop_closure.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -231,8 +232,13 @@ struct CornerProduct {
 template <typename Q, typename FactorAt>
 std::vector<CornerProduct<Q>> CornersOfRun(std::span<const LoopFactor> factors, Monomial loop_variables,
                                            const Q& one, const FactorAt& factor_at) {
-  std::vector<CornerProduct<Q>> partial = {{one, 0}};
-  std::vector<CornerProduct<Q>> next;
+  int run_variables = 0;
+  for (const LoopFactor& f : factors) run_variables += f.kind != LoopFactor::Kind::kConstant;
+  // Each variable doubles the products in place, from the back: entry i becomes 2i (lo)
+  // and 2i + 1 (hi), which only overwrites entries already read.
+  std::vector<CornerProduct<Q>> partial(size_t{1} << run_variables);
+  partial[0] = {one, 0};
+  size_t count = 1;
   Q constants = one;
   bool pending = false;
   for (const LoopFactor& f : factors) {
@@ -250,13 +256,12 @@ std::vector<CornerProduct<Q>> CornersOfRun(std::span<const LoopFactor> factors, 
       at_hi = constants * at_hi;
       pending = false;
     }
-    next.clear();
-    next.reserve(2 * partial.size());
-    for (const CornerProduct<Q>& p : partial) {
-      next.push_back({p.product * at_lo, p.corner});
-      next.push_back({p.product * at_hi, p.corner | 1 << bit});
+    for (size_t i = count; i-- > 0;) {
+      const CornerProduct<Q> p = partial[i];
+      partial[2 * i + 1] = {p.product * at_hi, p.corner | 1 << bit};
+      partial[2 * i] = {p.product * at_lo, p.corner};
     }
-    partial.swap(next);
+    count *= 2;
   }
   if (pending) {
     for (CornerProduct<Q>& p : partial) p.product = p.product * constants;
@@ -428,6 +433,105 @@ void LoopClosure::EvaluateWithGradient(std::span<const double> x, Monomial far_c
     }
     prefix = prefix * at[i];
   }
+}
+
+void LoopClosure::EvaluateGradientBounded(std::span<const double> x, Monomial far_charts, BoundedProduct* value,
+                                          std::vector<BoundedProduct>* gradient) const {
+  const size_t n = factors_.size();
+  std::vector<NormBoundedProduct> at(n), suffix(n + 1);
+  for (size_t i = 0; i < n; ++i) {
+    at[i] = BoundedFactor(factors_[i], factors_[i].variable >= 0 ? x[factors_[i].variable] : 0.0, far_charts);
+  }
+  suffix[n] = BoundedOne();
+  for (size_t i = n; i-- > 0;) suffix[i] = at[i] * suffix[i + 1];
+  if (value) *value = PerComponent(suffix[0]);
+  gradient->assign(x.size(), BoundedProduct{});
+  NormBoundedProduct prefix = BoundedOne();
+  for (size_t i = 0; i < n; ++i) {
+    const LoopFactor& f = factors_[i];
+    if (f.kind != LoopFactor::Kind::kConstant) {
+      // The factor is affine in its variable; its derivative (the factor at 1 minus at 0:
+      // k, −1 or ε k / 2) is exact.
+      const DualQuaternion<double> a1 = FactorAt(f, 1.0, far_charts), a0 = FactorAt(f, 0.0, far_charts);
+      NormBoundedProduct d;
+      d.value = {a1.real - a0.real, a1.dual - a0.dual};
+      d.real_norm = NormUp(d.value.real);
+      d.dual_norm = NormUp(d.value.dual);
+      (*gradient)[static_cast<size_t>(f.variable)] = PerComponent(prefix * d * suffix[i + 1]);
+    }
+    prefix = prefix * at[i];
+  }
+}
+
+namespace {
+
+// Bounds on the 2-norms of a dual quaternion's real and dual parts. Norms multiply, so
+// the product of bounds bounds the product: ‖(ab)_real‖ ≤ ‖a_r‖‖b_r‖ and ‖(ab)_dual‖ ≤
+// ‖a_r‖‖b_d‖ + ‖a_d‖‖b_r‖, whatever the order of the factors. Computed in double on
+// nonnegative numbers: three roundings at most, which (1 + 8u) outweighs; 2⁻¹⁰⁰⁰ covers
+// underflow.
+struct NormPair {
+  double real = 0.0, dual = 0.0;
+  friend NormPair operator*(NormPair a, NormPair b) {
+    constexpr double up = 1 + 8 * kUnitRoundoff, underflow = 0x1p-1000;
+    return {a.real * b.real * up + underflow, (a.real * b.dual + a.dual * b.real) * up + underflow};
+  }
+};
+
+}  // namespace
+
+std::vector<std::array<double, 2>> LoopClosure::SecondDerivativeBounds(std::span<const double> lo,
+                                                                       std::span<const double> hi,
+                                                                       Monomial far_charts) const {
+  const size_t size = lo.size();
+  std::vector<std::array<double, 2>> out(size * size, {0.0, 0.0});
+  const size_t n = factors_.size();
+  // Each factor's norms anywhere in the box, and its derivative's (exact).
+  std::vector<NormPair> factor(n), derivative(n);
+  for (size_t i = 0; i < n; ++i) {
+    const LoopFactor& f = factors_[i];
+    switch (f.kind) {
+      case LoopFactor::Kind::kConstant: {
+        const NormBoundedProduct g = BoundedFactor(f, 0.0, far_charts);  // its norms include the radius
+        factor[i] = {g.real_norm, g.dual_norm};
+        break;
+      }
+      case LoopFactor::Kind::kRotationZ: {  // 1 + t k or k − t: norm √(1 + t²); derivative k or −1
+        const double m = std::max(std::abs(lo[f.variable]), std::abs(hi[f.variable]));
+        factor[i] = {NormUp({1.0, 0.0, 0.0, m}), 0.0};
+        derivative[i] = {1.0, 0.0};
+        break;
+      }
+      case LoopFactor::Kind::kTranslationZ: {  // 1 + ε (d/2) k; derivative ε k / 2
+        const double m = std::max(std::abs(lo[f.variable]), std::abs(hi[f.variable]));
+        factor[i] = {1.0, 0.5 * m * (1 + kUnitRoundoff) + 0x1p-1000};
+        derivative[i] = {0.0, 0.5};
+        break;
+      }
+    }
+  }
+  std::vector<NormPair> suffix(n + 1);
+  suffix[n] = {1.0, 0.0};
+  for (size_t i = n; i-- > 0;) suffix[i] = factor[i] * suffix[i + 1];
+  NormPair prefix{1.0, 0.0};
+  for (size_t p = 0; p < n; ++p) {
+    const LoopFactor& f = factors_[p];
+    if (f.kind != LoopFactor::Kind::kConstant) {
+      // ∂²P/∂x_p∂x_q: both factors replaced by their derivatives.
+      NormPair run = prefix * derivative[p];
+      for (size_t q = p + 1; q < n; ++q) {
+        const LoopFactor& g = factors_[q];
+        if (g.kind != LoopFactor::Kind::kConstant) {
+          const NormPair b = run * derivative[q] * suffix[q + 1];
+          const size_t i = static_cast<size_t>(f.variable), j = static_cast<size_t>(g.variable);
+          out[i * size + j] = out[j * size + i] = {b.real, b.dual};
+        }
+        run = run * factor[q];
+      }
+    }
+    prefix = prefix * factor[p];
+  }
+  return out;
 }
 
 template DualQuaternion<double> LoopClosure::Evaluate(std::span<const double>, Monomial) const;

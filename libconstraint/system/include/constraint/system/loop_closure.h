@@ -1,6 +1,7 @@
 #ifndef CONSTRAINT_SYSTEM_LOOP_CLOSURE_H_
 #define CONSTRAINT_SYSTEM_LOOP_CLOSURE_H_
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -90,6 +91,21 @@ class LoopClosure {
                                                      Monomial far_charts) const;
   /// The same at the point x: Evaluate in double, with the bound on its error.
   BoundedProduct EvaluateBounded(std::span<const double> x, Monomial far_charts) const;
+
+  /// EvaluateWithGradient with bounds: `value` (if not null) as EvaluateBounded, and each
+  /// derivative of `gradient` (one entry per variable of x, exact zero for those the loop
+  /// does not contain) within its `error` of the exact derivative at x, with every
+  /// constant anywhere within its radius. Prefix and suffix products, as there.
+  void EvaluateGradientBounded(std::span<const double> x, Monomial far_charts, BoundedProduct* value,
+                               std::vector<BoundedProduct>* gradient) const;
+  /// Bounds over the box [lo, hi] (indexed as x in Evaluate) on each second derivative
+  /// ∂²P/∂x_i∂x_j: entry i·n + j (n = lo.size()) holds bounds on the 2-norms of its real
+  /// and dual parts anywhere in the box, every constant within its radius. The product is
+  /// affine in each variable, so the entries with i = j, or with a variable the loop does
+  /// not contain, are zero. From the norms of the factors alone (quaternion norms
+  /// multiply): a few operations per pair of factors.
+  std::vector<std::array<double, 2>> SecondDerivativeBounds(std::span<const double> lo, std::span<const double> hi,
+                                                            Monomial far_charts) const;
 
   /// The product with the variables kept symbolic (near charts).
   DualQuaternion<MultiAffinePolynomial> Expand() const;
