@@ -1,6 +1,8 @@
 #include "constraint/search/branch_and_prune.h"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <stdexcept>
 #include <string>
 
@@ -191,6 +193,72 @@ TEST(BranchAndPruneTest, ACancelBeforeTheSearchStopsItAtTheFirstBox) {
 
 // Progress on one thread and on two: every share in [0, 1], none below the one before
 // (with two workers too, whichever reports), some on the way, then 1.
+// A search stopped every few boxes and resumed (ResumeSearch) is the search that ran
+// alone: the same boxes processed in all, the same solution boxes bit for bit. SolveFrom
+// on the unfinished boxes computes their corner tables afresh, which only the first
+// slice's roots had, so its counts may differ.
+TEST(BranchAndPruneTest, AResumedSearchIsTheSearchThatRanAlone) {
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  SolverOptions options = m.solver;
+  options.threads = 1;
+  const SearchResult alone = Solve(system, options);
+  ASSERT_TRUE(alone.summary.complete());
+  for (const std::int64_t slice : {1, 37, 500}) {
+    SCOPED_TRACE(slice);
+    SolverOptions sliced = options;
+    sliced.max_boxes = slice;
+    SearchResult r = Solve(system, sliced);
+    std::int64_t processed = r.summary.processed_boxes;
+    std::vector<SolutionBox> boxes = r.solution_boxes;
+    int resumes = 0;
+    while (r.summary.termination == Termination::kBoxLimit) {
+      ASSERT_FALSE(r.unfinished.empty());
+      ASSERT_NE(r.continuation, nullptr);
+      r = ResumeSearch(system, r, sliced);
+      processed += r.summary.processed_boxes;
+      boxes.insert(boxes.end(), r.solution_boxes.begin(), r.solution_boxes.end());
+      ASSERT_LT(++resumes, 100000);
+    }
+    ASSERT_TRUE(r.summary.complete());
+    EXPECT_TRUE(r.unfinished.empty());
+    EXPECT_EQ(r.continuation, nullptr);
+    EXPECT_GT(resumes, 0);
+    EXPECT_EQ(processed, alone.summary.processed_boxes);
+    ASSERT_EQ(boxes.size(), alone.solution_boxes.size());
+    auto before = [](const SolutionBox& a, const SolutionBox& b) {
+      return std::tie(a.box.far_charts, a.box.lo, a.box.hi) < std::tie(b.box.far_charts, b.box.lo, b.box.hi);
+    };
+    std::vector<SolutionBox> expected = alone.solution_boxes;
+    std::sort(boxes.begin(), boxes.end(), before);
+    std::sort(expected.begin(), expected.end(), before);
+    for (size_t k = 0; k < boxes.size(); ++k) {
+      EXPECT_EQ(boxes[k].box.lo, expected[k].box.lo);
+      EXPECT_EQ(boxes[k].box.hi, expected[k].box.hi);
+      EXPECT_EQ(boxes[k].verified, expected[k].verified);
+    }
+  }
+}
+
+// Resumed with another system object (even an equal one), the continuation's tables
+// are not trusted: SolveFrom on the unfinished boxes.
+TEST(BranchAndPruneTest, AContinuationServesOnlyItsOwnSystem) {
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
+  const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+  const EquationSystem copy = system;
+  SolverOptions options = m.solver;
+  options.threads = 1;
+  options.max_boxes = 50;
+  const SearchResult stopped = Solve(system, options);
+  ASSERT_EQ(stopped.summary.termination, Termination::kBoxLimit);
+  options.max_boxes = 0;
+  const SearchResult resumed = ResumeSearch(copy, stopped, options);
+  const SearchResult fresh = SolveFrom(copy, stopped.unfinished, options);
+  EXPECT_EQ(resumed.summary.processed_boxes, fresh.summary.processed_boxes);
+  EXPECT_EQ(resumed.solution_boxes.size(), fresh.solution_boxes.size());
+  EXPECT_TRUE(resumed.summary.complete());
+}
+
 TEST(BranchAndPruneTest, ProgressNeverDecreasesAndEndsAtOne) {
   const Problem m = testing::LoadMechanism("bricard-trihedral-6r");  // ~26000 boxes
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);

@@ -285,6 +285,25 @@ void Release(SearchContext& ctx, std::int64_t bytes) {
   if (ctx.options.max_memory_bytes > 0) ctx.memory.fetch_sub(bytes, std::memory_order_relaxed);
 }
 
+// A box a stopped search leaves: its bounds, its block (bounds, share, corner tables;
+// empty for a root not yet started) and its share of the search's volume.
+struct Pending {
+  Box box;
+  std::vector<double> block;
+  double share = 0.0;
+};
+
+// Where a search starts: a box, with its block when it has one (a resumed search's).
+struct Start {
+  const Box* box = nullptr;
+  const std::vector<double>* block = nullptr;  // null: a root, whose tables are computed
+  double share = 0.0;
+};
+
+Pending PendingOf(const Start& start) {
+  return {*start.box, start.block ? *start.block : std::vector<double>{}, start.share};
+}
+
 // One worker's state: its own stack, counts and solution boxes (merged at the end).
 struct Worker {
   Worker(const EquationSystem& system, const CornerTableLayout& layout)
@@ -295,7 +314,7 @@ struct Worker {
   PrimaryChartCache primary;
   SolverSummary stats;
   std::vector<SolutionBox> solutions;
-  std::vector<Box> unfinished;  // left on the stack when a limit or a cancel stopped the search
+  std::vector<Pending> unfinished;  // left when a limit or a cancel stopped the search
   std::int64_t unreported_boxes = 0;
   double unreported_resolved = 0.0;  // share of the volume resolved since the last report
 };
@@ -450,38 +469,47 @@ bool ProcessTop(SearchContext& ctx, Worker& w) {
   return true;
 }
 
-// Writes the block of a root box (bounds, share, corner tables) into `block`. Done as
-// each root is reached, so that only the boxes being searched occupy memory.
-void InitializeRoot(const SearchContext& ctx, const Box& root, double share, double* block) {
+// Writes the block of a start (bounds, share, corner tables) into `block`: a resumed
+// box's own, or a root's, whose tables are computed. Done as each is reached, so that
+// only the boxes being searched occupy memory.
+void InitializeStart(const SearchContext& ctx, const Start& start, double* block) {
   BoxView view(ctx.layout, block);
+  if (start.block) {
+    std::copy(start.block->begin(), start.block->end(), block);
+    view.share() = start.share;
+    return;
+  }
+  const Box& root = *start.box;
   view.set_far_charts(root.far_charts);
-  view.share() = share;
+  view.share() = start.share;
   std::copy(root.lo.begin(), root.lo.end(), view.lo());
   std::copy(root.hi.begin(), root.hi.end(), view.hi());
   InitializeTables(ctx.system, view);
 }
 
-// Moves the boxes of w's stack above `base` into w.unfinished (the search stopped).
+// Moves the boxes of w's stack above `base` into w.unfinished (the search stopped),
+// the top first: the order the search would have taken them in.
 void KeepUnfinished(const SearchContext& ctx, size_t base, Worker& w) {
+  const size_t block = static_cast<size_t>(ctx.layout.block_size());
   while (w.stack.size() > base) {
-    w.unfinished.push_back(ToBox(BoxView(ctx.layout, w.stack.Top())));
+    double* top = w.stack.Top();
+    BoxView view(ctx.layout, top);
+    w.unfinished.push_back({ToBox(view), std::vector<double>(top, top + block), view.share()});
     w.stack.Pop();
   }
 }
 
-void RunSequential(SearchContext& ctx, const std::vector<Box>& roots, Worker& w) {
-  const double share = 1.0 / static_cast<double>(roots.size());
-  for (size_t r = 0; r < roots.size(); ++r) {
+void RunSequential(SearchContext& ctx, const std::vector<Start>& starts, Worker& w) {
+  for (size_t r = 0; r < starts.size(); ++r) {
     if (!MakeRoom(ctx, w)) {
-      w.unfinished.insert(w.unfinished.end(), roots.begin() + static_cast<std::ptrdiff_t>(r), roots.end());
+      for (size_t k = r; k < starts.size(); ++k) w.unfinished.push_back(PendingOf(starts[k]));
       return;
     }
-    InitializeRoot(ctx, roots[r], share, w.stack.Push());
+    InitializeStart(ctx, starts[r], w.stack.Push());
     while (!w.stack.empty()) {
       if (!ProcessTop(ctx, w)) {
         KeepUnfinished(ctx, 0, w);
-        w.unfinished.insert(w.unfinished.end(), roots.begin() + static_cast<std::ptrdiff_t>(r) + 1,
-                            roots.end());
+        for (size_t k = r + 1; k < starts.size(); ++k) w.unfinished.push_back(PendingOf(starts[k]));
         return;
       }
     }
@@ -489,9 +517,9 @@ void RunSequential(SearchContext& ctx, const std::vector<Box>& roots, Worker& w)
 }
 
 #if CONSTRAINT_HAVE_TBB
-// A unit of parallel work: a root box, or the block of a box handed over by a worker.
+// A unit of parallel work: a start, or the block of a box handed over by a worker.
 struct WorkItem {
-  const Box* root = nullptr;
+  const Start* start = nullptr;
   std::vector<double> block;
 };
 
@@ -499,14 +527,13 @@ struct WorkItem {
 // stack and hands the upper half of a bisection to the scheduler only while fewer
 // boxes wait than there are threads, so boxes stay local (no lock, no allocation)
 // except when another thread would otherwise idle.
-void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
+void RunParallel(SearchContext& ctx, const std::vector<Start>& starts,
                  tbb::enumerable_thread_specific<Worker>& workers) {
   const int block = ctx.layout.block_size();
   const int threads = ctx.options.threads;
-  const double share = 1.0 / static_cast<double>(roots.size());
-  std::vector<WorkItem> items(roots.size());
-  for (size_t i = 0; i < roots.size(); ++i) items[i].root = &roots[i];
-  std::atomic<int> waiting{static_cast<int>(roots.size())};
+  std::vector<WorkItem> items(starts.size());
+  for (size_t i = 0; i < starts.size(); ++i) items[i].start = &starts[i];
+  std::atomic<int> waiting{static_cast<int>(starts.size())};
   const std::int64_t handed_bytes = static_cast<std::int64_t>(sizeof(WorkItem) + block * sizeof(double));
   tbb::task_arena arena(threads);
   arena.execute([&] {
@@ -515,15 +542,20 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
       waiting.fetch_sub(1, std::memory_order_relaxed);
       Worker& w = workers.local();
       if (ctx.stopped.load(std::memory_order_relaxed) || !MakeRoom(ctx, w)) {  // unfinished, as it came
-        w.unfinished.push_back(item.root ? *item.root
-                                         : ToBox(BoxView(ctx.layout, item.block.data())));
-        if (!item.root) Release(ctx, handed_bytes);
+        if (item.start) {
+          w.unfinished.push_back(PendingOf(*item.start));
+        } else {
+          BoxView view(ctx.layout, item.block.data());
+          const double share = view.share();
+          w.unfinished.push_back({ToBox(view), std::move(item.block), share});
+          Release(ctx, handed_bytes);
+        }
         return;
       }
       const size_t base = w.stack.size();
       double* top = w.stack.Push();
-      if (item.root) {
-        InitializeRoot(ctx, *item.root, share, top);
+      if (item.start) {
+        InitializeStart(ctx, *item.start, top);
       } else {
         std::memcpy(top, item.block.data(), block * sizeof(double));
         Release(ctx, handed_bytes);
@@ -553,6 +585,8 @@ void RunParallel(SearchContext& ctx, const std::vector<Box>& roots,
 #endif
 
 // The order of the output boxes: total, since no two boxes of a search are equal.
+bool BoxBefore(const Box& a, const Box& b);
+bool PendingBefore(const Pending& a, const Pending& b) { return BoxBefore(a.box, b.box); }
 bool BoxBefore(const Box& a, const Box& b) {
   if (a.far_charts != b.far_charts) return a.far_charts < b.far_charts;
   if (a.lo != b.lo) return a.lo < b.lo;
@@ -601,17 +635,25 @@ std::int64_t SolutionBoxesBytes(size_t count, int n) {
   return static_cast<std::int64_t>(count * one);
 }
 
-SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
-                       const SolverOptions& options, const Pruner* pruner) {
+// What a stopped search leaves for ResumeSearch (branch_and_prune.h).
+class SearchContinuation {
+ public:
+  const EquationSystem* system = nullptr;  // the system searched
+  std::shared_ptr<const CornerTableLayout> layout;
+  // Per unfinished box, in SearchResult::unfinished's order: its block (empty for a root
+  // not yet started) and its share of the stopped search's volume.
+  std::vector<std::vector<double>> blocks;
+  std::vector<double> shares;
+};
+
+namespace {
+
+// The search of SolveFrom and ResumeSearch from `starts` (boxes valid for `system`).
+SearchResult Search(const EquationSystem& system, std::shared_ptr<const CornerTableLayout> layout_ptr,
+                    const std::vector<Start>& starts, const SolverOptions& options, const Pruner* pruner,
+                    std::chrono::steady_clock::time_point start) {
   SearchResult result;
   SolverSummary& stats = result.summary;
-  std::string why;
-  if (!options.IsValid(&why)) {
-    stats.termination = Termination::kInvalidOptions;
-    stats.message = why;
-    return result;
-  }
-  const auto start = std::chrono::steady_clock::now();
   const TrapezoidPruner default_pruner;
   if (!pruner) pruner = &default_pruner;
   // The couplings are contracted beside the pruner (docs/ARCHITECTURE.md, "Couplings"),
@@ -625,32 +667,18 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     composed = std::make_unique<ComposedPruner>(std::make_unique<BorrowedPruner>(*pruner), std::move(contractors));
     pruner = composed.get();
   }
-
   const int n = system.num_variables();
-  const CornerTableLayout layout(system);
-  for (const Box& root : roots) {
-    if (root.size() != n || root.hi.size() != root.lo.size()) {
-      throw std::invalid_argument("SolveFrom: a root box has the wrong number of variables");
-    }
-    for (int i = 0; i < n; ++i) {
-      if (!(root.lo[i] <= root.hi[i])) throw std::invalid_argument("SolveFrom: a root box has lo > hi");
-      // Its volume share and bisections would turn to inf and NaN and never end.
-      if (!std::isfinite(root.hi[i] - root.lo[i])) {
-        throw std::invalid_argument(fmt::format(
-            "{}: the range [{}, {}] is too wide: its width is not a finite number",
-            system.variables()[i].name, root.lo[i], root.hi[i]));
-      }
-    }
-  }
-  stats.initial_boxes = static_cast<std::int64_t>(roots.size());
+  const CornerTableLayout& layout = *layout_ptr;
+  stats.initial_boxes = static_cast<std::int64_t>(starts.size());
 
   SearchContext ctx(system, layout, *pruner, options, start);
   ctx.solution_bytes = SolutionBoxesBytes(1, n);
+  std::vector<Pending> unfinished;
   bool parallel = options.threads > 1;
 #if CONSTRAINT_HAVE_TBB
   if (parallel) {
     tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(system, layout); });
-    RunParallel(ctx, roots, workers);
+    RunParallel(ctx, starts, workers);
     // The largest worker's boxes are adopted whole and the others appended, so that a
     // large search does not move every box into a new vector.
     Worker* largest = nullptr;
@@ -664,11 +692,11 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
     for (Worker& w : workers) {
       stats.AddCounts(w.stats);
       stats.resolved_share += w.stats.resolved_share;
-      std::move(w.unfinished.begin(), w.unfinished.end(), std::back_inserter(result.unfinished));
+      std::move(w.unfinished.begin(), w.unfinished.end(), std::back_inserter(unfinished));
       if (&w == largest) continue;
       std::move(w.solutions.begin(), w.solutions.end(), std::back_inserter(result.solution_boxes));
     }
-    std::sort(result.unfinished.begin(), result.unfinished.end(), BoxBefore);
+    std::sort(unfinished.begin(), unfinished.end(), PendingBefore);
   }
 #else
   if (parallel) {
@@ -678,11 +706,23 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
 #endif
   if (!parallel) {
     Worker w(system, layout);
-    RunSequential(ctx, roots, w);
+    RunSequential(ctx, starts, w);
     stats.AddCounts(w.stats);
     stats.resolved_share += w.stats.resolved_share;
     result.solution_boxes = std::move(w.solutions);
-    result.unfinished = std::move(w.unfinished);
+    unfinished = std::move(w.unfinished);
+  }
+  if (!unfinished.empty()) {
+    auto continuation = std::make_shared<SearchContinuation>();
+    continuation->system = &system;
+    continuation->layout = std::move(layout_ptr);
+    result.unfinished.reserve(unfinished.size());
+    for (Pending& p : unfinished) {
+      result.unfinished.push_back(std::move(p.box));
+      continuation->blocks.push_back(std::move(p.block));
+      continuation->shares.push_back(p.share);
+    }
+    result.continuation = std::move(continuation);
   }
   SortSolutionBoxes(&result.solution_boxes, parallel ? options.threads : 1);
   // Several workers may stop for different reasons: a cancel is the caller's word and
@@ -705,6 +745,67 @@ SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roo
   if (options.progress && stats.complete()) options.progress(1.0);
   stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+
+}  // namespace
+
+SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
+                       const SolverOptions& options, const Pruner* pruner) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    SearchResult result;
+    result.summary.termination = Termination::kInvalidOptions;
+    result.summary.message = why;
+    return result;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const int n = system.num_variables();
+  for (const Box& root : roots) {
+    if (root.size() != n || root.hi.size() != root.lo.size()) {
+      throw std::invalid_argument("SolveFrom: a root box has the wrong number of variables");
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!(root.lo[i] <= root.hi[i])) throw std::invalid_argument("SolveFrom: a root box has lo > hi");
+      // Its volume share and bisections would turn to inf and NaN and never end.
+      if (!std::isfinite(root.hi[i] - root.lo[i])) {
+        throw std::invalid_argument(fmt::format(
+            "{}: the range [{}, {}] is too wide: its width is not a finite number",
+            system.variables()[i].name, root.lo[i], root.hi[i]));
+      }
+    }
+  }
+  std::vector<Start> starts;
+  starts.reserve(roots.size());
+  for (const Box& root : roots) starts.push_back({&root, nullptr, 1.0 / static_cast<double>(roots.size())});
+  return Search(system, std::make_shared<const CornerTableLayout>(system), starts, options, pruner, start);
+}
+
+SearchResult ResumeSearch(const EquationSystem& system, const SearchResult& stopped,
+                          const SolverOptions& options, const Pruner* pruner) {
+  const SearchContinuation* c = stopped.continuation.get();
+  if (!c || c->system != &system || c->blocks.size() != stopped.unfinished.size()) {
+    return SolveFrom(system, stopped.unfinished, options, pruner);
+  }
+  std::string why;
+  if (!options.IsValid(&why)) {
+    SearchResult result;
+    result.summary.termination = Termination::kInvalidOptions;
+    result.summary.message = why;
+    return result;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  // The shares, of the stopped search's volume, become shares of what is left.
+  double left = 0.0;
+  for (double share : c->shares) left += share;
+  const double scale = left > 0.0 ? 1.0 / left : 0.0;
+  std::vector<Start> starts;
+  starts.reserve(stopped.unfinished.size());
+  for (size_t k = 0; k < stopped.unfinished.size(); ++k) {
+    const double share = scale > 0.0 ? c->shares[k] * scale : 1.0 / static_cast<double>(c->shares.size());
+    starts.push_back({&stopped.unfinished[k], c->blocks[k].empty() ? nullptr : &c->blocks[k], share});
+  }
+  return Search(system, c->layout, starts, options, pruner, start);
 }
 
 }  // namespace constraint

@@ -348,9 +348,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     double box_work = 1.0;  // BoxWork of its (reduced) system
     std::optional<EliminatedSystem> reduced;
     std::vector<Box> roots;
-    // The boxes left to search: the roots, then a slice's unfinished boxes. All go to
-    // each slice, so that a slice on several threads has work for each.
-    std::vector<Box> pending;
+    // The boxes left to search: the roots, then a slice's unfinished boxes with their
+    // corner tables (ResumeSearch). All go to each slice, so that a slice on several
+    // threads has work for each.
+    SearchResult pending;
     bool done = false;  // phase 1 (or the plain search) complete, or stopped
     SearchResult result;
     double cost = 0.0;  // work done (boxes × box_work), plus phase 2's estimate once phase 1 is done
@@ -380,7 +381,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     r.reduced = candidates[r.candidate].candidate.reduced;
     r.roots = RootBoxes(r.reduced ? r.reduced->reduced : full);
     r.box_work = r.reduced ? BoxWork(r.reduced->reduced) : full_box_work;
-    r.pending = r.roots;
+    r.pending.unfinished = r.roots;
     if (r.reduced) {
       r.phase2_pieces = 1;  // 1 for redundant pairs: phase 2 checks the same boxes
       for (int i = 0; i < full.num_variables(); ++i) {
@@ -410,7 +411,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     SolverOptions options;
     bool caller_limit = false;  // the slice stops at the caller's max_boxes, not the race's
     double before = 0.0;        // the progress reported before it
-    std::vector<Box> from;
+    SearchResult from;  // its unfinished boxes (and continuation) are the slice's start
     SearchResult result;
   };
   auto prepare = [&](size_t c) {
@@ -464,7 +465,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   };
   auto run = [&](Slice& slice) {
     const Runner& r = runners[slice.runner];
-    slice.result = SolveFrom(r.reduced ? r.reduced->reduced : full, slice.from, slice.options, pruner);
+    slice.result = ResumeSearch(r.reduced ? r.reduced->reduced : full, slice.from, slice.options, pruner);
   };
   // Counts a slice's boxes to its runner; sets `winner` when the race ends with it.
   auto finish = [&](Slice& slice) {
@@ -480,7 +481,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     if (one.summary.termination == Termination::kBoxLimit && !slice.caller_limit) {
       // The slice is over: the search goes on from its unfinished boxes next turn.
       if (c == 0) report(std::min(0.99, slice.before + one.summary.resolved_share * (1 - slice.before)));
-      r.pending = std::move(one.unfinished);
+      r.pending.unfinished = std::move(one.unfinished);
+      r.pending.continuation = std::move(one.continuation);
       return;
     }
     r.done = true;

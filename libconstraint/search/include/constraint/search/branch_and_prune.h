@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ namespace constraint {
 /// What a branch-and-prune search returns: the solution boxes (every root of the
 /// system in the search domain lies in one of them when the summary is complete)
 /// and the statistics.
+class SearchContinuation;
+
 struct SearchResult {
   SolverSummary summary;
   std::vector<SolutionBox> solution_boxes;
@@ -25,6 +28,9 @@ struct SearchResult {
   /// not finished (bounds and charts). SolveFrom on them continues the search; its
   /// solution boxes and these then cover every root. Empty when the search is complete.
   std::vector<Box> unfinished;
+  /// The same boxes with their corner tables and the search's table layout, for
+  /// ResumeSearch (set with `unfinished`; shared, never modified).
+  std::shared_ptr<const SearchContinuation> continuation;
 };
 
 /// The root boxes of the search: every combination of the chart pieces of the angle
@@ -47,6 +53,17 @@ SearchResult Solve(const EquationSystem& system, const SolverOptions& options,
 /// width hi − lo is not finite.
 SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
                        const SolverOptions& options, const Pruner* pruner = nullptr);
+
+/// Goes on with a search that a limit or a cancel stopped (`stopped`, a result of Solve,
+/// SolveFrom or ResumeSearch on `system`, the same object, still alive), as if it had
+/// not stopped: its unfinished boxes
+/// in the order it would have taken them, each with its corner tables as they were
+/// (not computed again), on the same table layout (not built again). The result's
+/// counts and solution boxes are this run's; its resolved share is of the boxes it
+/// started from. Without a continuation for `system` (e.g. `stopped` came from another
+/// system), SolveFrom on `stopped.unfinished`.
+SearchResult ResumeSearch(const EquationSystem& system, const SearchResult& stopped,
+                          const SolverOptions& options, const Pruner* pruner = nullptr);
 
 /// The bytes SolverOptions::max_memory_bytes counts for `count` solution boxes in n
 /// variables (an estimate that errs high), for callers that keep the boxes of several
