@@ -357,7 +357,7 @@ TEST(SolveByPartsTest, CoaxialJointsFarFromTheOriginCloseAtOnePoint) {
 }
 
 // A general 6R loop as an assembly, placed at identity: a rigid part whose search (16
-// modes) takes far longer than a millisecond.
+// modes) takes about a millisecond, far longer than 10 µs.
 Problem SixRAssembly() {
   const Problem dh = testing::LoadMechanism("6r-16-solutions");
   const Assembly a = testing::DhAsAssembly(dh.chain);
@@ -371,7 +371,7 @@ Problem SixRAssembly() {
 TEST(SolveByPartsTest, ATimeLimitStopsThePartsSearchAndSaysSo) {
   const Problem p = SixRAssembly();
   SolverOptions options = p.solver;
-  options.time_limit_s = 1e-3;
+  options.time_limit_s = 1e-5;  // its whole solve takes about a millisecond
   const StatusOr<SolveReport> report = SolveMechanism(p, options);
   ASSERT_TRUE(report.ok()) << report.status().message();
   EXPECT_FALSE(report->summary.complete());

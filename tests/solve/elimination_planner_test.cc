@@ -125,23 +125,50 @@ TEST(EliminationPlannerTest, AgreesWithThePlainSearchOnTheRobots) {
   }
 }
 
-// The structure decides, and the race against it costs a fifth of the search: the
+// Where the structure leaves no doubt, the favourite runs alone: a triple where no
+// other candidate eliminates three (the wrists, UR5's parallel axes). The choices are
+// the thesis's (Table 6.2 for bad-eg0).
+TEST(EliminationPlannerTest, TheStructureDecidesWithoutARace) {
+  struct Case {
+    const char* name;
+    const char* chosen;
+  };
+  for (const Case& c : {Case{"6r-bad-eg0", "eliminate theta4, theta5, theta6"},
+                        Case{"puma560-ik", "eliminate theta4, theta5, theta6"},
+                        Case{"stanford-arm-ik", "eliminate theta4, theta5, theta6"},
+                        Case{"ur5-ik", "eliminate theta2, theta3, theta4"}}) {
+    SCOPED_TRACE(c.name);
+    const Problem m = testing::LoadMechanism(c.name);
+    const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
+    const EliminationPlan plan = PlanElimination(system, m.solver);
+    ASSERT_TRUE(plan.search.summary.complete()) << plan.reason;
+    EXPECT_EQ(plan.chosen.description, c.chosen) << plan.reason;
+    EXPECT_TRUE(plan.race.empty()) << plan.reason;
+    EXPECT_EQ(plan.probe_boxes, plan.search.summary.processed_boxes);
+    EXPECT_NE(plan.reason.find("not raced"), std::string::npos) << plan.reason;
+  }
+}
+
+// Where it does not, the race against the favourite costs a fifth of the search: the
 // challengers (the next candidate and the plain system) do at most a fifth of the
 // favourite's work (boxes times BoxWork), plus one minimum slice and one box each.
 // Before, every candidate raced to the winner's cost (6r-16: 5,582 boxes for a 278-box
 // search), and then the challengers had a fifth of its boxes, whatever they cost (6r-16:
 // 68 boxes of 7 × 64 and 16 × 16 corner values beside 278 of 4 × 16). The choices are
-// the thesis's (Tables 6.1, 6.2) and §6.2.1's pairs at once where the pairs are alike
-// (Dietmaier).
+// the thesis's for 6r-16 (Table 6.1: theta1, theta6), §6.2.1's pairs at once where the
+// pairs are alike (Dietmaier, Bennett), the first of two equal triples (Sarrus), and the
+// plain system where the triples leave a curve. Pairs are always raced: the best
+// separated lost to the pairs at once by 80 boxes to 152,988 on a planted chain with
+// joint ranges (planted_roots, range-ends#60, seed 11).
 TEST(EliminationPlannerTest, TheRaceCostsAFifthOfTheSearch) {
   struct Case {
     const char* name;
     const char* chosen;
   };
   for (const Case& c : {Case{"6r-16-solutions", "eliminate theta1, theta6"},
-                        Case{"6r-bad-eg0", "eliminate theta4, theta5, theta6"},
-                        Case{"puma560-ik", "eliminate theta4, theta5, theta6"},
                         Case{"dietmaier-6r", "the 6 pairs at once"},
+                        Case{"bennett-4r", "the 4 pairs at once"},
+                        Case{"sarrus-6r", "eliminate theta1, theta2, theta3"},
                         Case{"bricard-trihedral-6r", "plain system"}}) {
     SCOPED_TRACE(c.name);
     const Problem m = testing::LoadMechanism(c.name);
@@ -218,7 +245,8 @@ TEST(EliminationPlannerTest, TheRaceReportsProgressUpToOne) {
 
 // max_boxes bounds each candidate's search: one that reaches it leaves the race, and when
 // every one has, the answer is the favourite's incomplete search (6r-16 needs 278 boxes
-// with its favourite, theta1, theta6).
+// with its favourite, theta1, theta6). A favourite the structure decides for (a wrist's
+// triple), stopped there, brings in the challengers, which race on.
 TEST(EliminationPlannerTest, EachCandidateStopsAtTheBoxLimit) {
   const Problem m = testing::LoadMechanism("6r-16-solutions");
   const EquationSystem system = BuildDhSystem(m.chain, m.formulation);
@@ -231,6 +259,21 @@ TEST(EliminationPlannerTest, EachCandidateStopsAtTheBoxLimit) {
   EXPECT_EQ(plan.search.summary.processed_boxes, plan.race[0].boxes);
   for (const RaceEntry& r : plan.race) EXPECT_EQ(r.boxes, 40) << r.description;
   EXPECT_FALSE(plan.search.unfinished.empty());
+
+  // PUMA 560's wrist needs 20 boxes and runs alone; at 10 it stops, and the plain system
+  // races on to the same limit.
+  const Problem puma = testing::LoadMechanism("puma560-ik");
+  const EquationSystem arm = BuildDhSystem(puma.chain, puma.formulation);
+  SolverOptions few = puma.solver;
+  few.max_boxes = 10;
+  const EliminationPlan stopped = PlanElimination(arm, few);
+  EXPECT_EQ(stopped.search.summary.termination, Termination::kBoxLimit) << stopped.reason;
+  ASSERT_EQ(stopped.race.size(), 2u) << stopped.reason;
+  EXPECT_EQ(stopped.race[0].description, "eliminate theta4, theta5, theta6");
+  EXPECT_EQ(stopped.race[1].description, "plain system");
+  for (const RaceEntry& r : stopped.race) EXPECT_EQ(r.boxes, 10) << r.description;
+  few.max_boxes = 0;
+  EXPECT_TRUE(PlanElimination(arm, few).race.empty());
 }
 
 // The trihedral Bricard loop at σ = 1e-5: seven candidates, a race of seconds (3 s at

@@ -267,7 +267,16 @@ namespace {
 // A reduced system with fewer equations than unknowns has a solution set of positive
 // dimension in phase 1, whose boxes each start a phase-2 search (the triples of the
 // Bricard loops).
-std::vector<size_t> PredictedOrder(const std::vector<CandidateOutline>& outlines) {
+struct Prediction {
+  std::vector<size_t> order;
+  // The favourite leaves no doubt: a determined reduction that eliminates three
+  // variables or more, more than every other candidate (a wrist's or three parallel
+  // axes' triple beside pairs and the plain system). It then runs alone; the others race
+  // only if it stops at the box limit.
+  bool decisive = false;
+};
+
+Prediction PredictedOrder(const std::vector<CandidateOutline>& outlines) {
   struct Key {
     int group;        // 0 reductions, 1 the plain system, 2 underdetermined reductions
     int eliminated;   // variables eliminated (more first)
@@ -305,7 +314,20 @@ std::vector<size_t> PredictedOrder(const std::vector<CandidateOutline>& outlines
     if (x.pairs_first != y.pairs_first) return x.pairs_first < y.pairs_first;
     return x.separation > y.separation;
   });
-  return order;
+  Prediction prediction;
+  if (order.size() > 1) {
+    const Key& first = keys[order[0]];
+    const Key& second = keys[order[1]];
+    const EliminationCandidate& favourite = outlines[order[0]].candidate;
+    // Pairs are left to the race, however their axes compare: the best separated by 2×
+    // lost to the pairs at once by 80 boxes to 152,988 on a planted chain with joint
+    // ranges, and a lone pair to the plain system on chains of lengths (1,018 boxes
+    // plain, 14,040 with the pair).
+    prediction.decisive = first.group == 0 && !favourite.eliminations.empty() && first.eliminated >= 3 &&
+                          (second.group != 0 || second.eliminated < first.eliminated);
+  }
+  prediction.order = std::move(order);
+  return prediction;
 }
 
 }  // namespace
@@ -327,9 +349,13 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   CandidateOutline plain;
   plain.candidate.description = "plain system";
   candidates.insert(candidates.begin(), std::move(plain));
-  const std::vector<size_t> order = PredictedOrder(candidates);
+  const Prediction prediction = PredictedOrder(candidates);
+  const std::vector<size_t>& order = prediction.order;
 
-  // The favourite, the structure's first choice, races the next one and the plain
+  // Where the structure decides (Prediction::decisive), the favourite runs alone, and
+  // the challengers join only if it stops at the caller's box limit (a degenerate
+  // favourite whose phase 1 fills it with a curve's boxes). Otherwise the favourite,
+  // the structure's first choice, races the next one and the plain
   // system (the challengers), which may do kChallengerShare units of work per unit of
   // the favourite's between them (work: boxes times BoxWork). Each search goes on where
   // its last slice stopped (the search's unfinished boxes), so the race wastes nothing
@@ -372,9 +398,10 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     bool Stopped() const { return done && result.summary.termination == Termination::kBoxLimit; }
   };
   const double full_box_work = BoxWork(full);
-  std::vector<Runner> runners(racing.size());
-  for (size_t k = 0; k < racing.size(); ++k) {
-    Runner& r = runners[k];
+  std::vector<Runner> runners;
+  runners.reserve(racing.size());  // never moved: a runner's search refers to its system
+  auto enter = [&](size_t k) {
+    Runner& r = runners.emplace_back();
     r.candidate = racing[k];
     r.weight = k == 0 ? 1.0 : kChallengerShare / static_cast<double>(racing.size() - 1);
     Assemble(full, outlines, &candidates[r.candidate]);  // only the racers' systems
@@ -391,7 +418,8 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
       }
     }
     r.result.summary.termination = Termination::kComplete;
-  }
+  };
+  for (size_t k = 0; k < (prediction.decisive ? 1 : racing.size()); ++k) enter(k);
   // The race reports the share of the favourite's roots done (1 when the winner
   // completes), never less than it reported before.
   double reported = 0.0;
@@ -517,8 +545,12 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
     for (size_t i = 0; i < runners.size(); ++i) {
       if (!runners[i].Stopped() && (c == runners.size() || runners[i].Normalized() < runners[c].Normalized())) c = i;
     }
-    if (c == runners.size()) {  // every runner stopped: the favourite's incomplete search
-      winner = 0;
+    if (c == runners.size()) {
+      if (runners.size() < racing.size()) {  // the decisive favourite stopped: the others race
+        for (size_t k = runners.size(); k < racing.size(); ++k) enter(k);
+        continue;
+      }
+      winner = 0;  // every runner stopped: the favourite's incomplete search
       break;
     }
     Runner& r = runners[c];
@@ -584,7 +616,12 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   if (candidates.size() == 1) {
     plan.reason = "plain system: no loop has consecutive axes to eliminate";
   } else {
-    plan.reason = fmt::format(
+    plan.reason =
+        runners.size() == 1
+            ? fmt::format("{}: the structure's choice ({} boxes; not raced: no other of the {} "
+                          "formulations eliminates as many variables)",
+                          plan.chosen.description, plan.search.summary.processed_boxes, candidates.size())
+            : fmt::format(
         "{}: {} ({} boxes; {} in the race of {} of {} formulations)", plan.chosen.description,
         winner == 0 ? "the structure's choice"
         : runners[0].Stopped()

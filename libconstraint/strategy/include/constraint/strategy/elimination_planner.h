@@ -67,10 +67,13 @@ struct EliminationPlan {
 };
 
 /// Chooses by structure and races where structure may be wrong (README, "Method"): the
-/// candidates and the plain system are ordered by what their structure predicts; the
-/// first (the favourite) races the second and the plain system, which together may
-/// do a fifth of the favourite's work (boxes times BoxWork); the first to complete wins. Each search
-/// resumes where its slice stopped, so the winner's search is never repeated. Every
+/// candidates and the plain system are ordered by what their structure predicts. A
+/// favourite that eliminates three variables or more, more than any other candidate (a
+/// wrist's or three parallel axes' determined triple), runs alone; the others race only
+/// if it stops at max_boxes. Any other first (the favourite) races the second and the
+/// plain system, which together may do a fifth of the favourite's work (boxes times
+/// BoxWork); the first to complete wins. Each search resumes where its slice stopped
+/// (ResumeSearch), so the winner's search is never repeated. Every
 /// candidate is a correct formulation (the reduced systems are necessary conditions,
 /// and the chosen one is followed by phase 2 on the full system), so the race only
 /// decides speed, never the answer. A plan depends only on the system: a caller
