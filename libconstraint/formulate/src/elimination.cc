@@ -195,23 +195,33 @@ TripleRecovery TripleRecoveryOf(const std::vector<LoopFactor>& right) {
 // The rank of C_r (as below: threshold 1e-12) from the loop's values at the corners of
 // {0, 1}ᵏ in its k variables (EvaluateCorners): over each axis in turn, (f(0), f(1))
 // becomes (f₀, f₁) of f₀ + f₁ t, which leaves the coefficient of every monomial.
+template <typename Matrix>
+int RankOfCorners(const std::vector<DualQuaternion<double>>& corners, int variables) {
+  Matrix c(8, static_cast<Eigen::Index>(corners.size()));
+  for (size_t corner = 0; corner < corners.size(); ++corner) {
+    for (int r = 0; r < 8; ++r) c(r, static_cast<Eigen::Index>(corner)) = corners[corner].component(r);
+  }
+  for (int a = 0; a < variables; ++a) {
+    for (Eigen::Index corner = 0; corner < c.cols(); ++corner) {
+      if ((corner >> a) & 1) c.col(corner) -= c.col(corner ^ (Eigen::Index{1} << a));
+    }
+  }
+  Eigen::ColPivHouseholderQR<Matrix> qr(c);
+  qr.setThreshold(1e-12);
+  return static_cast<int>(qr.rank());
+}
+
 int NumericRank(const LoopClosure& loop) {
   const Monomial vars = loop.variables();
   const size_t size = vars == 0 ? 0 : static_cast<size_t>(64 - std::countl_zero(vars));
   const std::vector<double> lo(size, 0.0), hi(size, 1.0);
   const std::vector<DualQuaternion<double>> corners = loop.EvaluateCorners<double>(lo, hi, 0);
-  Eigen::MatrixXd c(8, static_cast<Eigen::Index>(corners.size()));
-  for (size_t corner = 0; corner < corners.size(); ++corner) {
-    for (int r = 0; r < 8; ++r) c(r, static_cast<Eigen::Index>(corner)) = corners[corner].component(r);
+  // A pair's or a triple's 4 or 8 corners on the stack (the planner refuses most
+  // triples here).
+  if (corners.size() <= 8) {
+    return RankOfCorners<Eigen::Matrix<double, 8, Eigen::Dynamic, 0, 8, 8>>(corners, std::popcount(vars));
   }
-  for (int a = 0; a < std::popcount(vars); ++a) {
-    for (Eigen::Index corner = 0; corner < c.cols(); ++corner) {
-      if ((corner >> a) & 1) c.col(corner) -= c.col(corner ^ (Eigen::Index{1} << a));
-    }
-  }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(c);
-  qr.setThreshold(1e-12);
-  return static_cast<int>(qr.rank());
+  return RankOfCorners<Eigen::MatrixXd>(corners, std::popcount(vars));
 }
 
 StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& right, Monomial right_vars) {
