@@ -23,16 +23,21 @@ DhChain TwistedChain() {
   return chain;
 }
 
+// Newton from the chart coordinates of q (+ offset), on the primary equations.
+NewtonResult RefinedRoot(const EquationSystem& system, const std::vector<double>& q, double offset = 0.0) {
+  std::vector<double> t(q.size());
+  for (size_t i = 0; i < q.size(); ++i) t[i] = std::tan(q[i] / 2) + offset;
+  std::vector<MultiAffinePolynomial> eqs;
+  for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, 0));
+  return NewtonSolve(eqs, t);
+}
+
 TEST(CertificationTest, ProvesARootOfAReachedTarget) {
   DhChain chain = TwistedChain();
   const std::vector<double> q = {0.3, -0.8, 1.2, 0.5, -0.4, 0.9};  // all within the near chart
   chain.target = ForwardKinematics(chain, q);
   const EquationSystem system = BuildDhSystem(chain);
-  std::vector<double> t(6);
-  for (int i = 0; i < 6; ++i) t[i] = std::tan(q[i] / 2) + 1e-9;  // slightly off the root
-  std::vector<MultiAffinePolynomial> eqs;
-  for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, 0));
-  const NewtonResult newton = NewtonSolve(eqs, t);
+  const NewtonResult newton = RefinedRoot(system, q, 1e-9);  // from slightly off the root
   ASSERT_TRUE(newton.converged);
   const Certificate c = CertifyRoot(system, 0, newton.x);
   ASSERT_TRUE(c.proven);
@@ -56,11 +61,7 @@ TEST(CertificationTest, ProvesANearSingularRootOnTheCorners) {
   const std::vector<double> q = {0.7, -1.1, 0.4, 1.3, 1e-5, -0.9};
   chain.target = ForwardKinematics(chain, q);
   const EquationSystem system = BuildDhSystem(chain);
-  std::vector<double> t(6);
-  for (int i = 0; i < 6; ++i) t[i] = std::tan(q[i] / 2);
-  std::vector<MultiAffinePolynomial> eqs;
-  for (int j : system.primary_equations()) eqs.push_back(system.ChartPolynomial(j, 0));
-  const NewtonResult newton = NewtonSolve(eqs, t);
+  const NewtonResult newton = RefinedRoot(system, q);
   ASSERT_TRUE(newton.converged);
   const Certificate c = CertifyRoot(system, 0, newton.x);
   ASSERT_TRUE(c.proven);
@@ -74,10 +75,7 @@ TEST(CertificationTest, ProvesANearSingularRootOnTheCorners) {
   regular[4] = 1e-3;
   chain.target = ForwardKinematics(chain, regular);
   const EquationSystem away = BuildDhSystem(chain);
-  for (int i = 0; i < 6; ++i) t[i] = std::tan(regular[i] / 2);
-  eqs.clear();
-  for (int j : away.primary_equations()) eqs.push_back(away.ChartPolynomial(j, 0));
-  const NewtonResult refined = NewtonSolve(eqs, t);
+  const NewtonResult refined = RefinedRoot(away, regular);
   ASSERT_TRUE(refined.converged);
   const Certificate d = CertifyRoot(away, 0, refined.x);
   ASSERT_TRUE(d.proven);

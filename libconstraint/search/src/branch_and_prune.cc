@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #if CONSTRAINT_HAVE_TBB
@@ -747,18 +748,21 @@ SearchResult Search(const EquationSystem& system, std::shared_ptr<const CornerTa
   return result;
 }
 
+// A result that reports invalid options; none when they are valid.
+std::optional<SearchResult> RefuseInvalid(const SolverOptions& options) {
+  std::string why;
+  if (options.IsValid(&why)) return std::nullopt;
+  SearchResult result;
+  result.summary.termination = Termination::kInvalidOptions;
+  result.summary.message = why;
+  return result;
+}
 
 }  // namespace
 
 SearchResult SolveFrom(const EquationSystem& system, const std::vector<Box>& roots,
                        const SolverOptions& options, const Pruner* pruner) {
-  std::string why;
-  if (!options.IsValid(&why)) {
-    SearchResult result;
-    result.summary.termination = Termination::kInvalidOptions;
-    result.summary.message = why;
-    return result;
-  }
+  if (std::optional<SearchResult> refused = RefuseInvalid(options)) return std::move(*refused);
   const auto start = std::chrono::steady_clock::now();
   const int n = system.num_variables();
   for (const Box& root : roots) {
@@ -787,13 +791,7 @@ SearchResult ResumeSearch(const EquationSystem& system, const SearchResult& stop
   if (!c || c->system != &system || c->blocks.size() != stopped.unfinished.size()) {
     return SolveFrom(system, stopped.unfinished, options, pruner);
   }
-  std::string why;
-  if (!options.IsValid(&why)) {
-    SearchResult result;
-    result.summary.termination = Termination::kInvalidOptions;
-    result.summary.message = why;
-    return result;
-  }
+  if (std::optional<SearchResult> refused = RefuseInvalid(options)) return std::move(*refused);
   const auto start = std::chrono::steady_clock::now();
   // The shares, of the stopped search's volume, become shares of what is left.
   double left = 0.0;
