@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "constraint/algebra/interval.h"
 #include "constraint/search/krawczyk.h"
 
 namespace constraint {
@@ -24,57 +25,44 @@ using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 20, 1>;
 // in the box a derivative differs from J(x) by at most Σ_j ρ_j |∂²F/∂x_i∂x_j| (F is
 // affine in each variable, so a step along one axis at a time changes ∂F/∂x_i by the
 // step times ∂²F/∂x_i∂x_j somewhere in the box), bounded by the factors' norms
-// (LoopClosure::SecondDerivativeBounds). In midpoint-radius form: K_i lies within
-// w_i of x_i − (Y F(x))_i, with w_i = Σ_r |Y_ir| e_r + Σ_m (|I − Y J(x)|_im + (|Y| S)_im) ρ_m
-// (e: the values' error bounds, S: the derivatives' spreads), plus the roundings of the
-// sums in double: at most 3n + 10 ≤ 70 per term, below 10⁻¹² relative. About n³
-// operations, against the 2ⁿ corner products of Miranda's test below.
+// (LoopClosure::SecondDerivativeBounds). K's rows, their roundings included, from
+// KrawczykRows. About n³ operations, against the 2ⁿ corner products of Miranda's test
+// below.
 bool KrawczykHolds(const EquationSystem& system, Monomial far_charts, const std::vector<double>& x,
                    const Box& box, const Square& precondition,
                    const std::vector<LoopClosure::BoundedProduct>& loop_at_x,
                    const std::vector<std::vector<LoopClosure::BoundedProduct>>& gradient) {
   const std::vector<int>& primary = system.primary_equations();
   const int n = system.num_variables();
-  constexpr double kSafety = 1 + 1e-12, kTiny = 0x1p-1000;
-  // ρ_j: the farther face of x_j, rounded up; room_j: the nearer, rounded down.
-  Column reach(n), room(n);
-  for (int j = 0; j < n; ++j) {
-    const double below = x[j] - box.lo[j], above = box.hi[j] - x[j];
-    reach[j] = std::max(below, above) * (1 + 4 * kUnit);
-    room[j] = std::min(below, above) * (1 - 4 * kUnit);
+  const size_t un = static_cast<size_t>(n);
+  // ρ_j: the farther face of x_j, rounded up.
+  std::array<double, 20> reach, value, error, shift, width;
+  for (size_t j = 0; j < un; ++j) {
+    reach[j] = std::max(x[j] - box.lo[j], box.hi[j] - x[j]) * (1 + 4 * kUnit);
   }
   std::vector<std::vector<std::array<double, 2>>> curvature(system.loops().size());
-  Column value(n), error(n);
-  Square derivative(n, n), spread(n, n);
-  for (int r = 0; r < n; ++r) {
+  std::array<double, 400> derivative, spread;  // row major, n × n
+  for (size_t r = 0; r < un; ++r) {
     const Equation& eq = system.equations()[static_cast<size_t>(primary[r])];
     const size_t l = static_cast<size_t>(eq.loop);
     if (curvature[l].empty()) curvature[l] = system.loops()[l].SecondDerivativeBounds(box.lo, box.hi, far_charts);
     const size_t part = eq.component < 4 ? 0 : 1;
     value[r] = loop_at_x[l].value.component(eq.component);
     error[r] = loop_at_x[l].error.component(eq.component);
-    for (int i = 0; i < n; ++i) {
-      const LoopClosure::BoundedProduct& d = gradient[l][static_cast<size_t>(i)];
+    for (size_t i = 0; i < un; ++i) {
+      const LoopClosure::BoundedProduct& d = gradient[l][i];
+      // A sum of nonnegative terms: 10⁻¹² relative covers its n + 1 roundings.
       double s = d.error.component(eq.component);
-      for (int j = 0; j < n; ++j) s += reach[j] * curvature[l][static_cast<size_t>(i * n + j)][part];
-      derivative(r, i) = d.value.component(eq.component);
-      spread(r, i) = s;
+      for (size_t j = 0; j < un; ++j) s += reach[j] * curvature[l][i * un + j][part];
+      derivative[r * un + i] = d.value.component(eq.component);
+      spread[r * un + i] = s * (1 + 1e-12);
     }
   }
-  const Square magnitude = precondition.cwiseAbs();
-  // Coefficient-wise products (lazyProduct): Eigen's blocked products cost more than the
-  // arithmetic at these sizes.
-  const Column shift = precondition.lazyProduct(value);  // (Y F(x))_i, within γₙ Σ_r |Y_ir||F_r|
-  const Square contraction = Square::Identity(n, n) - precondition.lazyProduct(derivative);
-  const Square contraction_error =
-      Square::Identity(n, n) + magnitude.lazyProduct(derivative.cwiseAbs());  // times γₙ₊₁
-  const Square widening =
-      contraction.cwiseAbs() + contraction_error * (2 * (n + 1) * kUnit) + magnitude.lazyProduct(spread);
-  const Column width = magnitude.lazyProduct(error) + magnitude.lazyProduct(value.cwiseAbs()) * (2 * n * kUnit) +
-                       widening.lazyProduct(reach);
-  for (int i = 0; i < n; ++i) {
-    const double needed = (std::abs(shift[i]) + width[i]) * kSafety + kTiny;
-    if (!(needed < room[i])) return false;  // NaN fails too
+  KrawczykRows(n, n, precondition.data(), value.data(), error.data(), derivative.data(), spread.data(),
+               reach.data(), shift.data(), width.data());
+  for (size_t i = 0; i < un; ++i) {
+    const Interval k = Interval(x[i]) - Interval(shift[i]) + Interval(-width[i], width[i]);
+    if (!(k.lo() > box.lo[i] && k.hi() < box.hi[i])) return false;  // NaN fails too
   }
   return true;
 }

@@ -8,6 +8,7 @@
 
 #include "constraint/algebra/interval.h"
 #include "constraint/system/coupling_equation.h"
+#include "rounding_bounds.h"
 
 namespace constraint {
 namespace {
@@ -144,6 +145,36 @@ bool KrawczykProves(const EquationSystem& system, const Box& box) {
     if (!(k.lo() > box.lo[i] && k.hi() < box.hi[i])) return false;
   }
   return true;
+}
+
+void KrawczykRows(int m, int n, const double* y, const double* f, const double* f_err, const double* jac,
+                  const double* jac_rad, const double* radius, double* shift, double* reach) {
+  const double gamma_m = rounding::Gamma(m + 2);
+  const auto at = [n](int q, int c) { return static_cast<size_t>(q * n + c); };
+  for (int i = 0; i < n; ++i) {
+    const auto yiq = [&](int q) { return y[static_cast<size_t>(q * n + i)]; };
+    // (Y f(x̃))_i and its radius.
+    double yf = 0.0, yf_abs = 0.0, yf_rad = 0.0;
+    for (int q = 0; q < m; ++q) {
+      yf += yiq(q) * f[q];
+      yf_abs += std::abs(yiq(q) * f[q]);
+      yf_rad += std::abs(yiq(q)) * f_err[q];
+    }
+    // Σ_c |(I − Y J(X))_ic| r_c, with the product's own rounding.
+    double spread = 0.0;
+    for (int c = 0; c < n; ++c) {
+      double mc = i == c ? 1.0 : 0.0, m_abs = mc, m_rad = 0.0;
+      for (int q = 0; q < m; ++q) {
+        const double yq = yiq(q);
+        mc -= yq * jac[at(q, c)];
+        m_abs += std::abs(yq * jac[at(q, c)]);
+        m_rad += std::abs(yq) * jac_rad[at(q, c)];
+      }
+      spread += (std::abs(mc) + m_rad + gamma_m * m_abs) * radius[c];
+    }
+    shift[i] = yf;
+    reach[i] = rounding::Above(yf_rad + gamma_m * yf_abs + rounding::Above(spread));
+  }
 }
 
 }  // namespace constraint

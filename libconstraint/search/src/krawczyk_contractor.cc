@@ -9,20 +9,14 @@
 #include <Eigen/Dense>
 
 #include "constraint/algebra/interval.h"
+#include "constraint/search/krawczyk.h"
+#include "rounding_bounds.h"
+
 namespace constraint {
 namespace {
 
-constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
-// A sum of at most 2^30 non-negative products of at most 64 factors, each rounded to
-// nearest, is within (2^30 + 64)u < 1.2e-7 of the exact one relatively: radii (which
-// only need to be upper bounds) are scaled by this margin and the smallest normal added.
-constexpr double kBoundMargin = 1 + 2e-7;
-
-// x as an upper bound of a non-negative sum computed in double.
-double Above(double x) { return x * kBoundMargin + std::numeric_limits<double>::min(); }
-
-// γ_k = k u / (1 − k u), a little above.
-double Gamma(double k) { return 1.01 * k * kUnitRoundoff / (1 - k * kUnitRoundoff); }
+using rounding::Above;
+using rounding::Gamma;
 
 // Products of x over a term's variables `vars` (s of them), with each left out in turn:
 // out[p] = Π_{q ≠ p} x[vars[q]], and the whole product returned. Prefix and suffix
@@ -42,7 +36,7 @@ double ProductsLeavingOneOut(const int* vars, int s, const double* x, double* ou
 }
 
 struct Scratch {
-  std::vector<double> f, f_err, jac, jac_rad, centre, radius, centre_mag, box_mag, normal, y;
+  std::vector<double> f, f_err, jac, jac_rad, centre, radius, centre_mag, box_mag, normal, y, shift, reach;
   Box next;
   void Resize(int m, int n) {
     const auto um = static_cast<size_t>(m), un = static_cast<size_t>(n);
@@ -50,7 +44,7 @@ struct Scratch {
     f_err.resize(um);
     jac.resize(um * un);
     jac_rad.resize(um * un);
-    for (std::vector<double>* v : {&centre, &radius, &centre_mag, &box_mag}) v->resize(un);
+    for (std::vector<double>* v : {&centre, &radius, &centre_mag, &box_mag, &shift, &reach}) v->resize(un);
     normal.resize(un * un);
     y.resize(un * um);
   }
@@ -206,32 +200,14 @@ Contraction KrawczykContractor::Contract(Box* box) const {
     y = middle.transpose();
     llt.solveInPlace(y);
     if (!y.allFinite()) return outcome;
-    const double gamma_m = Gamma(m + 2);
+    KrawczykRows(m, n, y.data(), f.data(), f_err.data(), jac.data(), jac_rad.data(), radius.data(),
+                 scratch.shift.data(), scratch.reach.data());
     double old_width = 0.0, new_width = 0.0;
     bool narrower = false;
     Box& next = scratch.next;
     next = *box;
     for (int i = 0; i < n; ++i) {
-      // (Y f(x̃))_i and its radius.
-      double yf = 0.0, yf_abs = 0.0, yf_rad = 0.0;
-      for (int q = 0; q < m; ++q) {
-        yf += y(i, q) * f[q];
-        yf_abs += std::abs(y(i, q) * f[q]);
-        yf_rad += std::abs(y(i, q)) * f_err[q];
-      }
-      // Σ_c |(I − Y J(X))_ic| r_c, with the product's own rounding.
-      double spread = 0.0;
-      for (int c = 0; c < n; ++c) {
-        double mc = i == c ? 1.0 : 0.0, m_abs = mc, m_rad = 0.0;
-        for (int q = 0; q < m; ++q) {
-          const double yq = y(i, q);
-          mc -= yq * jac[static_cast<size_t>(q * n + c)];
-          m_abs += std::abs(yq * jac[static_cast<size_t>(q * n + c)]);
-          m_rad += std::abs(yq) * jac_rad[static_cast<size_t>(q * n + c)];
-        }
-        spread += (std::abs(mc) + m_rad + gamma_m * m_abs) * radius[c];
-      }
-      const double r = Above(yf_rad + gamma_m * yf_abs + Above(spread));
+      const double yf = scratch.shift[i], r = scratch.reach[i];
       const Interval k = Interval(centre[i]) - Interval(yf) + Interval(-r, r);
       next.lo[i] = std::max(box->lo[i], k.lo());
       next.hi[i] = std::min(box->hi[i], k.hi());

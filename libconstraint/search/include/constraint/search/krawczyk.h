@@ -18,6 +18,17 @@ namespace constraint {
 /// left by elimination, a side has zero width, or a driving angle's turn splits the box.
 bool KrawczykProves(const EquationSystem& system, const Box& box);
 
+/// Krawczyk's operator in midpoint-radius form, with every rounding of double accounted
+/// for (docs/ARCHITECTURE.md, "Rounding"). Given m equations F in n variables at x̃:
+/// `f` (m values, each within `f_err` of the exact one), `jac` and `jac_rad` (m × n, row
+/// major: every derivative over the box X within jac_rad of jac), any Y (n × m, column
+/// major, as Eigen stores it) and `radius` (n: |x − x̃| ≤ radius over X). Then row i of
+/// K(X) = x̃ − Y F(x̃) + (I − Y J(X))(X − x̃) lies within reach[i] of x̃_i − shift[i], with
+/// shift = Y f in double. Both KrawczykContractor and the certificate (CertifyRoot) take
+/// their steps from it.
+void KrawczykRows(int m, int n, const double* y, const double* f, const double* f_err, const double* jac,
+                  const double* jac_rad, const double* radius, double* shift, double* reach);
+
 }  // namespace constraint
 
 #endif  // CONSTRAINT_SEARCH_KRAWCZYK_H_
