@@ -81,6 +81,37 @@ TEST(EliminationTest, SixteenSolutionsWithT1T6Eliminated) {
               static_cast<long long>(c.phases.full.summary.processed_boxes));
 }
 
+// Phase 2 settles its seeds by Krawczyk's test where it can (a seed box below σ around
+// one simple root): each settled box holds a point that closes the loop in 4×4
+// matrices, the solutions are the plain search's (above), and the settled roots' boxes
+// are their certificates.
+void ExpectSettledSeedsHoldRoots(const DhChain& chain, const Compared& c) {
+  const EquationSystem full = BuildDhSystem(chain);
+  EXPECT_GT(c.phases.full.summary.proven_boxes, 0);
+  int settled = 0;
+  for (const SolutionBox& b : c.phases.full.solution_boxes) {
+    if (!b.unique_root) continue;
+    ++settled;
+    EXPECT_TRUE(b.verified && b.refined);
+    EXPECT_TRUE(b.box.Contains(b.refined_point, 1e-12));
+    EXPECT_LT(ClosureResidual(chain, JointValues(full, b.box.far_charts, b.refined_point)), 1e-9);
+  }
+  EXPECT_GT(settled, 0);
+  EXPECT_LE(settled, c.phases.full.summary.proven_boxes);
+  EXPECT_EQ(c.eliminated.certified(), static_cast<int>(c.eliminated.solutions.size()));
+}
+
+TEST(EliminationTest, SettledSeedsHoldTheirRoots) {
+  const Problem m = testing::LoadMechanism("6r-16-solutions");
+  const Compared c = SolveBoth(m.chain, Mask({0, 5}), m.solver);
+  ExpectSameSolutions(c);
+  ExpectSettledSeedsHoldRoots(m.chain, c);
+  const Problem bad = testing::LoadMechanism("6r-bad-eg0");
+  const Compared wrist = SolveBoth(bad.chain, Mask({3, 4, 5}), bad.solver);
+  ExpectSameSolutions(wrist);
+  ExpectSettledSeedsHoldRoots(bad.chain, wrist);
+}
+
 TEST(EliminationTest, BadEg0WithTheWristEliminated) {
   const Problem m = testing::LoadMechanism("6r-bad-eg0");
   const Compared c = SolveBoth(m.chain, Mask({3, 4, 5}), m.solver);  // the wrist

@@ -15,57 +15,7 @@ namespace {
 
 constexpr double kUnit = 0x1p-53;  // the unit roundoff of double
 
-using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 20, 20>;
-using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 20, 1>;
-
-// Krawczyk's test on `box` around x for the primary equations F (ARCHITECTURE,
-// "Rounding"): K = x − Y F(x) + (I − Y J)(box − x) inside the box's interior proves
-// that F has exactly one root in it, for any Y, if J holds every derivative of F over
-// the box. F(x) and J(x) are the loops' bounded values and derivatives at x; elsewhere
-// in the box a derivative differs from J(x) by at most Σ_j ρ_j |∂²F/∂x_i∂x_j| (F is
-// affine in each variable, so a step along one axis at a time changes ∂F/∂x_i by the
-// step times ∂²F/∂x_i∂x_j somewhere in the box), bounded by the factors' norms
-// (LoopClosure::SecondDerivativeBounds). K's rows, their roundings included, from
-// KrawczykRows. About n³ operations, against the 2ⁿ corner products of Miranda's test
-// below.
-bool KrawczykHolds(const EquationSystem& system, Monomial far_charts, const std::vector<double>& x,
-                   const Box& box, const Square& precondition,
-                   const std::vector<LoopClosure::BoundedProduct>& loop_at_x,
-                   const std::vector<std::vector<LoopClosure::BoundedProduct>>& gradient) {
-  const std::vector<int>& primary = system.primary_equations();
-  const int n = system.num_variables();
-  const size_t un = static_cast<size_t>(n);
-  // ρ_j: the farther face of x_j, rounded up.
-  std::array<double, 20> reach, value, error, shift, width;
-  for (size_t j = 0; j < un; ++j) {
-    reach[j] = std::max(x[j] - box.lo[j], box.hi[j] - x[j]) * (1 + 4 * kUnit);
-  }
-  std::vector<std::vector<std::array<double, 2>>> curvature(system.loops().size());
-  std::array<double, 400> derivative, spread;  // row major, n × n
-  for (size_t r = 0; r < un; ++r) {
-    const Equation& eq = system.equations()[static_cast<size_t>(primary[r])];
-    const size_t l = static_cast<size_t>(eq.loop);
-    if (curvature[l].empty()) curvature[l] = system.loops()[l].SecondDerivativeBounds(box.lo, box.hi, far_charts);
-    const size_t part = eq.component < 4 ? 0 : 1;
-    value[r] = loop_at_x[l].value.component(eq.component);
-    error[r] = loop_at_x[l].error.component(eq.component);
-    for (size_t i = 0; i < un; ++i) {
-      const LoopClosure::BoundedProduct& d = gradient[l][i];
-      // A sum of nonnegative terms: 10⁻¹² relative covers its n + 1 roundings.
-      double s = d.error.component(eq.component);
-      for (size_t j = 0; j < un; ++j) s += reach[j] * curvature[l][i * un + j][part];
-      derivative[r * un + i] = d.value.component(eq.component);
-      spread[r * un + i] = s * (1 + 1e-12);
-    }
-  }
-  KrawczykRows(n, n, precondition.data(), value.data(), error.data(), derivative.data(), spread.data(),
-               reach.data(), shift.data(), width.data());
-  for (size_t i = 0; i < un; ++i) {
-    const Interval k = Interval(x[i]) - Interval(shift[i]) + Interval(-width[i], width[i]);
-    if (!(k.lo() > box.lo[i] && k.hi() < box.hi[i])) return false;  // NaN fails too
-  }
-  return true;
-}
+using Square = KrawczykAtPoint::Matrix;
 
 // The per-equation corner values and per-corner sums of Miranda's test, allocated once
 // per root and only if Krawczyk's test has failed.
@@ -213,51 +163,22 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     }
     return certificate;
   }
-  const std::vector<int>& primary = system.primary_equations();
-  if (static_cast<int>(primary.size()) != n || n == 0 || n > 20) return certificate;
-  // An equation that is not one component of its loop (a combination left by variable
-  // elimination) has no exact interval evaluation here: nothing is proven on it.
-  for (int j : primary) {
-    if (system.equations()[j].component < 0) return certificate;
-  }
-
-  // Per loop: its product and derivatives at x in double with bounds on their errors,
-  // for Krawczyk's test; the preconditioner only needs to be near J(x)⁻¹. Matrices of at
-  // most 20 × 20 (the limit above) live on the stack.
-  const size_t loops = system.loops().size();
-  std::vector<LoopClosure::BoundedProduct> loop_at_x(loops);
-  std::vector<std::vector<LoopClosure::BoundedProduct>> gradient(loops);
-  Square jacobian(n, n);
-  for (int r = 0; r < n; ++r) {
-    const Equation& eq = system.equations()[primary[r]];
-    if (gradient[eq.loop].empty()) {
-      system.loops()[eq.loop].EvaluateGradientBounded(x, far_charts, &loop_at_x[eq.loop], &gradient[eq.loop]);
-    }
-    for (int i = 0; i < n; ++i) {
-      jacobian(r, i) = gradient[eq.loop][static_cast<size_t>(i)].value.component(eq.component);
-    }
-  }
-  const Eigen::PartialPivLU<Square> lu(jacobian);
-  if (!(lu.rcond() >= 1e-15)) return certificate;  // singular or nearly so (NaN too)
-  const Square precondition = lu.inverse();
-  if (!precondition.allFinite()) return certificate;
-  const Square magnitude_of_precondition = precondition.cwiseAbs();
+  // F(x), J(x) and the preconditioner A ≈ J(x)⁻¹, once for every radius below.
+  const std::optional<KrawczykAtPoint> at_x = KrawczykAtPoint::At(system, far_charts, x);
+  if (!at_x) return certificate;
 
   // The first radius tried: G_i at x itself, evaluated as below, lies within a bound
   // that the values on x_i's faces, about ±radius (1 + |x_i|) away, must clear; smaller
   // radii (below its magnitude) would fail and are skipped.
   double first_radius = 1e-12;
-  {
-    Column value(n), error(n);
+  for (int i = 0; i < n; ++i) {
+    double magnitude = 0.0, sum = 0.0;
     for (int r = 0; r < n; ++r) {
-      const Equation& eq = system.equations()[primary[r]];
-      value[r] = loop_at_x[eq.loop].value.component(eq.component);
-      error[r] = loop_at_x[eq.loop].error.component(eq.component);
+      sum += at_x->precondition()(i, r) * at_x->value(r);
+      magnitude += at_x->magnitude_of_precondition()(i, r) * at_x->error(r);
     }
-    const Column magnitude = (precondition * value).cwiseAbs() + magnitude_of_precondition * error;
-    for (int i = 0; i < n; ++i) {
-      while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < magnitude[i]) first_radius *= 10;
-    }
+    magnitude += std::abs(sum);
+    while (first_radius < 1e-5 && first_radius * (1 + std::abs(x[i])) < magnitude) first_radius *= 10;
   }
   MirandaScratch scratch;
   for (double radius = first_radius; radius <= 1e-4; radius *= 10) {
@@ -271,9 +192,9 @@ Certificate CertifyRoot(const EquationSystem& system, Monomial far_charts,
     }
     // Krawczyk's test first: about a tenth of Miranda's cost, and it holds for regular
     // roots; Miranda's, on the corners, where the spread bound is too coarse.
-    certificate.unique = KrawczykHolds(system, far_charts, x, box, precondition, loop_at_x, gradient);
-    if (certificate.unique ||
-        MirandaHolds(system, far_charts, box, precondition, magnitude_of_precondition, &scratch)) {
+    certificate.unique = at_x->Holds(box);
+    if (certificate.unique || MirandaHolds(system, far_charts, box, at_x->precondition(),
+                                           at_x->magnitude_of_precondition(), &scratch)) {
       certificate.proven = true;
       certificate.box = std::move(box);
       return certificate;

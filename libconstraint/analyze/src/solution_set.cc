@@ -52,6 +52,15 @@ bool InRanges(const EquationSystem& system, const std::vector<double>& values) {
   return true;
 }
 
+// Every side of `box` within 10⁻¹¹ (1 + |x_i|) of x_i.
+bool TightAround(const Box& box, const std::vector<double>& x) {
+  for (int i = 0; i < box.size(); ++i) {
+    const double reach = 1e-11 * (1 + std::abs(x[i]));
+    if (x[i] - box.lo[i] > reach || box.hi[i] - x[i] > reach) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int SolutionSet::certified() const {
@@ -119,7 +128,7 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
   for (const SolutionBox& b : search.solution_boxes) {
     JointBox joint = ToJointBox(system, b.box);
     joint.verified = b.verified;
-    joint.certified = b.miranda;
+    joint.certified = b.miranda || b.unique_root;
     set.boxes.push_back(std::move(joint));
   }
   if (search.solution_boxes.empty()) return set;
@@ -180,6 +189,7 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     std::vector<double> values;
     double residual;
     int boxes;
+    const Box* proof;  // the box in which the search proved this one root (unique_root)
   };
   // Isolated solutions are listed whatever the rest of the set is: each cluster is
   // judged by its own dimension, so neither a curve beside them nor one singular root
@@ -194,7 +204,8 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
       found = true;
       if (set.components[k].dimension > 0) continue;  // a motion: its points are not solutions
       Refined r{b.refined_point, b.box.far_charts,
-                JointValues(system, b.box.far_charts, b.refined_point), b.refined_residual, 1};
+                JointValues(system, b.box.far_charts, b.refined_point), b.refined_residual, 1,
+                b.unique_root ? &b.box : nullptr};
       if (!InRanges(system, r.values)) continue;
       auto same = std::find_if(distinct.begin(), distinct.end(), [&](const Refined& d) {
         return SameSolution(system, d.values, r.values, options.duplicate_tolerance);
@@ -214,7 +225,18 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     solution.values = r.values;
     solution.equation_residual = r.residual;
     solution.boxes = r.boxes;
-    const Certificate certificate = CertifyRoot(system, r.far_charts, r.x);
+    // A root the search proved (a phase-2 seed settled by Krawczyk's test) needs no
+    // second proof when its box is as tight as CertifyRoot's first ones; a wider proof
+    // box (from a near-singular root) is kept only if CertifyRoot proves nothing
+    // tighter, since a root on a range's end is certified only by a box that stays
+    // within the range's rounding slack.
+    Certificate certificate;
+    if (r.proof && TightAround(*r.proof, r.x)) {
+      certificate = {.proven = true, .box = *r.proof, .unique = true};
+    } else {
+      certificate = CertifyRoot(system, r.far_charts, r.x);
+      if (!certificate.proven && r.proof) certificate = {.proven = true, .box = *r.proof, .unique = true};
+    }
     if (certificate.proven) {
       solution.certified_box = ToJointBox(system, certificate.box);
       solution.certified_box.verified = solution.certified_box.certified = true;

@@ -22,7 +22,8 @@ json StatsJson(const SolverSummary& s) {
   return {{"processed_boxes", s.processed_boxes}, {"box_reductions", s.box_reductions},
           {"bisections", s.bisections},           {"empty_boxes", s.empty_boxes},
           {"solution_boxes", s.solution_boxes},   {"verified_boxes", s.verified_boxes},
-          {"initial_boxes", s.initial_boxes},     {"time_s", s.time_s},
+          {"initial_boxes", s.initial_boxes},     {"proven_boxes", s.proven_boxes},
+          {"time_s", s.time_s},
           {"complete", s.complete()}};
 }
 

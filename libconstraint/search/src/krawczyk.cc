@@ -1,5 +1,6 @@
 #include "constraint/search/krawczyk.h"
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <vector>
@@ -175,6 +176,111 @@ void KrawczykRows(int m, int n, const double* y, const double* f, const double* 
     shift[i] = yf;
     reach[i] = rounding::Above(yf_rad + gamma_m * yf_abs + rounding::Above(spread));
   }
+}
+
+std::optional<KrawczykAtPoint> KrawczykAtPoint::At(const EquationSystem& system, Monomial far_charts,
+                                                   std::vector<double> x) {
+  const int n = system.num_variables();
+  const std::vector<int>& primary = system.primary_equations();
+  if (!system.couplings().empty() || static_cast<int>(primary.size()) != n || n == 0 || n > 20 ||
+      static_cast<int>(x.size()) != n) {
+    return std::nullopt;
+  }
+  // An equation that is not one component of its loop (a combination left by variable
+  // elimination) has no bounded evaluation here: nothing is proven on it.
+  for (int j : primary) {
+    if (system.equations()[static_cast<size_t>(j)].component < 0) return std::nullopt;
+  }
+  KrawczykAtPoint k;
+  k.system_ = &system;
+  k.far_charts_ = far_charts;
+  k.x_ = std::move(x);
+  const size_t loops = system.loops().size();
+  k.loop_at_x_.resize(loops);
+  k.gradient_.resize(loops);
+  Matrix jacobian(n, n);
+  for (int r = 0; r < n; ++r) {
+    const Equation& eq = system.equations()[static_cast<size_t>(primary[r])];
+    const size_t l = static_cast<size_t>(eq.loop);
+    if (k.gradient_[l].empty()) {
+      system.loops()[l].EvaluateGradientBounded(k.x_, far_charts, &k.loop_at_x_[l], &k.gradient_[l]);
+    }
+    for (int i = 0; i < n; ++i) jacobian(r, i) = k.gradient_[l][static_cast<size_t>(i)].value.component(eq.component);
+  }
+  const Eigen::PartialPivLU<Matrix> lu(jacobian);
+  if (!(lu.rcond() >= 1e-15)) return std::nullopt;  // singular or nearly so (NaN too)
+  k.precondition_ = lu.inverse();
+  if (!k.precondition_.allFinite()) return std::nullopt;
+  k.magnitude_ = k.precondition_.cwiseAbs();
+  return k;
+}
+
+double KrawczykAtPoint::value(int r) const {
+  const Equation& eq = system_->equations()[static_cast<size_t>(system_->primary_equations()[static_cast<size_t>(r)])];
+  return loop_at_x_[static_cast<size_t>(eq.loop)].value.component(eq.component);
+}
+
+double KrawczykAtPoint::error(int r) const {
+  const Equation& eq = system_->equations()[static_cast<size_t>(system_->primary_equations()[static_cast<size_t>(r)])];
+  return loop_at_x_[static_cast<size_t>(eq.loop)].error.component(eq.component);
+}
+
+std::vector<double> KrawczykAtPoint::NewtonPoint() const {
+  const int n = static_cast<int>(x_.size());
+  std::vector<double> next = x_;
+  for (int i = 0; i < n; ++i) {
+    for (int r = 0; r < n; ++r) next[static_cast<size_t>(i)] -= precondition_(i, r) * value(r);
+  }
+  return next;
+}
+
+// F(x) and J(x) are the loops' bounded values and derivatives at x; elsewhere in the box
+// a derivative differs from J(x) by at most Σ_j ρ_j |∂²F/∂x_i∂x_j| (F is affine in each
+// variable, so a step along one axis at a time changes ∂F/∂x_i by the step times
+// ∂²F/∂x_i∂x_j somewhere in the box), bounded by the factors' norms. K's rows, their
+// roundings included, from KrawczykRows.
+bool KrawczykAtPoint::Holds(const Box& box, Box* image) const {
+  const EquationSystem& system = *system_;
+  const std::vector<int>& primary = system.primary_equations();
+  const int n = system.num_variables();
+  const size_t un = static_cast<size_t>(n);
+  if (box.size() != n || box.far_charts != far_charts_) return false;
+  // ρ_j: the farther face of x_j, rounded up.
+  std::array<double, 20> reach, value, error, shift, width;
+  for (size_t j = 0; j < un; ++j) {
+    reach[j] = std::max(x_[j] - box.lo[j], box.hi[j] - x_[j]) * (1 + 4 * rounding::kUnitRoundoff);
+  }
+  std::vector<std::vector<std::array<double, 2>>> curvature(system.loops().size());
+  std::array<double, 400> derivative, spread;  // row major, n × n
+  for (size_t r = 0; r < un; ++r) {
+    const Equation& eq = system.equations()[static_cast<size_t>(primary[r])];
+    const size_t l = static_cast<size_t>(eq.loop);
+    if (curvature[l].empty()) curvature[l] = system.loops()[l].SecondDerivativeBounds(box.lo, box.hi, far_charts_);
+    const size_t part = eq.component < 4 ? 0 : 1;
+    value[r] = loop_at_x_[l].value.component(eq.component);
+    error[r] = loop_at_x_[l].error.component(eq.component);
+    for (size_t i = 0; i < un; ++i) {
+      const LoopClosure::BoundedProduct& d = gradient_[l][i];
+      // A sum of nonnegative terms: 10⁻¹² relative covers its n + 1 roundings.
+      double s = d.error.component(eq.component);
+      for (size_t j = 0; j < un; ++j) s += reach[j] * curvature[l][i * un + j][part];
+      derivative[r * un + i] = d.value.component(eq.component);
+      spread[r * un + i] = s * (1 + 1e-12);
+    }
+  }
+  KrawczykRows(n, n, precondition_.data(), value.data(), error.data(), derivative.data(), spread.data(),
+               reach.data(), shift.data(), width.data());
+  if (image) {
+    image->far_charts = box.far_charts;
+    image->lo.resize(un);
+    image->hi.resize(un);
+  }
+  for (size_t i = 0; i < un; ++i) {
+    const Interval k = Interval(x_[i]) - Interval(shift[i]) + Interval(-width[i], width[i]);
+    if (!(k.lo() > box.lo[i] && k.hi() < box.hi[i])) return false;  // NaN fails too
+    if (image) image->lo[i] = k.lo(), image->hi[i] = k.hi();
+  }
+  return true;
 }
 
 }  // namespace constraint

@@ -28,6 +28,7 @@ void SolverSummary::AddCounts(const SolverSummary& other) {
   solution_boxes += other.solution_boxes;
   verified_boxes += other.verified_boxes;
   initial_boxes += other.initial_boxes;
+  proven_boxes += other.proven_boxes;
 }
 
 std::string SolverSummary::BriefReport() const {
@@ -47,9 +48,10 @@ std::string SolverSummary::FullReport() const {
       "Empty boxes        {:>12}\n"
       "Solution boxes     {:>12}\n"
       "Verified boxes     {:>12}\n"
+      "Proven seeds       {:>12}\n"
       "Time [s]           {:>12.6f}\n",
       TerminationName(termination), processed_boxes, box_reductions, bisections, empty_boxes,
-      solution_boxes, verified_boxes, time_s);
+      solution_boxes, verified_boxes, proven_boxes, time_s);
 }
 
 }  // namespace constraint

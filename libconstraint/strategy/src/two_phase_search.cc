@@ -7,6 +7,7 @@
 
 #include "constraint/algebra/interval.h"
 #include "constraint/algebra/rotation_triple.h"
+#include "constraint/search/krawczyk.h"
 #include "constraint/search/krawczyk_contractor.h"
 #include "constraint/system/angle_chart.h"
 
@@ -260,6 +261,130 @@ std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::ve
   return kept;
 }
 
+// Phase-2 boxes that Krawczyk's test settles without a search. A box R below σ (a
+// narrowed phase-1 seed with its eliminated variables recovered) usually holds one
+// simple root: Newton from its centre in double, and Krawczyk's test (KrawczykAtPoint)
+// at the limit x on B, R widened around x. A proof says B, so R, holds at most one
+// root, which lies in K(B): R becomes a verified solution box K(B), or is empty if K(B)
+// misses it. Newton failing, or the test, leaves R to the search; so do wider boxes,
+// where the test would fail on its coarse second-derivative bounds.
+struct Settled {
+  std::vector<SolutionBox> solutions;
+  SolverSummary counts;
+};
+
+std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r, bool* empty) {
+  constexpr int kIterations = 8;
+  const int n = full.num_variables();
+  const double width = r.MaxWidth();
+  const std::vector<double> centre = r.Center();
+  std::optional<KrawczykAtPoint> at = KrawczykAtPoint::At(full, r.far_charts, centre);
+  std::vector<double> refined;
+  for (int k = 0; k < kIterations && at; ++k) {
+    std::vector<double> next = at->NewtonPoint();
+    double step = 0.0, scale = 1.0, away = 0.0;
+    for (int i = 0; i < n; ++i) {
+      step = std::max(step, std::abs(next[i] - at->x()[i]));
+      scale = std::max(scale, 1 + std::abs(next[i]));
+      away = std::max(away, std::abs(next[i] - centre[i]));
+    }
+    if (!(away <= 8 * width + 1e-9)) return std::nullopt;  // a root elsewhere says nothing of R
+    // Converged: the test below is made at x, which Newton's step barely moves (the
+    // NewtonSolve tolerance), and the step's end is the refined point.
+    if (step <= 1e-13 * scale) {
+      refined = std::move(next);
+      break;
+    }
+    at = KrawczykAtPoint::At(full, r.far_charts, std::move(next));
+  }
+  if (!at || refined.empty()) return std::nullopt;
+  const std::vector<double>& x = at->x();
+  Box b = r;
+  for (int i = 0; i < n; ++i) {
+    const double margin = 0.5 * (r.hi[i] - r.lo[i]) + 1e-12 * (1 + std::abs(x[i]));
+    b.lo[i] = std::min(r.lo[i], x[i]) - margin;
+    b.hi[i] = std::max(r.hi[i], x[i]) + margin;
+  }
+  SolutionBox s;
+  if (!at->Holds(b, &s.box)) return std::nullopt;
+  for (int i = 0; i < n; ++i) {
+    if (s.box.hi[i] < r.lo[i] || s.box.lo[i] > r.hi[i]) {
+      *empty = true;
+      return std::nullopt;
+    }
+  }
+  // K(B) shrinks with B's radius squared: from a wide seed it may be too wide to tell
+  // a root at a range's end from one past it. The boxes the certificate would try first
+  // (CertifyRoot) then give a tighter bound; the root they hold is B's one. (The
+  // analysis certifies again where both fail, near singular roots.)
+  double widest = 0.0;
+  for (int i = 0; i < n; ++i) widest = std::max(widest, (s.box.hi[i] - s.box.lo[i]) / (1 + std::abs(x[i])));
+  if (widest > 2e-12) {
+    for (double radius : {1e-12, 1e-11}) {
+      Box tight = r;
+      for (int i = 0; i < n; ++i) {
+        tight.lo[i] = x[i] - radius * (1 + std::abs(x[i]));
+        tight.hi[i] = x[i] + radius * (1 + std::abs(x[i]));
+      }
+      if (at->Holds(tight)) {
+        s.box = std::move(tight);
+        break;
+      }
+    }
+  }
+  s.verified = s.unique_root = s.refined = true;
+  s.refined_point = std::move(refined);
+  s.jacobian_rank = n;
+  for (int j = 0; j < n; ++j) s.refined_residual = std::max(s.refined_residual, std::abs(at->value(j)));
+  return s;
+}
+
+// The boxes of `roots` that ProveOneRoot settles go to `settled`; the others are returned.
+std::vector<Box> SettleByProof(const EquationSystem& full, std::vector<Box> roots, double sigma, Settled* settled) {
+  std::vector<Box> rest;
+  for (Box& r : roots) {
+    bool empty = false;
+    std::optional<SolutionBox> s;
+    if (r.MaxWidth() < sigma) s = ProveOneRoot(full, r, &empty);
+    if (!s && !empty) {
+      rest.push_back(std::move(r));
+      continue;
+    }
+    ++settled->counts.processed_boxes;
+    ++settled->counts.proven_boxes;
+    if (empty) {
+      ++settled->counts.empty_boxes;
+      continue;
+    }
+    ++settled->counts.solution_boxes;
+    ++settled->counts.verified_boxes;
+    settled->solutions.push_back(std::move(*s));
+  }
+  return rest;
+}
+
+// The search on the boxes ProveOneRoot left, with the settled ones added to its result.
+SearchResult SolveUnsettled(const EquationSystem& full, std::vector<Box> roots, const SolverOptions& options,
+                            const Pruner* pruner) {
+  const auto start = std::chrono::steady_clock::now();
+  Settled settled;
+  std::vector<Box> rest = SettleByProof(full, std::move(roots), options.sigma, &settled);
+  SearchResult result;
+  if (rest.empty()) {  // nothing left to search (a search on no boxes would still lay out its tables)
+    result.summary.termination = Termination::kComplete;
+    result.summary.resolved_share = 1.0;
+  } else {
+    SolverOptions searched = options;
+    searched.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
+    result = SolveFrom(full, rest, searched, pruner);
+  }
+  settled.counts.initial_boxes = settled.counts.processed_boxes;
+  result.summary.AddCounts(settled.counts);
+  result.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (SolutionBox& s : settled.solutions) result.solution_boxes.push_back(std::move(s));
+  return result;
+}
+
 // A cancel or the time limit: the searches left would stop at their first box.
 bool Ended(const SolverSummary& s) {
   return s.termination == Termination::kCancelled || s.termination == Termination::kTimeLimit;
@@ -341,7 +466,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     }
     SolverOptions one = options;
     one.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
-    result.full = SolveFrom(full, roots, one, pruner);
+    result.full = SolveUnsettled(full, std::move(roots), one, pruner);
     if (result.full.summary.termination == Termination::kTimeLimit) {
       result.full.summary.message = TimeLimitMessage(options.time_limit_s);
     }
@@ -419,7 +544,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   if (!ended) {
     SolverOptions last_options = options;
     stage(&last_options);
-    last = SolveFrom(full, combined, last_options, pruner);
+    last = SolveUnsettled(full, std::move(combined), last_options, pruner);
     stats.AddCounts(last.summary);
     if (!last.summary.complete()) {
       stats.termination = last.summary.termination;

@@ -29,6 +29,9 @@ struct SolverSummary {
   std::int64_t solution_boxes = 0;   ///< Boxes smaller than σ.
   std::int64_t verified_boxes = 0;   ///< Solution boxes passing Miranda's test or Newton's.
   std::int64_t initial_boxes = 0;    ///< Chart combinations times range pieces.
+  /// Phase-2 boxes settled by Krawczyk's test without a search (two-phase search): each
+  /// is counted as processed, and as a verified solution box or an empty one.
+  std::int64_t proven_boxes = 0;
   /// Share of the root boxes' volume (in chart coordinates) removed as empty or reduced
   /// to solution boxes: 1 when complete; stopped by a limit or a cancel, how far the
   /// search got.

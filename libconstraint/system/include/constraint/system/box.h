@@ -31,6 +31,10 @@ struct SolutionBox {
   std::vector<double> refined_point;
   int jacobian_rank = 0;  ///< At refined_point.
   double refined_residual = 0.0;
+  /// Krawczyk's test proved that this box holds exactly one root of the primary
+  /// equations, near refined_point (a phase-2 seed settled without a search): the
+  /// analysis takes it as the root's certificate.
+  bool unique_root = false;
 };
 
 }  // namespace constraint
