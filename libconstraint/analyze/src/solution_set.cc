@@ -52,15 +52,6 @@ bool InRanges(const EquationSystem& system, const std::vector<double>& values) {
   return true;
 }
 
-// Every side of `box` within 10⁻¹¹ (1 + |x_i|) of x_i.
-bool TightAround(const Box& box, const std::vector<double>& x) {
-  for (int i = 0; i < box.size(); ++i) {
-    const double reach = 1e-11 * (1 + std::abs(x[i]));
-    if (x[i] - box.lo[i] > reach || box.hi[i] - x[i] > reach) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 int SolutionSet::certified() const {
@@ -225,18 +216,10 @@ SolutionSet AnalyzeSolutions(const EquationSystem& system, const SearchResult& s
     solution.values = r.values;
     solution.equation_residual = r.residual;
     solution.boxes = r.boxes;
-    // A root the search proved (a phase-2 seed settled by Krawczyk's test) needs no
-    // second proof when its box is as tight as CertifyRoot's first ones; a wider proof
-    // box (from a near-singular root) is kept only if CertifyRoot proves nothing
-    // tighter, since a root on a range's end is certified only by a box that stays
-    // within the range's rounding slack.
-    Certificate certificate;
-    if (r.proof && TightAround(*r.proof, r.x)) {
-      certificate = {.proven = true, .box = *r.proof, .unique = true};
-    } else {
-      certificate = CertifyRoot(system, r.far_charts, r.x);
-      if (!certificate.proven && r.proof) certificate = {.proven = true, .box = *r.proof, .unique = true};
-    }
+    // A root the search proved (a phase-2 box settled by Krawczyk's test, in a box as
+    // tight as CertifyRoot's) needs no second proof.
+    const Certificate certificate = r.proof ? Certificate{.proven = true, .box = *r.proof, .unique = true}
+                                            : CertifyRoot(system, r.far_charts, r.x);
     if (certificate.proven) {
       solution.certified_box = ToJointBox(system, certificate.box);
       solution.certified_box.verified = solution.certified_box.certified = true;

@@ -151,7 +151,7 @@ void KrawczykContractor::EvaluateRow(const ChartEquation& e, int n, const double
 // call this again (3 % of a PUMA target's instructions).
 constexpr double kKeptShrink = 15.0 / 16.0;
 
-Contraction KrawczykContractor::Contract(Box* box) const {
+Contraction KrawczykContractor::Contract(Box* box, double enough) const {
   const int n = system_.num_variables();
   const int m = system_.num_equations();
   if (n == 0 || n > kMaxVariables || m < n || box->size() != n) return Contraction::kUnchanged;
@@ -219,7 +219,7 @@ Contraction KrawczykContractor::Contract(Box* box) const {
     if (!narrower) return outcome;
     std::swap(*box, next);
     outcome = Contraction::kNarrowed;
-    if (new_width > 0.5 * old_width) return outcome;
+    if (new_width > 0.5 * old_width || new_width <= enough) return outcome;
   }
   return outcome;
 }

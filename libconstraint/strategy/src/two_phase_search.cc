@@ -245,7 +245,16 @@ std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::ve
   const KrawczykContractor contractor(reduced);
   for (const SolutionBox& s : boxes) {
     Box box = s.box;
-    const Contraction c = contractor.Contract(&box);
+    // Newton and Krawczyk's test in phase 2 (SolveUnsettled) take a box from here on:
+    // the passes beyond 10⁻⁵ σ, towards the rounding floor, buy nothing (wider seeds
+    // cost phase 2 more Newton steps than the passes save), and a box the search's own
+    // contraction left that narrow needs none.
+    const double enough = sigma * 1e-5;
+    if (box.MaxWidth() <= enough) {
+      AddJoined(std::move(box), &narrowed);
+      continue;
+    }
+    const Contraction c = contractor.Contract(&box, enough);
     if (c == Contraction::kEmpty) continue;
     if (c == Contraction::kUnchanged || !(box.MaxWidth() <= sigma / 8)) {
       kept.push_back(std::move(box));
@@ -299,9 +308,11 @@ std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r
   }
   if (!at || refined.empty()) return std::nullopt;
   const std::vector<double>& x = at->x();
+  // B holds the tight box tried below, so that the root proven there is B's one.
+  constexpr double kTight = 1e-11;  // relative radius
   Box b = r;
   for (int i = 0; i < n; ++i) {
-    const double margin = 0.5 * (r.hi[i] - r.lo[i]) + 1e-12 * (1 + std::abs(x[i]));
+    const double margin = 0.5 * (r.hi[i] - r.lo[i]) + 2 * kTight * (1 + std::abs(x[i]));
     b.lo[i] = std::min(r.lo[i], x[i]) - margin;
     b.hi[i] = std::max(r.hi[i], x[i]) + margin;
   }
@@ -313,26 +324,26 @@ std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r
       return std::nullopt;
     }
   }
-  // K(B) shrinks with B's radius squared: from a wide seed it may be too wide to tell
-  // a root at a range's end from one past it. The boxes the certificate would try first
-  // (CertifyRoot) then give a tighter bound; the root they hold is B's one. (The
-  // analysis certifies again where both fail, near singular roots.)
-  double widest = 0.0;
-  for (int i = 0; i < n; ++i) widest = std::max(widest, (s.box.hi[i] - s.box.lo[i]) / (1 + std::abs(x[i])));
-  if (widest > 2e-12) {
-    for (double radius : {1e-12, 1e-11}) {
-      Box tight = r;
-      for (int i = 0; i < n; ++i) {
-        tight.lo[i] = x[i] - radius * (1 + std::abs(x[i]));
-        tight.hi[i] = x[i] + radius * (1 + std::abs(x[i]));
-      }
-      if (at->Holds(tight)) {
-        s.box = std::move(tight);
-        break;
-      }
-    }
+  // K(B) is the root's certificate when it is as tight as CertifyRoot's boxes (a root
+  // on a range's end is certified only by a box within the range's rounding slack). Its
+  // width grows with B's radius squared: from a wider seed the box of that radius around
+  // x is tried instead, and if Krawczyk's test fails there too (near-singular roots) the
+  // certificate is left to the analysis (CertifyRoot, with Miranda's test).
+  bool tight = true;
+  for (int i = 0; i < n; ++i) {
+    const double reach = kTight * (1 + std::abs(x[i]));
+    tight = tight && x[i] - s.box.lo[i] <= reach && s.box.hi[i] - x[i] <= reach;
   }
-  s.verified = s.unique_root = s.refined = true;
+  if (!tight) {
+    Box around = r;
+    for (int i = 0; i < n; ++i) {
+      around.lo[i] = x[i] - kTight * (1 + std::abs(x[i]));
+      around.hi[i] = x[i] + kTight * (1 + std::abs(x[i]));
+    }
+    if (at->Holds(around)) s.box = std::move(around), tight = true;
+  }
+  s.unique_root = tight;
+  s.verified = s.refined = true;
   s.refined_point = std::move(refined);
   s.jacobian_rank = n;
   for (int j = 0; j < n; ++j) s.refined_residual = std::max(s.refined_residual, std::abs(at->value(j)));

@@ -41,8 +41,9 @@ class KrawczykContractor final : public Contractor {
   explicit KrawczykContractor(const EquationSystem& system,
                               double width = std::numeric_limits<double>::infinity());
 
-  /// Narrows `box` to X ∩ K(X), repeatedly while a pass at least halves it.
-  Contraction Contract(Box* box) const;
+  /// Narrows `box` to X ∩ K(X), repeatedly while a pass at least halves it and until
+  /// every side is at most `enough` (0: as far as it goes).
+  Contraction Contract(Box* box, double enough = 0.0) const;
   using Contractor::Contract;
   Monomial variables() const override { return variables_; }
   std::string name() const override { return "krawczyk"; }

@@ -32,8 +32,8 @@ struct SolutionBox {
   int jacobian_rank = 0;  ///< At refined_point.
   double refined_residual = 0.0;
   /// Krawczyk's test proved that this box holds exactly one root of the primary
-  /// equations, near refined_point (a phase-2 seed settled without a search): the
-  /// analysis takes it as the root's certificate.
+  /// equations, near refined_point, and the box is within 10⁻¹¹ (1 + |x|) of it (a
+  /// phase-2 box settled without a search): the analysis takes it as the certificate.
   bool unique_root = false;
 };
 
