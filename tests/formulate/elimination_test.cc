@@ -188,6 +188,39 @@ TEST(EliminationTest, RandomWristsFromTheirClosedFormAgreeWithEveryChart) {
   }
 }
 
+// Wrist angles at 0 and π, where one chart's coordinate t = s/(1 + c) or t′ = −s/(1 − c)
+// is unbounded: the closed form still keeps each root to the chart that holds it (a
+// piece of |t| ≤ 1 holds only one sign of cos θ), so every phase-2 box is settled by
+// Krawczyk's test and none is searched over a whole chart. PUMA 560 at its "qn"
+// posture and random wrists, against phase 2 over every chart combination.
+TEST(EliminationTest, WristAnglesAtZeroAndPiStayInTheirCharts) {
+  const Problem puma = testing::LoadMechanism("puma560-ik");
+  std::vector<std::pair<DhChain, std::vector<double>>> arms = {
+      {puma.chain, {0, M_PI / 4, M_PI, 0, M_PI / 4, 0}}};
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(-1, 1), twist(0.2, 2.9);
+  for (int trial = 0; trial < 4; ++trial) {
+    DhChain chain;
+    for (int i = 0; i < 3; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    chain.links.push_back(DhLink::Revolute(u(rng), twist(rng), 0.0));
+    chain.links.push_back(DhLink::Revolute(0.0, twist(rng), 0.0));
+    chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    const double special[] = {0.0, M_PI, -M_PI / 2, M_PI / 2};
+    arms.push_back({chain, {3 * u(rng), 3 * u(rng), 3 * u(rng), special[trial], 1.0 + 0.5 * u(rng), special[3 - trial]}});
+  }
+  for (auto& [chain, q] : arms) {
+    SCOPED_TRACE(::testing::PrintToString(q));
+    chain.target = ForwardKinematics(chain, q);
+    ExpectClosedFormAgreesWithEveryChart(chain, Mask({3, 4, 5}), q);
+    const EquationSystem full = BuildDhSystem(chain);
+    StatusOr<EliminatedSystem> e = EliminateVariables(full, 0, Mask({3, 4, 5}));
+    ASSERT_TRUE(e.ok());
+    const TwoPhaseResult phases = SolveTwoPhase(full, *e, SolverOptions{});
+    EXPECT_GT(phases.full.summary.proven_boxes, 0);
+    EXPECT_EQ(phases.full.summary.processed_boxes, phases.full.summary.proven_boxes);
+  }
+}
+
 // Arms with three parallel axes (θ2, θ3, θ4 with α₂ = α₃ = 0, as UR5's), likewise
 // (without the plain search, which takes seconds on them).
 TEST(EliminationTest, RandomParallelTriplesFromTheirClosedFormAgreeWithEveryChart) {

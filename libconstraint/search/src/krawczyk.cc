@@ -43,6 +43,18 @@ Interval SideValues(const CouplingEquation& e, bool side_a, const std::vector<Va
   return {(Interval(lo) * Interval(s)).lo(), (Interval(hi) * Interval(s)).hi()};
 }
 
+// J⁻¹ unless J is singular or nearly so (rcond below 10⁻¹⁵, or NaN), on a fixed-size
+// matrix where there is one (a 6R loop's 6 × 6, a wrist's reduced 3 × 3): the
+// dynamic-size LU and its condition estimate cost several times more.
+template <int N>
+bool Invert(const KrawczykAtPoint::Matrix& j, KrawczykAtPoint::Matrix* inverse) {
+  using Fixed = Eigen::Matrix<double, N, N, 0, N == Eigen::Dynamic ? 20 : N, N == Eigen::Dynamic ? 20 : N>;
+  const Eigen::PartialPivLU<Fixed> lu{Fixed(j)};
+  if (!(lu.rcond() >= 1e-15)) return false;
+  *inverse = lu.inverse();
+  return true;
+}
+
 }  // namespace
 
 bool KrawczykProves(const EquationSystem& system, const Box& box) {
@@ -207,10 +219,10 @@ std::optional<KrawczykAtPoint> KrawczykAtPoint::At(const EquationSystem& system,
     }
     for (int i = 0; i < n; ++i) jacobian(r, i) = k.gradient_[l][static_cast<size_t>(i)].value.component(eq.component);
   }
-  const Eigen::PartialPivLU<Matrix> lu(jacobian);
-  if (!(lu.rcond() >= 1e-15)) return std::nullopt;  // singular or nearly so (NaN too)
-  k.precondition_ = lu.inverse();
-  if (!k.precondition_.allFinite()) return std::nullopt;
+  const bool inverted = n == 6   ? Invert<6>(jacobian, &k.precondition_)
+                        : n == 3 ? Invert<3>(jacobian, &k.precondition_)
+                                 : Invert<Eigen::Dynamic>(jacobian, &k.precondition_);
+  if (!inverted || !k.precondition_.allFinite()) return std::nullopt;
   k.magnitude_ = k.precondition_.cwiseAbs();
   return k;
 }

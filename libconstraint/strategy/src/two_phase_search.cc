@@ -126,6 +126,16 @@ std::optional<Interval> ChartCoordinate(const AngleEnclosure& e, bool far) {
   return far ? -(e.sin / den) : e.sin / den;
 }
 
+// Whether an angle of enclosure e can lie in piece p at all: a piece within |t| ≤ 1 of
+// the near chart holds only angles with cos θ = (1 − t²)/(1 + t²) ≥ 0, one of the far
+// chart only cos θ ≤ 0. This decides also where the chart coordinate is unbounded (a
+// root near θ = 0 in the far chart, whose denominator 1 − cos θ may vanish). The margin
+// covers pieces rounded outward past |t| = 1.
+bool MayLieIn(const AngleEnclosure& e, const Piece& p) {
+  if (e.free || std::max(std::abs(p.lo), std::abs(p.hi)) > 1 + 1e-12) return true;
+  return p.far ? !(e.cos.lo() > 1e-11) : !(e.cos.hi() < -1e-11);
+}
+
 bool Intersect(const Box& a, const Box& b) {
   if (a.far_charts != b.far_charts) return false;
   for (int i = 0; i < a.size(); ++i) {
@@ -188,6 +198,7 @@ void AppendWristRoots(const EquationSystem& full, const Box& base, const TripleR
     std::array<std::vector<Piece>, 3> allowed;
     for (int k = 0; k < 3; ++k) {
       for (const Piece& p : pieces[k]) {
+        if (!MayLieIn(root[k], p)) continue;
         if (const std::optional<Piece> n = Narrowed(p, ChartCoordinate(root[k], p.far))) allowed[k].push_back(*n);
       }
     }
@@ -284,6 +295,11 @@ struct Settled {
 
 std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r, bool* empty) {
   constexpr int kIterations = 8;
+  // A Newton step this small (relative) leaves an error of about its square times the
+  // root's curvature: its end is the refined point, and Krawczyk's test is made where
+  // it began (any point of the box will do).
+  constexpr double kConverged = 1e-8;
+  constexpr double kTight = 1e-11;  // the certificate's radius, relative
   const int n = full.num_variables();
   const double width = r.MaxWidth();
   const std::vector<double> centre = r.Center();
@@ -298,23 +314,22 @@ std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r
       away = std::max(away, std::abs(next[i] - centre[i]));
     }
     if (!(away <= 8 * width + 1e-9)) return std::nullopt;  // a root elsewhere says nothing of R
-    // Converged: the test below is made at x, which Newton's step barely moves (the
-    // NewtonSolve tolerance), and the step's end is the refined point.
-    if (step <= 1e-13 * scale) {
+    if (step <= kConverged * scale) {
       refined = std::move(next);
       break;
     }
     at = KrawczykAtPoint::At(full, r.far_charts, std::move(next));
   }
   if (!at || refined.empty()) return std::nullopt;
+  // B: R, x and the refined point, widened by half R's width and twice the tight
+  // radius, so that the tight box tried below lies inside it and the root proven there
+  // is B's one.
   const std::vector<double>& x = at->x();
-  // B holds the tight box tried below, so that the root proven there is B's one.
-  constexpr double kTight = 1e-11;  // relative radius
   Box b = r;
   for (int i = 0; i < n; ++i) {
-    const double margin = 0.5 * (r.hi[i] - r.lo[i]) + 2 * kTight * (1 + std::abs(x[i]));
-    b.lo[i] = std::min(r.lo[i], x[i]) - margin;
-    b.hi[i] = std::max(r.hi[i], x[i]) + margin;
+    const double margin = 0.5 * (r.hi[i] - r.lo[i]) + 2 * kTight * (1 + std::abs(refined[i])) + std::abs(x[i] - refined[i]);
+    b.lo[i] = std::min({r.lo[i], x[i], refined[i]}) - margin;
+    b.hi[i] = std::max({r.hi[i], x[i], refined[i]}) + margin;
   }
   SolutionBox s;
   if (!at->Holds(b, &s.box)) return std::nullopt;
@@ -325,28 +340,28 @@ std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r
     }
   }
   // K(B) is the root's certificate when it is as tight as CertifyRoot's boxes (a root
-  // on a range's end is certified only by a box within the range's rounding slack). Its
-  // width grows with B's radius squared: from a wider seed the box of that radius around
-  // x is tried instead, and if Krawczyk's test fails there too (near-singular roots) the
-  // certificate is left to the analysis (CertifyRoot, with Miranda's test).
-  bool tight = true;
-  for (int i = 0; i < n; ++i) {
-    const double reach = kTight * (1 + std::abs(x[i]));
-    tight = tight && x[i] - s.box.lo[i] <= reach && s.box.hi[i] - x[i] <= reach;
-  }
+  // on a range's end is certified only by a box within the range's rounding slack) and
+  // holds the refined point. Its width grows with B's radius squared: from a wider seed
+  // the box of that radius around the refined point is tried instead, and if Krawczyk's
+  // test fails there too (near-singular roots) the certificate is left to the analysis
+  // (CertifyRoot, with Miranda's test).
+  bool tight = s.box.Contains(refined);
+  for (int i = 0; i < n; ++i) tight = tight && s.box.hi[i] - s.box.lo[i] <= 2 * kTight * (1 + std::abs(refined[i]));
   if (!tight) {
-    Box around = r;
-    for (int i = 0; i < n; ++i) {
-      around.lo[i] = x[i] - kTight * (1 + std::abs(x[i]));
-      around.hi[i] = x[i] + kTight * (1 + std::abs(x[i]));
+    if (const std::optional<KrawczykAtPoint> there = KrawczykAtPoint::At(full, r.far_charts, refined)) {
+      Box around = r;
+      for (int i = 0; i < n; ++i) {
+        around.lo[i] = refined[i] - kTight * (1 + std::abs(refined[i]));
+        around.hi[i] = refined[i] + kTight * (1 + std::abs(refined[i]));
+      }
+      if (there->Holds(around)) s.box = std::move(around), tight = true;
     }
-    if (at->Holds(around)) s.box = std::move(around), tight = true;
   }
   s.unique_root = tight;
   s.verified = s.refined = true;
+  for (int j = 0; j < n; ++j) s.refined_residual = std::max(s.refined_residual, std::abs(at->value(j)));
   s.refined_point = std::move(refined);
   s.jacobian_rank = n;
-  for (int j = 0; j < n; ++j) s.refined_residual = std::max(s.refined_residual, std::abs(at->value(j)));
   return s;
 }
 
