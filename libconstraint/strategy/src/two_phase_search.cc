@@ -62,8 +62,15 @@ std::optional<Interval> Meet(std::optional<Interval> x, std::optional<Interval> 
   return Interval(std::max(x->lo(), y->lo()), std::min(x->hi(), y->hi()));
 }
 
+// The values of ±num/den; std::nullopt when den may vanish, unless |num| > |den| holds
+// throughout: then every value lies beyond ±1, and [2, 2] stands for them (no chart
+// piece reaches past |t| = 1 by more than its outward rounding).
 std::optional<Interval> Ratio(Interval num, Interval den, bool negate) {
-  if (!den.IsPositive() && !den.IsNegative()) return std::nullopt;
+  if (!den.IsPositive() && !den.IsNegative()) {
+    const double least = num.IsPositive() ? num.lo() : num.IsNegative() ? -num.hi() : 0.0;
+    if (least > den.mag() * (1 + 1e-12)) return Interval(2.0);
+    return std::nullopt;
+  }
   return negate ? -(num / den) : num / den;
 }
 
