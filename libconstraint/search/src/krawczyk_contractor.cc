@@ -36,7 +36,7 @@ double ProductsLeavingOneOut(const int* vars, int s, const double* x, double* ou
 }
 
 struct Scratch {
-  std::vector<double> f, f_err, jac, jac_rad, centre, radius, centre_mag, box_mag, normal, y, shift, reach;
+  std::vector<double> f, f_err, jac, jac_rad, centre, radius, centre_mag, box_mag, y, shift, reach;
   Box next;
   void Resize(int m, int n) {
     const auto um = static_cast<size_t>(m), un = static_cast<size_t>(n);
@@ -45,10 +45,38 @@ struct Scratch {
     jac.resize(um * un);
     jac_rad.resize(um * un);
     for (std::vector<double>* v : {&centre, &radius, &centre_mag, &box_mag, &shift, &reach}) v->resize(un);
-    normal.resize(un * un);
     y.resize(un * um);
   }
 };
+
+// Y = (JᵀJ)⁻¹Jᵀ (n × m, column major) from J (m × n, row major): any Y keeps the roots,
+// one near a left inverse contracts. On fixed-size n × n matrices where there are (a
+// wrist's reduced 3 variables, a 6R loop's 6): Eigen's dynamic-size Cholesky and
+// triangular solves cost several times more on matrices this small. False where J is
+// not finite or JᵀJ not positive definite.
+template <int N>
+bool LeftInverse(const double* jac, int m, int n, double* y) {
+  constexpr int kMax = N == Eigen::Dynamic ? kMaxVariables : N;
+  using Square = Eigen::Matrix<double, N, N, 0, kMax, kMax>;
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor, Eigen::Dynamic, kMax>;
+  const Eigen::Map<const Rows> middle(jac, m, n);
+  if (!middle.allFinite()) return false;
+  const Square normal = middle.transpose() * middle;
+  const Eigen::LLT<Square> llt(normal);
+  if (llt.info() != Eigen::Success) return false;
+  const Square inverse = llt.solve(Square::Identity(n, n));
+  for (int q = 0; q < m; ++q) {
+    for (int i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (int k = 0; k < n; ++k) sum += inverse(i, k) * middle(q, k);
+      y[static_cast<size_t>(q * n + i)] = sum;
+    }
+  }
+  for (int k = 0; k < m * n; ++k) {
+    if (!std::isfinite(y[k])) return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -188,19 +216,11 @@ Contraction KrawczykContractor::Contract(Box* box, double enough) const {
       EvaluateRow(equations[static_cast<size_t>(j)], n, centre.data(), centre_mag.data(), box_mag.data(), &f[j],
                   &f_err[j], &jac[static_cast<size_t>(j * n)], &jac_rad[static_cast<size_t>(j * n)]);
     }
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const Eigen::Map<const RowMajor> middle(jac.data(), m, n);
-    if (!middle.allFinite()) return outcome;
-    // Y = (JᵀJ)⁻¹Jᵀ: any Y keeps the roots, one near a left inverse contracts.
-    Eigen::Map<Eigen::MatrixXd> normal(scratch.normal.data(), n, n);
-    normal.noalias() = middle.transpose() * middle;
-    const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(normal);
-    if (llt.info() != Eigen::Success) return outcome;
-    Eigen::Map<Eigen::MatrixXd> y(scratch.y.data(), n, m);
-    y = middle.transpose();
-    llt.solveInPlace(y);
-    if (!y.allFinite()) return outcome;
-    KrawczykRows(m, n, y.data(), f.data(), f_err.data(), jac.data(), jac_rad.data(), radius.data(),
+    const bool inverted = n == 3   ? LeftInverse<3>(jac.data(), m, n, scratch.y.data())
+                          : n == 6 ? LeftInverse<6>(jac.data(), m, n, scratch.y.data())
+                                   : LeftInverse<Eigen::Dynamic>(jac.data(), m, n, scratch.y.data());
+    if (!inverted) return outcome;
+    KrawczykRows(m, n, scratch.y.data(), f.data(), f_err.data(), jac.data(), jac_rad.data(), radius.data(),
                  scratch.shift.data(), scratch.reach.data());
     double old_width = 0.0, new_width = 0.0;
     bool narrower = false;
