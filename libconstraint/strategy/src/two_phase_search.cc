@@ -251,11 +251,19 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
 // Without eliminated variables (a loop's pairs at once, §6.2.1) phase 2 checks the same
 // boxes in the full system, which prunes them as well, and the contraction of its many
 // redundant equations would cost more than phase 2: the boxes are taken as they are.
-std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::vector<SolutionBox>& boxes,
-                               double sigma) {
+// A phase-2 start, and whether it is narrow (below σ/8 after Krawczyk's operator on the
+// reduced equations): only those are worth Krawczyk's test before the search
+// (SolveUnsettled).
+struct Seed {
+  Box box;
+  bool narrowed = false;
+};
+
+std::vector<Seed> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::vector<SolutionBox>& boxes,
+                                double sigma) {
+  std::vector<Seed> seeds;
   if (eliminated.eliminated == 0) {
-    std::vector<Box> seeds;
-    for (const SolutionBox& s : boxes) seeds.push_back(s.box);
+    for (const SolutionBox& s : boxes) seeds.push_back({s.box, false});
     return seeds;
   }
   const EquationSystem& reduced = eliminated.reduced;
@@ -280,12 +288,16 @@ std::vector<Box> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::ve
     }
     AddJoined(std::move(box), &narrowed);
   }
+  for (Box& box : kept) {
+    const bool narrow = box.MaxWidth() <= sigma / 8;  // at the floor of what the operator narrows
+    seeds.push_back({std::move(box), narrow});
+  }
   for (Box& box : narrowed) {
-    if (std::none_of(kept.begin(), kept.end(), [&](const Box& k) { return Inside(box, k); })) {
-      kept.push_back(std::move(box));
+    if (std::none_of(seeds.begin(), seeds.end(), [&](const Seed& k) { return Inside(box, k.box); })) {
+      seeds.push_back({std::move(box), true});
     }
   }
-  return kept;
+  return seeds;
 }
 
 // Phase-2 boxes that Krawczyk's test settles without a search. A box R below σ (a
@@ -373,12 +385,14 @@ std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r
 }
 
 // The boxes of `roots` that ProveOneRoot settles go to `settled`; the others are returned.
-std::vector<Box> SettleByProof(const EquationSystem& full, std::vector<Box> roots, double sigma, Settled* settled) {
+std::vector<Box> SettleByProof(const EquationSystem& full, std::vector<Box> roots, const std::vector<bool>& narrowed,
+                               double sigma, Settled* settled) {
   std::vector<Box> rest;
-  for (Box& r : roots) {
+  for (size_t k = 0; k < roots.size(); ++k) {
+    Box& r = roots[k];
     bool empty = false;
     std::optional<SolutionBox> s;
-    if (r.MaxWidth() < sigma) s = ProveOneRoot(full, r, &empty);
+    if (narrowed[k] && r.MaxWidth() < sigma) s = ProveOneRoot(full, r, &empty);
     if (!s && !empty) {
       rest.push_back(std::move(r));
       continue;
@@ -397,11 +411,15 @@ std::vector<Box> SettleByProof(const EquationSystem& full, std::vector<Box> root
 }
 
 // The search on the boxes ProveOneRoot left, with the settled ones added to its result.
-SearchResult SolveUnsettled(const EquationSystem& full, std::vector<Box> roots, const SolverOptions& options,
-                            const Pruner* pruner) {
+// Only boxes from narrow seeds (`narrowed`, one flag per box) are tried: the others
+// (the pairs-at-once system's phase-1 boxes, taken as they are, or boxes Krawczyk's
+// operator could not narrow) mostly hold no root, and Dietmaier's 2,522 such boxes
+// cost 76 M instructions of Newton's first step, leaving each a few widths away.
+SearchResult SolveUnsettled(const EquationSystem& full, std::vector<Box> roots, const std::vector<bool>& narrowed,
+                            const SolverOptions& options, const Pruner* pruner) {
   const auto start = std::chrono::steady_clock::now();
   Settled settled;
-  std::vector<Box> rest = SettleByProof(full, std::move(roots), options.sigma, &settled);
+  std::vector<Box> rest = SettleByProof(full, std::move(roots), narrowed, options.sigma, &settled);
   SearchResult result;
   if (rest.empty()) {  // nothing left to search (a search on no boxes would still lay out its tables)
     result.summary.termination = Termination::kComplete;
@@ -461,7 +479,10 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   // Each phase-1 seed as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.
   std::vector<Box> bases;
-  for (const Box& seed : PhaseOneSeeds(eliminated, result.reduced.solution_boxes, options.sigma)) {
+  std::vector<bool> narrowed;  // per base
+  for (const Seed& s : PhaseOneSeeds(eliminated, result.reduced.solution_boxes, options.sigma)) {
+    const Box& seed = s.box;
+    narrowed.push_back(s.narrowed);
     Box base;
     base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
     base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);
@@ -493,13 +514,15 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
         return e.loop == eliminated.eliminations[0].loop;
       })) {
     std::vector<Box> roots;
-    for (const Box& base : bases) {
-      AppendPhaseTwoRoots(full, base, eliminated.eliminated, eliminated.recoveries[0],
+    std::vector<bool> from_narrowed;
+    for (size_t b = 0; b < bases.size(); ++b) {
+      AppendPhaseTwoRoots(full, bases[b], eliminated.eliminated, eliminated.recoveries[0],
                           eliminated.triple_recoveries[0], &roots);
+      from_narrowed.resize(roots.size(), narrowed[b]);
     }
     SolverOptions one = options;
     one.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
-    result.full = SolveUnsettled(full, std::move(roots), one, pruner);
+    result.full = SolveUnsettled(full, std::move(roots), from_narrowed, one, pruner);
     if (result.full.summary.termination == Termination::kTimeLimit) {
       result.full.summary.message = TimeLimitMessage(options.time_limit_s);
     }
@@ -552,6 +575,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
   }
   // The combinations of the loops' boxes, on the full system.
   std::vector<Box> combined;
+  std::vector<bool> from_narrowed;
   for (size_t b = 0; b < bases.size() && !ended; ++b) {
     std::vector<Box> partial = {bases[b]};
     for (size_t g = 0; g < eliminated.eliminations.size(); ++g) {
@@ -572,12 +596,13 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       partial = std::move(next);
     }
     for (Box& c : partial) combined.push_back(std::move(c));
+    from_narrowed.resize(combined.size(), narrowed[b]);
   }
   SearchResult last;  // not run when a cancel or the time limit ended the loops' searches
   if (!ended) {
     SolverOptions last_options = options;
     stage(&last_options);
-    last = SolveUnsettled(full, std::move(combined), last_options, pruner);
+    last = SolveUnsettled(full, std::move(combined), from_narrowed, last_options, pruner);
     stats.AddCounts(last.summary);
     if (!last.summary.complete()) {
       stats.termination = last.summary.termination;
