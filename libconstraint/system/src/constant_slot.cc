@@ -69,18 +69,19 @@ std::array<ConstantSlotExpansion::Combination, 8> ConstantSlotExpansion::Tabulat
 DualQuaternion<MultiAffinePolynomial> ConstantSlotExpansion::Combine(const std::array<Combination, 8>& table,
                                                                      const std::array<double, 8>& weights) {
   DualQuaternion<MultiAffinePolynomial> out;
-  std::vector<MultiAffinePolynomial::Term> terms;
   for (int c = 0; c < 8; ++c) {
     const Combination& comb = table[static_cast<size_t>(c)];
-    terms.clear();
+    std::vector<MultiAffinePolynomial::Term> terms;
+    terms.reserve(comb.monomials.size());
     for (size_t i = 0; i < comb.monomials.size(); ++i) {
+      // A zero weight adds an exact zero (the weights are finite): the same sum, bit for
+      // bit, as skipping it, without a branch per weight.
       double sum = 0.0;
-      for (size_t k = 0; k < 8; ++k) {
-        if (comb.weights[i][k] != 0.0) sum += weights[k] * comb.weights[i][k];
-      }
+      for (size_t k = 0; k < 8; ++k) sum += weights[k] * comb.weights[i][k];
       if (sum != 0.0) terms.push_back({comb.monomials[i], sum});
     }
-    out.component(c) = MultiAffinePolynomial::FromTerms(terms);
+    // Tabulate's monomials are distinct and in order.
+    out.component(c) = MultiAffinePolynomial::FromSortedTerms(std::move(terms));
   }
   return out;
 }

@@ -35,6 +35,13 @@ class MultiAffinePolynomial {
   /// Σ of the terms: sorted by monomial, equal monomials summed in that order, zero
   /// coefficients dropped.
   static MultiAffinePolynomial FromTerms(std::vector<Term> terms) { return MultiAffinePolynomial(std::move(terms)); }
+  /// The same without sorting or merging. @pre the monomials strictly increase and no
+  /// coefficient is zero (unchecked).
+  static MultiAffinePolynomial FromSortedTerms(std::vector<Term> terms) {
+    MultiAffinePolynomial p;
+    p.terms_ = std::move(terms);
+    return p;
+  }
 
   const std::vector<Term>& terms() const { return terms_; }
   bool IsZero() const { return terms_.empty(); }
