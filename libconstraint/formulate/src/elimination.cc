@@ -35,10 +35,6 @@ std::vector<LoopFactor> Conjugated(const std::vector<LoopFactor>& factors) {
   return out;
 }
 
-MultiAffinePolynomial Scaled(const MultiAffinePolynomial& p, double s) {
-  return p * MultiAffinePolynomial(s);
-}
-
 LoopClosure Renamed(const LoopClosure& loop, const std::vector<int>& index) {
   std::vector<LoopFactor> factors = loop.factors();
   for (LoopFactor& f : factors) {
@@ -329,18 +325,52 @@ StatusOr<std::vector<Equation>> ReducedEquations(const DualQuaternion<MultiAffin
                                                  double left_gamma, const std::vector<std::array<double, 8>>& rows,
                                                  const std::vector<double>& eta) {
   std::vector<Equation> equations;
+  // The rows' sums on dense coefficients over the monomials of L's components: each
+  // coefficient is summed in component order, as the sums of scaled polynomials did
+  // (a missing term adds nothing, a zero sum is dropped at the end), so the result is
+  // the same, bit for bit, without a polynomial allocated per term of the sum.
+  std::vector<Monomial> monomials;
+  for (int c = 0; c < 8; ++c) {
+    for (const auto& t : l.component(c).terms()) monomials.push_back(t.monomial);
+    for (const auto& t : l_mag.component(c).terms()) monomials.push_back(t.monomial);
+  }
+  std::sort(monomials.begin(), monomials.end());
+  monomials.erase(std::unique(monomials.begin(), monomials.end()), monomials.end());
+  const auto position = [&](Monomial m) {
+    return static_cast<size_t>(std::lower_bound(monomials.begin(), monomials.end(), m) - monomials.begin());
+  };
+  std::array<std::vector<std::pair<size_t, double>>, 8> at, at_mag;  // per component: (position, coefficient)
+  for (int c = 0; c < 8; ++c) {
+    for (const auto& t : l.component(c).terms()) at[c].push_back({position(t.monomial), t.coefficient});
+    for (const auto& t : l_mag.component(c).terms()) at_mag[c].push_back({position(t.monomial), t.coefficient});
+  }
+  const auto sparse = [&](const std::vector<double>& dense) {
+    std::vector<MultiAffinePolynomial::Term> terms;
+    for (size_t k = 0; k < dense.size(); ++k) {
+      if (dense[k] != 0.0) terms.push_back({monomials[k], dense[k]});
+    }
+    return MultiAffinePolynomial::FromSortedTerms(std::move(terms));
+  };
+  std::vector<double> sum(monomials.size()), sum_mag(monomials.size());
   // The bound is left_gamma · mag: a row's residue (eta unit roundoffs per unit of |L|)
   // enters mag divided by left_gamma / u, so that the bound counts it once
   // (docs/ARCHITECTURE.md, "Rounding").
   for (size_t row = 0; row < rows.size(); ++row) {
     const std::array<double, 8>& w = rows[row];
     const double residue_weight = eta[row] * kUnit / left_gamma;
-    MultiAffinePolynomial p, mag;
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(sum_mag.begin(), sum_mag.end(), 0.0);
     for (int c = 0; c < 8; ++c) {
       const double weight = w[static_cast<size_t>(c)];
-      if (weight != 0.0) p += Scaled(l.component(c), weight);
-      mag += Scaled(l_mag.component(c), std::abs(weight) + residue_weight);
+      if (weight != 0.0) {
+        for (const auto& [k, coefficient] : at[c]) sum[k] += coefficient * weight;
+      }
+      const double weight_mag = std::abs(weight) + residue_weight;
+      if (weight_mag != 0.0) {
+        for (const auto& [k, coefficient] : at_mag[c]) sum_mag[k] += coefficient * weight_mag;
+      }
     }
+    const MultiAffinePolynomial p = sparse(sum), mag = sparse(sum_mag);
     // A combination that is zero within its own rounding bound vanishes identically.
     if (VanishesWithinRounding(p, mag, left_gamma)) continue;
     equations.push_back({p, mag, 0, -1, false});
