@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -169,15 +170,23 @@ void ExpectClosedFormAgreesWithEveryChart(const DhChain& chain, Monomial triple,
 // kinematics, the wrist eliminated: phase 2 from the wrist's closed form finds what phase
 // 2 over every chart combination finds (and, on the first arm, what the plain search
 // finds), the posing configuration among them.
+// A random arm with a spherical wrist (a₄ = a₅ = d₅ = 0): random twists, the middle one
+// `middle_twist` where given.
+DhChain RandomWrist(std::mt19937& rng, std::optional<double> middle_twist = std::nullopt) {
+  std::uniform_real_distribution<double> u(-1, 1), twist(0.2, 2.9);
+  DhChain chain;
+  for (int i = 0; i < 3; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+  chain.links.push_back(DhLink::Revolute(u(rng), twist(rng), 0.0));
+  chain.links.push_back(DhLink::Revolute(0.0, middle_twist ? *middle_twist : twist(rng), 0.0));
+  chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+  return chain;
+}
+
 TEST(EliminationTest, RandomWristsFromTheirClosedFormAgreeWithEveryChart) {
   std::mt19937 rng(17);
-  std::uniform_real_distribution<double> u(-1, 1), twist(0.2, 2.9);
+  std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 6; ++trial) {
-    DhChain chain;
-    for (int i = 0; i < 3; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
-    chain.links.push_back(DhLink::Revolute(u(rng), twist(rng), 0.0));
-    chain.links.push_back(DhLink::Revolute(0.0, trial == 0 ? M_PI / 2 : twist(rng), 0.0));
-    chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    DhChain chain = RandomWrist(rng, trial == 0 ? std::optional<double>(M_PI / 2) : std::nullopt);
     std::vector<double> q;
     for (int i = 0; i < 6; ++i) q.push_back(3 * u(rng));
     chain.target = ForwardKinematics(chain, q);
@@ -198,13 +207,9 @@ TEST(EliminationTest, WristAnglesAtZeroAndPiStayInTheirCharts) {
   std::vector<std::pair<DhChain, std::vector<double>>> arms = {
       {puma.chain, {0, M_PI / 4, M_PI, 0, M_PI / 4, 0}}};
   std::mt19937 rng(41);
-  std::uniform_real_distribution<double> u(-1, 1), twist(0.2, 2.9);
+  std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 4; ++trial) {
-    DhChain chain;
-    for (int i = 0; i < 3; ++i) chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
-    chain.links.push_back(DhLink::Revolute(u(rng), twist(rng), 0.0));
-    chain.links.push_back(DhLink::Revolute(0.0, twist(rng), 0.0));
-    chain.links.push_back(DhLink::Revolute(u(rng), 3 * u(rng), u(rng)));
+    DhChain chain = RandomWrist(rng);
     const double special[] = {0.0, M_PI, -M_PI / 2, M_PI / 2};
     arms.push_back({chain, {3 * u(rng), 3 * u(rng), 3 * u(rng), special[trial], 1.0 + 0.5 * u(rng), special[3 - trial]}});
   }
