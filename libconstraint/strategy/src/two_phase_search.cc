@@ -240,6 +240,14 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
   }
 }
 
+// A phase-2 start, and whether it is narrow (below σ/8 after Krawczyk's operator on the
+// reduced equations): only those are worth Krawczyk's test before the search
+// (SolveUnsettled).
+struct Seed {
+  Box box;
+  bool narrowed = false;
+};
+
 // The phase-1 boxes as phase 2 starts from them: each narrowed by Krawczyk's operator on
 // the reduced equations (every full root's kept values are a root of those, so none is
 // lost), a box shown to hold no root of them dropped, and narrowed boxes that meet joined
@@ -251,14 +259,6 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
 // Without eliminated variables (a loop's pairs at once, §6.2.1) phase 2 checks the same
 // boxes in the full system, which prunes them as well, and the contraction of its many
 // redundant equations would cost more than phase 2: the boxes are taken as they are.
-// A phase-2 start, and whether it is narrow (below σ/8 after Krawczyk's operator on the
-// reduced equations): only those are worth Krawczyk's test before the search
-// (SolveUnsettled).
-struct Seed {
-  Box box;
-  bool narrowed = false;
-};
-
 std::vector<Seed> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::vector<SolutionBox>& boxes,
                                 double sigma) {
   std::vector<Seed> seeds;
@@ -300,18 +300,19 @@ std::vector<Seed> PhaseOneSeeds(const EliminatedSystem& eliminated, const std::v
   return seeds;
 }
 
-// Phase-2 boxes that Krawczyk's test settles without a search. A box R below σ (a
-// narrowed phase-1 seed with its eliminated variables recovered) usually holds one
-// simple root: Newton from its centre in double, and Krawczyk's test (KrawczykAtPoint)
-// at the limit x on B, R widened around x. A proof says B, so R, holds at most one
-// root, which lies in K(B): R becomes a verified solution box K(B), or is empty if K(B)
-// misses it. Newton failing, or the test, leaves R to the search; so do wider boxes,
-// where the test would fail on its coarse second-derivative bounds.
+// The phase-2 boxes Krawczyk's test settled (SettleByProof), and their counts.
 struct Settled {
   std::vector<SolutionBox> solutions;
   SolverSummary counts;
 };
 
+// A phase-2 box settled without a search (docs/ARCHITECTURE.md, "Phase 2 of a wrist"). A
+// box R below σ from a narrow phase-1 seed, its eliminated variables recovered, usually
+// holds one simple root: Newton from its centre in double, then Krawczyk's test
+// (KrawczykAtPoint) at a point x of Newton's last step, on B: R, x and Newton's point,
+// widened. A proof says B, so R, holds at most one root, which lies in K(B): R becomes
+// a verified solution box K(B) (the value), or is empty if K(B) misses it (`empty`).
+// Newton leaving R's neighbourhood, or the test failing, leave R to the search (nothing).
 std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r, bool* empty) {
   constexpr int kIterations = 8;
   // A Newton step this small (relative) leaves an error of about its square times the
