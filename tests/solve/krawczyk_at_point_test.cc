@@ -76,6 +76,25 @@ TEST(KrawczykAtPointTest, ProvesTheRootInBoxesAroundIt) {
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(next[i], arm.root[i], 1e-12);
 }
 
+// From 10⁻⁵ off, Newton's point misses the root by about 10⁻¹⁰, and only the widening of
+// J over the box (the second derivatives) keeps the root inside K(box): a test that
+// left it out would claim a box that misses the root.
+TEST(KrawczykAtPointTest, ItsImageHoldsTheRootFromFartherOff) {
+  const std::vector<double> q = {0.3, -0.8, 1.2, 0.5, -0.4, 0.9};
+  const Posed arm = PosedArm(q);
+  const std::vector<double> exact = Chart(q);
+  const std::optional<KrawczykAtPoint> at = KrawczykAtPoint::At(arm.system, 0, Chart(q, 1e-5));
+  ASSERT_TRUE(at.has_value());
+  for (double radius : {1e-4, 3e-4}) {
+    Box image;
+    ASSERT_TRUE(at->Holds(Around(at->x(), radius), &image)) << radius;
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_LE(image.lo[i], exact[i]) << radius;
+      EXPECT_GE(image.hi[i], exact[i]) << radius;
+    }
+  }
+}
+
 // A box that holds no root is never proven, however small, with x at its centre or
 // Newton's limit nearby: here boxes 10⁻⁶ and 10⁻⁴ wide around a point 10⁻³ from the
 // posed root (an arm's other roots are far from it). And a box that holds the root but
