@@ -30,6 +30,16 @@ inline Problem LoadMechanism(const std::string& name) {
   return file.ok() ? file.value() : Problem{};
 }
 
+/// A general 6R arm (no two axes parallel or meeting) whose roots the certificate and
+/// Krawczyk tests pose by forward kinematics.
+inline DhChain TwistedChain() {
+  DhChain chain;
+  const double alphas[] = {0.9, -1.3, 0.4, 1.7, -0.6, 1.1};
+  const double as[] = {0.4, 0.9, 0.2, 0.7, 0.3, 0.5};
+  for (int i = 0; i < 6; ++i) chain.links.push_back(DhLink::Revolute(0.1 * i, alphas[i], as[i]));
+  return chain;
+}
+
 /// A fresh directory under the system temporary directory, removed at the end.
 class ScratchDir {
  public:

@@ -7,21 +7,14 @@
 
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/search/newton.h"
+#include "test_support.h"
 
 namespace constraint {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-DhChain TwistedChain() {
-  DhChain chain;
-  const double alphas[] = {0.9, -1.3, 0.4, 1.7, -0.6, 1.1};
-  const double as[] = {0.4, 0.9, 0.2, 0.7, 0.3, 0.5};
-  for (int i = 0; i < 6; ++i) {
-    chain.links.push_back(DhLink::Revolute(0.1 * i, alphas[i], as[i]));
-  }
-  return chain;
-}
+using testing::TwistedChain;
 
 // Newton from the chart coordinates of q (+ offset), on the primary equations.
 NewtonResult RefinedRoot(const EquationSystem& system, const std::vector<double>& q, double offset = 0.0) {

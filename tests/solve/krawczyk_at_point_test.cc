@@ -9,17 +9,12 @@
 
 #include "constraint/formulate/dh_closure.h"
 #include "constraint/search/newton.h"
+#include "test_support.h"
 
 namespace constraint {
 namespace {
 
-DhChain TwistedChain() {
-  DhChain chain;
-  const double alphas[] = {0.9, -1.3, 0.4, 1.7, -0.6, 1.1};
-  const double as[] = {0.4, 0.9, 0.2, 0.7, 0.3, 0.5};
-  for (int i = 0; i < 6; ++i) chain.links.push_back(DhLink::Revolute(0.1 * i, alphas[i], as[i]));
-  return chain;
-}
+using testing::TwistedChain;
 
 // The chart coordinates t = tan(q/2) of joint values q, each moved by `offset`.
 std::vector<double> Chart(const std::vector<double>& q, double offset = 0.0) {
