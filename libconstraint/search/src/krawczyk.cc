@@ -9,6 +9,7 @@
 
 #include "constraint/algebra/interval.h"
 #include "constraint/system/coupling_equation.h"
+#include "fixed_size.h"
 #include "rounding_bounds.h"
 
 namespace constraint {
@@ -43,9 +44,8 @@ Interval SideValues(const CouplingEquation& e, bool side_a, const std::vector<Va
   return {(Interval(lo) * Interval(s)).lo(), (Interval(hi) * Interval(s)).hi()};
 }
 
-// J⁻¹ unless J is singular or nearly so (rcond below 10⁻¹⁵, or NaN), on a fixed-size
-// matrix where there is one (a 6R loop's 6 × 6, a wrist's reduced 3 × 3): the
-// dynamic-size LU and its condition estimate cost several times more.
+// J⁻¹ unless J is singular or nearly so (rcond below 10⁻¹⁵, or NaN); N is J's size, or
+// Eigen::Dynamic (WithFixedSize).
 template <int N>
 bool Invert(const KrawczykAtPoint::Matrix& j, KrawczykAtPoint::Matrix* inverse) {
   using Fixed = Eigen::Matrix<double, N, N, 0, N == Eigen::Dynamic ? 20 : N, N == Eigen::Dynamic ? 20 : N>;
@@ -219,9 +219,8 @@ std::optional<KrawczykAtPoint> KrawczykAtPoint::At(const EquationSystem& system,
     }
     for (int i = 0; i < n; ++i) jacobian(r, i) = k.gradient_[l][static_cast<size_t>(i)].value.component(eq.component);
   }
-  const bool inverted = n == 6   ? Invert<6>(jacobian, &k.precondition_)
-                        : n == 3 ? Invert<3>(jacobian, &k.precondition_)
-                                 : Invert<Eigen::Dynamic>(jacobian, &k.precondition_);
+  const bool inverted =
+      WithFixedSize(n, [&](auto size) { return Invert<decltype(size)::value>(jacobian, &k.precondition_); });
   if (!inverted || !k.precondition_.allFinite()) return std::nullopt;
   k.magnitude_ = k.precondition_.cwiseAbs();
   return k;

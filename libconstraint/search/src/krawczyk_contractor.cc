@@ -10,6 +10,7 @@
 
 #include "constraint/algebra/interval.h"
 #include "constraint/search/krawczyk.h"
+#include "fixed_size.h"
 #include "rounding_bounds.h"
 
 namespace constraint {
@@ -50,10 +51,8 @@ struct Scratch {
 };
 
 // Y = (JᵀJ)⁻¹Jᵀ (n × m, column major) from J (m × n, row major): any Y keeps the roots,
-// one near a left inverse contracts. On fixed-size n × n matrices where there are (a
-// wrist's reduced 3 variables, a 6R loop's 6): Eigen's dynamic-size Cholesky and
-// triangular solves cost several times more on matrices this small. False where J is
-// not finite or JᵀJ not positive definite.
+// one near a left inverse contracts. N is n, or Eigen::Dynamic (WithFixedSize). False
+// where J is not finite or JᵀJ not positive definite.
 template <int N>
 bool LeftInverse(const double* jac, int m, int n, double* y) {
   constexpr int kMax = N == Eigen::Dynamic ? kMaxVariables : N;
@@ -64,13 +63,13 @@ bool LeftInverse(const double* jac, int m, int n, double* y) {
   const Square normal = middle.transpose() * middle;
   const Eigen::LLT<Square> llt(normal);
   if (llt.info() != Eigen::Success) return false;
-  const Square inverse = llt.solve(Square::Identity(n, n));
+  // Column q of Y solves JᵀJ y = (row q of J)ᵀ: solves on vectors, which Eigen unrolls
+  // at fixed sizes (on the identity as a matrix it took its blocked kernels at 4 × 4).
+  using Column = Eigen::Matrix<double, N, 1, 0, kMax, 1>;
   for (int q = 0; q < m; ++q) {
-    for (int i = 0; i < n; ++i) {
-      double sum = 0.0;
-      for (int k = 0; k < n; ++k) sum += inverse(i, k) * middle(q, k);
-      y[static_cast<size_t>(q * n + i)] = sum;
-    }
+    Column column = middle.row(q).transpose();
+    llt.solveInPlace(column);
+    for (int i = 0; i < n; ++i) y[static_cast<size_t>(q * n + i)] = column(i);
   }
   for (int k = 0; k < m * n; ++k) {
     if (!std::isfinite(y[k])) return false;
@@ -216,9 +215,9 @@ Contraction KrawczykContractor::Contract(Box* box, double enough) const {
       EvaluateRow(equations[static_cast<size_t>(j)], n, centre.data(), centre_mag.data(), box_mag.data(), &f[j],
                   &f_err[j], &jac[static_cast<size_t>(j * n)], &jac_rad[static_cast<size_t>(j * n)]);
     }
-    const bool inverted = n == 3   ? LeftInverse<3>(jac.data(), m, n, scratch.y.data())
-                          : n == 6 ? LeftInverse<6>(jac.data(), m, n, scratch.y.data())
-                                   : LeftInverse<Eigen::Dynamic>(jac.data(), m, n, scratch.y.data());
+    const bool inverted = WithFixedSize(n, [&](auto size) {
+      return LeftInverse<decltype(size)::value>(jac.data(), m, n, scratch.y.data());
+    });
     if (!inverted) return outcome;
     KrawczykRows(m, n, scratch.y.data(), f.data(), f_err.data(), jac.data(), jac_rad.data(), radius.data(),
                  scratch.shift.data(), scratch.reach.data());
