@@ -59,19 +59,29 @@ Quaternion<double> MagnitudeProduct(const Quaternion<double>& a, const Quaternio
 // new to the product (bit `b` of the dense index): r + t (r k) = (w − t z, x + t y,
 // y − t x, z + t w); in magnitudes (every sign +) (w + t z, x + t y, y + t x, z + t w).
 // Coefficients only move into the monomials with t, so nothing is rounded.
-void MultiplyByRotation(std::array<std::vector<double>, 4>& q, size_t b, bool magnitudes) {
+// Calls f(m) for every dense index m whose bits all lie in `used` (0 first): the only
+// entries a product of the factors of those bits' variables can have set.
+template <typename F>
+void ForEachSubset(size_t used, F&& f) {
+  size_t m = 0;
+  do {
+    f(m);
+    m = (m - used) & used;
+  } while (m != 0);
+}
+
+void MultiplyByRotation(std::array<std::vector<double>, 4>& q, size_t b, size_t used, bool magnitudes) {
   const double sign = magnitudes ? 1.0 : -1.0;
   std::vector<double>& w = q[0];
   std::vector<double>& x = q[1];
   std::vector<double>& y = q[2];
   std::vector<double>& z = q[3];
-  for (size_t m = 0; m < w.size(); ++m) {
-    if (m & b) continue;
+  ForEachSubset(used, [&](size_t m) {
     w[m | b] = sign * z[m];
     x[m | b] = y[m];
     y[m | b] = sign * x[m];
     z[m | b] = w[m];
-  }
+  });
 }
 
 // `gamma` is LoopClosure::ExpansionRounding, by which a constant's radius is divided
@@ -104,12 +114,16 @@ DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool mag
     dual[c].assign(size, 0.0);
   }
   real[0][0] = 1.0;
+  // The bits of the variables multiplied in so far: every other entry is still an exact
+  // zero, and stays one under a constant factor, so only these are visited (a 6R loop's
+  // first constants have 1 or 2 entries of 64 set).
+  size_t used = 0;
   for (const LoopFactor& f : factors) {
     switch (f.kind) {
       case LoopFactor::Kind::kConstant: {
         const DualQuaternion<double> g =
             magnitudes ? ConstantMagnitude(f.constant, f.radius, gamma) : f.constant;
-        for (size_t m = 0; m < size; ++m) {
+        ForEachSubset(used, [&](size_t m) {
           const DualQuaternion<double> a{{real[0][m], real[1][m], real[2][m], real[3][m]},
                                          {dual[0][m], dual[1][m], dual[2][m], dual[3][m]}};
           const DualQuaternion<double> r =
@@ -120,13 +134,14 @@ DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool mag
             real[c][m] = r.component(c);
             dual[c][m] = r.component(4 + c);
           }
-        }
+        });
         break;
       }
       case LoopFactor::Kind::kRotationZ: {
         const size_t b = size_t{1} << bit[static_cast<size_t>(f.variable)];
-        MultiplyByRotation(real, b, magnitudes);
-        MultiplyByRotation(dual, b, magnitudes);
+        MultiplyByRotation(real, b, used, magnitudes);
+        MultiplyByRotation(dual, b, used, magnitudes);
+        used |= b;
         break;
       }
       case LoopFactor::Kind::kTranslationZ: {
@@ -134,13 +149,13 @@ DualQuaternion<P> ExpandFactors(const std::vector<LoopFactor>& factors, bool mag
         // sign + in magnitudes): halves of r's coefficients in the monomials with v.
         const size_t b = size_t{1} << bit[static_cast<size_t>(f.variable)];
         const double sign = magnitudes ? 1.0 : -1.0;
-        for (size_t m = 0; m < size; ++m) {
-          if (m & b) continue;
+        ForEachSubset(used, [&](size_t m) {
           dual[0][m | b] = sign * (real[3][m] * 0.5);
           dual[1][m | b] = real[2][m] * 0.5;
           dual[2][m | b] = sign * (real[1][m] * 0.5);
           dual[3][m | b] = real[0][m] * 0.5;
-        }
+        });
+        used |= b;
         break;
       }
     }
