@@ -8,8 +8,8 @@
 // with the redundant ε equation (§5.1), the default (the planner's choice) on one
 // thread, and both on --threads workers (2 unless given; the default's row gives its
 // whole solve's speed-up, and the planner's share of the total: its race but the
-// winner's search, and the whole solve beside the same with the planner's choice
-// given); with --hybrid, the trapezoid method followed by the LP pruner on its solution
+// winner's search and formulation, and the whole solve beside the same with the
+// planner's choice given); with --hybrid, the trapezoid method followed by the LP pruner on its solution
 // boxes (§4.2.2; slow on motion sets, whose solution boxes number in the thousands);
 // with --lp, the LP method alone (slow: the thesis's LP
 // column takes 4–65 s per case, C5R 1237 s), on --lp-threads workers (1 unless given),
@@ -278,9 +278,11 @@ int main(int argc, char** argv) {
                                        : fmt::format("eliminates {}", fmt::join(last->eliminated, ", ")),
                                    last->reduced_summary.processed_boxes,
                                    last->summary.processed_boxes);
-        // The planner's own cost: its race but for the winner's search, which the solve
-        // would run anyway (phase 1, or the plain search).
-        const double winner = last->two_phase() ? last->reduced_summary.time_s : last->summary.time_s;
+        // The planner's own cost: its race but for the winner's search and formulation,
+        // which the solve would run anyway (phase 1, or the plain search; the loops'
+        // reductions).
+        const double winner = (last->two_phase() ? last->reduced_summary.time_s : last->summary.time_s) +
+                              last->planner_formulation_time_s;
         label += fmt::format("; race {} boxes, {:.2f} ms; planner {:.0f} % of the total", last->planner_boxes,
                              1000 * last->planner_time_s,
                              100 * std::max(0.0, last->planner_time_s - winner) / best_total);

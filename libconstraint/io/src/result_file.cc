@@ -180,6 +180,7 @@ std::string ResultJson(const SolveReport& report) {
     root["strategy"]["reason"] = report.strategy_reason;
     root["strategy"]["planner_boxes"] = report.planner_boxes;
     root["strategy"]["planner_time_s"] = report.planner_time_s;
+    root["strategy"]["formulation_time_s"] = report.planner_formulation_time_s;
     root["strategy"]["rejected"] = report.planner_rejected;
   }
   if (report.two_phase()) {

@@ -181,6 +181,7 @@ StatusOr<SolveReport> SolveMechanism(const Problem& mechanism, const SolverOptio
       report.strategy_reason = plan.reason;
       report.planner_boxes = plan.probe_boxes;
       report.planner_time_s = plan.probe_time_s;
+      report.planner_formulation_time_s = plan.formulation_time_s;
       report.planner_rejected = plan.rejected;
       if (!plan.chosen.reduced) {
         search = std::move(plan.search);

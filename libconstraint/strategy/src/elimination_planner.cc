@@ -154,14 +154,22 @@ struct CandidateOutline {
   std::vector<size_t> pick;        // per loop with options, the one it takes
   int equations = 0;               // of its reduced system
   int unknowns = 0;
+  // The time its formulation took (its loops' reductions, and its assembly once made):
+  // what a solve given this choice spends too, so not the planner's own cost.
+  double formulation_s = 0.0;
 };
 
 struct CandidateOutlines {
   // Per loop with options, its options and their reductions (same order).
   std::vector<std::vector<LoopOption>> options;
   std::vector<std::vector<LoopReduction>> reductions;
+  std::vector<std::vector<double>> reduction_s;  // the time each reduction took
   std::vector<CandidateOutline> candidates;
 };
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std::string>* rejected) {
   std::vector<std::string> ignored;
@@ -177,17 +185,21 @@ CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std:
     // Pairs only where no triple is left: the triples' reduced systems are smaller.
     std::vector<LoopOption> kept;
     std::vector<LoopReduction> reductions;
+    std::vector<double> seconds;
     for (int length = 3; length >= 2 && kept.empty(); --length) {
       for (const LoopOption& o : LoopOptions(full, static_cast<int>(l), length, rejected)) {
+        const auto start = std::chrono::steady_clock::now();
         StatusOr<LoopReduction> reduced = ReduceLoop(full, o.elimination);
         if (!reduced.ok()) continue;  // e.g. three axes that do not meet
         kept.push_back(o);
         reductions.push_back(std::move(reduced).value());
+        seconds.push_back(SecondsSince(start));
       }
     }
     if (!kept.empty()) {
       out.options.push_back(std::move(kept));
       out.reductions.push_back(std::move(reductions));
+      out.reduction_s.push_back(std::move(seconds));
     }
   }
   const auto& per_loop = out.options;
@@ -196,9 +208,12 @@ CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std:
   // now: whether every loop variable stays in some equation decides its validity.
   if (per_loop.size() == 1 && per_loop[0].size() >= 2 &&
       std::popcount(per_loop[0][0].elimination.variables) == 2) {
+    const auto start = std::chrono::steady_clock::now();
     StatusOr<EliminatedSystem> reduced = AssembleRedundantPairs(full, out.reductions[0]);
     if (reduced.ok()) {
       CandidateOutline c;
+      c.formulation_s = SecondsSince(start);
+      for (double t : out.reduction_s[0]) c.formulation_s += t;
       c.candidate.reduced = std::move(reduced).value();
       for (const LoopOption& o : per_loop[0]) c.candidate.redundant_pairs.push_back(o.elimination);
       c.candidate.description = fmt::format("the {} pairs at once, from cyclic permutations (§6.2.1)",
@@ -222,6 +237,7 @@ CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std:
       const LoopOption& o = per_loop[g][pick[g]];
       c.candidate.eliminations.push_back(o.elimination);
       c.candidate.separation = std::min(c.candidate.separation, o.separation);
+      c.formulation_s += out.reduction_s[g][pick[g]];
       // The loop's equations give way to its reduced ones, its variables to none.
       c.equations += static_cast<int>(out.reductions[g][pick[g]].equations.size()) -
                      loop_equations[static_cast<size_t>(o.elimination.loop)];
@@ -239,9 +255,11 @@ CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std:
 // Sets the candidate's reduced system from its loops' reductions, if not yet set.
 void Assemble(const EquationSystem& full, const CandidateOutlines& outlines, CandidateOutline* c) {
   if (c->candidate.reduced || c->candidate.eliminations.empty()) return;
+  const auto start = std::chrono::steady_clock::now();
   std::vector<LoopReduction> reductions;
   for (size_t g = 0; g < c->pick.size(); ++g) reductions.push_back(outlines.reductions[g][c->pick[g]]);
   c->candidate.reduced = AssembleElimination(full, reductions).value();
+  c->formulation_s += SecondsSince(start);
 }
 
 }  // namespace
@@ -609,6 +627,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
   Runner& won = runners[static_cast<size_t>(winner)];
   const std::string favourite = candidates[runners[0].candidate].candidate.description;
   plan.chosen = std::move(candidates[won.candidate].candidate);
+  plan.formulation_time_s = candidates[won.candidate].formulation_s;
   plan.search = std::move(won.result);
   plan.search.summary.initial_boxes = static_cast<std::int64_t>(won.roots.size());
   plan.search.summary.resolved_share = plan.search.summary.complete() ? 1.0 : 0.0;
@@ -629,8 +648,7 @@ EliminationPlan PlanElimination(const EquationSystem& full, const SolverOptions&
             : "won the race against the structure's choice, " + favourite,
         plan.search.summary.processed_boxes, plan.probe_boxes, runners.size(), candidates.size());
   }
-  plan.probe_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  plan.probe_time_s = SecondsSince(start);
   return plan;
 }
 

@@ -64,6 +64,9 @@ struct SolveReport {
   std::string strategy_reason;
   std::int64_t planner_boxes = 0;  ///< Boxes the planner's race processed, winner included.
   double planner_time_s = 0.0;
+  /// Of planner_time_s, formulating the chosen candidate (EliminationPlan::
+  /// formulation_time_s), which a solve given the choice spends too.
+  double planner_formulation_time_s = 0.0;
   std::vector<std::string> planner_rejected;
   SolutionSet solutions;
   std::vector<SingularPoint> singular_points;  ///< Of a motion set (dimension ≥ 1).

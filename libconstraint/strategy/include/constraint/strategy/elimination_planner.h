@@ -60,6 +60,9 @@ struct EliminationPlan {
   /// The race's searches, the favourite first (empty when only one candidate ran).
   std::vector<RaceEntry> race;
   double probe_time_s = 0.0;
+  /// Of probe_time_s, the time formulating the chosen candidate took (its loops'
+  /// reductions and their assembly): a solve given the choice spends it too.
+  double formulation_time_s = 0.0;
   /// The winner's completed search (the reduced system's, i.e. phase 1, if it
   /// eliminates), so that the caller need not repeat it.
   SearchResult search;
