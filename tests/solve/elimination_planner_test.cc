@@ -116,6 +116,7 @@ TEST(EliminationPlannerTest, KeepsThePlainSystemWhenItIsFastest) {
   const Answer planned = SolveWith("spherical-wrist", "auto");
   EXPECT_TRUE(planned.report.eliminated.empty());
   EXPECT_EQ(planned.certified.size(), 2u);
+  EXPECT_EQ(planned.report.planner_formulation_time_s, 0.0);  // nothing to formulate
 }
 
 TEST(EliminationPlannerTest, AgreesWithThePlainSearchOnTheRobots) {
@@ -146,6 +147,9 @@ TEST(EliminationPlannerTest, TheStructureDecidesWithoutARace) {
     EXPECT_TRUE(plan.race.empty()) << plan.reason;
     EXPECT_EQ(plan.probe_boxes, plan.search.summary.processed_boxes);
     EXPECT_NE(plan.reason.find("not raced"), std::string::npos) << plan.reason;
+    // The triple's reduction and assembly, within the planner's time.
+    EXPECT_GT(plan.formulation_time_s, 0.0);
+    EXPECT_LT(plan.formulation_time_s, plan.probe_time_s);
   }
 }
 
