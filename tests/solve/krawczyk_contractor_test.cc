@@ -1,9 +1,13 @@
 // KrawczykContractor: on random 6R arms posed by forward kinematics (a planted root), a
 // box around the planted configuration shrinks onto it and keeps it, in the full system
-// and in the reduced one that elimination leaves; a box beside it is shown empty.
+// and in the reduced one that elimination leaves; a box beside it is shown empty. Each
+// test runs with the equations folded densely (the default) and term by term (what
+// equations of more than DenseMultiAffine::kMaxDenseVariables variables get).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -60,7 +64,20 @@ std::vector<double> Kept(const std::vector<double>& x, const std::vector<int>& k
   return out;
 }
 
-TEST(KrawczykContractorTest, ShrinksOntoAPlantedRootAndKeepsIt) {
+// The two evaluations of the equations: folded (up to 10 variables) or term by term.
+class KrawczykContractorTest : public ::testing::TestWithParam<int> {
+ protected:
+  KrawczykContractor Contractor(const EquationSystem& system) const {
+    return KrawczykContractor(system, std::numeric_limits<double>::infinity(), GetParam());
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Evaluations, KrawczykContractorTest, ::testing::Values(10, 0),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return info.param > 0 ? std::string("Folded") : std::string("TermByTerm");
+                         });
+
+TEST_P(KrawczykContractorTest, ShrinksOntoAPlantedRootAndKeepsIt) {
   std::mt19937 rng(11);
   int narrow_full = 0, narrow_reduced = 0;
   constexpr int kArms = 20;
@@ -68,7 +85,7 @@ TEST(KrawczykContractorTest, ShrinksOntoAPlantedRootAndKeepsIt) {
     const Planted p = RandomArm(rng);
     for (double width : {1e-2, 1e-4}) {
       Box box = BoxAround(p.x, p.far, width, 0.0, rng);
-      const Contraction c = KrawczykContractor(p.full).Contract(&box);
+      const Contraction c = Contractor(p.full).Contract(&box);
       ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial << " width " << width;
       EXPECT_TRUE(box.Contains(p.x)) << "trial " << trial << " width " << width;
       if (width < 1e-3 && c == Contraction::kNarrowed && box.MaxWidth() < 1e-8) ++narrow_full;
@@ -79,7 +96,7 @@ TEST(KrawczykContractorTest, ShrinksOntoAPlantedRootAndKeepsIt) {
     Monomial kept_far = 0;
     const std::vector<double> kx = Kept(p.x, e->kept, p.far, &kept_far);
     Box box = BoxAround(kx, kept_far, 1e-4, 0.0, rng);
-    const Contraction c = KrawczykContractor(e->reduced).Contract(&box);
+    const Contraction c = Contractor(e->reduced).Contract(&box);
     ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
     EXPECT_TRUE(box.Contains(kx)) << "trial " << trial;
     if (c == Contraction::kNarrowed && box.MaxWidth() < 2e-5) ++narrow_reduced;
@@ -90,7 +107,7 @@ TEST(KrawczykContractorTest, ShrinksOntoAPlantedRootAndKeepsIt) {
   EXPECT_GE(narrow_reduced, kArms - 2);
 }
 
-TEST(KrawczykContractorTest, ABoxBesideTheRootIsEmpty) {
+TEST_P(KrawczykContractorTest, ABoxBesideTheRootIsEmpty) {
   std::mt19937 rng(12);
   int empty = 0;
   constexpr int kArms = 20;
@@ -98,7 +115,7 @@ TEST(KrawczykContractorTest, ABoxBesideTheRootIsEmpty) {
     const Planted p = RandomArm(rng);
     Box box = BoxAround(p.x, p.far, 1e-4, 3.0, rng);
     const Box before = box;
-    const Contraction c = KrawczykContractor(p.full).Contract(&box);
+    const Contraction c = Contractor(p.full).Contract(&box);
     if (c == Contraction::kEmpty) {
       ++empty;
     } else {  // a narrowed box stays inside the one it came from
@@ -113,12 +130,12 @@ TEST(KrawczykContractorTest, ABoxBesideTheRootIsEmpty) {
 
 // The Jacobian's enclosure is what keeps the root: with a box whose centre is far from
 // the root (a whole side of 0.2), K(X) still holds it whenever it is not proven empty.
-TEST(KrawczykContractorTest, WideBoxesNeverLoseTheRoot) {
+TEST_P(KrawczykContractorTest, WideBoxesNeverLoseTheRoot) {
   std::mt19937 rng(13);
   for (int trial = 0; trial < 40; ++trial) {
     const Planted p = RandomArm(rng);
     Box box = BoxAround(p.x, p.far, 0.2, 0.0, rng);
-    const Contraction c = KrawczykContractor(p.full).Contract(&box);
+    const Contraction c = Contractor(p.full).Contract(&box);
     ASSERT_NE(c, Contraction::kEmpty) << "trial " << trial;
     EXPECT_TRUE(box.Contains(p.x)) << "trial " << trial;
   }

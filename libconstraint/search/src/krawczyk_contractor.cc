@@ -4,12 +4,13 @@
 #include <array>
 #include <bit>
 #include <cmath>
-#include <limits>
+#include <span>
 
 #include <Eigen/Dense>
 
 #include "constraint/algebra/interval.h"
 #include "constraint/search/krawczyk.h"
+#include "corner_kernels.h"
 #include "fixed_size.h"
 #include "rounding_bounds.h"
 
@@ -18,23 +19,6 @@ namespace {
 
 using rounding::Above;
 using rounding::Gamma;
-
-// Products of x over a term's variables `vars` (s of them), with each left out in turn:
-// out[p] = Π_{q ≠ p} x[vars[q]], and the whole product returned. Prefix and suffix
-// products, so O(s).
-double ProductsLeavingOneOut(const int* vars, int s, const double* x, double* out) {
-  double prefix = 1.0;
-  for (int p = 0; p < s; ++p) {
-    out[p] = prefix;
-    prefix *= x[vars[p]];
-  }
-  double suffix = 1.0;
-  for (int p = s - 1; p >= 0; --p) {
-    out[p] *= suffix;
-    suffix *= x[vars[p]];
-  }
-  return prefix;
-}
 
 struct Scratch {
   std::vector<double> f, f_err, jac, jac_rad, centre, radius, centre_mag, box_mag, y, shift, reach;
@@ -77,10 +61,43 @@ bool LeftInverse(const double* jac, int m, int n, double* y) {
   return true;
 }
 
+// The values and gradients of four dense multi-affine polynomials on the same k axes,
+// each at its own point: lane l of `coefficients` (4 per monomial) at lane l of
+// x (4 per axis), into `value` (4) and `gradient` (4 per axis).
+// DenseMultiAffine::EvaluateWithGradient's fold, lane by lane, so each lane has the
+// roundings bounded there (at most 2k along any coefficient's path). `v` and `d` are
+// work space of 4 × 2^k doubles each.
+CONSTRAINT_HOT_CLONES
+void FoldFour(const double* coefficients, int k, const double* x, double* value, double* gradient, double* v,
+              double* d) {
+  using kernels::Load;
+  using kernels::Store;
+  const size_t size = size_t{1} << k;
+  std::copy(coefficients, coefficients + 4 * size, v);
+  // d[2^b, 2^(b+1)): ∂/∂x_b folded so far. When axis a is folded, ∂/∂x_a is f₁ of
+  // that axis, and every earlier derivative folds along.
+  for (int a = k - 1; a >= 0; --a) {
+    const size_t h = size_t{1} << a;
+    const kernels::V4 xa = Load(x + 4 * a);
+    for (int b = a + 1; b < k; ++b) {
+      double* db = d + 4 * (size_t{1} << b);
+      for (size_t i = 0; i < h; ++i) Store(db + 4 * i, Load(db + 4 * i) + xa * Load(db + 4 * (i + h)));
+    }
+    double* da = d + 4 * h;
+    for (size_t i = 0; i < h; ++i) {
+      const kernels::V4 high = Load(v + 4 * (i + h));
+      Store(da + 4 * i, high);
+      Store(v + 4 * i, Load(v + 4 * i) + xa * high);
+    }
+  }
+  for (int b = 0; b < k; ++b) std::copy_n(d + 4 * (size_t{1} << b), 4, gradient + 4 * b);
+  std::copy_n(v, 4, value);
+}
+
 }  // namespace
 
-KrawczykContractor::KrawczykContractor(const EquationSystem& system, double width)
-    : system_(system), width_(width) {
+KrawczykContractor::KrawczykContractor(const EquationSystem& system, double width, int max_folded_variables)
+    : system_(system), width_(width), max_folded_variables_(std::min(max_folded_variables, DenseMultiAffine::kMaxDenseVariables)) {
   variables_ = 0;
   for (int i = 0; i < system.num_variables() && i < kMaxVariables; ++i) variables_ |= Monomial{1} << i;
 }
@@ -96,25 +113,47 @@ const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InChar
   for (int j = 0; j < system_.num_equations(); ++j) {
     const Equation& eq = system_.equations()[static_cast<size_t>(j)];
     ChartEquation& e = equations[static_cast<size_t>(j)];
-    // EquationSystem::ChartPolynomial and ChartMagnitudes term by term, without building
-    // the polynomials (this runs per search and chart combination).
+    // EquationSystem::ChartPolynomial and ChartMagnitudes, made dense from the flipped
+    // terms without building the polynomials (this runs per search and chart
+    // combination). An equation of more variables than max_folded_variables_ keeps its
+    // terms.
     const Monomial flip = far_charts & system_.angle_variables() & system_.loops()[static_cast<size_t>(eq.loop)].variables();
-    auto add = [&e, flip](const MultiAffinePolynomial& from, bool magnitudes, std::vector<Term>* to) {
-      to->reserve(from.terms().size());
-      from.ForEachTermFlipped(flip, [&](Monomial monomial, double coefficient) {
-        const int first = static_cast<int>(e.variables.size());
-        for (Monomial m = monomial; m != 0; m &= m - 1) e.variables.push_back(std::countr_zero(m));
-        to->push_back({magnitudes ? std::abs(coefficient) : coefficient, first,
-                       static_cast<int>(e.variables.size()) - first});
+    Monomial own = 0;
+    eq.polynomial.ForEachTermFlipped(flip, [&own](Monomial m, double) { own |= m; });
+    eq.magnitudes.ForEachTermFlipped(flip, [&own](Monomial m, double) { own |= m; });
+    const size_t terms = eq.polynomial.terms().size();
+    if (std::popcount(own) > max_folded_variables_) {
+      e.polynomial = system_.ChartPolynomial(j, far_charts);
+      e.abs_polynomial = e.polynomial.Abs();
+      e.magnitudes = system_.ChartMagnitudes(j, far_charts);
+    } else {
+      std::array<int, kMaxVariables> axis_of{};
+      std::vector<int> variables;
+      for (Monomial m = own; m != 0; m &= m - 1) {
+        axis_of[static_cast<size_t>(std::countr_zero(m))] = static_cast<int>(variables.size());
+        variables.push_back(std::countr_zero(m));
+      }
+      const auto index = [&axis_of](Monomial monomial) {
+        size_t c = 0;
+        for (Monomial m = monomial; m != 0; m &= m - 1) c |= size_t{1} << axis_of[static_cast<size_t>(std::countr_zero(m))];
+        return c;
+      };
+      e.folded.assign(size_t{4} << variables.size(), 0.0);
+      eq.polynomial.ForEachTermFlipped(flip, [&](Monomial m, double a) {
+        double* lanes = e.folded.data() + 4 * index(m);
+        lanes[0] = a;
+        lanes[1] = lanes[2] = std::abs(a);
       });
-    };
-    e.variables.reserve(static_cast<size_t>(n) * (eq.polynomial.terms().size() + eq.magnitudes.terms().size()));
-    add(eq.polynomial, false, &e.polynomial);
-    add(eq.magnitudes, true, &e.magnitudes);
+      eq.magnitudes.ForEachTermFlipped(flip, [&](Monomial m, double a) { e.folded[4 * index(m) + 3] = std::abs(a); });
+      e.variables = std::move(variables);
+    }
     e.coefficient_error = 2 * system_.loops()[static_cast<size_t>(eq.loop)].ExpansionRounding();
-    // Each product a·Π x has at most n roundings and the sum one per term; a derivative's
-    // radius below also subtracts two such products.
-    e.evaluation_error = Gamma(static_cast<double>(e.polynomial.size() + 2 * n + 2));
+    // Folded, each value or derivative of k variables has at most 2k roundings along
+    // any coefficient's path (k multiplications, k additions); term by term, k + terms.
+    // A derivative's radius (EvaluateRow) takes the difference of two computed values of
+    // ∂|P| and the error of ∂P at the centre: 2e ≥ 3γ_{2k} + 2u and 3γ_{k+terms} + 2u
+    // hold with this e (k ≤ n).
+    e.evaluation_error = Gamma(static_cast<double>(2 * terms + 3 * n + 2));
   }
   const std::lock_guard<std::mutex> guard(lock_);
   return charts_.emplace(far_charts, std::move(equations)).first->second;  // or the one made meanwhile
@@ -139,37 +178,56 @@ PruneOutcome KrawczykContractor::DoContract(BoxView view, Monomial /*changed*/) 
 void KrawczykContractor::EvaluateRow(const ChartEquation& e, int n, const double* centre, const double* centre_mag,
                                      const double* box_mag, double* value_out, double* value_error, double* jr,
                                      double* rr) {
-  std::array<double, kMaxVariables> at_centre, at_centre_mag, at_box_mag;
-  double value = 0.0, value_abs = 0.0;
-  for (const Term& t : e.polynomial) {
-    const int* vars = e.variables.data() + t.first;
-    const int s = t.count;
-    const double whole = ProductsLeavingOneOut(vars, s, centre, at_centre.data());
-    ProductsLeavingOneOut(vars, s, centre_mag, at_centre_mag.data());
-    const double whole_mag = ProductsLeavingOneOut(vars, s, box_mag, at_box_mag.data());
-    const double a = std::abs(t.coefficient);
-    value += t.coefficient * whole;
-    value_abs += a * whole_mag;
-    // f is affine in x_k: ∂f/∂x_k is its coefficient polynomial, and over X it lies
-    // within |a|(Π(|x̃|+r) − Π|x̃|) of its value at x̃ for each term.
-    for (int p = 0; p < s; ++p) {
-      jr[vars[p]] += t.coefficient * at_centre[p];
-      rr[vars[p]] += a * (at_box_mag[p] - at_centre_mag[p]) + 2 * e.evaluation_error * a * at_box_mag[p];
+  const auto un = static_cast<size_t>(n);
+  std::array<double, kMaxVariables> at_centre, abs_at_box, abs_at_centre, mag_derivative;
+  double value = 0.0, value_abs = 0.0, mag_box = 0.0;
+  if (!e.folded.empty()) {
+    std::fill_n(at_centre.begin(), un, 0.0);
+    std::fill_n(abs_at_box.begin(), un, 0.0);
+    std::fill_n(abs_at_centre.begin(), un, 0.0);
+    std::fill_n(mag_derivative.begin(), un, 0.0);
+    std::array<double, 4 * kMaxVariables> x, gradient;
+    const int k = static_cast<int>(e.variables.size());
+    for (int a = 0; a < k; ++a) {
+      const auto v = static_cast<size_t>(e.variables[static_cast<size_t>(a)]);
+      const double lanes[4] = {centre[v], box_mag[v], centre_mag[v], box_mag[v]};
+      std::copy_n(lanes, 4, x.data() + 4 * a);
     }
-  }
-  double mag_box = 0.0;
-  std::array<double, kMaxVariables> mag_derivative{};
-  for (const Term& t : e.magnitudes) {
-    const int* vars = e.variables.data() + t.first;
-    mag_box += t.coefficient * ProductsLeavingOneOut(vars, t.count, box_mag, at_box_mag.data());
-    for (int p = 0; p < t.count; ++p) mag_derivative[static_cast<size_t>(vars[p])] += t.coefficient * at_box_mag[p];
+    thread_local std::vector<double> work;  // reused: this runs per row of every pass
+    if (work.size() < (size_t{8} << k)) work.resize(size_t{8} << k);
+    double values[4];
+    FoldFour(e.folded.data(), k, x.data(), values, gradient.data(), work.data(), work.data() + (size_t{4} << k));
+    value = values[0];
+    value_abs = values[1];
+    mag_box = values[3];
+    for (int a = 0; a < k; ++a) {
+      const auto v = static_cast<size_t>(e.variables[static_cast<size_t>(a)]);
+      const double* g = gradient.data() + 4 * a;
+      at_centre[v] = g[0];
+      abs_at_box[v] = g[1];
+      abs_at_centre[v] = g[2];
+      mag_derivative[v] = g[3];
+    }
+  } else {
+    const std::span<double> g_centre(at_centre.data(), un), g_box(abs_at_box.data(), un),
+        g_centre_mag(abs_at_centre.data(), un), g_mag(mag_derivative.data(), un);
+    value = e.polynomial.EvaluateWithGradient({centre, un}, g_centre);
+    value_abs = e.abs_polynomial.EvaluateWithGradient({box_mag, un}, g_box);
+    e.abs_polynomial.EvaluateWithGradient({centre_mag, un}, g_centre_mag);
+    mag_box = e.magnitudes.EvaluateWithGradient({box_mag, un}, g_mag);
   }
   // γ·M bounds two errors: the coefficients' (expansion, constants' radii), at x̃, and
   // what elimination leaves at a root (the residue, a function of the eliminated
   // values, so only a bound at each root x* ∈ X). Both are below γ·M(|X|).
   *value_out = value;
   *value_error = Above(e.evaluation_error * value_abs + 2 * e.coefficient_error * mag_box);
-  for (int k = 0; k < n; ++k) rr[k] = Above(rr[k] + e.coefficient_error * mag_derivative[static_cast<size_t>(k)]);
+  // P is affine in x_k: ∂P/∂x_k is its coefficient polynomial, and over X it lies within
+  // ∂|P|/∂x_k(|x̃| + r) − ∂|P|/∂x_k(|x̃|) of its value at x̃.
+  for (size_t k = 0; k < un; ++k) {
+    jr[k] = at_centre[k];
+    rr[k] = Above(abs_at_box[k] - abs_at_centre[k] + 2 * e.evaluation_error * abs_at_box[k] +
+                  e.coefficient_error * mag_derivative[k]);
+  }
 }
 
 // A pass is kept only if it shrinks some side to below this share of its width. Where
@@ -209,8 +267,6 @@ Contraction KrawczykContractor::Contract(Box* box, double enough) const {
       centre_mag[i] = std::abs(centre[i]);
       box_mag[i] = (Interval(centre_mag[i]) + Interval(radius[i])).hi();
     }
-    std::fill(jac.begin(), jac.end(), 0.0);
-    std::fill(jac_rad.begin(), jac_rad.end(), 0.0);
     for (int j = 0; j < m; ++j) {
       EvaluateRow(equations[static_cast<size_t>(j)], n, centre.data(), centre_mag.data(), box_mag.data(), &f[j],
                   &f_err[j], &jac[static_cast<size_t>(j * n)], &jac_rad[static_cast<size_t>(j * n)]);

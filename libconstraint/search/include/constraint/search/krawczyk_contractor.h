@@ -6,6 +6,8 @@
 #include <mutex>
 #include <vector>
 
+#include "constraint/algebra/dense_multi_affine.h"
+#include "constraint/algebra/multi_affine_polynomial.h"
 #include "constraint/search/contractor.h"
 #include "constraint/system/box.h"
 #include "constraint/system/equation_system.h"
@@ -35,11 +37,13 @@ enum class Contraction {
 /// outlive it.
 ///
 /// As a search's Contractor (SolverOptions::krawczyk_width) it tries only boxes whose
-/// every side is at most `width`.
+/// every side is at most `width`. Equations of at most `max_folded_variables` variables
+/// are evaluated densely (folded one axis at a time), the others term by term.
 class KrawczykContractor final : public Contractor {
  public:
   explicit KrawczykContractor(const EquationSystem& system,
-                              double width = std::numeric_limits<double>::infinity());
+                              double width = std::numeric_limits<double>::infinity(),
+                              int max_folded_variables = DenseMultiAffine::kMaxDenseVariables);
 
   /// Narrows `box` to X ∩ K(X), repeatedly while a pass at least halves it and until
   /// every side is at most `enough` (0: as far as it goes).
@@ -49,28 +53,29 @@ class KrawczykContractor final : public Contractor {
   std::string name() const override { return "krawczyk"; }
 
  private:
-  // A term's variables are `count` entries of its equation's `variables` from `first`
-  // (increasing), listed once so that each evaluation need not decode the monomial.
-  struct Term {
-    double coefficient;
-    int first;
-    int count;
-  };
+  // An equation in one chart combination: the polynomial P, |P| (every coefficient's
+  // magnitude) and the rounding bound's magnitudes M. Densely over its own variables,
+  // folded one axis at a time (a few times cheaper than term by term on a loop's 16 or
+  // 64 monomials): `folded` holds, per monomial, the coefficients of P, |P|, |P| and M,
+  // which EvaluateRow folds at once at x̃, |X|, |x̃| and |X|. With more variables than
+  // max_folded_variables, `folded` is empty and the three keep their terms.
   struct ChartEquation {
-    std::vector<Term> polynomial, magnitudes;
-    std::vector<int> variables;
+    std::vector<int> variables;  // axis a of `folded` is variable variables[a]
+    std::vector<double> folded;  // 4 × 2^k
+    MultiAffinePolynomial polynomial, abs_polynomial, magnitudes;
     double coefficient_error;  // γ: |exact − computed coefficient| ≤ γ · magnitude
-    double evaluation_error;   // γ of evaluating the polynomial term by term in double
+    double evaluation_error;   // γ covering the evaluations' roundings (InCharts)
   };
   PruneOutcome DoContract(BoxView box, Monomial changed) const override;
   const std::vector<ChartEquation>& InCharts(Monomial far_charts) const;
   // Row f_j of the operator: its value at the centre within `value_error`, and its
-  // gradient's enclosure over the box (`jr` ± `rr`, added to; n entries each).
+  // gradient's enclosure over the box (`jr` ± `rr`, n entries each).
   static void EvaluateRow(const ChartEquation& e, int n, const double* centre, const double* centre_mag,
                           const double* box_mag, double* value, double* value_error, double* jr, double* rr);
 
   const EquationSystem& system_;
   double width_;
+  int max_folded_variables_;
   Monomial variables_;
   mutable std::mutex lock_;  // guards charts_; its nodes never move once made
   mutable std::map<Monomial, std::vector<ChartEquation>> charts_;
