@@ -45,13 +45,25 @@ Interval SideValues(const CouplingEquation& e, bool side_a, const std::vector<Va
 }
 
 // J⁻¹ unless J is singular or nearly so (rcond below 10⁻¹⁵, or NaN); N is J's size, or
-// Eigen::Dynamic (WithFixedSize).
+// Eigen::Dynamic (WithFixedSize). Column by column: solves on vectors, which Eigen
+// unrolls at fixed sizes (lu.inverse() took its blocked kernels, a fifth of the test).
 template <int N>
 bool Invert(const KrawczykAtPoint::Matrix& j, KrawczykAtPoint::Matrix* inverse) {
-  using Fixed = Eigen::Matrix<double, N, N, 0, N == Eigen::Dynamic ? 20 : N, N == Eigen::Dynamic ? 20 : N>;
+  constexpr int kMax = N == Eigen::Dynamic ? 20 : N;
+  using Fixed = Eigen::Matrix<double, N, N, 0, kMax, kMax>;
+  using Column = Eigen::Matrix<double, N, 1, 0, kMax, 1>;
   const Eigen::PartialPivLU<Fixed> lu{Fixed(j)};
   if (!(lu.rcond() >= 1e-15)) return false;
-  *inverse = lu.inverse();
+  const Eigen::Index n = j.rows();
+  inverse->resize(n, n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    Column column = Column::Zero(n);
+    column(c) = 1.0;
+    lu.permutationP().applyThisOnTheLeft(column);
+    lu.matrixLU().template triangularView<Eigen::UnitLower>().solveInPlace(column);
+    lu.matrixLU().template triangularView<Eigen::Upper>().solveInPlace(column);
+    inverse->col(c) = column;
+  }
   return true;
 }
 
