@@ -242,11 +242,16 @@ void AppendPhaseTwoRoots(const EquationSystem& full, const Box& base, Monomial v
 
 // A phase-2 start, and whether it is narrow (below σ/8 after Krawczyk's operator on the
 // reduced equations): only those are worth Krawczyk's test before the search
-// (SolveUnsettled).
+// (SolveUnsettled). The full boxes made from a seed carry its flag.
 struct Seed {
   Box box;
   bool narrowed = false;
 };
+
+// `boxes`, each with the flag of the seed they came from, appended to `seeds`.
+void AppendSeeds(std::vector<Box> boxes, bool narrowed, std::vector<Seed>* seeds) {
+  for (Box& b : boxes) seeds->push_back({std::move(b), narrowed});
+}
 
 // The phase-1 boxes as phase 2 starts from them: each narrowed by Krawczyk's operator on
 // the reduced equations (every full root's kept values are a root of those, so none is
@@ -386,14 +391,13 @@ std::optional<SolutionBox> ProveOneRoot(const EquationSystem& full, const Box& r
 }
 
 // The boxes of `roots` that ProveOneRoot settles go to `settled`; the others are returned.
-std::vector<Box> SettleByProof(const EquationSystem& full, std::vector<Box> roots, const std::vector<bool>& narrowed,
-                               double sigma, Settled* settled) {
+std::vector<Box> SettleByProof(const EquationSystem& full, std::vector<Seed> roots, double sigma, Settled* settled) {
   std::vector<Box> rest;
-  for (size_t k = 0; k < roots.size(); ++k) {
-    Box& r = roots[k];
+  for (Seed& root : roots) {
+    Box& r = root.box;
     bool empty = false;
     std::optional<SolutionBox> s;
-    if (narrowed[k] && r.MaxWidth() < sigma) s = ProveOneRoot(full, r, &empty);
+    if (root.narrowed && r.MaxWidth() < sigma) s = ProveOneRoot(full, r, &empty);
     if (!s && !empty) {
       rest.push_back(std::move(r));
       continue;
@@ -412,15 +416,15 @@ std::vector<Box> SettleByProof(const EquationSystem& full, std::vector<Box> root
 }
 
 // The search on the boxes ProveOneRoot left, with the settled ones added to its result.
-// Only boxes from narrow seeds (`narrowed`, one flag per box) are tried: the others
+// Only boxes from narrow seeds (Seed::narrowed) are tried: the others
 // (the pairs-at-once system's phase-1 boxes, taken as they are, or boxes Krawczyk's
 // operator could not narrow) mostly hold no root, and Dietmaier's 2,522 such boxes
 // cost 76 M instructions of Newton's first step, leaving each a few widths away.
-SearchResult SolveUnsettled(const EquationSystem& full, std::vector<Box> roots, const std::vector<bool>& narrowed,
-                            const SolverOptions& options, const Pruner* pruner) {
+SearchResult SolveUnsettled(const EquationSystem& full, std::vector<Seed> roots, const SolverOptions& options,
+                            const Pruner* pruner) {
   const auto start = std::chrono::steady_clock::now();
   Settled settled;
-  std::vector<Box> rest = SettleByProof(full, std::move(roots), narrowed, options.sigma, &settled);
+  std::vector<Box> rest = SettleByProof(full, std::move(roots), options.sigma, &settled);
   SearchResult result;
   if (rest.empty()) {  // nothing left to search (a search on no boxes would still lay out its tables)
     result.summary.termination = Termination::kComplete;
@@ -479,11 +483,9 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
 
   // Each phase-1 seed as a full box: the kept variables from it, the eliminated ones at 0
   // until their loop's search below sets them.
-  std::vector<Box> bases;
-  std::vector<bool> narrowed;  // per base
+  std::vector<Seed> bases;
   for (const Seed& s : PhaseOneSeeds(eliminated, result.reduced.solution_boxes, options.sigma)) {
     const Box& seed = s.box;
-    narrowed.push_back(s.narrowed);
     Box base;
     base.lo.assign(static_cast<size_t>(full.num_variables()), 0.0);
     base.hi.assign(static_cast<size_t>(full.num_variables()), 0.0);
@@ -493,7 +495,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       base.hi[i] = seed.hi[k];
       if (seed.far_charts >> k & 1) base.far_charts |= Monomial{1} << i;
     }
-    bases.push_back(std::move(base));
+    bases.push_back({std::move(base), s.narrowed});
   }
 
   // Loops share no eliminated variable, so given a phase-1 box each loop's eliminated
@@ -514,16 +516,16 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       std::all_of(full.equations().begin(), full.equations().end(), [&](const Equation& e) {
         return e.loop == eliminated.eliminations[0].loop;
       })) {
-    std::vector<Box> roots;
-    std::vector<bool> from_narrowed;
-    for (size_t b = 0; b < bases.size(); ++b) {
-      AppendPhaseTwoRoots(full, bases[b], eliminated.eliminated, eliminated.recoveries[0],
-                          eliminated.triple_recoveries[0], &roots);
-      from_narrowed.resize(roots.size(), narrowed[b]);
+    std::vector<Seed> roots;
+    for (const Seed& base : bases) {
+      std::vector<Box> boxes;
+      AppendPhaseTwoRoots(full, base.box, eliminated.eliminated, eliminated.recoveries[0],
+                          eliminated.triple_recoveries[0], &boxes);
+      AppendSeeds(std::move(boxes), base.narrowed, &roots);
     }
     SolverOptions one = options;
     one.time_limit_s = RemainingTimeLimit(options.time_limit_s, start);
-    result.full = SolveUnsettled(full, std::move(roots), from_narrowed, one, pruner);
+    result.full = SolveUnsettled(full, std::move(roots), one, pruner);
     if (result.full.summary.termination == Termination::kTimeLimit) {
       result.full.summary.message = TimeLimitMessage(options.time_limit_s);
     }
@@ -561,7 +563,7 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       stage(&loop_options);
       if (ended) continue;
       std::vector<Box> roots;
-      AppendPhaseTwoRoots(full, bases[b], group.variables, eliminated.recoveries[g],
+      AppendPhaseTwoRoots(full, bases[b].box, group.variables, eliminated.recoveries[g],
                           eliminated.triple_recoveries[g], &roots);
       if (roots.empty()) continue;
       SearchResult loop_search = SolveFrom(loop_system, roots, loop_options, pruner);
@@ -575,10 +577,9 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
     }
   }
   // The combinations of the loops' boxes, on the full system.
-  std::vector<Box> combined;
-  std::vector<bool> from_narrowed;
+  std::vector<Seed> combined;
   for (size_t b = 0; b < bases.size() && !ended; ++b) {
-    std::vector<Box> partial = {bases[b]};
+    std::vector<Box> partial = {bases[b].box};
     for (size_t g = 0; g < eliminated.eliminations.size(); ++g) {
       const Monomial mask = eliminated.eliminations[g].variables;
       std::vector<Box> next;
@@ -596,14 +597,13 @@ TwoPhaseResult CompleteTwoPhase(const EquationSystem& full, const EliminatedSyst
       }
       partial = std::move(next);
     }
-    for (Box& c : partial) combined.push_back(std::move(c));
-    from_narrowed.resize(combined.size(), narrowed[b]);
+    AppendSeeds(std::move(partial), bases[b].narrowed, &combined);
   }
   SearchResult last;  // not run when a cancel or the time limit ended the loops' searches
   if (!ended) {
     SolverOptions last_options = options;
     stage(&last_options);
-    last = SolveUnsettled(full, std::move(combined), from_narrowed, last_options, pruner);
+    last = SolveUnsettled(full, std::move(combined), last_options, pruner);
     stats.AddCounts(last.summary);
     if (!last.summary.complete()) {
       stats.termination = last.summary.termination;
