@@ -55,29 +55,51 @@ void AppendCombinations(const Box& base, const std::vector<int>& dropped,
   }
 }
 
-// An interval that holds every value of both (std::nullopt: unbounded).
-std::optional<Interval> Meet(std::optional<Interval> x, std::optional<Interval> y) {
-  if (!x) return y;
-  if (!y) return x;
-  return Interval(std::max(x->lo(), y->lo()), std::min(x->hi(), y->hi()));
+// What is known of an eliminated angle's coordinate t in one chart: values within an
+// interval, nothing (its formula's denominator may vanish), or that |t| > 1, so the angle
+// lies in no piece of that chart (every piece lies within |t| ≤ 1; a piece within |t| ≤ 1
+// of the near chart holds only angles with cos θ ≥ 0, one of the far chart cos θ ≤ 0).
+struct ChartValues {
+  enum class Kind { kWithin, kAnywhere, kBeyondUnit };
+  Kind kind = Kind::kAnywhere;
+  Interval t{0.0};  // for kWithin
+  static ChartValues Within(Interval t) { return {Kind::kWithin, t}; }
+  static ChartValues Anywhere() { return {}; }
+  static ChartValues BeyondUnit() { return {Kind::kBeyondUnit, Interval(0.0)}; }
+};
+
+// What both say of the same coordinate.
+ChartValues Meet(const ChartValues& x, const ChartValues& y) {
+  using Kind = ChartValues::Kind;
+  if (x.kind == Kind::kBeyondUnit || y.kind == Kind::kAnywhere) return x;
+  if (y.kind == Kind::kBeyondUnit || x.kind == Kind::kAnywhere) return y;
+  return ChartValues::Within(Interval(std::max(x.t.lo(), y.t.lo()), std::min(x.t.hi(), y.t.hi())));
 }
 
-// The values of ±num/den; std::nullopt when den may vanish, unless |num| > |den| holds
-// throughout: then every value lies beyond ±1, and [2, 2] stands for them (no chart
-// piece reaches past |t| = 1 by more than its outward rounding).
-std::optional<Interval> Ratio(Interval num, Interval den, bool negate) {
+// The values of ±num/den; anywhere when den may vanish, unless |num| > |den| holds
+// throughout: then |t| > 1.
+ChartValues Ratio(Interval num, Interval den, bool negate) {
   if (!den.IsPositive() && !den.IsNegative()) {
     const double least = num.IsPositive() ? num.lo() : num.IsNegative() ? -num.hi() : 0.0;
-    if (least > den.mag() * (1 + 1e-12)) return Interval(2.0);
-    return std::nullopt;
+    if (least > den.mag() * (1 + 1e-12)) return ChartValues::BeyondUnit();
+    return ChartValues::Anywhere();
   }
-  return negate ? -(num / den) : num / den;
+  return ChartValues::Within(negate ? -(num / den) : num / den);
 }
 
-// The part of piece p that t allows (all of it when t is unbounded; none).
-std::optional<Piece> Narrowed(const Piece& p, const std::optional<Interval>& t) {
-  if (!t) return p;
-  const double lo = std::max(p.lo, t->lo()), hi = std::min(p.hi, t->hi());
+// The part of piece p that the values allow (none: std::nullopt). The margin covers
+// pieces rounded outward past |t| = 1.
+std::optional<Piece> Narrowed(const Piece& p, const ChartValues& v) {
+  switch (v.kind) {
+    case ChartValues::Kind::kAnywhere:
+      return p;
+    case ChartValues::Kind::kBeyondUnit:
+      if (std::max(std::abs(p.lo), std::abs(p.hi)) > 1 + 1e-12) return p;
+      return std::nullopt;
+    case ChartValues::Kind::kWithin:
+      break;
+  }
+  const double lo = std::max(p.lo, v.t.lo()), hi = std::min(p.hi, v.t.hi());
   if (!(lo <= hi)) return std::nullopt;
   return Piece{lo, hi, p.far};
 }
@@ -102,10 +124,10 @@ void AppendRecoveredRoots(const Box& base, const PairRecovery& r, const std::vec
   // |v_true − C_r⁺L| ≤ e |v_true| and |v_true| ≤ |C_r⁺L| / (1 − e).
   const double slack = r.inverse_error * largest / (1 - r.inverse_error) * (1 + 1e-12) + 1e-300;
   for (Interval& vi : v) vi += Interval(-slack, slack);
-  const std::optional<Interval> a_near = Meet(Ratio(v[1], v[0], false), Ratio(v[3], v[2], false));
-  const std::optional<Interval> a_far = Meet(Ratio(v[0], v[1], true), Ratio(v[2], v[3], true));
-  const std::optional<Interval> b_near = Meet(Ratio(v[2], v[0], false), Ratio(v[3], v[1], false));
-  const std::optional<Interval> b_far = Meet(Ratio(v[0], v[2], true), Ratio(v[1], v[3], true));
+  const ChartValues a_near = Meet(Ratio(v[1], v[0], false), Ratio(v[3], v[2], false));
+  const ChartValues a_far = Meet(Ratio(v[0], v[1], true), Ratio(v[2], v[3], true));
+  const ChartValues b_near = Meet(Ratio(v[2], v[0], false), Ratio(v[3], v[1], false));
+  const ChartValues b_far = Meet(Ratio(v[0], v[2], true), Ratio(v[1], v[3], true));
   for (const Piece& qa : pa) {
     const std::optional<Piece> na = Narrowed(qa, qa.far ? a_far : a_near);
     if (!na) continue;
@@ -123,24 +145,16 @@ void AppendRecoveredRoots(const Box& base, const PairRecovery& r, const std::vec
 }
 
 // The chart coordinate of an angle in the near chart, t = tan(θ/2) = sin θ / (1 + cos θ),
-// or in the far one, t′ = tan((θ − π)/2) = −sin θ / (1 − cos θ) (unbounded where the
-// denominator may vanish).
-std::optional<Interval> ChartCoordinate(const AngleEnclosure& e, bool far) {
-  if (e.free) return std::nullopt;
+// or in the far one, t′ = tan((θ − π)/2) = −sin θ / (1 − cos θ). The sign of cos θ
+// decides first (cos θ = (1 − t²)/(1 + t²)), also where the denominator may vanish (a
+// root near θ = 0, in the far chart).
+ChartValues ChartCoordinate(const AngleEnclosure& e, bool far) {
+  if (e.free) return ChartValues::Anywhere();
+  if (far ? e.cos.lo() > 1e-11 : e.cos.hi() < -1e-11) return ChartValues::BeyondUnit();
   const Interval one(1.0);
   const Interval den = far ? one - e.cos : one + e.cos;
-  if (!den.IsPositive()) return std::nullopt;
-  return far ? -(e.sin / den) : e.sin / den;
-}
-
-// Whether an angle of enclosure e can lie in piece p at all: a piece within |t| ≤ 1 of
-// the near chart holds only angles with cos θ = (1 − t²)/(1 + t²) ≥ 0, one of the far
-// chart only cos θ ≤ 0. This decides also where the chart coordinate is unbounded (a
-// root near θ = 0 in the far chart, whose denominator 1 − cos θ may vanish). The margin
-// covers pieces rounded outward past |t| = 1.
-bool MayLieIn(const AngleEnclosure& e, const Piece& p) {
-  if (e.free || std::max(std::abs(p.lo), std::abs(p.hi)) > 1 + 1e-12) return true;
-  return p.far ? !(e.cos.lo() > 1e-11) : !(e.cos.hi() < -1e-11);
+  if (!den.IsPositive()) return ChartValues::Anywhere();
+  return ChartValues::Within(far ? -(e.sin / den) : e.sin / den);
 }
 
 bool Intersect(const Box& a, const Box& b) {
@@ -205,7 +219,6 @@ void AppendWristRoots(const EquationSystem& full, const Box& base, const TripleR
     std::array<std::vector<Piece>, 3> allowed;
     for (int k = 0; k < 3; ++k) {
       for (const Piece& p : pieces[k]) {
-        if (!MayLieIn(root[k], p)) continue;
         if (const std::optional<Piece> n = Narrowed(p, ChartCoordinate(root[k], p.far))) allowed[k].push_back(*n);
       }
     }
