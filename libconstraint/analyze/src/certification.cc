@@ -13,7 +13,6 @@
 namespace constraint {
 namespace {
 
-constexpr double kUnit = 0x1p-53;  // the unit roundoff of double
 
 using Square = KrawczykAtPoint::Matrix;
 
@@ -52,7 +51,7 @@ bool MirandaHolds(const EquationSystem& system, Monomial far_charts, const Box& 
   std::vector<double>& bounds = scratch->bounds;
   // Per preconditioned equation i: the range of G_i over the corners of each face of x_i.
   std::vector<double> lo_face_min(n), lo_face_max(n), hi_face_min(n), hi_face_max(n);
-  const double gamma_n = n * kUnit / (1 - n * kUnit);
+  const double gamma_n = n * kUnitRoundoff / (1 - n * kUnitRoundoff);
   std::vector<LoopClosure::BoundedProduct> const* at[20];
   // A loop's product depends only on its own variables' corner bits: evaluate it on
   // those 2^n_l corners once, instead of on all 2^n corners of the box.
@@ -107,7 +106,7 @@ bool MirandaHolds(const EquationSystem& system, Monomial far_charts, const Box& 
     double infinite = 0.0;
     for (size_t c = 0; c < stride; ++c) {
       double b = bound[c] * (1 + 1e-14) + 0x1p-1070;
-      b += 2 * kUnit * (std::abs(sum[c]) + b);
+      b += 2 * kUnitRoundoff * (std::abs(sum[c]) + b);
       infinite += (std::abs(sum[c]) + b) * 0.0;
       const double lo = sum[c] - b, hi = sum[c] + b;
       sum[c] = lo;  // in place: sum becomes the lower end, bound the upper

@@ -12,10 +12,11 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "constraint/algebra/interval.h"
+
 namespace constraint {
 namespace {
 
-constexpr double kUnit = 0x1p-53;
 
 // The conjugate of a factor product, as a loop product: conj(ab) = conj(b) conj(a), and
 // conj(1 + t k) = 1 − t k = Rx(π) (1 + t k) Rx(π)⁻¹ (likewise for t_z), so each variable
@@ -313,7 +314,7 @@ StatusOr<RightSideReduction> ReduceRightSide(const std::vector<LoopFactor>& righ
     std::array<double, 8> w{};
     for (int c = 0; c < 8; ++c) w[static_cast<size_t>(c)] = q2(c, row);
     out.rows.push_back(w);
-    out.eta.push_back(residue.row(row).sum() / kUnit + 32.0);
+    out.eta.push_back(residue.row(row).sum() / kUnitRoundoff + 32.0);
   }
   return out;
 }
@@ -357,7 +358,7 @@ StatusOr<std::vector<Equation>> ReducedEquations(const DualQuaternion<MultiAffin
   // (docs/ARCHITECTURE.md, "Rounding").
   for (size_t row = 0; row < rows.size(); ++row) {
     const std::array<double, 8>& w = rows[row];
-    const double residue_weight = eta[row] * kUnit / left_gamma;
+    const double residue_weight = eta[row] * kUnitRoundoff / left_gamma;
     std::fill(sum.begin(), sum.end(), 0.0);
     std::fill(sum_mag.begin(), sum_mag.end(), 0.0);
     for (int c = 0; c < 8; ++c) {

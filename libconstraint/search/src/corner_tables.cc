@@ -6,12 +6,11 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "constraint/algebra/interval.h"
 #include "corner_kernels.h"
 
 namespace constraint {
 namespace {
-
-constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
 
 // The coefficients of p over the table's variables `vars`, densely: entry Σ 2^a (a ∈ m)
 // holds the coefficient of monomial m.

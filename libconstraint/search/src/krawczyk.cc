@@ -271,7 +271,7 @@ bool KrawczykAtPoint::Holds(const Box& box, Box* image) const {
   // ρ_j: the farther face of x_j, rounded up.
   std::array<double, 20> reach, value, error, shift, width;
   for (size_t j = 0; j < un; ++j) {
-    reach[j] = std::max(x_[j] - box.lo[j], box.hi[j] - x_[j]) * (1 + 4 * rounding::kUnitRoundoff);
+    reach[j] = std::max(x_[j] - box.lo[j], box.hi[j] - x_[j]) * (1 + 4 * kUnitRoundoff);
   }
   std::vector<std::vector<std::array<double, 2>>> curvature(system.loops().size());
   std::array<double, 400> derivative, spread;  // row major, n × n

@@ -5,9 +5,10 @@
 
 #include <limits>
 
+#include "constraint/algebra/interval.h"
+
 namespace constraint::rounding {
 
-inline constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
 // A sum of at most 2^30 non-negative products of at most 64 factors, each rounded to
 // nearest, is within (2^30 + 64)u < 1.2e-7 of the exact one relatively: radii (which
 // only need to be upper bounds) are scaled by this margin and the smallest normal added.

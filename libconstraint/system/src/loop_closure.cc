@@ -26,7 +26,6 @@ DualQuaternion<double> Abs(const DualQuaternion<double>& g) {
 
 using P = MultiAffinePolynomial;
 
-constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
 
 // The constant of factor f as T: for Interval, every value within its radius.
 template <typename T>

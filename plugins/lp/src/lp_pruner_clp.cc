@@ -18,12 +18,12 @@
 #include <memory>
 #include <vector>
 
+#include "constraint/algebra/interval.h"
 #include "constraint/lp/lp_pruner.h"
 
 namespace constraint {
 namespace {
 
-constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
 constexpr double kTiny = std::numeric_limits<double>::denorm_min();
 
 // A floating-point sum with a rigorous bound on its error: recursive summation errs

@@ -7,6 +7,11 @@
 
 namespace constraint {
 
+/// The unit roundoff of double, u = 2⁻⁵³: a correctly rounded operation's relative error
+/// is at most u. The rounding bounds computed outside interval arithmetic (γ_k =
+/// k u / (1 − k u), docs/ARCHITECTURE.md, "Rounding") are written in it.
+inline constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
+
 /// A closed interval [lo, hi] of reals with outward-rounded arithmetic.
 ///
 /// Every operation returns an interval that contains the exact result of the
