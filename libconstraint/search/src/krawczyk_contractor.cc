@@ -97,7 +97,9 @@ void FoldFour(const double* coefficients, int k, const double* x, double* value,
 }  // namespace
 
 KrawczykContractor::KrawczykContractor(const EquationSystem& system, double width, int max_folded_variables)
-    : system_(system), width_(width), max_folded_variables_(std::min(max_folded_variables, DenseMultiAffine::kMaxDenseVariables)) {
+    : system_(system),
+      width_(width),
+      max_folded_variables_(std::min(max_folded_variables, DenseMultiAffine::kMaxDenseVariables)) {
   variables_ = 0;
   for (int i = 0; i < system.num_variables() && i < kMaxVariables; ++i) variables_ |= Monomial{1} << i;
 }
@@ -135,7 +137,9 @@ const std::vector<KrawczykContractor::ChartEquation>& KrawczykContractor::InChar
       }
       const auto index = [&axis_of](Monomial monomial) {
         size_t c = 0;
-        for (Monomial m = monomial; m != 0; m &= m - 1) c |= size_t{1} << axis_of[static_cast<size_t>(std::countr_zero(m))];
+        for (Monomial m = monomial; m != 0; m &= m - 1) {
+          c |= size_t{1} << axis_of[static_cast<size_t>(std::countr_zero(m))];
+        }
         return c;
       };
       e.folded.assign(size_t{4} << variables.size(), 0.0);
