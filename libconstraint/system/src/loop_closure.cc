@@ -452,7 +452,10 @@ void LoopClosure::EvaluateWithGradient(std::span<const double> x, Monomial far_c
 void LoopClosure::EvaluateGradientBounded(std::span<const double> x, Monomial far_charts, BoundedProduct* value,
                                           std::vector<BoundedProduct>* gradient) const {
   const size_t n = factors_.size();
-  std::vector<NormBoundedProduct> at(n), suffix(n + 1);
+  // Reused per thread: Krawczyk's test evaluates this per phase-2 box and certificate.
+  thread_local std::vector<NormBoundedProduct> at, suffix;
+  at.resize(n);
+  suffix.resize(n + 1);
   for (size_t i = 0; i < n; ++i) {
     at[i] = BoundedFactor(factors_[i], factors_[i].variable >= 0 ? x[factors_[i].variable] : 0.0, far_charts);
   }
@@ -500,8 +503,11 @@ std::vector<std::array<double, 2>> LoopClosure::SecondDerivativeBounds(std::span
   const size_t size = lo.size();
   std::vector<std::array<double, 2>> out(size * size, {0.0, 0.0});
   const size_t n = factors_.size();
-  // Each factor's norms anywhere in the box, and its derivative's (exact).
-  std::vector<NormPair> factor(n), derivative(n);
+  // Each factor's norms anywhere in the box, and its derivative's (exact; zero for a
+  // constant). Reused per thread, as in EvaluateGradientBounded.
+  thread_local std::vector<NormPair> factor, derivative, suffix;
+  factor.assign(n, NormPair{});
+  derivative.assign(n, NormPair{});
   for (size_t i = 0; i < n; ++i) {
     const LoopFactor& f = factors_[i];
     switch (f.kind) {
@@ -524,7 +530,7 @@ std::vector<std::array<double, 2>> LoopClosure::SecondDerivativeBounds(std::span
       }
     }
   }
-  std::vector<NormPair> suffix(n + 1);
+  suffix.resize(n + 1);
   suffix[n] = {1.0, 0.0};
   for (size_t i = n; i-- > 0;) suffix[i] = factor[i] * suffix[i + 1];
   NormPair prefix{1.0, 0.0};
