@@ -57,11 +57,9 @@ bool Invert(const KrawczykAtPoint::Matrix& j, KrawczykAtPoint::Matrix* inverse) 
   const Eigen::Index n = j.rows();
   inverse->resize(n, n);
   for (Eigen::Index c = 0; c < n; ++c) {
-    Column column = Column::Zero(n);
-    column(c) = 1.0;
-    lu.permutationP().applyThisOnTheLeft(column);
-    lu.matrixLU().template triangularView<Eigen::UnitLower>().solveInPlace(column);
-    lu.matrixLU().template triangularView<Eigen::Upper>().solveInPlace(column);
+    Column unit = Column::Zero(n);
+    unit(c) = 1.0;
+    const Column column = lu.solve(unit);
     inverse->col(c) = column;
   }
   return true;
