@@ -73,6 +73,7 @@ double SeparationFromZAxis(const Line& other, double length_scale) {
 struct LoopOption {
   LoopElimination elimination;
   double separation = 1.0;  // of a pair's axes (SeparationFromZAxis); 1 for a triple
+  double reduction_s = 0.0;  // the time its reduction took (OutlineCandidates)
 };
 
 // The loop's runs of `length` consecutive angles that no other loop shares.
@@ -163,7 +164,6 @@ struct CandidateOutlines {
   // Per loop with options, its options and their reductions (same order).
   std::vector<std::vector<LoopOption>> options;
   std::vector<std::vector<LoopReduction>> reductions;
-  std::vector<std::vector<double>> reduction_s;  // the time each reduction took
   std::vector<CandidateOutline> candidates;
 };
 
@@ -185,21 +185,19 @@ CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std:
     // Pairs only where no triple is left: the triples' reduced systems are smaller.
     std::vector<LoopOption> kept;
     std::vector<LoopReduction> reductions;
-    std::vector<double> seconds;
     for (int length = 3; length >= 2 && kept.empty(); --length) {
-      for (const LoopOption& o : LoopOptions(full, static_cast<int>(l), length, rejected)) {
+      for (LoopOption& o : LoopOptions(full, static_cast<int>(l), length, rejected)) {
         const auto start = std::chrono::steady_clock::now();
         StatusOr<LoopReduction> reduced = ReduceLoop(full, o.elimination);
         if (!reduced.ok()) continue;  // e.g. three axes that do not meet
+        o.reduction_s = SecondsSince(start);
         kept.push_back(o);
         reductions.push_back(std::move(reduced).value());
-        seconds.push_back(SecondsSince(start));
       }
     }
     if (!kept.empty()) {
       out.options.push_back(std::move(kept));
       out.reductions.push_back(std::move(reductions));
-      out.reduction_s.push_back(std::move(seconds));
     }
   }
   const auto& per_loop = out.options;
@@ -213,7 +211,7 @@ CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std:
     if (reduced.ok()) {
       CandidateOutline c;
       c.formulation_s = SecondsSince(start);
-      for (double t : out.reduction_s[0]) c.formulation_s += t;
+      for (const LoopOption& o : per_loop[0]) c.formulation_s += o.reduction_s;
       c.candidate.reduced = std::move(reduced).value();
       for (const LoopOption& o : per_loop[0]) c.candidate.redundant_pairs.push_back(o.elimination);
       c.candidate.description = fmt::format("the {} pairs at once, from cyclic permutations (§6.2.1)",
@@ -237,7 +235,7 @@ CandidateOutlines OutlineCandidates(const EquationSystem& full, std::vector<std:
       const LoopOption& o = per_loop[g][pick[g]];
       c.candidate.eliminations.push_back(o.elimination);
       c.candidate.separation = std::min(c.candidate.separation, o.separation);
-      c.formulation_s += out.reduction_s[g][pick[g]];
+      c.formulation_s += o.reduction_s;
       // The loop's equations give way to its reduced ones, its variables to none.
       c.equations += static_cast<int>(out.reductions[g][pick[g]].equations.size()) -
                      loop_equations[static_cast<size_t>(o.elimination.loop)];
